@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.18)
+project(sketch2face LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Baseline x86-64 everywhere; SIMD kernels get their ISA flags per file (nn/)
+# and are chosen at run time, so one binary runs on AVX-512, AVX2 and older CPUs.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(S2F_SANITIZE "Build with AddressSanitizer and UBSan (tests)" OFF)
+option(S2F_BUILD_TESTS "Build the tests" ON)
+option(S2F_BUILD_BENCH "Build the benchmarks" ON)
+option(S2F_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# Developers sharing a working tree: leave half-written files out of a build.
+set(S2F_EXCLUDE_SOURCES "" CACHE STRING "Regex of source files to leave out (development)")
+
+if(S2F_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# Where the checkout lives: the ICT data is looked up beside it (../shared).
+add_compile_definitions(S2F_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                        S2F_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+add_subdirectory(geom)
+add_subdirectory(nn)
+add_subdirectory(engine)
+add_subdirectory(ui)
+
+if(S2F_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(S2F_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

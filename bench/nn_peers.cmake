@@ -1,0 +1,22 @@
+# bench/nn_peers: our engine beside libtorch and OpenCV dnn (bench/setup.sh
+# installs them). Built only when at least one peer is found; never linked
+# into sketch2face or any s2f_* library.
+find_package(Torch QUIET)
+find_package(OpenCV QUIET COMPONENTS core dnn)
+if(TORCH_FOUND OR OpenCV_FOUND)
+  add_executable(nn_peers ${CMAKE_CURRENT_LIST_DIR}/nn_peers.cpp)
+  target_link_libraries(nn_peers PRIVATE s2f_nn)
+  if(TORCH_FOUND)
+    target_compile_definitions(nn_peers PRIVATE S2F_HAVE_TORCH)
+    target_link_libraries(nn_peers PRIVATE ${TORCH_LIBRARIES})
+  endif()
+  if(OpenCV_FOUND)
+    target_compile_definitions(nn_peers PRIVATE S2F_HAVE_OPENCV)
+    target_include_directories(nn_peers PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(nn_peers PRIVATE ${OpenCV_LIBS})
+  endif()
+  set_target_properties(nn_peers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  message(STATUS "nn_peers: libtorch ${TORCH_FOUND}, OpenCV dnn ${OpenCV_FOUND}")
+else()
+  message(STATUS "nn_peers: no peer found (run bench/setup.sh)")
+endif()

@@ -1,0 +1,287 @@
+#include "engine/face_model.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "geom/expressions.h"
+#include "geom/file_util.h"
+#include "geom/ict_model.h"
+#include "geom/read_obj.h"
+#include "geom/write_mesh.h"
+
+namespace s2f::engine {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool make_dir(const std::string& dir, std::string& error) {
+  std::string partial;
+  std::istringstream parts(dir);
+  for (std::string p; std::getline(parts, p, '/');) {
+    partial += p + "/";
+    if (p.empty() || p == ".") continue;
+    mkdir(partial.c_str(), 0755);
+  }
+  struct stat st;
+  if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    error = dir + ": cannot create model folder";
+    return false;
+  }
+  return true;
+}
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o;
+}
+
+bool write_db_json(const std::string& path, const BuildOptions& o, const BuildReport& r,
+                   const std::string& ict_source, std::string& error) {
+  std::ostringstream j;
+  j << "{\n  \"format\": \"sketch2face-model\", \"version\": 1,\n";
+  j << "  \"ict\": \"" << json_escape(ict_source) << "\",\n";
+  j << "  \"seed\": " << o.spec.seed << ", \"identities\": " << o.spec.n_identities
+    << ", \"exaggeration\": [";
+  for (size_t l = 0; l < o.spec.exaggeration.size(); ++l) j << (l ? ", " : "") << o.spec.exaggeration[l];
+  j << "],\n  \"expressions\": [";
+  const auto& rec = expression_recipes();
+  for (size_t e = 0; e < rec.size(); ++e) j << (e ? ", " : "") << "\"" << rec[e].name << "\"";
+  j << "],\n  \"meshes\": " << r.n_meshes << ", \"interpolated\": " << r.n_interpolated
+    << ", \"r_id\": " << r.r_id << ", \"r_ex\": " << r.r_ex << ",\n";
+  j << "  \"mean_error_mm\": " << r.mean_error_mm << ", \"p95_error_mm\": " << r.p95_error_mm
+    << ", \"max_error_mm\": " << r.max_error_mm << ", \"core_check_error\": " << r.core_check_error << "\n}\n";
+  return write_file_atomically(path, j.str(), error);
+}
+
+}  // namespace
+
+std::string default_modes_path() { return std::string(S2F_SOURCE_DIR) + "/weights/face_modes.txt"; }
+std::string default_core_check_path() {
+  return std::string(S2F_SOURCE_DIR) + "/weights/face_core_check.txt";
+}
+
+namespace {
+
+constexpr int kCheckEntries = 64;
+
+// Fixed, well-spread positions (row, column) in an n x c core.
+std::pair<long, long> check_position(int k, long rows, long cols) {
+  const uint64_t h = (uint64_t(k) + 1) * 0x9e3779b97f4a7c15ull;
+  return {long((h >> 16) % uint64_t(rows)), long((h >> 40) % uint64_t(cols))};
+}
+
+}  // namespace
+
+bool write_core_check(const std::string& path, const Eigen::MatrixXf& core, std::string& error) {
+  std::ostringstream out;
+  char buf[96];
+  out << "# sketch2face: fingerprint of the bilinear core built with weights/face_modes.txt\n";
+  out << "# rows cols frobenius_norm, then row col value\n";
+  std::snprintf(buf, sizeof buf, "%ld %ld %.9g\n", long(core.rows()), long(core.cols()), double(core.norm()));
+  out << buf;
+  for (int k = 0; k < kCheckEntries; ++k) {
+    const auto [r, c] = check_position(k, core.rows(), core.cols());
+    std::snprintf(buf, sizeof buf, "%ld %ld %.9g\n", r, c, double(core(r, c)));
+    out << buf;
+  }
+  return write_file_atomically(path, out.str(), error);
+}
+
+bool compare_core_check(const std::string& path, const Eigen::MatrixXf& core, double& rel_error,
+                        std::string& error) {
+  std::ifstream in(path);
+  std::string line;
+  auto next = [&]() {
+    while (std::getline(in, line))
+      if (!line.empty() && line[0] != '#') return true;
+    return false;
+  };
+  long rows = 0, cols = 0;
+  double norm = 0;
+  if (!in || !next() || std::sscanf(line.c_str(), "%ld %ld %lf", &rows, &cols, &norm) != 3) {
+    error = path + ": missing or malformed core fingerprint";
+    return false;
+  }
+  if (rows != core.rows() || cols != core.cols()) {
+    error = path + ": fingerprint is for a " + std::to_string(rows) + " x " + std::to_string(cols) + " core";
+    return false;
+  }
+  const double scale = std::max(1e-30, double(core.cwiseAbs().maxCoeff()));
+  rel_error = std::abs(double(core.norm()) - norm) / std::max(1e-30, norm);
+  for (int k = 0; k < kCheckEntries; ++k) {
+    long r = 0, c = 0;
+    double v = 0;
+    if (!next() || std::sscanf(line.c_str(), "%ld %ld %lf", &r, &c, &v) != 3 || r < 0 || c < 0 ||
+        r >= rows || c >= cols) {
+      error = path + ": malformed entry " + std::to_string(k);
+      return false;
+    }
+    rel_error = std::max(rel_error, std::abs(double(core(r, c)) - v) / scale);
+  }
+  return true;
+}
+
+void bilinear_model_error(const BilinearModel& model, const FaceDatabase& db, double& mean_mm,
+                          double& p95_mm, double& max_mm) {
+  const int r1 = model.r_id(), r2 = model.r_ex();
+  constexpr int kBins = 200000;  // 0.0005 mm bins up to 100 mm
+  constexpr double kBin = 0.0005;
+  std::vector<long> hist(kBins + 1, 0);
+  double sum = 0;
+  long count = 0;
+  max_mm = 0;
+  for (int e = 0; e < db.n_expressions; ++e) {
+    const Eigen::VectorXd v = model.mode_ex.row(e).transpose();
+    Eigen::MatrixXf W = Eigen::MatrixXf::Zero(model.n(), r1);  // C x3 v
+    for (int b = 0; b < r2; ++b) W += float(v(b)) * model.core.middleCols(long(r1) * b, r1);
+    for (int row = 0; row < db.n_rows; ++row) {
+      const Eigen::VectorXf rec = W * model.mode_id.row(row).transpose().cast<float>();
+      const float* g = db.mesh(row, e);
+      for (long i = 0; i < model.n() / 3; ++i) {
+        const double dx = rec(3 * i) - g[3 * i], dy = rec(3 * i + 1) - g[3 * i + 1],
+                     dz = rec(3 * i + 2) - g[3 * i + 2];
+        const double mm = 10.0 * std::sqrt(dx * dx + dy * dy + dz * dz);
+        sum += mm;
+        ++count;
+        max_mm = std::max(max_mm, mm);
+        hist[size_t(std::min<long>(kBins, long(mm / kBin)))]++;
+      }
+    }
+  }
+  mean_mm = count ? sum / double(count) : 0;
+  long acc = 0;
+  p95_mm = 0;
+  for (int b = 0; b <= kBins; ++b) {
+    acc += hist[size_t(b)];
+    if (acc >= 0.95 * double(count)) {
+      p95_mm = (b + 0.5) * kBin;
+      break;
+    }
+  }
+}
+
+bool face_model_build(const BuildOptions& o, BuildReport& r, std::string& error,
+                      const Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto say = [&](const char* stage, double f) {
+    if (progress) progress(stage, f);
+  };
+  std::string ict_dir;
+  if (!ict_locate(o.ict_dir, ict_dir, error)) return false;
+  IctModel ict;
+  say("loading ICT model", 0);
+  if (!ict_load(ict_dir, ict, error)) return false;
+  if (!make_dir(o.model_dir, error)) return false;
+
+  FaceDatabase db;
+  if (!face_database_build(ict, o.spec, db, error, progress, o.threads)) return false;
+  r.seconds_meshes = seconds_since(t0);
+  r.n_meshes = db.n_meshes();
+  r.n_interpolated = long(face_database_interpolations(db).size());
+  r.n_rows = db.n_rows;
+  r.n_expressions = db.n_expressions;
+
+  TensorView T{db.vertices.data(), db.n_coords, db.n_rows, db.n_expressions};
+  BilinearModel model;
+  const auto t1 = std::chrono::steady_clock::now();
+  if (o.recompute_modes) {
+    say("N-mode SVD", 0);
+    hosvd_modes(T, o.r_id, o.r_ex, model.mode_id, model.mode_ex, o.threads);
+    std::ostringstream note;
+    note << "Identity (" << db.n_rows << " x " << o.r_id << ") and expression (" << db.n_expressions
+         << " x " << o.r_ex << ") singular vectors of the face database tensor,\n"
+         << "computed by `sketch2face db build --recompute-modes` from the ICT Face Model\n"
+         << "(see weights/LICENSE-ICT-FaceKit). seed " << o.spec.seed << ", identities "
+         << o.spec.n_identities << ", exaggeration levels " << o.spec.exaggeration.size() << ".";
+    if (!write_modes(o.modes_path, model.mode_id, model.mode_ex, note.str(), error)) return false;
+    r.modes_recomputed = true;
+  } else if (!read_modes(o.modes_path, model.mode_id, model.mode_ex, error)) {
+    error += " (run `sketch2face db build --recompute-modes` to create it)";
+    return false;
+  }
+  if (model.mode_id.rows() != db.n_rows || model.mode_ex.rows() != db.n_expressions) {
+    error = o.modes_path + ": modes are " + std::to_string(model.mode_id.rows()) + " x " +
+            std::to_string(model.mode_ex.rows()) + " but the database has " +
+            std::to_string(db.n_rows) + " identities x " + std::to_string(db.n_expressions) +
+            " expressions (settings changed? rerun with --recompute-modes)";
+    return false;
+  }
+  r.seconds_svd = seconds_since(t1);
+  const auto t2 = std::chrono::steady_clock::now();
+  say("core tensor", 0);
+  model.core = bilinear_core(T, model.mode_id, model.mode_ex, o.threads);
+  r.seconds_core = seconds_since(t2);
+  if (o.recompute_modes) {
+    if (!write_core_check(o.check_path, model.core, error)) return false;
+    r.core_check_error = 0;
+  } else if (!compare_core_check(o.check_path, model.core, r.core_check_error, error)) {
+    return false;
+  }
+  r.r_id = model.r_id();
+  r.r_ex = model.r_ex();
+
+  say("model error", 0);
+  bilinear_model_error(model, db, r.mean_error_mm, r.p95_error_mm, r.max_error_mm);
+
+  say("writing model folder", 0);
+  const Eigen::MatrixXi F = ict_template_faces(ict);
+  const Eigen::MatrixXd V0 = ict_synthesize(ict, Eigen::VectorXd::Zero(ict.n_identity),
+                                            Eigen::VectorXd::Zero(ict.n_expression));
+  if (!write_bilinear(o.model_dir + "/face_model.bin", model, error) ||
+      !write_mesh_pack(o.model_dir + "/meshes.pack", db, error) ||
+      !write_obj(o.model_dir + "/template.obj", V0, F, error))
+    return false;
+  r.seconds_total = seconds_since(t0);
+  return write_db_json(o.model_dir + "/db.json", o, r, ict.source, error);
+}
+
+bool face_model_load(const std::string& dir, FaceModel& model, std::string& error) {
+  FaceModel m;
+  if (!read_bilinear(dir + "/face_model.bin", m.bilinear, error)) {
+    error += " (build the model with `sketch2face db build`)";
+    return false;
+  }
+  if (!read_obj_triangles(dir + "/template.obj", m.V_template, m.F, error)) return false;
+  if (m.bilinear.n() != 3 * m.V_template.rows()) {
+    error = dir + ": face_model.bin and template.obj disagree on the vertex count";
+    return false;
+  }
+  model = std::move(m);
+  return true;
+}
+
+bool read_pack_mesh(const std::string& dir, int identity, int expression, int level,
+                    Eigen::MatrixXd& V, std::string& error) {
+  const std::string path = dir + "/meshes.pack";
+  FaceDatabase meta;
+  if (!read_mesh_pack_header(path, meta, error)) return false;
+  const int levels = int(meta.spec.exaggeration.size());
+  if (identity < 0 || identity >= meta.spec.n_identities) {
+    error = "identity " + std::to_string(identity) + " out of range 0.." + std::to_string(meta.spec.n_identities - 1);
+    return false;
+  }
+  if (level < 1 || level > levels) {
+    error = "level " + std::to_string(level) + " out of range 1.." + std::to_string(levels);
+    return false;
+  }
+  if (expression < 0 || expression >= meta.n_expressions) {
+    error = "expression " + std::to_string(expression) + " out of range 0.." + std::to_string(meta.n_expressions - 1);
+    return false;
+  }
+  return read_mesh_pack_mesh(path, meta.row(identity, level - 1), expression, V, error);
+}
+
+}  // namespace s2f::engine

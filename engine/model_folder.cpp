@@ -1,0 +1,13 @@
+#include "engine/model_folder.h"
+
+#include <cstdlib>
+
+namespace s2f::engine {
+
+std::string model_folder(const std::string& cli_dir) {
+  if (!cli_dir.empty()) return cli_dir;
+  if (const char* env = std::getenv("SKETCH2FACE_MODEL"); env && *env) return env;
+  return std::string(S2F_BINARY_DIR) + "/model";
+}
+
+}  // namespace s2f::engine

@@ -1,0 +1,13 @@
+// AVX2 + FMA convolution: 8-channel blocks, tiles of 2 oc blocks x 6 pixels
+// (12 accumulators + 2 weights + 1 broadcast of the 16 ymm registers).
+#include "nn/simd/conv_tile.h"
+#include "nn/simd/vec.h"
+
+namespace s2f::nn::avx2 {
+
+void conv(const conv_desc& d, const float* in, const float* w, const float* bias, float* out,
+          int y0, int y1) {
+  simd::conv_blocked<simd::v8, 6>(d, in, w, bias, out, y0, y1);
+}
+
+}  // namespace s2f::nn::avx2

@@ -1,0 +1,14 @@
+// AVX-512 convolution: 16-channel blocks, tiles of 2 oc blocks x 14 pixels
+// (28 accumulators + 2 weights + 1 broadcast of the 32 zmm registers; 14 is
+// also the width of conv3-5 rows).
+#include "nn/simd/conv_tile.h"
+#include "nn/simd/vec.h"
+
+namespace s2f::nn::avx512 {
+
+void conv(const conv_desc& d, const float* in, const float* w, const float* bias, float* out,
+          int y0, int y1) {
+  simd::conv_blocked<simd::v16, 14>(d, in, w, bias, out, y0, y1);
+}
+
+}  // namespace s2f::nn::avx512

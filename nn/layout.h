@@ -1,0 +1,34 @@
+// Channel-blocked activation layout and weight pre-packing (see ops.h).
+#pragma once
+#include <cstddef>
+#include <vector>
+
+#include "nn/ops.h"
+
+namespace s2f::nn {
+
+inline int div_up(int a, int b) { return (a + b - 1) / b; }
+// Floats in a [ceil(c/cb)][h][w][cb] buffer.
+inline size_t blocked_size(int c, int h, int w, int cb) { return size_t(div_up(c, cb)) * cb * h * w; }
+
+// CHW -> [ceil(c/cb)][h][w][cb] with zeroed padding channels, and back.
+void to_blocked(const float* chw, int c, int h, int w, int cb, float* out);
+void from_blocked(const float* blocked, int c, int h, int w, int cb, float* chw);
+
+// Copies a blocked tensor into one with a zero border of `pad` pixels:
+// [nb][h][w][cb] -> [nb][h+2p][w+2p][cb].
+void pad_blocked(const float* in, int c, int h, int w, int cb, int pad, float* out);
+
+// Packs OIHW conv weights ([oc][ic/groups][kh][kw]) and the bias for a kernel
+// set with output block `cb` and input block `in_cb`. A group split that is not
+// a whole number of blocks is packed densely (zeros across groups) and
+// d.groups is set to 1; d must have every other field filled in.
+void conv_pack(const float* oihw, const float* bias, int groups, int cb, conv_desc& d,
+               std::vector<float>& w_packed, std::vector<float>& b_packed);
+
+// The column permutation that lets an FC layer read a blocked [C][H][W]
+// tensor directly: returns, for each blocked index, the CHW column it holds
+// (-1 for padding channels, whose weight is zero).
+std::vector<long> fc_blocked_columns(int c, int h, int w, int cb);
+
+}  // namespace s2f::nn

@@ -1,0 +1,41 @@
+#include "nn/peak.h"
+
+#include <algorithm>
+#include <ctime>
+#include <thread>
+#include <vector>
+
+namespace s2f::nn {
+
+// Each thread times itself in CPU time, not wall time: the 2 cores are shared
+// with other processes, and time spent descheduled says nothing about the
+// hardware. The peak of n threads is the sum of their rates.
+static double thread_cpu_s() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
+}
+
+double fma_peak_gflops(isa i, int threads) {
+  if (i == isa::scalar || !kernels_for(i)) return 0;
+  auto loop = i == isa::avx512 ? avx512::fma_loop : avx2::fma_loop;
+  const long iters = 10'000'000;  // ~0.05 s per thread at ~4 GHz
+  std::vector<double> rate(static_cast<size_t>(threads), 0.0);
+  std::vector<std::thread> ts;
+  for (int t = 0; t < threads; ++t)
+    ts.emplace_back([&, t] {
+      for (int rep = 0; rep < 3; ++rep) {  // best of 3
+        double t0 = thread_cpu_s();
+        volatile double sink = loop(iters);
+        (void)sink;
+        double s = thread_cpu_s() - t0;
+        rate[size_t(t)] = std::max(rate[size_t(t)], double(iters) * kFmaLoopFlops(i) / s * 1e-9);
+      }
+    });
+  for (auto& t : ts) t.join();
+  double sum = 0;
+  for (double r : rate) sum += r;
+  return sum;
+}
+
+}  // namespace s2f::nn

@@ -1,0 +1,34 @@
+// Thin vector wrappers the generic kernels are written against. Each is only
+// usable in a file compiled with the matching ISA flags.
+#pragma once
+#include <immintrin.h>
+
+namespace s2f::nn::simd {
+
+#if defined(__AVX2__) && defined(__FMA__)
+struct v8 {
+  using T = __m256;
+  static constexpr int W = 8;
+  static T load(const float* p) { return _mm256_loadu_ps(p); }
+  static void store(float* p, T v) { _mm256_storeu_ps(p, v); }
+  static T set1(float x) { return _mm256_set1_ps(x); }
+  static T zero() { return _mm256_setzero_ps(); }
+  static T fmadd(T a, T b, T c) { return _mm256_fmadd_ps(a, b, c); }
+  static T max(T a, T b) { return _mm256_max_ps(a, b); }
+};
+#endif
+
+#if defined(__AVX512F__)
+struct v16 {
+  using T = __m512;
+  static constexpr int W = 16;
+  static T load(const float* p) { return _mm512_loadu_ps(p); }
+  static void store(float* p, T v) { _mm512_storeu_ps(p, v); }
+  static T set1(float x) { return _mm512_set1_ps(x); }
+  static T zero() { return _mm512_setzero_ps(); }
+  static T fmadd(T a, T b, T c) { return _mm512_fmadd_ps(a, b, c); }
+  static T max(T a, T b) { return _mm512_max_ps(a, b); }
+};
+#endif
+
+}  // namespace s2f::nn::simd

@@ -1,0 +1,450 @@
+#include "nn/weights.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <set>
+
+#include "nn/checksum.h"
+
+namespace s2f::nn {
+
+// Limits that keep a hostile file from asking for absurd allocations.
+static const uint64_t kMaxEntries = 4096;
+static const uint32_t kMaxName = 256;
+static const uint32_t kMaxString = 1 << 20;
+static const uint32_t kMaxArray = 4096;
+static const uint32_t kMaxDims = 4;
+
+int64_t weights_tensor::numel() const {
+  int64_t n = 1;
+  for (int64_t d : dims) n *= d;
+  return n;
+}
+
+weights_file::weights_file(weights_file&& o) noexcept { *this = std::move(o); }
+weights_file& weights_file::operator=(weights_file&& o) noexcept {
+  if (this != &o) {
+    if (map_addr) munmap(map_addr, map_size);
+    path = std::move(o.path);
+    version = o.version;
+    kv = std::move(o.kv);
+    tensors = std::move(o.tensors);
+    map_addr = o.map_addr;
+    map_size = o.map_size;
+    o.map_addr = nullptr;
+    o.map_size = 0;
+  }
+  return *this;
+}
+weights_file::~weights_file() {
+  if (map_addr) munmap(map_addr, map_size);
+}
+
+namespace {
+
+// Bounds-checked little-endian reader over the file image.
+struct cursor {
+  const uint8_t* p;
+  size_t size;
+  size_t pos;
+  bool need(size_t n) const { return n <= size && pos <= size - n; }
+  bool u32(uint32_t& v) {
+    if (!need(4)) return false;
+    v = 0;
+    for (int i = 3; i >= 0; --i) v = (v << 8) | p[pos + i];
+    pos += 4;
+    return true;
+  }
+  bool u64(uint64_t& v) {
+    if (!need(8)) return false;
+    v = 0;
+    for (int i = 7; i >= 0; --i) v = (v << 8) | p[pos + i];
+    pos += 8;
+    return true;
+  }
+  bool bytes(std::string& s, uint32_t n) {
+    if (!need(n)) return false;
+    s.assign(reinterpret_cast<const char*>(p + pos), n);
+    pos += n;
+    return true;
+  }
+};
+
+bool fail(std::string& error, const std::string& where, const std::string& what) {
+  error = where + ": " + what;
+  return false;
+}
+
+bool mul_overflows(uint64_t a, uint64_t b, uint64_t& out) {
+  if (a != 0 && b > UINT64_MAX / a) return true;
+  out = a * b;
+  return false;
+}
+
+}  // namespace
+
+bool weights_parse(const uint8_t* data, size_t size, const weights_parse_options& opt,
+                   weights_file& out, std::string& error) {
+  const std::string fn = "weights_parse";
+  const std::string at = out.path.empty() ? fn : fn + ": " + out.path;
+  out.kv.clear();
+  out.tensors.clear();
+  if (!data || size < kWeightsHeaderSize)
+    return fail(error, at, "file is " + std::to_string(size) + " bytes, shorter than the " +
+                               std::to_string(kWeightsHeaderSize) + "-byte header");
+  if (std::memcmp(data, "S2FW", 4) != 0) return fail(error, at, "bad magic (not a weights file)");
+  cursor c{data, size, 4};
+  uint32_t version;
+  uint64_t file_size, n_kv, n_tensors, data_offset, checksum;
+  c.u32(version);
+  c.u64(file_size);
+  c.u64(n_kv);
+  c.u64(n_tensors);
+  c.u64(data_offset);
+  c.u64(checksum);
+  if (version != kWeightsVersion)
+    return fail(error, at, "unsupported version " + std::to_string(version) + " (reader knows " +
+                               std::to_string(kWeightsVersion) + ")");
+  if (file_size != size)
+    return fail(error, at, "header says " + std::to_string(file_size) + " bytes but file has " +
+                               std::to_string(size) + " (truncated or padded)");
+  for (size_t i = 48; i < 64; ++i)
+    if (data[i] != 0) return fail(error, at, "reserved header bytes are not zero");
+  if (n_kv > kMaxEntries) return fail(error, at, "too many metadata entries: " + std::to_string(n_kv));
+  if (n_tensors > kMaxEntries)
+    return fail(error, at, "too many tensors: " + std::to_string(n_tensors));
+  if (data_offset % kWeightsAlign != 0 || data_offset < kWeightsHeaderSize || data_offset > size)
+    return fail(error, at, "data offset " + std::to_string(data_offset) +
+                               " is not a 64-aligned offset inside the file");
+  if (opt.verify_checksum) {
+    hash64_state h;
+    hash64_init(h);
+    const uint8_t zeros[8] = {0};
+    hash64_update(h, data, kWeightsChecksumOffset);
+    hash64_update(h, zeros, 8);
+    hash64_update(h, data + kWeightsChecksumOffset + 8, size - kWeightsChecksumOffset - 8);
+    if (hash64_final(h) != checksum) return fail(error, at, "checksum mismatch (file is corrupt)");
+  }
+
+  // Metadata and the tensor table must end before the data blob.
+  cursor m{data, size_t(data_offset), kWeightsHeaderSize};
+  std::set<std::string> seen;
+  for (uint64_t k = 0; k < n_kv; ++k) {
+    weights_kv e;
+    uint32_t len, type;
+    std::string where = "metadata entry " + std::to_string(k);
+    if (!m.u32(len) || len == 0 || len > kMaxName || !m.bytes(e.key, len))
+      return fail(error, at, where + ": key runs past the table or has a bad length");
+    if (!seen.insert(e.key).second) return fail(error, at, "duplicate metadata key '" + e.key + "'");
+    if (!m.u32(type)) return fail(error, at, "metadata '" + e.key + "': truncated type");
+    uint64_t v;
+    switch (type) {
+      case uint32_t(kv_type::i64):
+        if (!m.u64(v)) return fail(error, at, "metadata '" + e.key + "': truncated value");
+        e.type = kv_type::i64;
+        e.i = int64_t(v);
+        break;
+      case uint32_t(kv_type::f64):
+        if (!m.u64(v)) return fail(error, at, "metadata '" + e.key + "': truncated value");
+        e.type = kv_type::f64;
+        std::memcpy(&e.f, &v, 8);
+        break;
+      case uint32_t(kv_type::str):
+        if (!m.u32(len) || len > kMaxString || !m.bytes(e.s, len))
+          return fail(error, at, "metadata '" + e.key + "': string runs past the table");
+        e.type = kv_type::str;
+        break;
+      case uint32_t(kv_type::i64_array):
+        if (!m.u32(len) || len > kMaxArray || !m.need(size_t(len) * 8))
+          return fail(error, at, "metadata '" + e.key + "': array runs past the table");
+        e.type = kv_type::i64_array;
+        e.a.resize(len);
+        for (uint32_t j = 0; j < len; ++j) {
+          m.u64(v);
+          e.a[j] = int64_t(v);
+        }
+        break;
+      default:
+        return fail(error, at, "metadata '" + e.key + "': unknown type " + std::to_string(type));
+    }
+    out.kv.push_back(std::move(e));
+  }
+
+  const uint64_t data_size = size - data_offset;
+  seen.clear();
+  // Tensors may not overlap: keep the claimed ranges and check them sorted.
+  std::vector<std::pair<uint64_t, uint64_t>> ranges;
+  for (uint64_t k = 0; k < n_tensors; ++k) {
+    weights_tensor t;
+    uint32_t len, type, ndim;
+    std::string where = "tensor entry " + std::to_string(k);
+    if (!m.u32(len) || len == 0 || len > kMaxName || !m.bytes(t.name, len))
+      return fail(error, at, where + ": name runs past the table or has a bad length");
+    where = "tensor '" + t.name + "'";
+    if (!seen.insert(t.name).second) return fail(error, at, "duplicate tensor name '" + t.name + "'");
+    if (!m.u32(type) || !m.u32(ndim)) return fail(error, at, where + ": truncated entry");
+    if (!dtype_valid(type)) return fail(error, at, where + ": unknown dtype " + std::to_string(type));
+    t.dtype = nn::dtype(type);
+    if (ndim == 0 || ndim > kMaxDims)
+      return fail(error, at, where + ": " + std::to_string(ndim) + " dimensions (1 to 4 allowed)");
+    uint64_t count = 1;
+    for (uint32_t d = 0; d < ndim; ++d) {
+      uint64_t dim;
+      if (!m.u64(dim)) return fail(error, at, where + ": truncated dimensions");
+      if (dim == 0 || dim > (uint64_t(1) << 32) || mul_overflows(count, dim, count))
+        return fail(error, at, where + ": bad dimension " + std::to_string(dim));
+      t.dims.push_back(int64_t(dim));
+    }
+    uint64_t expect = 0;
+    if (!m.u64(t.offset) || !m.u64(t.nbytes)) return fail(error, at, where + ": truncated entry");
+    if (mul_overflows(count, dtype_size(t.dtype), expect) || expect != t.nbytes)
+      return fail(error, at, where + ": " + std::to_string(t.nbytes) + " bytes do not match its shape (" +
+                                 std::to_string(expect) + " expected)");
+    if (t.offset % kWeightsAlign != 0)
+      return fail(error, at, where + ": offset " + std::to_string(t.offset) + " is not 64-aligned");
+    if (t.offset > data_size || t.nbytes > data_size - t.offset)
+      return fail(error, at, where + ": data [" + std::to_string(t.offset) + ", +" +
+                                 std::to_string(t.nbytes) + ") runs past the end of the file");
+    t.data = data + data_offset + t.offset;
+    ranges.push_back({t.offset, t.nbytes});
+    out.tensors.push_back(std::move(t));
+  }
+  std::sort(ranges.begin(), ranges.end());
+  for (size_t i = 1; i < ranges.size(); ++i)
+    if (ranges[i - 1].first + ranges[i - 1].second > ranges[i].first)
+      return fail(error, at, "tensor data ranges overlap");
+  out.version = version;
+  return true;
+}
+
+bool weights_open(const std::string& path, weights_file& out, std::string& error) {
+  const std::string fn = "weights_open";
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return fail(error, fn, path + ": cannot open (" + std::strerror(errno) + ")");
+  struct stat st;
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return fail(error, fn, path + ": not a regular file");
+  }
+  size_t size = size_t(st.st_size);
+  void* addr = nullptr;
+  if (size > 0) {
+    addr = mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (addr == MAP_FAILED) {
+      ::close(fd);
+      return fail(error, fn, path + ": mmap failed (" + std::strerror(errno) + ")");
+    }
+  }
+  ::close(fd);
+  weights_file f;
+  f.path = path;
+  f.map_addr = addr;
+  f.map_size = size;
+  if (!weights_parse(static_cast<const uint8_t*>(addr), size, weights_parse_options{}, f, error))
+    return false;  // f unmaps
+  out = std::move(f);
+  return true;
+}
+
+const weights_kv* weights_find_kv(const weights_file& f, const std::string& key) {
+  for (const weights_kv& e : f.kv)
+    if (e.key == key) return &e;
+  return nullptr;
+}
+
+const weights_tensor* weights_find_tensor(const weights_file& f, const std::string& name) {
+  for (const weights_tensor& t : f.tensors)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+static const weights_kv* get_typed(const weights_file& f, const std::string& key, kv_type type,
+                                   const char* type_name, std::string& error) {
+  const weights_kv* e = weights_find_kv(f, key);
+  if (!e) {
+    error = "weights metadata: missing key '" + key + "'";
+    return nullptr;
+  }
+  if (e->type != type) {
+    error = "weights metadata: key '" + key + "' is not " + type_name;
+    return nullptr;
+  }
+  return e;
+}
+
+bool weights_get_i64(const weights_file& f, const std::string& key, int64_t& out,
+                     std::string& error) {
+  const weights_kv* e = get_typed(f, key, kv_type::i64, "an integer", error);
+  if (e) out = e->i;
+  return e != nullptr;
+}
+bool weights_get_str(const weights_file& f, const std::string& key, std::string& out,
+                     std::string& error) {
+  const weights_kv* e = get_typed(f, key, kv_type::str, "a string", error);
+  if (e) out = e->s;
+  return e != nullptr;
+}
+bool weights_get_i64_array(const weights_file& f, const std::string& key,
+                           std::vector<int64_t>& out, std::string& error) {
+  const weights_kv* e = get_typed(f, key, kv_type::i64_array, "an integer array", error);
+  if (e) out = e->a;
+  return e != nullptr;
+}
+
+static weights_kv& builder_slot(weights_builder& b, const std::string& key) {
+  size_t i = 0;
+  while (i < b.kv.size() && b.kv[i].key != key) ++i;
+  if (i == b.kv.size()) b.kv.emplace_back();
+  b.kv[i] = weights_kv();
+  b.kv[i].key = key;
+  return b.kv[i];
+}
+void weights_builder_set_i64(weights_builder& b, const std::string& key, int64_t v) {
+  weights_kv& e = builder_slot(b, key);
+  e.type = kv_type::i64;
+  e.i = v;
+}
+void weights_builder_set_f64(weights_builder& b, const std::string& key, double v) {
+  weights_kv& e = builder_slot(b, key);
+  e.type = kv_type::f64;
+  e.f = v;
+}
+void weights_builder_set_str(weights_builder& b, const std::string& key, const std::string& v) {
+  weights_kv& e = builder_slot(b, key);
+  e.type = kv_type::str;
+  e.s = v;
+}
+void weights_builder_set_i64_array(weights_builder& b, const std::string& key,
+                                   const std::vector<int64_t>& v) {
+  weights_kv& e = builder_slot(b, key);
+  e.type = kv_type::i64_array;
+  e.a = v;
+}
+
+void weights_builder_add_f32(weights_builder& b, const std::string& name, nn::dtype type,
+                             const std::vector<int64_t>& dims, const float* values) {
+  weights_builder::tensor t{name, type, dims, {}};
+  int64_t n = 1;
+  for (int64_t d : dims) n *= d;
+  t.bytes.resize(size_t(n) * dtype_size(type));
+  for (int64_t i = 0; i < n; ++i) {
+    if (type == dtype::f32) {
+      std::memcpy(&t.bytes[size_t(i) * 4], &values[i], 4);
+    } else {
+      uint16_t h = type == dtype::f16 ? f16_from_f32(values[i]) : bf16_from_f32(values[i]);
+      std::memcpy(&t.bytes[size_t(i) * 2], &h, 2);
+    }
+  }
+  for (auto& old : b.tensors)
+    if (old.name == name) {
+      old = std::move(t);
+      return;
+    }
+  b.tensors.push_back(std::move(t));
+}
+
+namespace {
+struct sink {
+  std::vector<uint8_t>& v;
+  void u32(uint32_t x) {
+    for (int i = 0; i < 4; ++i) v.push_back(uint8_t(x >> (8 * i)));
+  }
+  void u64(uint64_t x) {
+    for (int i = 0; i < 8; ++i) v.push_back(uint8_t(x >> (8 * i)));
+  }
+  void str(const std::string& s) {
+    u32(uint32_t(s.size()));
+    v.insert(v.end(), s.begin(), s.end());
+  }
+  void align() {
+    while (v.size() % kWeightsAlign) v.push_back(0);
+  }
+};
+void put_u64_at(std::vector<uint8_t>& v, size_t at, uint64_t x) {
+  for (int i = 0; i < 8; ++i) v[at + i] = uint8_t(x >> (8 * i));
+}
+}  // namespace
+
+std::vector<uint8_t> weights_serialize(const weights_builder& b) {
+  std::vector<uint8_t> v;
+  sink s{v};
+  v.reserve(kWeightsHeaderSize);
+  for (char ch : {'S', '2', 'F', 'W'}) v.push_back(uint8_t(ch));
+  s.u32(kWeightsVersion);
+  for (int i = 0; i < 7; ++i) s.u64(0);  // sizes, offsets, checksum, reserved: patched below
+  for (const weights_kv& e : b.kv) {
+    s.str(e.key);
+    s.u32(uint32_t(e.type));
+    switch (e.type) {
+      case kv_type::i64: s.u64(uint64_t(e.i)); break;
+      case kv_type::f64: {
+        uint64_t bits;
+        std::memcpy(&bits, &e.f, 8);
+        s.u64(bits);
+        break;
+      }
+      case kv_type::str: s.str(e.s); break;
+      case kv_type::i64_array:
+        s.u32(uint32_t(e.a.size()));
+        for (int64_t x : e.a) s.u64(uint64_t(x));
+        break;
+    }
+  }
+  uint64_t offset = 0;
+  for (const auto& t : b.tensors) {
+    s.str(t.name);
+    s.u32(uint32_t(t.dtype));
+    s.u32(uint32_t(t.dims.size()));
+    for (int64_t d : t.dims) s.u64(uint64_t(d));
+    s.u64(offset);
+    s.u64(t.bytes.size());
+    offset += (t.bytes.size() + kWeightsAlign - 1) / kWeightsAlign * kWeightsAlign;
+  }
+  s.align();
+  const size_t data_offset = v.size();
+  for (const auto& t : b.tensors) {
+    v.insert(v.end(), t.bytes.begin(), t.bytes.end());
+    s.align();
+  }
+  put_u64_at(v, 8, v.size());
+  put_u64_at(v, 16, b.kv.size());
+  put_u64_at(v, 24, b.tensors.size());
+  put_u64_at(v, 32, data_offset);
+  put_u64_at(v, kWeightsChecksumOffset, hash64(v.data(), v.size()));  // field is still zero
+  return v;
+}
+
+bool weights_write(const weights_builder& b, const std::string& path, std::string& error) {
+  std::vector<uint8_t> v = weights_serialize(b);
+  std::string tmp = path + ".tmp";
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) return fail(error, "weights_write", path + ": cannot create (" + std::strerror(errno) + ")");
+  bool ok = std::fwrite(v.data(), 1, v.size(), f) == v.size();
+  ok = (std::fclose(f) == 0) && ok;
+  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return fail(error, "weights_write", path + ": write failed");
+  }
+  return true;
+}
+
+float weights_tensor_get(const weights_tensor& t, int64_t i) {
+  const uint8_t* p = static_cast<const uint8_t*>(t.data);
+  if (t.dtype == dtype::f32) {
+    float f;
+    std::memcpy(&f, p + 4 * i, 4);
+    return f;
+  }
+  uint16_t h;
+  std::memcpy(&h, p + 2 * i, 2);
+  return t.dtype == dtype::f16 ? f16_to_f32(h) : bf16_to_f32(h);
+}
+
+}  // namespace s2f::nn

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs what sketch2face needs to build and test, from Debian packages only.
+# Idempotent: installs nothing when everything is present. Run as root (or with sudo).
+set -euo pipefail
+packages=(
+  cmake ninja-build g++ pkg-config        # toolchain
+  libeigen3-dev                           # dense and sparse linear algebra (geom)
+  libglfw3-dev libglm-dev libimgui-dev    # window, maths and UI of the desktop app
+  libstb-dev                              # PNG read/write
+  catch2                                  # unit tests
+  clang libclang-rt-14-dev                # libFuzzer target for the weights loader (tests)
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all packages present"
+  exit 0
+fi
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,26 @@
+# One Catch2 executable per source directory (tests/<dir>/*.cpp mirror <dir>/).
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+add_library(s2f_test_main STATIC catch_main.cpp test_util.cpp)
+target_link_libraries(s2f_test_main PUBLIC Catch2::Catch2 s2f_geom)
+target_include_directories(s2f_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+function(s2f_add_test_dir dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(S2F_EXCLUDE_SOURCES)
+    list(FILTER srcs EXCLUDE REGEX "${S2F_EXCLUDE_SOURCES}")
+  endif()
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(test_${dir} ${srcs})
+  target_link_libraries(test_${dir} PRIVATE s2f_test_main ${ARGN})
+  target_include_directories(test_${dir} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(test_${dir} TEST_PREFIX "${dir}/"
+    PROPERTIES ENVIRONMENT "S2F_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data")
+endfunction()
+
+s2f_add_test_dir(geom s2f_geom)
+s2f_add_test_dir(nn s2f_nn)
+s2f_add_test_dir(engine s2f_engine)

@@ -1,0 +1,185 @@
+// Networks built from weights-file metadata: output shapes, SIMD vs scalar
+// whole-network agreement, thread-count independence, a hand-checkable net.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "nn/net.h"
+#include "nn_test_util.h"
+
+using namespace s2f::nn;
+using s2f::nn::test::nmse;
+using s2f::nn::test::random_vec;
+
+namespace {
+
+bool build(const net_config& c, const kernels& k, net& n, dtype fc = dtype::f32, uint64_t seed = 7) {
+  weights_builder b;
+  net_config_random_weights(c, seed, fc, b);
+  static std::vector<std::vector<uint8_t>> keep;  // images must outlive the parsed views
+  keep.push_back(weights_serialize(b));
+  weights_file f;
+  std::string error;
+  if (!weights_parse(keep.back().data(), keep.back().size(), {}, f, error) ||
+      !net_build(f, k, {}, n, error)) {
+    FAIL(error);
+    return false;
+  }
+  return true;
+}
+
+// A sketch-like input: a few strokes of 1 on 0.
+std::vector<float> sketch(int s) {
+  std::vector<float> img(size_t(s) * s, 0.0f);
+  for (int i = 0; i < s; ++i) {
+    img[size_t(i) * s + s / 2] = 1;
+    img[size_t(s / 3) * s + i] = 1;
+    img[size_t(i) * s + (i * 7) % s] = 1;
+  }
+  return img;
+}
+
+std::vector<float> run(net& n, thread_pool* pool = nullptr) {
+  auto img = sketch(n.config.input_size > 0 ? n.config.input_size : 1);
+  auto shape = random_vec(size_t(std::max(n.config.shape_dim, 1)), 99);
+  net_forward(n, img.data(), shape.data(), pool);
+  std::vector<float> all;
+  for (auto& b : n.config.branches) {
+    int count = 0;
+    const float* o = net_output(n, b.name, &count);
+    all.insert(all.end(), o, o + count);
+  }
+  return all;
+}
+
+}  // namespace
+
+TEST_CASE("every network kind builds with the right outputs", "[net]") {
+  struct expect {
+    net_config c;
+    std::vector<std::pair<const char*, int>> outs;
+  };
+  std::vector<expect> cases = {
+      {net_config_pixel_shape_cnn(false), {{"u", 50}, {"v", 16}}},
+      {net_config_pixel_cnn(false), {{"u", 50}, {"v", 16}}},
+      {net_config_pixel_cnn_single(false), {{"u", 50}, {"v", 16}}},
+      {net_config_shape_nn(false), {{"u", 50}, {"v", 16}}},
+      {net_config_classifier(false), {{"id", 600}, {"expr", 25}}},
+      {net_config_gesture_cnn(), {{"class", 10}}},
+  };
+  for (auto& e : cases) {
+    INFO(e.c.kind);
+    std::string error;
+    REQUIRE(net_config_validate(e.c, error));
+    net n;
+    REQUIRE(build(e.c, kernels_best(), n));
+    auto out = run(n);
+    for (auto& [name, count] : e.outs) {
+      int got = 0;
+      const float* o = net_output(n, name, &got);
+      REQUIRE(o);
+      CHECK(got == count);
+      for (int i = 0; i < got; ++i) CHECK(std::isfinite(o[i]));
+      if (e.c.branches[0].softmax) {
+        double s = 0;
+        for (int i = 0; i < got; ++i) s += o[i];
+        CHECK(s == Approx(1.0).epsilon(1e-5));
+      }
+    }
+    CHECK(net_output(n, "nope") == nullptr);
+  }
+}
+
+TEST_CASE("the shipped-size PixelShapeCNN reads the shape code", "[net]") {
+  net n;
+  REQUIRE(build(net_config_pixel_shape_cnn(false), kernels_best(), n));
+  auto img = sketch(256);
+  auto s1 = random_vec(66, 1), s2 = random_vec(66, 2);
+  net_forward(n, img.data(), s1.data(), nullptr);
+  std::vector<float> u1(net_output(n, "u"), net_output(n, "u") + 50);
+  net_forward(n, img.data(), s2.data(), nullptr);
+  std::vector<float> u2(net_output(n, "u"), net_output(n, "u") + 50);
+  CHECK(nmse(u1.data(), u2.data(), 50) > 1e-6);
+}
+
+TEST_CASE("whole networks agree across ISAs and thread counts", "[net]") {
+  const kernels& ref = *kernels_for(isa::scalar);
+  for (net_config c : {net_config_pixel_shape_cnn(false), net_config_gesture_cnn(), net_config_shape_nn(false)}) {
+    net nr;
+    REQUIRE(build(c, ref, nr));
+    auto want = run(nr);
+    for (const kernels* k : s2f::nn::test::simd_kernels()) {
+      net n;
+      REQUIRE(build(c, *k, n));
+      auto one = run(n);
+      thread_pool pool(2);
+      auto two = run(n, &pool);
+      INFO(c.kind << " on " << isa_name(k->isa));
+      CHECK(nmse(one.data(), want.data(), want.size()) < 1e-9);
+      CHECK(one == two);  // rows and outputs are split, never a reduction
+    }
+  }
+}
+
+TEST_CASE("bf16 and f16 FC weights: whole-network error vs f32", "[net]") {
+  net_config c = net_config_pixel_shape_cnn(false);
+  net n32, n16, nb;
+  REQUIRE(build(c, kernels_best(), n32, dtype::f32));
+  REQUIRE(build(c, kernels_best(), n16, dtype::f16));
+  REQUIRE(build(c, kernels_best(), nb, dtype::bf16));
+  auto y = run(n32), y16 = run(n16), yb = run(nb);
+  const double e16 = nmse(y16.data(), y.data(), y.size()), eb = nmse(yb.data(), y.data(), y.size());
+  WARN("shipped PixelShapeCNN output nMSE vs f32 FC weights: f16 " << e16 << ", bf16 " << eb);
+  CHECK(e16 < 1e-5);
+  CHECK(eb < 1e-3);
+}
+
+TEST_CASE("the full AlexNet-width PixelShapeCNN builds and runs", "[net][full]") {
+  net_config c = net_config_pixel_shape_cnn(true);
+  net n;
+  REQUIRE(build(c, kernels_best(), n, dtype::bf16));
+  CHECK(n.config.convs[1].channels == 256);
+  CHECK(n.config.fc[0] == 4096);
+  // 2 x multiply-adds: convs (grouped as in AlexNet) + FCs.
+  CHECK(n.flops > 1.3e9);
+  thread_pool pool(2);
+  auto out = run(n, &pool);
+  REQUIRE(out.size() == 66);
+  for (float v : out) CHECK(std::isfinite(v));
+}
+
+TEST_CASE("a hand-checkable network gives the computed answer", "[net]") {
+  // One 1x1 conv (weight 2, bias 1), global 2x2 max pool, FC summing the 1x1
+  // map, softmax over two classes: input max m gives logits (2m+1, -(2m+1)).
+  net_config c;
+  c.kind = "gesture_cnn";
+  c.input_size = 2;
+  c.pool_size = 2;
+  c.convs = {{1, 1, 1, 0, 1, true, true}};
+  c.fc = {1};
+  c.branches = {{"class", {}, 0, 2, true}};
+  weights_builder b;
+  net_config_to_metadata(c, b);
+  float w = 2, bias = 1, one = 1, zero = 0, out_w[2] = {1, -1}, out_b[2] = {0, 0};
+  weights_builder_add_f32(b, "conv1.weight", dtype::f32, {1, 1, 1, 1}, &w);
+  weights_builder_add_f32(b, "conv1.bias", dtype::f32, {1}, &bias);
+  weights_builder_add_f32(b, "fc1.weight", dtype::f32, {1, 1}, &one);
+  weights_builder_add_f32(b, "fc1.bias", dtype::f32, {1}, &zero);
+  weights_builder_add_f32(b, "class.out.weight", dtype::f32, {2, 1}, out_w);
+  weights_builder_add_f32(b, "class.out.bias", dtype::f32, {2}, out_b);
+  auto img = weights_serialize(b);
+  for (isa i : {isa::scalar, isa::avx2, isa::avx512}) {
+    const kernels* k = kernels_for(i);
+    if (!k) continue;
+    weights_file f;
+    std::string error;
+    REQUIRE(weights_parse(img.data(), img.size(), {}, f, error));
+    net n;
+    REQUIRE(net_build(f, *k, {}, n, error));
+    float input[4] = {0, 1, 0.5f, 0};
+    net_forward(n, input, nullptr, nullptr);
+    const float* p = net_output(n, "class");
+    const double z = 2 * (2 * 1.0 + 1);  // logit difference
+    CHECK(p[0] == Approx(1 / (1 + std::exp(-z))).epsilon(1e-6));
+    CHECK(p[1] == Approx(1 / (1 + std::exp(z))).epsilon(1e-5));
+  }
+}

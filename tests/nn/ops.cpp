@@ -1,0 +1,222 @@
+// Every op on every SIMD kernel set against the scalar reference (nn/ref/),
+// by normalised MSE, on odd sizes; the reference conv against a naive one.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "nn/layout.h"
+#include "nn/ops.h"
+#include "nn_test_util.h"
+
+using namespace s2f::nn;
+using s2f::nn::test::nmse;
+using s2f::nn::test::random_vec;
+
+namespace {
+
+// Tolerances: fp32 kernels differ from the double-accumulating reference only
+// by summation order (~1e-7 relative per value).
+const double kConvTol = 1e-10, kFcTol = 1e-10;
+
+struct conv_case {
+  int ic, ih, oc, k, stride, pad, groups;
+};
+
+// Runs conv through kernel set `ks` (or the reference for cb = 1): pack,
+// block, pad, two calls splitting the rows, unblock. Output CHW.
+std::vector<float> run_conv(const kernels& ks, const conv_case& t, const std::vector<float>& in,
+                            const std::vector<float>& w, const std::vector<float>& b, bool relu) {
+  conv_desc d{};
+  d.ic = t.ic, d.ih = d.iw = t.ih, d.oc = t.oc, d.kh = d.kw = t.k, d.stride = t.stride, d.pad = t.pad;
+  d.oh = d.ow = (t.ih + 2 * t.pad - t.k) / t.stride + 1;
+  d.in_cb = t.ic == 1 ? 1 : ks.cb;
+  d.relu = relu;
+  std::vector<float> wp, bp;
+  conv_pack(w.data(), b.data(), t.groups, ks.cb, d, wp, bp);
+  std::vector<float> blk(blocked_size(t.ic, t.ih, t.ih, d.in_cb));
+  to_blocked(in.data(), t.ic, t.ih, t.ih, d.in_cb, blk.data());
+  std::vector<float> padded(blocked_size(t.ic, t.ih + 2 * t.pad, t.ih + 2 * t.pad, d.in_cb));
+  pad_blocked(blk.data(), t.ic, t.ih, t.ih, d.in_cb, t.pad, padded.data());
+  std::vector<float> out(blocked_size(t.oc, d.oh, d.ow, ks.cb), -7.0f);
+  const int mid = d.oh / 2;
+  ks.conv(d, padded.data(), wp.data(), bp.data(), out.data(), 0, mid);
+  ks.conv(d, padded.data(), wp.data(), bp.data(), out.data(), mid, d.oh);
+  std::vector<float> chw(size_t(t.oc) * d.oh * d.ow);
+  from_blocked(out.data(), t.oc, d.oh, d.ow, ks.cb, chw.data());
+  return chw;
+}
+
+// Straight from the definition, bounds-checked: validates the reference.
+std::vector<float> naive_conv(const conv_case& t, const std::vector<float>& in,
+                              const std::vector<float>& w, const std::vector<float>& b) {
+  const int o = (t.ih + 2 * t.pad - t.k) / t.stride + 1, icg = t.ic / t.groups, ocg = t.oc / t.groups;
+  std::vector<float> out(size_t(t.oc) * o * o);
+  for (int oc = 0; oc < t.oc; ++oc)
+    for (int y = 0; y < o; ++y)
+      for (int x = 0; x < o; ++x) {
+        double acc = b[oc];
+        for (int c = 0; c < icg; ++c)
+          for (int ky = 0; ky < t.k; ++ky)
+            for (int kx = 0; kx < t.k; ++kx) {
+              int iy = y * t.stride - t.pad + ky, ix = x * t.stride - t.pad + kx;
+              if (iy < 0 || ix < 0 || iy >= t.ih || ix >= t.ih) continue;
+              int ic = (oc / ocg) * icg + c;
+              acc += double(w[((size_t(oc) * icg + c) * t.k + ky) * t.k + kx]) * in[(size_t(ic) * t.ih + iy) * t.ih + ix];
+            }
+        out[(size_t(oc) * o + y) * o + x] = float(acc);
+      }
+  return out;
+}
+
+const conv_case kConvCases[] = {
+    {1, 37, 19, 11, 4, 0, 1},   // one-channel first layer, odd sizes
+    {1, 64, 32, 11, 4, 0, 1},   // first layer, two full oc blocks
+    {1, 23, 8, 3, 1, 1, 1},     // one channel, stride 1, padded
+    {5, 13, 7, 3, 1, 1, 1},     // odd channel counts, partial blocks
+    {24, 15, 48, 5, 1, 2, 1},   // the shipped conv2 shape class
+    {32, 9, 32, 3, 2, 1, 1},    // stride 2
+    {32, 11, 64, 3, 1, 1, 2},   // block-aligned groups
+    {12, 10, 18, 3, 1, 1, 2},   // unaligned groups: packed densely
+    {17, 7, 33, 1, 1, 0, 1},    // 1x1
+    {3, 9, 5, 3, 3, 1, 1},      // stride 3 (generic tile)
+    {20, 30, 40, 3, 1, 1, 1},   // row of 30: uneven tiles
+    {48, 14, 64, 3, 1, 1, 1},   // 14-wide rows, as in conv3-5
+};
+
+}  // namespace
+
+TEST_CASE("reference conv matches the naive definition", "[ops]") {
+  const kernels& ref = *kernels_for(isa::scalar);
+  for (const conv_case& t : kConvCases) {
+    auto in = random_vec(size_t(t.ic) * t.ih * t.ih, 1);
+    auto w = random_vec(size_t(t.oc) * (t.ic / t.groups) * t.k * t.k, 2);
+    auto b = random_vec(size_t(t.oc), 3);
+    auto got = run_conv(ref, t, in, w, b, false);
+    auto want = naive_conv(t, in, w, b);
+    INFO("ic " << t.ic << " ih " << t.ih << " oc " << t.oc << " k " << t.k << " groups " << t.groups);
+    CHECK(nmse(got.data(), want.data(), want.size()) < 1e-12);
+  }
+}
+
+TEST_CASE("SIMD conv matches the reference on every ISA", "[ops]") {
+  const kernels& ref = *kernels_for(isa::scalar);
+  auto sets = s2f::nn::test::simd_kernels();
+  WARN("SIMD kernel sets on this CPU: " << sets.size());
+  for (const kernels* ks : sets)
+    for (const conv_case& t : kConvCases)
+      for (bool relu : {false, true}) {
+        auto in = random_vec(size_t(t.ic) * t.ih * t.ih, 4);
+        auto w = random_vec(size_t(t.oc) * (t.ic / t.groups) * t.k * t.k, 5);
+        auto b = random_vec(size_t(t.oc), 6);
+        auto want = run_conv(ref, t, in, w, b, relu);
+        auto got = run_conv(*ks, t, in, w, b, relu);
+        INFO(isa_name(ks->isa) << " ic " << t.ic << " ih " << t.ih << " oc " << t.oc << " k " << t.k
+                               << " stride " << t.stride << " groups " << t.groups << " relu " << relu);
+        CHECK(nmse(got.data(), want.data(), want.size()) < kConvTol);
+        if (relu) CHECK(*std::min_element(got.begin(), got.end()) >= 0.0f);
+      }
+}
+
+TEST_CASE("SIMD fc matches the reference for f32, f16 and bf16 weights", "[ops]") {
+  const kernels& ref = *kernels_for(isa::scalar);
+  for (const kernels* ks : s2f::nn::test::simd_kernels())
+    for (int in : {1, 3, 17, 100, 1027})
+      for (int out : {1, 5, 13, 64})
+        for (dtype t : {dtype::f32, dtype::f16, dtype::bf16}) {
+          auto x = random_vec(size_t(in), 7);
+          auto wf = random_vec(size_t(in) * out, 8);
+          auto b = random_vec(size_t(out), 9);
+          std::vector<uint16_t> wh(wf.size());
+          for (size_t i = 0; i < wf.size(); ++i)
+            wh[i] = t == dtype::f16 ? f16_from_f32(wf[i]) : bf16_from_f32(wf[i]);
+          const void* w = t == dtype::f32 ? static_cast<const void*>(wf.data()) : wh.data();
+          fc_desc d{in, out, t, true};
+          std::vector<float> want(static_cast<size_t>(out)), got(static_cast<size_t>(out), -3.0f);
+          ref.fc(d, x.data(), w, b.data(), want.data(), 0, out);
+          ks->fc(d, x.data(), w, b.data(), got.data(), 0, out / 2);  // split like two threads
+          ks->fc(d, x.data(), w, b.data(), got.data(), out / 2, out);
+          INFO(isa_name(ks->isa) << " in " << in << " out " << out << " " << dtype_name(t));
+          CHECK(nmse(got.data(), want.data(), want.size()) < kFcTol);
+        }
+}
+
+TEST_CASE("half-precision FC weights cost bounded accuracy", "[ops]") {
+  // The loss that storing FC weights in 16 bits causes, against f32 weights.
+  const kernels& ref = *kernels_for(isa::scalar);
+  const int in = 4096, out = 256;
+  auto x = random_vec(size_t(in), 10, 0, 1);  // post-ReLU-like input
+  auto wf = random_vec(size_t(in) * out, 11);
+  auto b = random_vec(size_t(out), 12);
+  std::vector<float> y32(out), y16(out), yb(out);
+  std::vector<uint16_t> h(wf.size()), bh(wf.size());
+  for (size_t i = 0; i < wf.size(); ++i) h[i] = f16_from_f32(wf[i]), bh[i] = bf16_from_f32(wf[i]);
+  ref.fc({in, out, dtype::f32, false}, x.data(), wf.data(), b.data(), y32.data(), 0, out);
+  ref.fc({in, out, dtype::f16, false}, x.data(), h.data(), b.data(), y16.data(), 0, out);
+  ref.fc({in, out, dtype::bf16, false}, x.data(), bh.data(), b.data(), yb.data(), 0, out);
+  const double e16 = nmse(y16.data(), y32.data(), out), eb = nmse(yb.data(), y32.data(), out);
+  WARN("FC nMSE vs f32 weights: f16 " << e16 << ", bf16 " << eb);
+  CHECK(e16 < 1e-6);
+  CHECK(eb < 1e-4);
+  CHECK(e16 > 0);  // the conversion really happened
+}
+
+TEST_CASE("SIMD maxpool and relu match the reference", "[ops]") {
+  const kernels& ref = *kernels_for(isa::scalar);
+  for (const kernels* ks : s2f::nn::test::simd_kernels())
+    for (int c : {1, 7, 16, 19, 40})
+      for (int h : {3, 13, 30}) {
+        pool_desc d{c, h, h, (h - 3) / 2 + 1, (h - 3) / 2 + 1, 3, 2};
+        auto in = random_vec(size_t(c) * h * h, 13);
+        std::vector<float> want(size_t(c) * d.oh * d.ow);
+        ref.maxpool(d, in.data(), want.data(), 0, d.oh);
+        std::vector<float> blk(blocked_size(c, h, h, ks->cb)), out(blocked_size(c, d.oh, d.ow, ks->cb));
+        to_blocked(in.data(), c, h, h, ks->cb, blk.data());
+        ks->maxpool(d, blk.data(), out.data(), 0, d.oh / 2);
+        ks->maxpool(d, blk.data(), out.data(), d.oh / 2, d.oh);
+        std::vector<float> got(want.size());
+        from_blocked(out.data(), c, d.oh, d.ow, ks->cb, got.data());
+        INFO(isa_name(ks->isa) << " c " << c << " h " << h);
+        CHECK(got == want);  // max is exact
+      }
+  for (const kernels* ks : s2f::nn::test::simd_kernels())
+    for (size_t n : {size_t(1), size_t(15), size_t(16), size_t(37), size_t(1000)}) {
+      auto a = random_vec(n, 14), b = a;
+      ref.relu(a.data(), n);
+      ks->relu(b.data(), n);
+      CHECK(a == b);
+    }
+}
+
+TEST_CASE("softmax and concat", "[ops]") {
+  auto x = random_vec(25, 15, -30, 30);
+  std::vector<float> y(25);
+  softmax(x.data(), y.data(), 25);
+  double sum = 0, m = *std::max_element(x.begin(), x.end()), z = 0;
+  for (float v : x) z += std::exp(double(v) - m);
+  for (int i = 0; i < 25; ++i) {
+    sum += y[i];
+    CHECK(y[i] == Approx(std::exp(double(x[i]) - m) / z).epsilon(1e-5));
+  }
+  CHECK(sum == Approx(1.0).epsilon(1e-6));
+  std::vector<float> big = {1000.0f, 0.0f};  // no overflow thanks to the max shift
+  softmax(big.data(), big.data(), 2);
+  CHECK(big[0] == Approx(1.0f));
+  float a[2] = {1, 2}, b[3] = {3, 4, 5}, c[5];
+  concat(a, 2, b, 3, c);
+  CHECK(std::vector<float>(c, c + 5) == std::vector<float>{1, 2, 3, 4, 5});
+}
+
+TEST_CASE("fp16 and bf16 conversions round to nearest even", "[ops]") {
+  CHECK(f16_to_f32(f16_from_f32(1.0f)) == 1.0f);
+  CHECK(f16_from_f32(65504.0f) == 0x7bff);
+  CHECK(f16_from_f32(1e6f) == 0x7c00);
+  CHECK(f16_from_f32(5.9604645e-8f) == 0x0001);  // smallest subnormal
+  CHECK(f16_to_f32(0x0001) == 5.9604645e-8f);
+  CHECK(f16_from_f32(1.0f + 1.0f / 2048) == 0x3c00);  // tie -> even
+  CHECK(f16_from_f32(1.0f + 3.0f / 2048) == 0x3c02);
+  CHECK(bf16_from_f32(1.0f + 1.0f / 256) == 0x3f80);  // tie -> even
+  CHECK(bf16_to_f32(bf16_from_f32(-2.5f)) == -2.5f);
+  for (float v : {0.1f, -3.7f, 1234.5f, 1e-5f}) {
+    CHECK(std::fabs(f16_to_f32(f16_from_f32(v)) - v) <= std::fabs(v) * 0.0005f + 6e-8f);
+    CHECK(std::fabs(bf16_to_f32(bf16_from_f32(v)) - v) <= std::fabs(v) * 0.004f);
+  }
+}

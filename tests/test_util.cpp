@@ -1,0 +1,33 @@
+#include "test_util.h"
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <memory>
+
+namespace s2f {
+
+std::string test_ict_dir() {
+  std::string dir, error;
+  if (!ict_locate("", dir, error)) FAIL(error);
+  return dir;
+}
+
+const IctModel& test_ict_model() {
+  static std::unique_ptr<IctModel> model;
+  if (!model) {
+    auto m = std::make_unique<IctModel>();
+    std::string error;
+    if (!ict_load(test_ict_dir(), *m, error)) FAIL(error);
+    model = std::move(m);
+  }
+  return *model;
+}
+
+std::string test_temp_dir(const std::string& tag) {
+  std::string pattern = "/tmp/s2f_" + tag + "_XXXXXX";
+  char* d = mkdtemp(pattern.data());
+  if (!d) FAIL("cannot create a temporary folder");
+  return d;
+}
+
+}  // namespace s2f

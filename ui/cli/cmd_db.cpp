@@ -1,0 +1,207 @@
+// sketch2face db build | db sample
+#include <cstdio>
+#include <string>
+
+#include "engine/face_model.h"
+#include "engine/model_folder.h"
+#include "geom/expressions.h"
+#include "geom/face_database.h"
+#include "geom/ict_model.h"
+#include "geom/image.h"
+#include "geom/render_shaded.h"
+#include "geom/write_mesh.h"
+#include "ui/cli/args.h"
+#include "ui/cli/commands.h"
+
+namespace s2f::cli {
+
+namespace {
+
+const char kBuildHelp[] =
+    "usage: sketch2face db build [--ict DIR] [--out DIR] [--recompute-modes] [--threads N] [--json]\n"
+    "  Builds the 15,000-mesh face database from the ICT Face Model, the bilinear\n"
+    "  model (core rebuilt from the committed weights/face_modes.txt) and its error\n"
+    "  figures into the model folder.\n"
+    "  --ict DIR          ICT-FaceKit data (default: $ICT_FACEKIT_DIR, then ../shared/ict-facekit)\n"
+    "  --out DIR          model folder (default: $SKETCH2FACE_MODEL, then build/model); --model too\n"
+    "  --recompute-modes  run the N-mode SVD and rewrite the mode matrices (developers)\n"
+    "  --modes FILE       mode matrices file (default: weights/face_modes.txt)\n"
+    "  --core-check FILE  core fingerprint (default: weights/face_core_check.txt)\n"
+    "  --json             print one JSON object with the figures\n";
+
+const char kSampleHelp[] =
+    "usage: sketch2face db sample --identity I --expression E --level L -o face.obj|.ply [--model DIR] [--json]\n"
+    "  Writes one database mesh (template vertex order). I: 0..149, E: 0..24 or a name\n"
+    "  (see --list), L: exaggeration level 1..4 (1 = original).\n";
+
+int db_build(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 2, {"--ict", "--out", "--model", "--threads", "--modes", "--core-check"},
+                  {"--json", "--recompute-modes", "--help", "-h"}, a, error))
+    return fail("db build", error, 2);
+  if (a.has("--help") || a.has("-h")) return std::printf("%s", kBuildHelp), 0;
+  engine::BuildOptions o;
+  o.ict_dir = a.get("--ict");
+  o.model_dir = engine::model_folder(a.get("--out", a.get("--model")));
+  o.modes_path = a.get("--modes", engine::default_modes_path());
+  o.check_path = a.get("--core-check", engine::default_core_check_path());
+  o.recompute_modes = a.has("--recompute-modes");
+  long threads = 2;
+  if (a.values.count("--threads") && (!parse_int("--threads", a.get("--threads"), threads, error) || threads < 1 || threads > 64))
+    return fail("db build", error.empty() ? "--threads must be 1..64" : error, 2);
+  o.threads = int(threads);
+  const bool json = a.has("--json");
+  engine::BuildReport r;
+  std::string last_stage;
+  int last_pct = -1;
+  auto progress = [&](const char* stage, double f) {
+    const int pct = int(f * 100);
+    if (stage != last_stage || pct != last_pct) {
+      std::fprintf(stderr, "\r%-24s %3d%%", stage, pct);
+      if (stage != last_stage && !last_stage.empty()) std::fprintf(stderr, "\n");
+      last_stage = stage;
+      last_pct = pct;
+    }
+  };
+  if (!engine::face_model_build(o, r, error, progress)) {
+    std::fprintf(stderr, "\n");
+    return fail("db build", error);
+  }
+  std::fprintf(stderr, "\n");
+  if (json) {
+    std::printf(
+        "{\"meshes\": %ld, \"interpolated\": %ld, \"identities\": %d, \"expressions\": %d, "
+        "\"identity_dim\": %d, \"expression_dim\": %d, \"seconds\": %.2f, \"seconds_meshes\": %.2f, "
+        "\"seconds_svd\": %.2f, \"seconds_core\": %.2f, \"mean_error_mm\": %.4f, "
+        "\"p95_error_mm\": %.4f, \"max_error_mm\": %.4f, \"modes_recomputed\": %s, \"core_check_error\": %.3g, \"model\": \"%s\"}\n",
+        r.n_meshes, r.n_interpolated, r.n_rows, r.n_expressions, r.r_id, r.r_ex, r.seconds_total,
+        r.seconds_meshes, r.seconds_svd, r.seconds_core, r.mean_error_mm, r.p95_error_mm,
+        r.max_error_mm, r.modes_recomputed ? "true" : "false", r.core_check_error, o.model_dir.c_str());
+  } else {
+    std::printf("built %ld meshes (+%ld interpolated) in %.1f s into %s\n", r.n_meshes,
+                r.n_interpolated, r.seconds_total, o.model_dir.c_str());
+    std::printf("bilinear model %d x %d (from %d identities x %d expressions)\n", r.r_id, r.r_ex,
+                r.n_rows, r.n_expressions);
+    std::printf("vertex error: mean %.3f mm, p95 %.3f mm, max %.3f mm\n", r.mean_error_mm,
+                r.p95_error_mm, r.max_error_mm);
+    std::printf("core vs committed fingerprint: %.3g relative\n", r.core_check_error);
+  }
+  return 0;
+}
+
+int expression_from(const std::string& text, std::string& error) {
+  const auto& rec = expression_recipes();
+  for (size_t e = 0; e < rec.size(); ++e)
+    if (rec[e].name == text) return int(e);
+  long e = -1;
+  if (!parse_int("--expression", text, e, error)) {
+    error = "unknown expression '" + text + "' (see db sample --list)";
+    return -1;
+  }
+  return int(e);
+}
+
+int db_sample(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 2, {"--identity", "--expression", "--level", "-o", "--model"},
+                  {"--json", "--list", "--help", "-h"}, a, error))
+    return fail("db sample", error, 2);
+  if (a.has("--help") || a.has("-h")) return std::printf("%s", kSampleHelp), 0;
+  if (a.has("--list")) {
+    const auto& rec = expression_recipes();
+    for (size_t e = 0; e < rec.size(); ++e)
+      std::printf("%2zu %-18s %s\n", e, rec[e].name.c_str(), rec[e].caricature ? "caricature" : "everyday");
+    return 0;
+  }
+  for (const char* need : {"--identity", "--expression", "--level", "-o"})
+    if (!a.values.count(need)) return fail("db sample", std::string("missing ") + need + " (see --help)", 2);
+  long identity = 0, level = 0;
+  if (!parse_int("--identity", a.get("--identity"), identity, error) ||
+      !parse_int("--level", a.get("--level"), level, error))
+    return fail("db sample", error, 2);
+  const int expression = expression_from(a.get("--expression"), error);
+  if (expression < 0) return fail("db sample", error, 2);
+  const std::string dir = engine::model_folder(a.get("--model"));
+  engine::FaceModel model;
+  Eigen::MatrixXd V;
+  if (!engine::read_pack_mesh(dir, int(identity), expression, int(level), V, error))
+    return fail("db sample", error);
+  if (!engine::face_model_load(dir, model, error)) return fail("db sample", error);
+  const std::string out = a.get("-o");
+  if (!write_mesh(out, V, model.F, error)) return fail("db sample", error);
+  if (a.has("--json"))
+    std::printf("{\"output\": \"%s\", \"identity\": %ld, \"expression\": \"%s\", \"level\": %ld, \"vertices\": %ld}\n",
+                out.c_str(), identity, expression_recipes()[size_t(expression)].name.c_str(), level, long(V.rows()));
+  return 0;
+}
+
+const char kGalleryHelp[] =
+    "usage: sketch2face db gallery -o gallery.png [--identity I] [--model DIR] [--preview [--ict DIR]]\n"
+    "  Renders one identity across expressions (columns) and exaggeration levels (rows).\n"
+    "  --preview builds just the identities up to I from the ICT data instead of\n"
+    "  reading the model folder (to look at database settings quickly).\n";
+
+int db_gallery(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 2, {"--identity", "-o", "--model", "--ict"}, {"--help", "-h", "--preview"}, a, error))
+    return fail("db gallery", error, 2);
+  if (a.has("--help") || a.has("-h")) return std::printf("%s", kGalleryHelp), 0;
+  if (!a.values.count("-o")) return fail("db gallery", "missing -o (see --help)", 2);
+  long identity = 7;
+  if (a.values.count("--identity") && !parse_int("--identity", a.get("--identity"), identity, error))
+    return fail("db gallery", error, 2);
+  const std::string dir = engine::model_folder(a.get("--model"));
+  Eigen::MatrixXi F;
+  FaceDatabase preview;
+  if (a.has("--preview")) {
+    std::string ict_dir;
+    IctModel ict;
+    FaceDatabaseSpec spec;
+    spec.n_identities = int(identity) + 1;
+    if (!ict_locate(a.get("--ict"), ict_dir, error) || !ict_load(ict_dir, ict, error) ||
+        !face_database_build(ict, spec, preview, error))
+      return fail("db gallery", error);
+    F = ict_template_faces(ict);
+  } else {
+    engine::FaceModel model;
+    if (!engine::face_model_load(dir, model, error)) return fail("db gallery", error);
+    F = model.F;
+  }
+  const int columns[] = {0, 1, 2, 3, 5, 9, 11, 13, 14, 16, 19, 24};
+  const int n_cols = int(sizeof columns / sizeof columns[0]), levels = 4, tile = 160;
+  Image out(n_cols * tile, levels * tile, 3, 255);
+  for (int l = 1; l <= levels; ++l)
+    for (int c = 0; c < n_cols; ++c) {
+      Eigen::MatrixXd V;
+      if (a.has("--preview")) {
+        const float* m = preview.mesh(preview.row(int(identity), l - 1), columns[c]);
+        V = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(m, kTemplateVertices, 3).cast<double>();
+      } else if (!engine::read_pack_mesh(dir, int(identity), columns[c], l, V, error)) {
+        return fail("db gallery", error);
+      }
+      ShadedView view;
+      view.yaw_degrees = 25;
+      view.center_y = 1;
+      view.pixels_per_cm = 7.5;
+      image_paste(render_shaded(V, F, tile, tile, view), c * tile, (l - 1) * tile, out);
+    }
+  if (!write_png(a.get("-o"), out, error)) return fail("db gallery", error);
+  return 0;
+}
+
+}  // namespace
+
+int cmd_db(int argc, char** argv) {
+  const std::string sub = argc > 1 ? argv[1] : "";
+  if (sub == "build") return db_build(argc, argv);
+  if (sub == "sample") return db_sample(argc, argv);
+  if (sub == "gallery") return db_gallery(argc, argv);
+  if (sub == "--help" || sub == "-h") return std::printf("%s\n%s\n%s", kBuildHelp, kSampleHelp, kGalleryHelp), 0;
+  return fail("db", sub.empty() ? "missing subcommand: build, sample or gallery (see --help)"
+                                : "unknown subcommand '" + sub + "' (build, sample or gallery)", 2);
+}
+
+}  // namespace s2f::cli

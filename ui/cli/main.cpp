@@ -1,0 +1,35 @@
+// sketch2face: one binary, subcommands as in docs/system.md's command line contract.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "ui/cli/commands.h"
+
+namespace {
+
+using s2f::cli::Command;
+
+const Command kCommands[] = {
+    {"db", "build the face database and bilinear model; sample meshes", s2f::cli::cmd_db},
+    {"render", "draw the 256x256 sketch of a mesh (--augment, --no-wrinkles)", s2f::cli::cmd_render},
+    {"demo", "headless demo: sample a face, write a mesh and a picture", s2f::cli::cmd_demo},
+    {"bench", "speed figures (nn kernels and networks); --json", s2f::cli::cmd_bench},
+};
+
+void print_usage() {
+  std::printf("usage: sketch2face <command> [options]   (sketch2face <command> --help)\n\n");
+  for (const Command& c : kCommands) std::printf("  %-10s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    print_usage();
+    return argc < 2 ? 2 : 0;
+  }
+  for (const Command& c : kCommands)
+    if (std::string(argv[1]) == c.name) return c.run(argc - 1, argv + 1);
+  std::fprintf(stderr, "sketch2face: unknown command '%s' (see sketch2face --help)\n", argv[1]);
+  return 2;
+}
