@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -244,6 +245,9 @@ bool face_model_build(const BuildOptions& o, BuildReport& r, std::string& error,
       !write_mesh_pack(o.model_dir + "/meshes.pack", db, error) ||
       !write_obj(o.model_dir + "/template.obj", V0, F, error))
     return false;
+  Eigen::MatrixXf U, W;
+  interpolated_codes(model, face_database_interpolations(db), U, W);
+  if (!write_interpolated(o.model_dir + "/interpolated.bin", U, W, error)) return false;
   r.seconds_total = seconds_since(t0);
   return write_db_json(o.model_dir + "/db.json", o, r, ict.source, error);
 }
@@ -260,6 +264,69 @@ bool face_model_load(const std::string& dir, FaceModel& model, std::string& erro
     return false;
   }
   model = std::move(m);
+  return true;
+}
+
+void interpolated_codes(const BilinearModel& model, const std::vector<InterpolatedFace>& faces,
+                        Eigen::MatrixXf& U, Eigen::MatrixXf& W) {
+  U.resize(long(faces.size()), model.r_id());
+  W.resize(long(faces.size()), model.r_ex());
+  for (size_t k = 0; k < faces.size(); ++k) {
+    const InterpolatedFace& f = faces[k];
+    U.row(long(k)) = ((1 - f.t_id) * model.mode_id.row(f.row_a) + f.t_id * model.mode_id.row(f.row_b)).cast<float>();
+    W.row(long(k)) = ((1 - f.t_ex) * model.mode_ex.row(f.expr_a) + f.t_ex * model.mode_ex.row(f.expr_b)).cast<float>();
+  }
+}
+
+namespace {
+
+constexpr char kInterpMagic[8] = {'S', '2', 'F', 'I', 'N', 'T', 'P', '1'};
+
+}  // namespace
+
+bool write_interpolated(const std::string& path, const Eigen::MatrixXf& U, const Eigen::MatrixXf& W,
+                        std::string& error) {
+  if (U.rows() != W.rows()) {
+    error = path + ": identity and expression codes differ in count";
+    return false;
+  }
+  const uint32_t dims[3] = {uint32_t(U.rows()), uint32_t(U.cols()), uint32_t(W.cols())};
+  std::string bytes(kInterpMagic, 8);
+  bytes.append(reinterpret_cast<const char*>(dims), sizeof dims);
+  const size_t head = bytes.size();
+  bytes.append(reinterpret_cast<const char*>(U.data()), sizeof(float) * size_t(U.size()));
+  bytes.append(reinterpret_cast<const char*>(W.data()), sizeof(float) * size_t(W.size()));
+  const uint64_t sum = fnv1a64(bytes.data() + head, bytes.size() - head);
+  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+  return write_file_atomically(path, bytes, error);
+}
+
+bool read_interpolated(const std::string& path, Eigen::MatrixXf& U, Eigen::MatrixXf& W,
+                       std::string& error) {
+  std::string bytes;
+  if (!read_whole_file(path, bytes, error)) return false;
+  uint32_t dims[3];
+  if (bytes.size() < 8 + sizeof dims || bytes.compare(0, 8, std::string(kInterpMagic, 8)) != 0) {
+    error = path + ": not a sketch2face interpolation file";
+    return false;
+  }
+  std::memcpy(dims, bytes.data() + 8, sizeof dims);
+  const size_t head = 8 + sizeof dims;
+  if (dims[1] == 0 || dims[2] == 0 || dims[1] > 4096 || dims[2] > 4096 || dims[0] > (1u << 24) ||
+      bytes.size() != head + sizeof(float) * size_t(dims[0]) * (dims[1] + dims[2]) + sizeof(uint64_t)) {
+    error = path + ": size does not match its header (truncated?)";
+    return false;
+  }
+  uint64_t sum;
+  std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
+  if (sum != fnv1a64(bytes.data() + head, bytes.size() - head - sizeof sum)) {
+    error = path + ": checksum mismatch (corrupt file)";
+    return false;
+  }
+  U.resize(dims[0], dims[1]);
+  W.resize(dims[0], dims[2]);
+  std::memcpy(U.data(), bytes.data() + head, sizeof(float) * size_t(U.size()));
+  std::memcpy(W.data(), bytes.data() + head + sizeof(float) * size_t(U.size()), sizeof(float) * size_t(W.size()));
   return true;
 }
 

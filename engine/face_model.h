@@ -3,6 +3,7 @@
 //   <model>/face_model.bin   bilinear model (modes + core C, 33,744 x 50 x 16)
 //   <model>/meshes.pack      the 15,000 database meshes (float32, checksummed)
 //   <model>/template.obj     template topology (ICT neutral, triangulated)
+//   <model>/interpolated.bin u, v of the 10,000 interpolated faces (C x2 u x3 v)
 //   <model>/db.json          what was built, with which settings, and its figures
 #pragma once
 #include <Eigen/Core>
@@ -64,6 +65,15 @@ void bilinear_model_error(const BilinearModel& model, const FaceDatabase& db, do
                           double& p95_mm, double& max_mm);
 
 bool face_model_load(const std::string& model_dir, FaceModel& model, std::string& error);
+
+// The interpolated faces' codes: U (#faces by r_id) and W (#faces by r_ex), each
+// blended between two database meshes' mode rows (face_database_interpolations).
+void interpolated_codes(const BilinearModel& model, const std::vector<InterpolatedFace>& faces,
+                        Eigen::MatrixXf& U, Eigen::MatrixXf& W);
+bool write_interpolated(const std::string& path, const Eigen::MatrixXf& U, const Eigen::MatrixXf& W,
+                        std::string& error);
+bool read_interpolated(const std::string& path, Eigen::MatrixXf& U, Eigen::MatrixXf& W,
+                       std::string& error);
 
 // One database mesh (#V by 3) straight from <model>/meshes.pack, without
 // reading the rest. row = identity * levels + level.

@@ -76,3 +76,28 @@ TEST_CASE("a corrupt model folder is refused with a message", "[model]") {
   CHECK_FALSE(engine::face_model_load("/nonexistent", m, error));
   CHECK(error.find("db build") != std::string::npos);
 }
+
+TEST_CASE("interpolated faces blend two database codes and their file is checked", "[model]") {
+  const engine::FaceModel& m = built_model();
+  Eigen::MatrixXf U, W;
+  std::string error;
+  const std::string path = engine::model_folder("") + "/interpolated.bin";
+  REQUIRE(engine::read_interpolated(path, U, W, error));
+  CHECK(U.rows() == 10000);
+  CHECK(U.cols() == 50);
+  CHECK(W.cols() == 16);
+  // Recompute a few from the database's own draw.
+  FaceDatabase meta;
+  REQUIRE(read_mesh_pack_header(engine::model_folder("") + "/meshes.pack", meta, error));
+  const auto faces = face_database_interpolations(meta);
+  Eigen::MatrixXf U2, W2;
+  engine::interpolated_codes(m.bilinear, faces, U2, W2);
+  CHECK((U2 - U).cwiseAbs().maxCoeff() == 0);
+  CHECK((W2 - W).cwiseAbs().maxCoeff() == 0);
+  const std::string bad = test_temp_dir("interp") + "/i.bin";
+  std::string bytes;
+  REQUIRE(read_whole_file(path, bytes, error));
+  REQUIRE(write_file_atomically(bad, bytes.substr(0, bytes.size() - 5), error));
+  CHECK_FALSE(engine::read_interpolated(bad, U2, W2, error));
+  CHECK(error.find("truncated") != std::string::npos);
+}

@@ -31,8 +31,10 @@ const char kBuildHelp[] =
 
 const char kSampleHelp[] =
     "usage: sketch2face db sample --identity I --expression E --level L -o face.obj|.ply [--model DIR] [--json]\n"
+    "       sketch2face db sample --interpolated K -o face.obj|.ply\n"
     "  Writes one database mesh (template vertex order). I: 0..149, E: 0..24 or a name\n"
-    "  (see --list), L: exaggeration level 1..4 (1 = original).\n";
+    "  (see --list), L: exaggeration level 1..4 (1 = original). --interpolated K writes\n"
+    "  extra face K (0..9999) of the random u-v interpolations, through the bilinear model.\n";
 
 int db_build(int argc, char** argv) {
   Args a;
@@ -102,10 +104,30 @@ int expression_from(const std::string& text, std::string& error) {
   return int(e);
 }
 
+int db_sample_interpolated(const Args& a) {
+  std::string error;
+  long k = 0;
+  if (!parse_int("--interpolated", a.get("--interpolated"), k, error)) return fail("db sample", error, 2);
+  if (!a.values.count("-o")) return fail("db sample", "missing -o (see --help)", 2);
+  const std::string dir = engine::model_folder(a.get("--model"));
+  engine::FaceModel model;
+  Eigen::MatrixXf U, W;
+  if (!engine::face_model_load(dir, model, error) || !engine::read_interpolated(dir + "/interpolated.bin", U, W, error))
+    return fail("db sample", error);
+  if (k < 0 || k >= U.rows())
+    return fail("db sample", "--interpolated must be 0.." + std::to_string(U.rows() - 1), 2);
+  const Eigen::VectorXf x = bilinear_eval(model.bilinear, U.row(k).transpose(), W.row(k).transpose());
+  const Eigen::MatrixXd V = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(x.data(), x.size() / 3, 3).cast<double>();
+  if (!write_mesh(a.get("-o"), V, model.F, error)) return fail("db sample", error);
+  if (a.has("--json"))
+    std::printf("{\"output\": \"%s\", \"interpolated\": %ld, \"vertices\": %ld}\n", a.get("-o").c_str(), k, long(V.rows()));
+  return 0;
+}
+
 int db_sample(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 2, {"--identity", "--expression", "--level", "-o", "--model"},
+  if (!parse_args(argc, argv, 2, {"--identity", "--expression", "--level", "-o", "--model", "--interpolated"},
                   {"--json", "--list", "--help", "-h"}, a, error))
     return fail("db sample", error, 2);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kSampleHelp), 0;
@@ -115,6 +137,7 @@ int db_sample(int argc, char** argv) {
       std::printf("%2zu %-18s %s\n", e, rec[e].name.c_str(), rec[e].caricature ? "caricature" : "everyday");
     return 0;
   }
+  if (a.values.count("--interpolated")) return db_sample_interpolated(a);
   for (const char* need : {"--identity", "--expression", "--level", "-o"})
     if (!a.values.count(need)) return fail("db sample", std::string("missing ") + need + " (see --help)", 2);
   long identity = 0, level = 0;
