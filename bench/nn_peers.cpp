@@ -8,6 +8,7 @@
 // and the normalised MSE of each peer's outputs against ours.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -33,20 +34,31 @@ namespace {
 
 struct timing {
   double median_ms = 0, p99_ms = 0;
+  double cpu_ms = 0;  // median CPU time of the calling thread (1-thread cases: latency without other load)
   std::vector<float> out;  // all branch outputs, concatenated in branch order
   bool ran = false;
 };
 
+double thread_cpu_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
 timing measure(const std::function<void()>& fn, long runs) {
   for (int i = 0; i < 5; ++i) fn();
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   for (long i = 0; i < runs; ++i) {
+    const double c0 = thread_cpu_ms();
     auto t0 = std::chrono::steady_clock::now();
     fn();
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(thread_cpu_ms() - c0);
   }
   std::sort(ms.begin(), ms.end());
+  std::sort(cpu.begin(), cpu.end());
   timing t;
+  t.cpu_ms = cpu[cpu.size() / 2];
   t.median_ms = ms[ms.size() / 2];
   t.p99_ms = ms[std::min(ms.size() - 1, size_t(double(ms.size()) * 0.99))];
   t.ran = true;
@@ -246,12 +258,20 @@ int main(int argc, char** argv) {
   const kernels& k = kernels_best();
   auto img = bench_image(256);
   auto shape = bench_shape_code(66);
-  std::string js = "{\"isa\":\"" + std::string(isa_name(k.isa)) + "\",\"runs\":" + std::to_string(runs) + ",\"cases\":[";
-  if (!json) {
-    std::printf("nn peers (%s, %ld runs; latency ms median/p99; ratio = peer / ours; nMSE vs ours)\n", isa_name(k.isa), runs);
-    std::printf("  %-26s %3s  %-15s %-15s %-15s %7s %7s %9s %9s\n", "network", "thr", "ours", "libtorch", "opencv",
-                "t/ours", "cv/ours", "nmse_t", "nmse_cv");
+  std::string js = "{\"isa\":\"" + std::string(isa_name(k.isa)) + "\",\"runs\":" + std::to_string(runs) + ",";
+  double load = -1;
+  if (FILE* lf = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(lf, "%lf", &load) != 1) load = -1;
+    std::fclose(lf);
   }
+  js += "\"load_average\":" + std::to_string(load) + ",";
+  if (!json) {
+    std::printf("nn peers (%s, %ld runs, load average %.2f; latency ms median/p99; ratio = peer / ours; nMSE vs ours)\n",
+                isa_name(k.isa), runs, load);
+    std::printf("  %-26s %3s  %-15s %-15s %-15s %7s %7s %9s %9s   %s\n", "network", "thr", "ours", "libtorch", "opencv",
+                "t/ours", "cv/ours", "nmse_t", "nmse_cv", "1-thread cpu ms: ours/torch/cv");
+  }
+  js += "\"cases\":[";
   bool first = true, disagree = false;
   const double kAgreeTol = 1e-6;
   for (const bench_case& c : bench_cases()) {
@@ -312,17 +332,21 @@ int main(int argc, char** argv) {
     };
     auto ratio = [&](const timing& t) { return t.ran ? t.median_ms / t_ours.median_ms : 0.0; };
     if (!json)
-      std::printf("  %-26s %3d  %-15s %-15s %-15s %7.2f %7.2f %9.2g %9.2g\n",
+      std::printf("  %-26s %3d  %-15s %-15s %-15s %7.2f %7.2f %9.2g %9.2g   %s\n",
                   (c.name + (c.fc_type == dtype::f32 ? "" : "*")).c_str(), c.threads, cell(t_ours).c_str(),
-                  cell(t_torch).c_str(), cell(t_cv).c_str(), ratio(t_torch), ratio(t_cv), e_t, e_cv);
-    char buf[600];
+                  cell(t_torch).c_str(), cell(t_cv).c_str(), ratio(t_torch), ratio(t_cv), e_t, e_cv,
+                  c.threads == 1 ? (std::to_string(t_ours.cpu_ms).substr(0, 6) + "/" + std::to_string(t_torch.cpu_ms).substr(0, 6) +
+                                    "/" + std::to_string(t_cv.cpu_ms).substr(0, 6)).c_str()
+                                 : "-");
+    char buf[1000];
     std::snprintf(buf, sizeof buf,
                   "%s{\"name\":\"%s\",\"threads\":%d,\"fc_dtype\":\"%s\",\"ours_ms\":%.3f,\"ours_p99_ms\":%.3f,"
                   "\"torch_ms\":%.3f,\"torch_p99_ms\":%.3f,\"opencv_ms\":%.3f,\"opencv_p99_ms\":%.3f,"
-                  "\"torch_ratio\":%.3f,\"opencv_ratio\":%.3f,\"torch_nmse\":%.3g,\"opencv_nmse\":%.3g}",
+                  "\"torch_ratio\":%.3f,\"opencv_ratio\":%.3f,\"torch_nmse\":%.3g,\"opencv_nmse\":%.3g,"
+                  "\"ours_cpu_ms\":%.3f,\"torch_cpu_ms\":%.3f,\"opencv_cpu_ms\":%.3f}",
                   first ? "" : ",", c.name.c_str(), c.threads, dtype_name(c.fc_type), t_ours.median_ms,
                   t_ours.p99_ms, t_torch.median_ms, t_torch.p99_ms, t_cv.median_ms, t_cv.p99_ms, ratio(t_torch),
-                  ratio(t_cv), e_t, e_cv);
+                  ratio(t_cv), e_t, e_cv, t_ours.cpu_ms, t_torch.cpu_ms, t_cv.cpu_ms);
     js += buf;
     first = false;
     // Same weights, same input: any real disagreement is a bug in someone's graph.

@@ -60,10 +60,14 @@ int main(int argc, char** argv) {
   int n_faces = 50, runs = 5;
   bool json = false;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--model") && i + 1 < argc) model_dir = argv[++i];
-    else if (!std::strcmp(argv[i], "--faces") && i + 1 < argc) n_faces = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--json")) json = true;
+    if (!std::strcmp(argv[i], "--model") && i + 1 < argc)
+      model_dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--faces") && i + 1 < argc)
+      n_faces = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--runs") && i + 1 < argc)
+      runs = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--json"))
+      json = true;
     else {
       std::fprintf(stderr, "usage: sketch_bench [--model DIR] [--faces N] [--runs R] [--json]\n");
       return 2;
@@ -78,7 +82,8 @@ int main(int argc, char** argv) {
   const Eigen::MatrixXi F = ict_template_faces(ict);
   const Eigen::MatrixXd V0 = ict.neutral.topRows(kTemplateVertices).cast<double>();
   CurveHandles h;
-  if (!read_curve_handles(std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt", F, h, error)) {
+  if (!read_curve_handles(std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt", F, h,
+                          error)) {
     std::fprintf(stderr, "sketch_bench: %s\n", error.c_str());
     return 1;
   }
@@ -184,18 +189,21 @@ int main(int argc, char** argv) {
   }
 
   if (json) {
-    std::printf("{\"faces\": %d, \"runs\": %d, \"precompute_ms\": %.2f, "
-                "\"render_ms\": {\"plain_median\": %.3f, \"plain_p99\": %.3f, \"no_wrinkles_median\": %.3f, "
-                "\"augmented_median\": %.3f, \"augmented_p99\": %.3f, \"peer_no_precompute_median\": %.3f, "
-                "\"peer_ratio\": %.2f}",
-                n_faces, runs, precompute_ms, r_plain.median, r_plain.p99, r_nowr.median,
-                r_aug.median, r_aug.p99, r_peer.median, r_peer.median / r_plain.median);
+    std::printf(
+        "{\"faces\": %d, \"runs\": %d, \"precompute_ms\": %.2f, "
+        "\"render_ms\": {\"plain_median\": %.3f, \"plain_p99\": %.3f, \"no_wrinkles_median\": "
+        "%.3f, "
+        "\"augmented_median\": %.3f, \"augmented_p99\": %.3f, \"peer_no_precompute_median\": %.3f, "
+        "\"peer_ratio\": %.2f}",
+        n_faces, runs, precompute_ms, r_plain.median, r_plain.p99, r_nowr.median, r_aug.median,
+        r_aug.p99, r_peer.median, r_peer.median / r_plain.median);
     if (have_model)
-      std::printf(", \"fit_ms\": {\"median\": %.4f, \"p99\": %.4f, \"peer_bilinear_fit_median\": %.4f, "
-                  "\"peer_ratio\": %.2f}, \"fit_rms_px\": {\"plain_mean\": %.3f, \"plain_p99\": %.3f, "
-                  "\"augmented_mean\": %.3f, \"augmented_p99\": %.3f, \"peer_plain_mean\": %.3f}",
-                  fit_t.median, fit_t.p99, peer_t.median, peer_t.median / fit_t.median,
-                  err_plain.mean, err_plain.p99, err_aug.mean, err_aug.p99, err_peer.mean);
+      std::printf(
+          ", \"fit_ms\": {\"median\": %.4f, \"p99\": %.4f, \"peer_bilinear_fit_median\": %.4f, "
+          "\"peer_ratio\": %.2f}, \"fit_rms_px\": {\"plain_mean\": %.3f, \"plain_p99\": %.3f, "
+          "\"augmented_mean\": %.3f, \"augmented_p99\": %.3f, \"peer_plain_mean\": %.3f}",
+          fit_t.median, fit_t.p99, peer_t.median, peer_t.median / fit_t.median, err_plain.mean,
+          err_plain.p99, err_aug.mean, err_aug.p99, err_peer.mean);
     else
       std::printf(", \"fit\": \"no shape model at %s\"", model_path.c_str());
     std::printf("}\n");
@@ -218,8 +226,10 @@ int main(int argc, char** argv) {
   std::printf("  peer: bilinear_fit (4 rounds) %7.4f %7.4f   (%.1fx ours)\n", peer_t.median,
               peer_t.p99, peer_t.median / fit_t.median);
   std::printf("shape fit 2D error (RMS canvas px; 1 px = 1.11 mm)   mean     p99\n");
-  std::printf("  rendered sketches                                %7.3f %7.3f\n", err_plain.mean, err_plain.p99);
-  std::printf("  augmented sketches                               %7.3f %7.3f\n", err_aug.mean, err_aug.p99);
+  std::printf("  rendered sketches                                %7.3f %7.3f\n", err_plain.mean,
+              err_plain.p99);
+  std::printf("  augmented sketches                               %7.3f %7.3f\n", err_aug.mean,
+              err_aug.p99);
   std::printf("  peer bilinear_fit, rendered                      %7.3f\n", err_peer.mean);
   return 0;
 }

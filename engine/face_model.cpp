@@ -10,10 +10,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "geom/curve_handles.h"
 #include "geom/expressions.h"
 #include "geom/file_util.h"
 #include "geom/ict_model.h"
 #include "geom/read_obj.h"
+#include "geom/shape_code.h"
 #include "geom/write_mesh.h"
 
 namespace s2f::engine {
@@ -67,9 +69,37 @@ bool write_db_json(const std::string& path, const BuildOptions& o, const BuildRe
   return write_file_atomically(path, j.str(), error);
 }
 
+// The 2D shape-code model (paper 4.3) over the same database: modes committed
+// like the face model's, core rebuilt from the database.
+bool build_shape_model(const BuildOptions& o, const FaceDatabase& db, const Eigen::MatrixXi& F,
+                       std::string& error) {
+  CurveHandles handles;
+  if (!read_curve_handles(o.handles_path, F, handles, error)) return false;
+  ShapeModel shape;
+  if (o.recompute_modes) {
+    if (!shape_model_build(db, handles, shape, error, kShapeCodeIdentity, kShapeCodeExpression, o.threads))
+      return false;
+    const std::string note =
+        "2D shape-code model (geom/shape_code.h): identity (600 x 50) and expression\n"
+        "(25 x 16) mode matrices of the projected curve-handle samples of the face\n"
+        "database, computed from the ICT Face Model (see weights/LICENSE-ICT-FaceKit)\n"
+        "by `sketch2face db build --recompute-modes`.";
+    if (!write_modes(o.shape_modes_path, shape.bilinear.mode_id, shape.bilinear.mode_ex, note, error))
+      return false;
+  } else {
+    Eigen::MatrixXd mode_id, mode_ex;
+    if (!read_modes(o.shape_modes_path, mode_id, mode_ex, error) ||
+        !shape_model_from_modes(db, handles, mode_id, mode_ex, shape, error, o.threads))
+      return false;
+  }
+  return write_shape_model(o.model_dir + "/shape_model.bin", shape, error);
+}
+
 }  // namespace
 
 std::string default_modes_path() { return std::string(S2F_SOURCE_DIR) + "/weights/face_modes.txt"; }
+std::string default_handles_path() { return std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt"; }
+std::string default_shape_modes_path() { return std::string(S2F_SOURCE_DIR) + "/weights/shape_modes.txt"; }
 std::string default_core_check_path() {
   return std::string(S2F_SOURCE_DIR) + "/weights/face_core_check.txt";
 }
@@ -245,6 +275,10 @@ bool face_model_build(const BuildOptions& o, BuildReport& r, std::string& error,
       !write_mesh_pack(o.model_dir + "/meshes.pack", db, error) ||
       !write_obj(o.model_dir + "/template.obj", V0, F, error))
     return false;
+  say("shape-code model", 0);
+  const auto t3 = std::chrono::steady_clock::now();
+  if (!build_shape_model(o, db, F, error)) return false;
+  r.seconds_shape = seconds_since(t3);
   Eigen::MatrixXf U, W;
   interpolated_codes(model, face_database_interpolations(db), U, W);
   if (!write_interpolated(o.model_dir + "/interpolated.bin", U, W, error)) return false;

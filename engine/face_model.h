@@ -4,6 +4,7 @@
 //   <model>/meshes.pack      the 15,000 database meshes (float32, checksummed)
 //   <model>/template.obj     template topology (ICT neutral, triangulated)
 //   <model>/interpolated.bin u, v of the 10,000 interpolated faces (C x2 u x3 v)
+//   <model>/shape_model.bin  the 2D shape-code model (geom/shape_code.h)
 //   <model>/db.json          what was built, with which settings, and its figures
 #pragma once
 #include <Eigen/Core>
@@ -26,6 +27,8 @@ struct BuildOptions {
   std::string model_dir;   // output folder
   std::string modes_path;  // committed mode matrices (weights/face_modes.txt)
   std::string check_path;  // committed core fingerprint (weights/face_core_check.txt)
+  std::string handles_path;      // committed curve handles (weights/curve_handles.txt)
+  std::string shape_modes_path;  // committed shape-code modes (weights/shape_modes.txt)
   bool recompute_modes = false;  // run the N-mode SVD and (re)write modes_path
   int r_id = 50, r_ex = 16;
   int threads = 2;
@@ -35,7 +38,7 @@ struct BuildOptions {
 struct BuildReport {
   long n_meshes = 0, n_interpolated = 0;
   int n_rows = 0, n_expressions = 0, r_id = 0, r_ex = 0;
-  double seconds_total = 0, seconds_meshes = 0, seconds_svd = 0, seconds_core = 0;
+  double seconds_total = 0, seconds_meshes = 0, seconds_svd = 0, seconds_core = 0, seconds_shape = 0;
   double mean_error_mm = 0, p95_error_mm = 0, max_error_mm = 0;
   bool modes_recomputed = false;
   double core_check_error = -1;  // largest relative difference to the committed fingerprint
@@ -45,6 +48,8 @@ struct BuildReport {
 // and the fingerprint of the core they were made with: weights/face_core_check.txt.
 std::string default_modes_path();
 std::string default_core_check_path();
+std::string default_handles_path();
+std::string default_shape_modes_path();
 
 // A fingerprint of a core (its norm and 64 entries at fixed places), written
 // when the modes are recomputed so a rebuild can be checked against it.

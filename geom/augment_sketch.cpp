@@ -42,7 +42,8 @@ void deform_curve(Rng& rng, double sigma, double spacing, SketchCurve& c) {
   const long n = c.points.rows();
   if (n < 2 || sigma <= 0) return;
   std::vector<double> s(size_t(n), 0.0);
-  for (long i = 1; i < n; ++i) s[size_t(i)] = s[size_t(i - 1)] + (c.points.row(i) - c.points.row(i - 1)).norm();
+  for (long i = 1; i < n; ++i)
+    s[size_t(i)] = s[size_t(i - 1)] + (c.points.row(i) - c.points.row(i - 1)).norm();
   double total = s.back();
   if (c.closed) total += (c.points.row(0) - c.points.row(n - 1)).norm();
   const int k = std::max(2, int(std::ceil(total / std::max(1.0, spacing))) + 1);

@@ -14,7 +14,7 @@ namespace s2f {
 // One line of a sketch in canvas coordinates (rasterize_sketch.h).
 struct SketchCurve {
   CurveKind kind = CurveKind::wrinkle;
-  int handle = -1;     // index into CurveHandles::curves; -1 for a wrinkle line found on the mesh
+  int handle = -1;  // index into CurveHandles::curves; -1 for a wrinkle line found on the mesh
   bool closed = false;
   Eigen::MatrixX2d points;  // #P by 2 canvas points (column, row)
 };
@@ -22,14 +22,14 @@ using SketchLines = std::vector<SketchCurve>;
 
 struct AugmentParams {
   double yaw_degrees = 6, pitch_degrees = 5, roll_degrees = 4;  // uniform in +-
-  double scale = 0.05;       // uniform factor in 1 +- scale
-  double shift_pixels = 6;   // uniform in +- (canvas pixels), per axis
-  double drop_feature = 0.1;     // probability a feature line is left out
-  double drop_wrinkle = 0.3;     // ... a wrinkle line
-  double cut_silhouette = 0.4;   // probability a piece of the silhouette is left out
-  double cut_fraction = 0.15;    // at most this share of it
-  double deform_pixels = 1.5;    // s.d. of stroke control-point offsets
-  double deform_spacing = 25;    // canvas pixels between control points along a stroke
+  double scale = 0.05;                                          // uniform factor in 1 +- scale
+  double shift_pixels = 6;      // uniform in +- (canvas pixels), per axis
+  double drop_feature = 0.1;    // probability a feature line is left out
+  double drop_wrinkle = 0.3;    // ... a wrinkle line
+  double cut_silhouette = 0.4;  // probability a piece of the silhouette is left out
+  double cut_fraction = 0.15;   // at most this share of it
+  double deform_pixels = 1.5;   // s.d. of stroke control-point offsets
+  double deform_spacing = 25;   // canvas pixels between control points along a stroke
 };
 
 struct ViewNoise {

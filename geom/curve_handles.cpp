@@ -15,13 +15,15 @@
 namespace s2f {
 
 const char* const kCurveNames[kCurveCount] = {
-    "silhouette",      "brow_left",       "brow_right",  "eye_left_upper", "eye_left_lower",
-    "eye_right_upper", "eye_right_lower", "mouth_upper", "mouth_lower",    "ear_left",
-    "ear_right",       "nose",            "lip_outer"};
+    "silhouette",     "brow_left",       "brow_right",      "eye_left_upper",
+    "eye_left_lower", "eye_right_upper", "eye_right_lower", "mouth_upper",
+    "mouth_lower",    "ear_left",        "ear_right",       "nose",
+    "lip_outer"};
 
 CurveKind curve_kind(int i) {
-  return i == 0 ? CurveKind::silhouette : i == kCurveCount - 1 ? CurveKind::wrinkle
-                                                                : CurveKind::feature;
+  return i == 0                 ? CurveKind::silhouette
+         : i == kCurveCount - 1 ? CurveKind::wrinkle
+                                : CurveKind::feature;
 }
 bool curve_closed(int i) { return i == 0 || i == kCurveCount - 1; }
 
@@ -34,7 +36,9 @@ int CurveHandles::find(const std::string& name) const {
 namespace {
 
 const char* kind_name(CurveKind k) {
-  return k == CurveKind::silhouette ? "silhouette" : k == CurveKind::feature ? "feature" : "wrinkle";
+  return k == CurveKind::silhouette ? "silhouette"
+         : k == CurveKind::feature  ? "feature"
+                                    : "wrinkle";
 }
 
 using Adjacency = std::vector<std::vector<int>>;
@@ -162,11 +166,16 @@ bool read_curve_handles(const std::string& path, const Eigen::MatrixXi& F, Curve
     CurveHandle c;
     std::string kind, closed;
     long count = 0;
-    if (!(ls >> c.name >> kind >> closed >> count)) return fail("expected '<name> <kind> <open|closed> <count> ids...'");
-    if (kind == "silhouette") c.kind = CurveKind::silhouette;
-    else if (kind == "feature") c.kind = CurveKind::feature;
-    else if (kind == "wrinkle") c.kind = CurveKind::wrinkle;
-    else return fail("unknown kind '" + kind + "'");
+    if (!(ls >> c.name >> kind >> closed >> count))
+      return fail("expected '<name> <kind> <open|closed> <count> ids...'");
+    if (kind == "silhouette")
+      c.kind = CurveKind::silhouette;
+    else if (kind == "feature")
+      c.kind = CurveKind::feature;
+    else if (kind == "wrinkle")
+      c.kind = CurveKind::wrinkle;
+    else
+      return fail("unknown kind '" + kind + "'");
     if (closed != "open" && closed != "closed") return fail("expected open or closed");
     c.closed = closed == "closed";
     if (count < 0 || count > h.n_vertices) return fail("bad vertex count");
@@ -362,8 +371,7 @@ constexpr int kNarrowFaceEnd = 6706;
 }  // namespace
 
 bool curve_handles_generate(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                            const std::vector<int>& lm, CurveHandles& handles,
-                            std::string& error) {
+                            const std::vector<int>& lm, CurveHandles& handles, std::string& error) {
   const int n = int(V.rows());
   if (n < kEarEnd || V.cols() != 3 || !V.allFinite() || F.cols() != 3 || F.rows() == 0 ||
       F.maxCoeff() >= n || F.minCoeff() < 0) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 
 #include "geom/cotmatrix.h"
 #include "geom/ict_model.h"
@@ -18,6 +19,12 @@ double now_ms() {
   return std::chrono::duration<double, std::milli>(
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
+}
+
+double cpu_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
 double median(std::vector<double> v) {
@@ -103,10 +110,11 @@ bool deform_bench_run(const DeformBenchCase& c, int repeats, DeformBenchResult& 
   if (!time_edits(full, c.edits, 1, r.edit_rot1_ms)) return false;
   if (!time_edits(full, c.edits, 3, r.edit_rot3_ms)) return false;
   {
-    const double t0 = now_ms();
+    const double t0 = now_ms(), c0 = cpu_ms();
     for (const Eigen::MatrixXd& T : c.edits)
       if (!laplacian_deform_solve(full, c.V, T, 0, U, error)) return false;
     r.edits_total_ms = now_ms() - t0;
+    r.edits_total_cpu_ms = cpu_ms() - c0;
     r.n_edits = int(c.edits.size());
   }
   {
@@ -154,12 +162,12 @@ std::string bench_deform_json(const DeformBenchResult& r) {
       "{\"kernel\": \"%s\", \"vertices\": %d, \"handles\": %d, \"free\": %d, \"factor_nonzeros\": %zu, "
       "\"factor_ms\": %.3f, \"edit_ms\": %.4f, \"edit_rot1_ms\": %.4f, \"edit_rot3_ms\": %.4f, "
       "\"factor_solve_ms\": %.4f, \"eigen_solve_ms\": %.4f, \"edits\": %d, \"edits_total_ms\": %.3f, "
-      "\"region_vertices\": %d, \"region_handles\": %d, \"region_factor_ms\": %.3f, "
+      "\"edits_total_cpu_ms\": %.3f, \"region_vertices\": %d, \"region_handles\": %d, \"region_factor_ms\": %.3f, "
       "\"region_edit_ms\": %.4f, \"region_edit_rot1_ms\": %.4f, \"max_handle_error_cm\": %.3g, "
       "\"target_edit_ms\": 2, \"target_region_factor_ms\": 30, \"edit_ok\": %s, \"region_factor_ok\": %s}",
-      laplacian_deform_kernel(), r.n_vertices, r.n_handles, r.n_free, r.factor_nonzeros, r.factor_ms, r.edit_ms, r.edit_rot1_ms,
-      r.edit_rot3_ms, r.factor_solve_ms, r.eigen_solve_ms, r.n_edits, r.edits_total_ms,
-      r.region_vertices, r.region_handles, r.region_factor_ms, r.region_edit_ms,
+      laplacian_deform_kernel(), r.n_vertices, r.n_handles, r.n_free, r.factor_nonzeros,
+      r.factor_ms, r.edit_ms, r.edit_rot1_ms, r.edit_rot3_ms, r.factor_solve_ms, r.eigen_solve_ms, r.n_edits, r.edits_total_ms,
+      r.edits_total_cpu_ms, r.region_vertices, r.region_handles, r.region_factor_ms, r.region_edit_ms,
       r.region_edit_rot1_ms, r.max_handle_error, r.edit_ms < 2 ? "true" : "false",
       r.region_factor_ms < 30 ? "true" : "false");
   return buf;
@@ -181,7 +189,8 @@ std::string bench_deform_text(const DeformBenchResult& r) {
   add("  3-column solve, ours       %8.3f ms\n", r.factor_solve_ms);
   add("  3-column solve, Eigen      %8.3f ms   (same factor, SimplicialLDLT::solve)\n",
       r.eigen_solve_ms);
-  add("  %d edits in a row         %8.2f ms\n", r.n_edits, r.edits_total_ms);
+  add("  %d edits in a row         %8.2f ms   (%.2f ms CPU time)\n", r.n_edits, r.edits_total_ms,
+      r.edits_total_cpu_ms);
   add("  region %d vertices, %d handles:\n", r.region_vertices, r.region_handles);
   add("  factorisation              %8.2f ms   target < 30 ms\n", r.region_factor_ms);
   add("  edit                       %8.3f ms\n", r.region_edit_ms);

@@ -32,7 +32,8 @@ struct DeformBenchResult {
   double eigen_solve_ms = 0;       // same right-hand sides through Eigen's SimplicialLDLT::solve
   double edit_ms = 0;              // full mesh: one edit (rhs + solve), median
   double edit_rot1_ms = 0, edit_rot3_ms = 0;  // with 1 and 3 ARAP rotation iterations
-  double edits_total_ms = 0;       // all edits in a row, plain
+  double edits_total_ms = 0;       // all edits in a row, plain (wall clock)
+  double edits_total_cpu_ms = 0;   // the same in this thread's CPU time (shared-machine noise)
   int n_edits = 0;
   int region_vertices = 0, region_handles = 0;
   double region_factor_ms = 0;     // median of 5 factorisations

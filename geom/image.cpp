@@ -82,7 +82,8 @@ void image_paste(const Image& src, int x0, int y0, Image& dst) {
       if (tx < 0 || tx >= dst.width) continue;
       const uint8_t* s = src.at(x, y);
       uint8_t* d = dst.at(tx, ty);
-      for (int c = 0; c < dst.channels; ++c) d[c] = s[src.channels == 1 ? 0 : std::min(c, src.channels - 1)];
+      for (int c = 0; c < dst.channels; ++c)
+        d[c] = s[src.channels == 1 ? 0 : std::min(c, src.channels - 1)];
     }
   }
 }

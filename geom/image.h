@@ -10,14 +10,16 @@ namespace s2f {
 
 struct Image {
   int width = 0, height = 0, channels = 0;  // channels: 1 (grey) or 3 (RGB)
-  std::vector<uint8_t> pixels;             // height rows of width * channels bytes
+  std::vector<uint8_t> pixels;              // height rows of width * channels bytes
 
   Image() = default;
-  Image(int w, int h, int c, uint8_t fill) : width(w), height(h), channels(c),
-      pixels(size_t(w) * h * c, fill) {}
+  Image(int w, int h, int c, uint8_t fill)
+      : width(w), height(h), channels(c), pixels(size_t(w) * h * c, fill) {}
   bool empty() const { return pixels.empty(); }
   uint8_t* at(int x, int y) { return pixels.data() + (size_t(y) * width + x) * channels; }
-  const uint8_t* at(int x, int y) const { return pixels.data() + (size_t(y) * width + x) * channels; }
+  const uint8_t* at(int x, int y) const {
+    return pixels.data() + (size_t(y) * width + x) * channels;
+  }
 };
 
 // Writes `image` as PNG (through a temporary file, renamed). False with `error`

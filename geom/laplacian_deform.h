@@ -10,11 +10,13 @@
 // on the reference, the handle set and the region: it is factorised once in
 // laplacian_deform_precompute, and every edit is a new right-hand side with
 // x, y and z solved together (one factor, 3 columns in one pass).
-// delta are the Laplacian coordinates of the mesh being edited (`base`, e.g.
-// the network's face), so its details survive; `rotation_iterations` > 0 runs
-// as-rigid-as-possible local/global steps (per-vertex rotations of the detail,
-// Sorkine & Alexa 2007 local step) that reuse the same factor, so details
-// rotate with the surface instead of shearing.
+// delta = L base are the Laplacian coordinates of the mesh being edited
+// (`base`, e.g. the network's face), so its details survive. Plain Laplacian
+// editing does not rotate them; `rotation_iterations` = k > 0 adds k
+// as-rigid-as-possible local/global rounds that reuse the same factor: fit
+// per-vertex rotations R_i of base -> current result (arap_rotations), replace
+// delta_i by sum_j w_ij (R_i + R_j)/2 (p_j - p_i), solve again. So details
+// turn with the surface instead of shearing (k + 1 solves per edit).
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Sparse>

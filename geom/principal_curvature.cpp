@@ -24,7 +24,8 @@ namespace {
 
 // Any unit vector perpendicular to unit n.
 Eigen::Vector3d perpendicular(const Eigen::Vector3d& n) {
-  const Eigen::Vector3d a = std::abs(n.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d a =
+      std::abs(n.x()) < 0.6 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   return (a - a.dot(n) * n).normalized();
 }
 

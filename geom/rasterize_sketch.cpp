@@ -47,7 +47,8 @@ void rasterize_polyline(const Eigen::MatrixX2d& P, bool closed, double width, Im
     return p.x() >= lo && p.x() <= hix && p.y() >= lo && p.y() <= hiy;
   };
   const long segments = closed && n > 2 ? n : n - 1;
-  if (n == 1 && finite(0)) draw_segment(P.row(0).transpose(), P.row(0).transpose(), r, image, color);
+  if (n == 1 && finite(0))
+    draw_segment(P.row(0).transpose(), P.row(0).transpose(), r, image, color);
   for (long i = 0; i < segments; ++i) {
     const long j = (i + 1) % n;
     if (!finite(i) || !finite(j)) continue;
@@ -64,8 +65,10 @@ void rasterize_polyline(const Eigen::MatrixX2d& P, bool closed, double width, Im
           if (q[k] < 0) keep = false;
         } else {
           const double t = q[k] / p[k];
-          if (p[k] < 0) t0 = std::max(t0, t);
-          else t1 = std::min(t1, t);
+          if (p[k] < 0)
+            t0 = std::max(t0, t);
+          else
+            t1 = std::min(t1, t);
           if (t0 > t1) keep = false;
         }
       }

@@ -35,7 +35,7 @@ Image render_shaded(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int widt
     const int y1 = std::min(height - 1, int(std::ceil(std::max({p0.y(), p1.y(), p2.y()}))));
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
-        const Eigen::Vector2d q(x + 0.5, y + 0.5);
+        const Eigen::Vector2d q(x, y);  // pixel centres on integers, as the sketch canvas
         const double w0 = ((p1 - q).x() * (p2 - q).y() - (p1 - q).y() * (p2 - q).x()) / area;
         const double w1 = ((p2 - q).x() * (p0 - q).y() - (p2 - q).y() * (p0 - q).x()) / area;
         const double w2 = 1 - w0 - w1;

@@ -63,8 +63,9 @@ bool check_mesh(const Eigen::MatrixXd& V, int n_vertices, std::string& error) {
 }
 
 // Vertex normals over a subset of triangles (area weighted, as per_vertex_normals).
-void subset_normals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const Eigen::VectorXi& faces,
-                    const Eigen::VectorXi& verts, Eigen::MatrixXd& N) {
+void subset_normals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                    const Eigen::VectorXi& faces, const Eigen::VectorXi& verts,
+                    Eigen::MatrixXd& N) {
   for (long k = 0; k < verts.size(); ++k) N.row(verts(k)).setZero();
   for (long k = 0; k < faces.size(); ++k) {
     const int f = faces(k);
@@ -121,8 +122,9 @@ std::vector<Eigen::MatrixX3d> chain_segments(const ContourSegments& seg, double 
     at[key(seg.edge_b(k, 0), seg.edge_b(k, 1))].push_back(k);
   }
   auto other_end = [&](long k, uint64_t from) {
-    return from == key(seg.edge_a(k, 0), seg.edge_a(k, 1)) ? key(seg.edge_b(k, 0), seg.edge_b(k, 1))
-                                                            : key(seg.edge_a(k, 0), seg.edge_a(k, 1));
+    return from == key(seg.edge_a(k, 0), seg.edge_a(k, 1))
+               ? key(seg.edge_b(k, 0), seg.edge_b(k, 1))
+               : key(seg.edge_a(k, 0), seg.edge_a(k, 1));
   };
   auto point_at = [&](long k, uint64_t e) -> Eigen::RowVector3d {
     return e == key(seg.edge_a(k, 0), seg.edge_a(k, 1)) ? seg.A.row(k) : seg.B.row(k);
@@ -279,7 +281,8 @@ bool render_sketch_precompute(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& 
       for (int j = 0; j < 3; ++j) static_vert[data.F(seg.face(k), j)] = 1;
   std::vector<int> kept_faces;
   for (int f : wf)
-    if (!static_vert[F(f, 0)] && !static_vert[F(f, 1)] && !static_vert[F(f, 2)]) kept_faces.push_back(f);
+    if (!static_vert[F(f, 0)] && !static_vert[F(f, 1)] && !static_vert[F(f, 2)])
+      kept_faces.push_back(f);
   data.wrinkle_faces = to_vector(kept_faces);
   data.static_faces = long(wf.size() - kept_faces.size());
   wrinkle_segments(data, V0, data.contour, seg);

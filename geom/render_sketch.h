@@ -19,16 +19,16 @@ namespace s2f {
 
 struct SketchRenderData {
   CurveHandles handles;
-  Eigen::MatrixXi F;               // #F by 3 template triangles
+  Eigen::MatrixXi F;  // #F by 3 template triangles
   int n_vertices = 0;
-  Eigen::VectorXi wrinkle_faces;   // triangles searched for suggestive contours
-  Eigen::VectorXi normal_faces;    // triangles around their vertices (for exact normals there)
-  Eigen::VectorXi normal_vertices; // vertices of curvature_faces
+  Eigen::VectorXi wrinkle_faces;     // triangles searched for suggestive contours
+  Eigen::VectorXi normal_faces;      // triangles around their vertices (for exact normals there)
+  Eigen::VectorXi normal_vertices;   // vertices of curvature_faces
   PrincipalCurvatureData curvature;  // over the triangles around wrinkle_faces' vertices
   SuggestiveContourParams contour;   // min_strength set relative to the neutral
   double min_line_length = 1.2;      // cm: shorter wrinkle lines are dropped
   long neutral_segments = 0;         // wrinkle segments the neutral template keeps (for reports)
-  long static_faces = 0;             // region triangles left out because the neutral has lines there
+  long static_faces = 0;  // region triangles left out because the neutral has lines there
 };
 
 // V0: #V by 3 neutral template positions, F: #F by 3 template triangles,
@@ -43,9 +43,9 @@ bool render_sketch_precompute(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& 
                               std::string& error, double strength_quantile = 0.6);
 
 struct SketchOptions {
-  bool wrinkles = true;    // suggestive contours and the outer lip contour
-  bool augment = false;    // view noise, line removal, stroke deformation
-  uint64_t seed = 0;       // augmentation seed
+  bool wrinkles = true;  // suggestive contours and the outer lip contour
+  bool augment = false;  // view noise, line removal, stroke deformation
+  uint64_t seed = 0;     // augmentation seed
   AugmentParams augment_params;
 };
 

@@ -83,8 +83,8 @@ bool shape_samples(const CurveHandles& handles, const SketchLines& lines, Eigen:
   for (const SketchCurve& c : lines) {
     if (c.handle < 0) continue;
     if (c.handle >= H) {
-      error = "shape samples: curve labelled with handle " + std::to_string(c.handle) +
-              ", only " + std::to_string(H) + " exist";
+      error = "shape samples: curve labelled with handle " + std::to_string(c.handle) + ", only " +
+              std::to_string(H) + " exist";
       return false;
     }
     if (!c.points.allFinite()) {
@@ -157,7 +157,8 @@ bool database_samples(const FaceDatabase& db, const CurveHandles& handles, std::
       Eigen::VectorXf s, present;
       if (!sketch_handle_lines(handles, V, lines, error) ||
           !shape_samples(handles, lines, s, present, error)) {
-        error = "shape model: mesh (" + std::to_string(i) + ", " + std::to_string(e) + "): " + error;
+        error =
+            "shape model: mesh (" + std::to_string(i) + ", " + std::to_string(e) + "): " + error;
         return false;
       }
       std::copy(s.data(), s.data() + n, T.begin() + (long(i) * db.n_expressions + e) * n);

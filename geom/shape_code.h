@@ -37,8 +37,8 @@ bool shape_samples(const CurveHandles& handles, const SketchLines& lines, Eigen:
                    Eigen::VectorXf& present, std::string& error);
 
 struct ShapeModel {
-  CurveHandles handles;      // the curves it samples
-  BilinearModel bilinear;    // n = 2 * shape_sample_total, r_id = 50, r_ex = 16
+  CurveHandles handles;            // the curves it samples
+  BilinearModel bilinear;          // n = 2 * shape_sample_total, r_id = 50, r_ex = 16
   Eigen::VectorXf u_mean, v_mean;  // mean identity / expression mode rows (fit start and prior)
   // Fit set-up from `bilinear` (shape_model_prepare): the core as
   // (n * r_id) by r_ex and (n * r_ex) by r_id, so C x3 v and C x2 u are one product each.
@@ -65,8 +65,8 @@ bool read_shape_model(const std::string& path, const CurveHandles& handles, Shap
                       std::string& error);
 
 struct ShapeFitResult {
-  Eigen::VectorXf code;       // kShapeCodeSize: u (r_id) then v (r_ex)
-  double rms_pixels = 0;      // RMS distance of the fitted samples to the given ones
+  Eigen::VectorXf code;   // kShapeCodeSize: u (r_id) then v (r_ex)
+  double rms_pixels = 0;  // RMS distance of the fitted samples to the given ones
   int curves_present = 0;
 };
 

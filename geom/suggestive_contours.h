@@ -20,10 +20,11 @@ struct SuggestiveContourParams {
 
 // One segment per triangle crossed by a suggestive contour.
 struct ContourSegments {
-  Eigen::MatrixXd A, B;       // #S by 3 endpoints (on triangle edges)
-  Eigen::MatrixXi edge_a, edge_b;  // #S by 2: vertex pairs (smaller id first) of the edges A and B lie on
-  Eigen::VectorXd strength;   // #S: D_w kappa_r / |w| of the triangle
-  Eigen::VectorXi face;       // #S: the triangle
+  Eigen::MatrixXd A, B;  // #S by 3 endpoints (on triangle edges)
+  Eigen::MatrixXi edge_a,
+      edge_b;                // #S by 2: vertex pairs (smaller id first) of the edges A and B lie on
+  Eigen::VectorXd strength;  // #S: D_w kappa_r / |w| of the triangle
+  Eigen::VectorXi face;      // #S: the triangle
   long size() const { return long(face.size()); }
 };
 

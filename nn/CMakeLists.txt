@@ -29,3 +29,4 @@ if(TARGET fuzz_weights AND S2F_BUILD_TESTS)
   add_test(NAME nn/fuzz_weights COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20
            $<TARGET_FILE:fuzz_weights>)
 endif()
+add_subdirectory(train)

@@ -18,6 +18,40 @@ node make_node(node_op op, const std::string& name, int in0, int in1 = kInputIma
   return nd;
 }
 
+// Output-channel slices of a packed conv: up to kSlices parts of whole block
+// pairs (the kernels' NOB = 2 tile), never across a group.
+std::vector<conv_slice> conv_slices(const conv_desc& d, int cb) {
+  const int kSlices = 8;
+  const int icg = d.ic / d.groups, ocg = d.oc / d.groups;
+  const int nicb = (icg + d.in_cb - 1) / d.in_cb;
+  const int nob = (d.oc + cb - 1) / cb;
+  const int nob_g = d.groups == 1 ? nob : ocg / cb;
+  const size_t w_ob = size_t(nicb) * d.kh * d.kw * d.in_cb * cb;
+  const size_t in_block = size_t(d.ih + 2 * d.pad) * (d.iw + 2 * d.pad) * d.in_cb;
+  const size_t out_ob = size_t(d.oh) * d.ow * cb;
+  const int pairs_g = (nob_g + 1) / 2;
+  const int per_g = std::max(1, std::min(pairs_g, kSlices / d.groups));
+  std::vector<conv_slice> v;
+  for (int g = 0; g < d.groups; ++g)
+    for (int s = 0; s < per_g; ++s) {
+      const int ob0 = g * nob_g + 2 * (pairs_g * s / per_g);
+      const int ob1 = std::min(g * nob_g + 2 * (pairs_g * (s + 1) / per_g), (g + 1) * nob_g);
+      if (ob0 >= ob1) continue;
+      conv_slice sl;
+      sl.d = d;
+      sl.d.groups = 1;
+      sl.d.ic = icg;
+      sl.d.oc = std::min(d.oc, ob1 * cb) - ob0 * cb;
+      if (d.groups > 1) sl.d.oc = (ob1 - ob0) * cb;
+      sl.in_off = size_t(g) * (icg / d.in_cb) * in_block;
+      sl.w_off = size_t(ob0) * w_ob;
+      sl.b_off = size_t(ob0) * cb;
+      sl.out_off = size_t(ob0) * out_ob;
+      v.push_back(sl);
+    }
+  return v;
+}
+
 struct builder {
   const weights_file& f;
   const kernels& k;
@@ -83,6 +117,7 @@ struct builder {
     std::vector<float> wv = f32(*w), bv = f32(*b);
     conv_pack(wv.data(), bv.data(), l.groups, k.cb, d, nd.w_f32, nd.bias);
     nd.c = d.oc, nd.h = d.oh, nd.w = d.ow;
+    if (in != kInputImage) nd.slices = conv_slices(d, k.cb);
     n.flops += 2.0 * d.oc * d.oh * d.ow * (c / l.groups) * l.kernel * l.kernel;
     in = add(std::move(nd));
     c = l.channels, h = d.oh;
@@ -233,7 +268,16 @@ void net_forward(net& n, const float* image, const float* shape, thread_pool* po
           pad_blocked(in, d.ic, d.ih, d.iw, d.in_cb, d.pad, n.scratch.data());
           in = n.scratch.data();
         }
-        parallel_for(pool, d.oh, [&](int y0, int y1) { k.conv(d, in, nd.w_f32.data(), nd.bias.data(), out, y0, y1); });
+        if (nd.slices.empty()) {
+          parallel_for(pool, d.oh, [&](int y0, int y1) { k.conv(d, in, nd.w_f32.data(), nd.bias.data(), out, y0, y1); });
+        } else {
+          parallel_for(pool, int(nd.slices.size()), [&](int b, int e) {
+            for (int i = b; i < e; ++i) {
+              const conv_slice& s = nd.slices[size_t(i)];
+              k.conv(s.d, in + s.in_off, nd.w_f32.data() + s.w_off, nd.bias.data() + s.b_off, out + s.out_off, 0, s.d.oh);
+            }
+          });
+        }
         break;
       }
       case node_op::maxpool:

@@ -22,6 +22,15 @@ enum class node_op { conv, maxpool, fc, concat, softmax };
 constexpr int kInputImage = -1;  // [input_size][input_size], 1 = line, 0 = background
 constexpr int kInputShape = -2;  // [shape_dim] shape code
 
+// A conv split along output channels, for threads: a whole-block, single-group
+// part of the layer with offsets into the input, weights, bias and output.
+// Small maps with large weights (conv2-5) split this way so each thread
+// streams only its share of the weights; the first layer splits by rows.
+struct conv_slice {
+  conv_desc d;
+  size_t in_off, w_off, b_off, out_off;  // floats
+};
+
 struct node {
   node_op op;
   std::string name;         // parameter prefix ("conv1", "u.fc2") or output name
@@ -32,6 +41,7 @@ struct node {
   int c = 0, h = 1, w = 1;  // output shape; spatial outputs are channel-blocked
   size_t offset = 0, size = 0;  // output buffer: arena[offset, offset + size)
   int conv_groups_file = 1;     // groups as stored (conv.groups is as packed)
+  std::vector<conv_slice> slices;  // empty: split by output rows
   // Parameters in kernel layout (pre-packed at build).
   std::vector<float> w_f32;     // conv: layout.h packing; fc f32: [out][in (blocked order)]
   std::vector<uint16_t> w_half; // fc f16/bf16: [out][in (blocked order)]

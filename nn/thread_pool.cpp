@@ -70,6 +70,7 @@ void thread_pool::worker() {
 }
 
 void parallel_for(thread_pool* pool, int n, const std::function<void(int, int)>& fn) {
+  if (n <= 0) return;
   const int threads = pool ? pool->size() : 1;
   if (threads == 1 || n < 2) {
     fn(0, n);

@@ -44,7 +44,7 @@ class thread_pool {
   bool stop_ = false;
 };
 
-// Splits [0, n) into contiguous ranges (a few per thread); fn(begin, end) per
+// Splits [0, n) into non-empty contiguous ranges (a few per thread); fn(begin, end) per
 // range. A null pool runs everything on the caller.
 void parallel_for(thread_pool* pool, int n, const std::function<void(int, int)>& fn);
 

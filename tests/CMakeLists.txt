@@ -17,10 +17,11 @@ function(s2f_add_test_dir dir)
   add_executable(test_${dir} ${srcs})
   target_link_libraries(test_${dir} PRIVATE s2f_test_main ${ARGN})
   target_include_directories(test_${dir} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_precompile_headers(test_${dir} PRIVATE <catch2/catch.hpp> <Eigen/Core> <Eigen/Dense> <vector> <string>)
   catch_discover_tests(test_${dir} TEST_PREFIX "${dir}/"
     PROPERTIES ENVIRONMENT "S2F_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data")
 endfunction()
 
 s2f_add_test_dir(geom s2f_geom)
-s2f_add_test_dir(nn s2f_nn)
+s2f_add_test_dir(nn s2f_nn s2f_nn_train)
 s2f_add_test_dir(engine s2f_engine)

@@ -54,7 +54,9 @@ void fc_rows(const fc_desc& d, const float* x, const void* w, const float* bias,
     for (int i = 0; i < nmain; i += 8) {
       // Prefetch each row kPrefetch bytes ahead: hardware prefetch alone
       // leaves a single core well short of the memory bandwidth.
-      const size_t ahead = (r0 + i) * sizeof(wt<T>) + kPrefetch;
+      // Past the row's end, fetch the same column of the next 4-row group.
+      const size_t col = size_t(i) * sizeof(wt<T>) + kPrefetch, row_bytes = size_t(n) * sizeof(wt<T>);
+      const size_t ahead = r0 * sizeof(wt<T>) + col + (col >= row_bytes ? 3 * row_bytes : 0);
       _mm_prefetch(wb + ahead, _MM_HINT_T0);
       _mm_prefetch(wb + ahead + size_t(n) * sizeof(wt<T>), _MM_HINT_T0);
       _mm_prefetch(wb + ahead + 2 * size_t(n) * sizeof(wt<T>), _MM_HINT_T0);

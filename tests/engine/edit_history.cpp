@@ -69,3 +69,62 @@ TEST_CASE("edit history: refuses foreign meshes and NaN, leaving the mesh alone"
   }
   CHECK(h.done.size() == 2);
 }
+
+#include "geom/bulge.h"
+#include "geom/handle_targets.h"
+#include "geom/laplacian_deform.h"
+#include "geom/ortho_view.h"
+#include "geom/region.h"
+#include "geom/silhouette_edit.h"
+#include "test_util.h"
+
+TEST_CASE("edit history: refinement edits on the template undo and redo exactly", "[history]") {
+  const IctModel& m = test_ict_model();
+  const Eigen::MatrixXd V0 =
+      ict_synthesize(m, Eigen::VectorXd::Zero(m.n_identity), Eigen::VectorXd::Zero(m.n_expression));
+  const Eigen::MatrixXi F = ict_template_faces(m);
+  EditHistory h;
+  std::string error;
+  Eigen::MatrixXd V = V0;
+  // 1. bulge the nose by level 2.
+  std::vector<int> handles, region;
+  REQUIRE(region_around(V, F, {m.landmarks68[30]}, 0.6, handles, error));
+  REQUIRE(region_around(V, F, {m.landmarks68[30]}, 3.0, region, error));
+  LaplacianDeformData d;
+  REQUIRE(laplacian_deform_precompute(V, F, handles, region, d, error));
+  Eigen::MatrixXd T, U;
+  REQUIRE(bulge_targets(V, F, handles, 2, kBulgeStepCm, T, error));
+  REQUIRE(laplacian_deform_solve(d, V, T, 1, U, error));
+  REQUIRE(edit_history_record(h, V, U, "bulge 2", error));
+  const Eigen::MatrixXd V1 = U;
+  V = U;
+  // 2. translate the same handles up by 0.3 cm.
+  REQUIRE(translate_targets(V, handles, Eigen::Vector2d(0, 0.3), ortho_view(0), T, error));
+  REQUIRE(laplacian_deform_solve(d, V, T, 1, U, error));
+  REQUIRE(edit_history_record(h, V, U, "translate", error));
+  V = U;
+  const Eigen::MatrixXd V2 = V;
+  // 3. a side-view silhouette edit of the nose profile.
+  const Eigen::Matrix3d side = ortho_view(90);
+  const Eigen::Vector3d tip = side * V.row(m.landmarks68[30]).transpose();
+  Eigen::MatrixXd line(2, 2);
+  line << tip.x() + 0.2, tip.y() + 1.5, tip.x() + 0.2, tip.y() - 1.5;
+  std::vector<int> sh, sr;
+  REQUIRE(silhouette_edit_targets(V, F, side, line, 3.0, sh, T, error));
+  REQUIRE(region_around(V, F, sh, 2.5, sr, error));
+  LaplacianDeformData ds;
+  REQUIRE(laplacian_deform_precompute(V, F, sh, sr, ds, error));
+  REQUIRE(laplacian_deform_solve(ds, V, T, 1, U, error));
+  REQUIRE(edit_history_record(h, V, U, "silhouette", error));
+  V = U;
+  const Eigen::MatrixXd V3 = V;
+  CHECK((V3 - V2).cwiseAbs().maxCoeff() > 0.05);
+  REQUIRE(edit_history_undo(h, V, error));
+  CHECK((V.array() == V2.array()).all());
+  REQUIRE(edit_history_undo(h, V, error));
+  CHECK((V.array() == V1.array()).all());
+  REQUIRE(edit_history_undo(h, V, error));
+  CHECK((V.array() == V0.array()).all());
+  for (int k = 0; k < 3; ++k) REQUIRE(edit_history_redo(h, V, error));
+  CHECK((V.array() == V3.array()).all());
+}

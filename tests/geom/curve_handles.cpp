@@ -81,7 +81,8 @@ TEST_CASE("the committed handles are what the generator makes", "[handles]") {
   std::string error;
   REQUIRE(curve_handles_generate(fx.V0, fx.F, m.landmarks68, g, error));
   REQUIRE(g.curves.size() == fx.handles.curves.size());
-  for (size_t i = 0; i < g.curves.size(); ++i) CHECK(g.curves[i].vertices == fx.handles.curves[i].vertices);
+  for (size_t i = 0; i < g.curves.size(); ++i)
+    CHECK(g.curves[i].vertices == fx.handles.curves[i].vertices);
 }
 
 TEST_CASE("handle loader refuses malformed files", "[handles]") {

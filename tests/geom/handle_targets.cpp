@@ -1,6 +1,7 @@
 #include "geom/handle_targets.h"
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <limits>
 
 #include "geom/laplacian_deform.h"
@@ -34,6 +35,12 @@ TEST_CASE("follow-up targets: sketch x, y with the current depth; unchanged sket
     CHECK(U(h[size_t(k)], 1) == Approx(xy(k, 1)).margin(1e-9));
     CHECK(U(h[size_t(k)], 2) == Approx(V(h[size_t(k)], 2)).margin(1e-9));
   }
+  // Details survive: the detail (Laplacian coordinate) error of the result is
+  // below that of the plain x-stretch meeting the same targets.
+  Eigen::MatrixXd S = V;
+  S.col(0) *= 1.1;
+  const Eigen::MatrixXd dV = data.L * V, dU = data.L * U, dS = data.L * S;
+  CHECK((dU - dV).squaredNorm() < (dS - dV).squaredNorm());
   // In a side view the screen x is depth-ish; the kept coordinate is the view depth.
   const Eigen::Matrix3d side = ortho_view(90);
   Eigen::MatrixXd sxy(68, 2);

@@ -14,7 +14,8 @@ void sphere(double r, int nu, int nv, Eigen::MatrixXd& V, Eigen::MatrixXi& F) {
   for (int j = 1; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       const double th = M_PI * j / nv, ph = 2 * M_PI * i / nu;
-      V.row(k++) << r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), r * std::cos(th);
+      V.row(k++) << r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph),
+          r * std::cos(th);
     }
   const int north = k, south = k + 1;
   V.row(north) << 0, 0, r;
@@ -87,7 +88,8 @@ TEST_CASE("principal curvature of a cylinder: 1/r around, 0 along the axis", "[c
     }
 }
 
-TEST_CASE("principal curvature over a subset of triangles matches the full estimate inside", "[curvature]") {
+TEST_CASE("principal curvature over a subset of triangles matches the full estimate inside",
+          "[curvature]") {
   Eigen::MatrixXd V, PD1, PD2, QD1, QD2;
   Eigen::MatrixXi F;
   Eigen::VectorXd k1, k2, q1, q2;

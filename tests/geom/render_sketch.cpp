@@ -55,9 +55,9 @@ TEST_CASE("rendering a translated mesh translates the sketch", "[sketch]") {
   const auto& fx = fixture();
   const Eigen::MatrixXd V = face("surprise");
   Eigen::MatrixXd Vt = V;
-  Vt.col(0).array() += 2.0;   // 18 pixels right
-  Vt.col(1).array() -= 1.0;   // 9 pixels down
-  Vt.col(2).array() += 3.0;   // depth does not show
+  Vt.col(0).array() += 2.0;  // 18 pixels right
+  Vt.col(1).array() -= 1.0;  // 9 pixels down
+  Vt.col(2).array() += 3.0;  // depth does not show
   Image a, b;
   std::string error;
   SketchOptions o;  // with wrinkles: curvature does not change under translation
@@ -75,7 +75,8 @@ TEST_CASE("rendering a translated mesh translates the sketch", "[sketch]") {
   CHECK(ink(a) != 0);
 }
 
-TEST_CASE("wrinkle lines: few on the neutral template, more where expressions fold skin", "[sketch]") {
+TEST_CASE("wrinkle lines: few on the neutral template, more where expressions fold skin",
+          "[sketch]") {
   const auto& fx = fixture();
   std::string error;
   SketchOptions o;
@@ -134,7 +135,8 @@ TEST_CASE("sketch rendering refuses bad meshes", "[sketch]") {
   CHECK_FALSE(render_sketch_precompute(fx.V0.topRows(1000), fx.F, fx.handles, d, error));
 }
 
-TEST_CASE("augmented sketches are deterministic per seed and differ between seeds", "[sketch][augment]") {
+TEST_CASE("augmented sketches are deterministic per seed and differ between seeds",
+          "[sketch][augment]") {
   const auto& fx = fixture();
   const Eigen::MatrixXd V = face("smile");
   std::string error;

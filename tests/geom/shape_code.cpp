@@ -156,8 +156,6 @@ TEST_CASE("shape fit and model files refuse bad input", "[shape]") {
   REQUIRE(shape_code_fit(model, lines, f1, error));
   REQUIRE(shape_code_fit(back, lines, f2, error));
   CHECK(f1.code == f2.code);
-  {
-    std::ofstream(dir + "/bad.bin") << "garbage";
-  }
+  { std::ofstream(dir + "/bad.bin") << "garbage"; }
   CHECK_FALSE(read_shape_model(dir + "/bad.bin", fx.handles, back, error));
 }

@@ -14,7 +14,7 @@
 namespace s2f::sketch_test {
 
 struct Fixture {
-  Eigen::MatrixXd V0;   // neutral template
+  Eigen::MatrixXd V0;  // neutral template
   Eigen::MatrixXi F;
   CurveHandles handles;  // weights/curve_handles.txt
   SketchRenderData render;

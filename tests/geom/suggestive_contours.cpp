@@ -38,7 +38,8 @@ ContourSegments contours(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
   principal_curvature(V, F, PD1, PD2, k1, k2);
   const Eigen::VectorXd kr = radial_curvature(N, PD1, PD2, k1, k2, p.view);
   ContourSegments s;
-  suggestive_contours(V, F, N, kr, Eigen::VectorXi::LinSpaced(int(F.rows()), 0, int(F.rows()) - 1), p, s);
+  suggestive_contours(V, F, N, kr, Eigen::VectorXi::LinSpaced(int(F.rows()), 0, int(F.rows()) - 1),
+                      p, s);
   return s;
 }
 
@@ -51,7 +52,8 @@ TEST_CASE("a bump has no suggestive contours, a wave has them at its inflections
   p.view = Eigen::Vector3d(std::sin(0.5), 0, std::cos(0.5));  // tilted towards +X
   p.min_angle_radians = 0.05;
   // Convex everywhere: radial curvature never changes sign.
-  height_field([](double x, double y) { return -0.1 * (x * x + y * y); }, -3, 3, -3, 3, 60, 60, V, F);
+  height_field([](double x, double y) { return -0.1 * (x * x + y * y); }, -3, 3, -3, 3, 60, 60, V,
+               F);
   CHECK(contours(V, F, p).size() == 0);
   // z = 0.5 sin x: the curvature along x changes sign at x = k pi; the
   // derivative along w (+X) is positive where sin goes from convex to

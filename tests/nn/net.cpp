@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "nn/bench_cases.h"
+#include "nn/checksum.h"
 #include "nn/net.h"
 #include "nn_test_util.h"
 
@@ -103,7 +105,17 @@ TEST_CASE("the shipped-size PixelShapeCNN reads the shape code", "[net]") {
 
 TEST_CASE("whole networks agree across ISAs and thread counts", "[net]") {
   const kernels& ref = *kernels_for(isa::scalar);
-  for (net_config c : {net_config_pixel_shape_cnn(false), net_config_gesture_cnn(), net_config_shape_nn(false)}) {
+  // Grouped convs as in AlexNet: block-aligned groups (run as groups, sliced
+  // per group for threads) and unaligned ones (packed densely).
+  net_config grouped = net_config_pixel_cnn(false), unaligned = net_config_pixel_cnn(false);
+  const int widths[5] = {32, 64, 64, 64, 32}, groups[5] = {1, 2, 1, 2, 2};
+  for (int i = 0; i < 5; ++i) {
+    grouped.convs[size_t(i)].channels = widths[i];
+    grouped.convs[size_t(i)].groups = groups[i];
+    unaligned.convs[size_t(i)].groups = groups[i];  // 24-48-64-64-48: 12 channels per group in conv2
+  }
+  for (net_config c : {net_config_pixel_shape_cnn(false), net_config_gesture_cnn(), net_config_shape_nn(false),
+                       grouped, unaligned}) {
     net nr;
     REQUIRE(build(c, ref, nr));
     auto want = run(nr);
@@ -181,5 +193,39 @@ TEST_CASE("a hand-checkable network gives the computed answer", "[net]") {
     const double z = 2 * (2 * 1.0 + 1);  // logit difference
     CHECK(p[0] == Approx(1 / (1 + std::exp(-z))).epsilon(1e-6));
     CHECK(p[1] == Approx(1 / (1 + std::exp(z))).epsilon(1e-5));
+  }
+}
+
+TEST_CASE("golden: the shipped PixelShapeCNN on the bench input gives the recorded output", "[net][golden]") {
+  // Recorded from the scalar reference when this test was written. A change
+  // means the weights format, the seeded generator, the bench input or the
+  // forward pass changed: check which before re-recording.
+  weights_builder b;
+  net_config_random_weights(net_config_pixel_shape_cnn(false), kBenchSeed, dtype::f32, b);
+  auto image = weights_serialize(b);
+  CHECK(hash64(image.data(), image.size()) == 0x0dfa2910ad1a0e3cull);
+  const float u_want[6] = {1.083952f, 1.664223f, -1.53442f, 0.69841f, -0.8967502f, -1.309284f};
+  const float v_want[4] = {-0.667604f, -1.238474f, -0.380706f, 0.5110683f};
+  auto img = bench_image(256);
+  auto shape = bench_shape_code(66);
+  for (isa i : {isa::scalar, isa::avx2, isa::avx512}) {
+    const kernels* k = kernels_for(i);
+    if (!k) continue;
+    weights_file f;
+    std::string error;
+    REQUIRE(weights_parse(image.data(), image.size(), {}, f, error));
+    net n;
+    REQUIRE(net_build(f, *k, {}, n, error));
+    net_forward(n, img.data(), shape.data(), nullptr);
+    const float* u = net_output(n, "u");
+    const float* v = net_output(n, "v");
+    INFO(isa_name(i));
+    for (int j = 0; j < 6; ++j) CHECK(u[j] == Approx(u_want[j]).epsilon(1e-4).margin(1e-5));
+    for (int j = 0; j < 4; ++j) CHECK(v[j] == Approx(v_want[j]).epsilon(1e-4).margin(1e-5));
+    double su = 0, sv = 0;
+    for (int j = 0; j < 50; ++j) su += u[j];
+    for (int j = 0; j < 16; ++j) sv += v[j];
+    CHECK(su == Approx(2.05343904).epsilon(1e-4));
+    CHECK(sv == Approx(0.907738104).epsilon(1e-4));
   }
 }

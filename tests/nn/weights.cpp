@@ -152,6 +152,19 @@ TEST_CASE("weights: corrupt files are refused with a message", "[weights]") {
     CHECK_FALSE(weights_open("/nonexistent/x.s2fw", f, error));
     CHECK(error.find("weights_open") == 0);
   }
+  SECTION("truncated file on disk (mmap path)") {
+    const std::string path = std::string(S2F_BINARY_DIR) + "/test_nn_truncated.s2fw";
+    FILE* fp = std::fopen(path.c_str(), "wb");
+    REQUIRE(fp);
+    std::fwrite(good.data(), 1, good.size() - 100, fp);
+    std::fclose(fp);
+    weights_file f;
+    std::string error;
+    CHECK_FALSE(weights_open(path, f, error));
+    CHECK(error.find("truncated") != std::string::npos);
+    CHECK(error.find(path) != std::string::npos);  // names the file
+    std::remove(path.c_str());
+  }
   SECTION("truncated at every length") {
     for (size_t n = 0; n < good.size(); ++n) {
       std::vector<uint8_t> v(good.begin(), good.begin() + long(n));

@@ -7,6 +7,7 @@
 // beside nn). Peers (libtorch, OpenCV dnn) run in bench/nn_peers, never here.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -39,20 +40,42 @@ struct section_result {
 
 struct latency {
   double median_ms, p99_ms, min_ms;
-};
+  double cpu_median_ms;  // calling thread's CPU time: the latency without other processes
+};                       // (meaningful for 1-thread cases only)
+
+double thread_cpu_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
 
 latency measure(const std::function<void()>& fn, long runs) {
   for (int i = 0; i < 5; ++i) fn();  // warm caches, pages and the pool's threads
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   ms.reserve(size_t(runs));
+  cpu.reserve(size_t(runs));
   for (long i = 0; i < runs; ++i) {
+    const double c0 = thread_cpu_ms();
     auto t0 = std::chrono::steady_clock::now();
     fn();
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(thread_cpu_ms() - c0);
   }
   std::sort(ms.begin(), ms.end());
+  std::sort(cpu.begin(), cpu.end());
   const size_t n = ms.size();
-  return {ms[n / 2], ms[std::min(n - 1, size_t(double(n) * 0.99))], ms[0]};
+  return {ms[n / 2], ms[std::min(n - 1, size_t(double(n) * 0.99))], ms[0], cpu[n / 2]};
+}
+
+// 1-minute load average before the section ran: on the shared 2-core machine
+// a figure taken at load >= 1 is not a clean one.
+double load_average() {
+  double l = -1;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = -1;
+    std::fclose(f);
+  }
+  return l;
 }
 
 std::string fmt(const char* f, double v) {
@@ -78,13 +101,14 @@ bool bench_nn(const bench_options& opt, section_result& out, std::string& error)
     }
   }
   const isa peak_isa = k->isa == isa::scalar ? kernels_best().isa : k->isa;
+  const double load = load_average();
   const double peak1 = fma_peak_gflops(peak_isa, 1), peak2 = fma_peak_gflops(peak_isa, 2);
   std::ostringstream js, tx;
-  js << "{\"isa\":\"" << isa_name(k->isa) << "\",\"runs\":" << opt.runs << ",\"fma_peak_gflops\":{\"1\":"
-     << fmt("%.1f", peak1) << ",\"2\":" << fmt("%.1f", peak2) << "},\"cases\":[";
+  js << "{\"isa\":\"" << isa_name(k->isa) << "\",\"runs\":" << opt.runs << ",\"load_average\":" << fmt("%.2f", load)
+     << ",\"fma_peak_gflops\":{\"1\":" << fmt("%.1f", peak1) << ",\"2\":" << fmt("%.1f", peak2) << "},\"cases\":[";
   tx << "nn (" << isa_name(k->isa) << ", " << opt.runs << " runs, FMA peak " << fmt("%.1f", peak1)
-     << " GFLOP/s on 1 thread, " << fmt("%.1f", peak2) << " on 2)\n";
-  tx << "  network                     threads  fc     median ms   p99 ms   GFLOP/s  % peak\n";
+     << " GFLOP/s on 1 thread, " << fmt("%.1f", peak2) << " on 2; load average " << fmt("%.2f", load) << ")\n";
+  tx << "  network                     threads  fc     median ms   p99 ms   GFLOP/s  % peak   cpu ms\n";
   auto img = bench_image(256);
   auto shape = bench_shape_code(66);
   std::vector<float> ref_out;  // f32 full-width outputs, to measure the bf16 loss
@@ -127,15 +151,17 @@ bool bench_nn(const bench_options& opt, section_result& out, std::string& error)
     js << (first ? "" : ",") << "{\"name\":\"" << c.name << "\",\"threads\":" << c.threads
        << ",\"fc_dtype\":\"" << dtype_name(c.fc_type) << "\",\"gflop\":" << fmt("%.4f", n->flops * 1e-9)
        << ",\"median_ms\":" << fmt("%.3f", l.median_ms) << ",\"p99_ms\":" << fmt("%.3f", l.p99_ms)
-       << ",\"min_ms\":" << fmt("%.3f", l.min_ms) << ",\"gflops\":" << fmt("%.2f", gflops)
+       << ",\"min_ms\":" << fmt("%.3f", l.min_ms) << ",\"cpu_median_ms\":" << fmt("%.3f", l.cpu_median_ms)
+       << ",\"gflops\":" << fmt("%.2f", gflops)
        << ",\"peak_share\":" << fmt("%.3f", peak > 0 ? gflops / peak : 0);
     if (err >= 0) js << ",\"output_nmse_vs_f32\":" << fmt("%.3g", err);
     js << "}";
     first = false;
     char line[200];
-    std::snprintf(line, sizeof line, "  %-27s %7d  %-5s %10.3f %8.3f %9.1f %6.1f%%\n", c.name.c_str(),
+    std::snprintf(line, sizeof line, "  %-27s %7d  %-5s %10.3f %8.3f %9.1f %6.1f%% %8s\n", c.name.c_str(),
                   c.threads, dtype_name(c.fc_type), l.median_ms, l.p99_ms, gflops,
-                  peak > 0 ? 100 * gflops / peak : 0.0);
+                  peak > 0 ? 100 * gflops / peak : 0.0,
+                  c.threads == 1 ? fmt("%.3f", l.cpu_median_ms).c_str() : "-");
     tx << line;
     if (err >= 0) tx << "    bf16 FC weights: output nMSE vs f32 " << fmt("%.3g", err) << "\n";
   }

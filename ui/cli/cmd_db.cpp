@@ -48,6 +48,8 @@ int db_build(int argc, char** argv) {
   o.model_dir = engine::model_folder(a.get("--out", a.get("--model")));
   o.modes_path = a.get("--modes", engine::default_modes_path());
   o.check_path = a.get("--core-check", engine::default_core_check_path());
+  o.handles_path = engine::default_handles_path();
+  o.shape_modes_path = engine::default_shape_modes_path();
   o.recompute_modes = a.has("--recompute-modes");
   long threads = 2;
   if (a.values.count("--threads") && (!parse_int("--threads", a.get("--threads"), threads, error) || threads < 1 || threads > 64))
@@ -75,10 +77,10 @@ int db_build(int argc, char** argv) {
     std::printf(
         "{\"meshes\": %ld, \"interpolated\": %ld, \"identities\": %d, \"expressions\": %d, "
         "\"identity_dim\": %d, \"expression_dim\": %d, \"seconds\": %.2f, \"seconds_meshes\": %.2f, "
-        "\"seconds_svd\": %.2f, \"seconds_core\": %.2f, \"mean_error_mm\": %.4f, "
+        "\"seconds_svd\": %.2f, \"seconds_core\": %.2f, \"seconds_shape\": %.2f, \"mean_error_mm\": %.4f, "
         "\"p95_error_mm\": %.4f, \"max_error_mm\": %.4f, \"modes_recomputed\": %s, \"core_check_error\": %.3g, \"model\": \"%s\"}\n",
         r.n_meshes, r.n_interpolated, r.n_rows, r.n_expressions, r.r_id, r.r_ex, r.seconds_total,
-        r.seconds_meshes, r.seconds_svd, r.seconds_core, r.mean_error_mm, r.p95_error_mm,
+        r.seconds_meshes, r.seconds_svd, r.seconds_core, r.seconds_shape, r.mean_error_mm, r.p95_error_mm,
         r.max_error_mm, r.modes_recomputed ? "true" : "false", r.core_check_error, o.model_dir.c_str());
   } else {
     std::printf("built %ld meshes (+%ld interpolated) in %.1f s into %s\n", r.n_meshes,

@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/model_folder.h"
 #include "geom/curve_handles.h"
 #include "geom/expressions.h"
+#include "geom/face_database.h"
 #include "geom/ict_model.h"
 #include "geom/image.h"
 #include "geom/rasterize_sketch.h"
@@ -17,8 +19,6 @@
 #include "geom/render_sketch.h"
 #include "geom/rng.h"
 #include "geom/shape_code.h"
-#include "geom/face_database.h"
-#include "engine/model_folder.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
 
@@ -44,7 +44,9 @@ const char kHelp[] =
     "  --modes (default weights/shape_modes.txt).\n"
     "  Handles default to weights/curve_handles.txt of the checkout.\n";
 
-std::string default_handles_path() { return std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt"; }
+std::string default_handles_path() {
+  return std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt";
+}
 
 bool load_template(const std::string& ict_dir, IctModel& ict, Eigen::MatrixXd& V0,
                    Eigen::MatrixXi& F, std::string& error) {
@@ -119,7 +121,8 @@ int gallery(const Args& a) {
     return fail("render", error);
   SketchRenderData data;
   if (!render_sketch_precompute(V0, F, h, data, error)) return fail("render", error);
-  const char* expressions[] = {"neutral", "smile", "surprise", "frown", "brow_up_left", "squint_grin_right"};
+  const char* expressions[] = {"neutral", "smile",        "surprise",
+                               "frown",   "brow_up_left", "squint_grin_right"};
   const int rows = 6, cell = 256, cols = 4;
   Image out(cols * cell, rows * cell, 3, 255);
   Rng rng(2017);
@@ -177,7 +180,8 @@ int shape_model(const Args& a) {
   ShapeModel model;
   if (!shape_model_build(db, h, model, error)) return fail("render", error);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string modes = a.get("--modes", std::string(S2F_SOURCE_DIR) + "/weights/shape_modes.txt");
+  const std::string modes =
+      a.get("--modes", std::string(S2F_SOURCE_DIR) + "/weights/shape_modes.txt");
   const std::string comment =
       "2D shape-code model (geom/shape_code.h): identity (600 x 50) and expression\n"
       "(25 x 16) mode matrices of the projected curve-handle samples of the face\n"
@@ -188,10 +192,11 @@ int shape_model(const Args& a) {
       !write_shape_model(out + "/shape_model.bin", model, error))
     return fail("render", error);
   if (a.has("--json"))
-    std::printf("{\"shape_model\": \"%s/shape_model.bin\", \"modes\": \"%s\", \"coordinates\": %ld, "
-                "\"r_id\": %d, \"r_ex\": %d, \"seconds\": %.1f}\n",
-                out.c_str(), modes.c_str(), model.bilinear.n(), model.bilinear.r_id(),
-                model.bilinear.r_ex(), secs);
+    std::printf(
+        "{\"shape_model\": \"%s/shape_model.bin\", \"modes\": \"%s\", \"coordinates\": %ld, "
+        "\"r_id\": %d, \"r_ex\": %d, \"seconds\": %.1f}\n",
+        out.c_str(), modes.c_str(), model.bilinear.n(), model.bilinear.r_id(),
+        model.bilinear.r_ex(), secs);
   else
     std::printf("wrote %s/shape_model.bin and %s: %ld coordinates, %d x %d modes, %.1f s\n",
                 out.c_str(), modes.c_str(), model.bilinear.n(), model.bilinear.r_id(),
@@ -207,7 +212,8 @@ int cmd_render(int argc, char** argv) {
   if (!parse_args(argc, argv, 1,
                   {"-o", "--seed", "--handles", "--ict", "--make-handles", "--picture", "--gallery",
                    "--model", "--modes", "--out"},
-                  {"--no-wrinkles", "--augment", "--json", "--help", "-h", "--shape-model"}, a, error))
+                  {"--no-wrinkles", "--augment", "--json", "--help", "-h", "--shape-model"}, a,
+                  error))
     return fail("render", error, 2);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kHelp), 0;
   if (a.values.count("--make-handles")) return make_handles(a);
@@ -242,19 +248,22 @@ int cmd_render(int argc, char** argv) {
   o.seed = uint64_t(seed);
   SketchLines lines;
   const auto t0 = std::chrono::steady_clock::now();
-  if (!sketch_lines(data, V, o, lines, error)) return fail("render", a.positional[0] + ": " + error);
+  if (!sketch_lines(data, V, o, lines, error))
+    return fail("render", a.positional[0] + ": " + error);
   Image sketch = sketch_canvas();
   rasterize_sketch_lines(lines, sketch);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const std::string out = a.get("-o");
   if (!write_png(out, sketch, error)) return fail("render", error);
   long ink = 0, wrinkles = 0;
   for (uint8_t p : sketch.pixels) ink += p == kInk;
   for (const auto& l : lines) wrinkles += l.kind == CurveKind::wrinkle;
   if (a.has("--json"))
-    std::printf("{\"sketch\": \"%s\", \"width\": %d, \"height\": %d, \"lines\": %zu, "
-                "\"wrinkle_lines\": %ld, \"ink_pixels\": %ld, \"render_ms\": %.3f}\n",
-                out.c_str(), sketch.width, sketch.height, lines.size(), wrinkles, ink, ms);
+    std::printf(
+        "{\"sketch\": \"%s\", \"width\": %d, \"height\": %d, \"lines\": %zu, "
+        "\"wrinkle_lines\": %ld, \"ink_pixels\": %ld, \"render_ms\": %.3f}\n",
+        out.c_str(), sketch.width, sketch.height, lines.size(), wrinkles, ink, ms);
   else
     std::printf("wrote %s: %zu lines (%ld wrinkle), %ld ink pixels, %.2f ms\n", out.c_str(),
                 lines.size(), wrinkles, ink, ms);

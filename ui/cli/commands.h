@@ -16,5 +16,6 @@ int cmd_db(int argc, char** argv);
 int cmd_demo(int argc, char** argv);
 int cmd_render(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
+int cmd_gesture(int argc, char** argv);
 
 }  // namespace s2f::cli

@@ -14,6 +14,7 @@ const Command kCommands[] = {
     {"render", "draw the 256x256 sketch of a mesh (--augment, --no-wrinkles)", s2f::cli::cmd_render},
     {"demo", "headless demo: sample a face, write a mesh and a picture", s2f::cli::cmd_demo},
     {"bench", "speed figures (nn kernels and networks); --json", s2f::cli::cmd_bench},
+    {"gesture", "classify a pen gesture; train / eval the gesture CNN", s2f::cli::cmd_gesture},
 };
 
 void print_usage() {
