@@ -16,6 +16,7 @@ set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
 option(S2F_SANITIZE "Build with AddressSanitizer and UBSan (tests)" OFF)
 option(S2F_BUILD_TESTS "Build the tests" ON)
 option(S2F_BUILD_BENCH "Build the benchmarks" ON)
+option(S2F_BENCH_PEERS "Build the peer benchmarks (libtorch, OpenCV, CHOLMOD, CGAL) if installed" OFF)
 option(S2F_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 # Developers sharing a working tree: leave half-written files out of a build.
 set(S2F_EXCLUDE_SOURCES "" CACHE STRING "Regex of source files to leave out (development)")

@@ -1,8 +1,10 @@
 # bench/nn_peers: our engine beside libtorch and OpenCV dnn (bench/setup.sh
 # installs them). Built only when at least one peer is found; never linked
 # into sketch2face or any s2f_* library.
-find_package(Torch QUIET)
-find_package(OpenCV QUIET COMPONENTS core dnn)
+if(S2F_BENCH_PEERS)
+  find_package(Torch QUIET)
+  find_package(OpenCV QUIET COMPONENTS core dnn)
+endif()
 if(TORCH_FOUND OR OpenCV_FOUND)
   add_executable(nn_peers ${CMAKE_CURRENT_LIST_DIR}/nn_peers.cpp)
   target_link_libraries(nn_peers PRIVATE s2f_nn)
@@ -18,5 +20,5 @@ if(TORCH_FOUND OR OpenCV_FOUND)
   set_target_properties(nn_peers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   message(STATUS "nn_peers: libtorch ${TORCH_FOUND}, OpenCV dnn ${OpenCV_FOUND}")
 else()
-  message(STATUS "nn_peers: no peer found (run bench/setup.sh)")
+  message(STATUS "nn_peers: not built (bench/run_nn.sh installs the peers and sets S2F_BENCH_PEERS=ON)")
 endif()

@@ -9,6 +9,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}
 runs=${2:-200}
 "$here/setup.sh"
+cmake -S "$here/.." -B "$build" -DS2F_BENCH_PEERS=ON >/dev/null
 cmake --build "$build" --target sketch2face nn_peers -j2
 echo "== sketch2face bench --only nn --runs $runs"
 "$build/sketch2face" bench --only nn --runs "$runs"

@@ -32,6 +32,7 @@ struct item {
   int label;                    // class, or -1
   const GestureStyle* style;    // null for a non-gesture
   NonGesture kind;
+  bool wander = false;          // a wandering scribble (gesture_wander_scribble)
 };
 
 // Renders items with one RNG per item (seeded by set and index), in parallel;
@@ -42,8 +43,9 @@ bool render(const std::vector<item>& items, uint64_t seed, int threads, GestureS
   auto work = [&](int t) {
     for (size_t i = size_t(t); i < items.size(); i += size_t(threads)) {
       Rng rng(seed * 0x9E3779B97F4A7C15ull + i * 0xD1B54A32D192ED03ull + 1);
-      const Eigen::MatrixX2d s = items[i].style ? gesture_stroke(Gesture(items[i].label), *items[i].style, rng)
-                                                : non_gesture_stroke(items[i].kind, rng);
+      const Eigen::MatrixX2d s = items[i].style  ? gesture_stroke(Gesture(items[i].label), *items[i].style, rng)
+                                 : items[i].wander ? gesture_wander_scribble(rng)
+                                                   : non_gesture_stroke(items[i].kind, rng);
       if (!gesture_image(s, images[i], errors[i])) continue;
     }
   };
@@ -76,6 +78,17 @@ std::vector<item> non_gestures(int n) {
   return v;
 }
 
+std::vector<item> wanders(int n) {
+  std::vector<item> v;
+  for (int i = 0; i < n; ++i) v.push_back({-1, nullptr, NonGesture::scribble, true});
+  return v;
+}
+
+std::vector<item> concat(std::vector<item> a, const std::vector<item>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 }  // namespace
 
 bool gesture_data_make(const GestureDataOptions& o, GestureData& d, std::string& error) {
@@ -102,11 +115,30 @@ bool gesture_data_make(const GestureDataOptions& o, GestureData& d, std::string&
   }
   std::vector<GestureStyle> unseen = {gesture_unseen_style()};
   std::vector<item> cal = gestures(gesture_training_styles(), std::max(1, o.calibration_per_class / 5));
-  for (const item& it : non_gestures(o.calibration_non_gesture)) cal.push_back(it);
+  cal = concat(concat(cal, non_gestures(o.calibration_non_gesture)), wanders(o.calibration_non_gesture / 2));
   return render(gestures(unseen, o.unseen_per_class), o.seed * 16 + 1, threads, d.unseen, error) &&
          render(cal, o.seed * 16 + 2, threads, d.calibration, error) &&
-         render(non_gestures(o.outliers), o.seed * 16 + 3, threads, d.outliers, error) &&
-         render(non_gestures(o.non_gesture_test), o.seed * 16 + 4, threads, d.non_gesture_test, error);
+         render(concat(non_gestures(o.outliers), wanders(o.outliers)), o.seed * 16 + 3, threads, d.outliers, error) &&
+         render(non_gestures(o.non_gesture_test), o.seed * 16 + 4, threads, d.non_gesture_test, error) &&
+         render(wanders(o.wander_test), o.seed * 16 + 5, threads, d.wander_test, error);
+}
+
+Eigen::MatrixX2d gesture_wander_scribble(Rng& r) {
+  // A heading that random-walks (smooth curls to jagged zigzags), kept inside
+  // a patch by turning back at its edge.
+  const int n = 40 + r.uniform_int(160);
+  const double step = r.uniform(3, 12), turn = r.uniform(0.2, 2.5), reach = r.uniform(30, 110);
+  const Eigen::Vector2d c(128 + r.uniform(-20, 20), 128 + r.uniform(-20, 20));
+  Eigen::Vector2d q = c + reach * 0.5 * Eigen::Vector2d(r.uniform(-1, 1), r.uniform(-1, 1));
+  double a = r.uniform(0, 6.283185307179586);
+  Eigen::MatrixX2d p(n, 2);
+  for (int i = 0; i < n; ++i) {
+    p.row(i) = q.transpose();
+    a += turn * r.normal();
+    q += step * Eigen::Vector2d(std::cos(a), std::sin(a));
+    if ((q - c).norm() > reach) a += 3.141592653589793 * r.uniform(0.6, 1.4);
+  }
+  return p;
 }
 
 bool gesture_classifier_load(const std::string& path, GestureClassifier& c, std::string& error) {

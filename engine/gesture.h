@@ -36,18 +36,25 @@ struct GestureSet {
 //  unseen: the style never used in training, `unseen_per_class` per class;
 //  calibration: fresh training-style gestures and non-gestures for choosing
 //    the confidence threshold (never trained on);
-//  outliers: non-gesture strokes trained towards a uniform output;
-//  non_gesture_test: scribbles, dots and huge loops for the false-trigger rate.
+//  outliers: non-gesture strokes (geom's scribbles, dots, huge loops, and as
+//    many wandering scribbles) trained towards a uniform output;
+//  non_gesture_test: geom's scribbles, dots and huge loops, and wander_test:
+//    wandering scribbles, for the false-trigger rates.
 struct GestureDataOptions {
   uint64_t seed = 1;
   int per_class_style = 200, held_out = 1000, unseen_per_class = 100;
   int calibration_per_class = 50, calibration_non_gesture = 300;
-  int outliers = 1000, non_gesture_test = 600;
+  int outliers = 600, non_gesture_test = 600, wander_test = 300;
   int threads = 2;
 };
 struct GestureData {
-  GestureSet train, held_out, unseen, calibration, outliers, non_gesture_test;
+  GestureSet train, held_out, unseen, calibration, outliers, non_gesture_test, wander_test;
 };
+// Data version: bump when the sets change (checkpoints of other data are refused).
+constexpr int kGestureDataVersion = 2;
+// A wandering one-stroke scribble (random-walk heading, 40..200 samples):
+// the non-gestures geom's generator does not draw.
+Eigen::MatrixX2d gesture_wander_scribble(Rng& rng);
 bool gesture_data_make(const GestureDataOptions& opt, GestureData& out, std::string& error);
 
 // Appends one image (0 = ink grey image, 256 x 256) to a set.

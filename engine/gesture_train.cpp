@@ -124,7 +124,7 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   nn::net_config cfg = nn::net_config_gesture_cnn();
   cfg.train_command = o.command;
   cfg.seed = int64_t(o.seed);
-  cfg.data_version = "gesture_strokes v1, data seed " + std::to_string(o.data_seed);
+  cfg.data_version = "gesture_strokes v" + std::to_string(kGestureDataVersion) + ", data seed " + std::to_string(o.data_seed);
   tr::train_net t;
   if (!tr::train_net_init(cfg, {}, o.seed, t, error)) return false;
   tr::train_state st;
@@ -132,7 +132,8 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   if (file_exists(ckpt)) {
     if (!tr::checkpoint_load(ckpt, t, st, error)) return false;
     if (st.counters["seed"] != int64_t(o.seed) || st.counters["data_seed"] != int64_t(o.data_seed) ||
-        st.counters["epochs"] != o.epochs || st.counters["batch"] != o.batch) {
+        st.counters["epochs"] != o.epochs || st.counters["batch"] != o.batch ||
+        st.counters["data_version"] != kGestureDataVersion) {
       error = "gesture_train: " + ckpt + " is from a run with other settings (seed/data seed/epochs/batch); "
               "remove it to start afresh";
       return false;
@@ -141,6 +142,7 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   }
   st.counters["seed"] = int64_t(o.seed), st.counters["data_seed"] = int64_t(o.data_seed);
   st.counters["epochs"] = o.epochs, st.counters["batch"] = o.batch;
+  st.counters["data_version"] = kGestureDataVersion;
 
   nn::thread_pool pool(o.threads);
   const int n_train = d.train.count() + d.outliers.count();
@@ -275,6 +277,14 @@ bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, 
   }
   ev.non_gesture = d.non_gesture_test.count();
   ev.false_trigger = ev.non_gesture ? double(trig) / ev.non_gesture : 0;
+  int wtrig = 0;
+  for (int i = 0; i < d.wander_test.count(); ++i) {
+    GestureResult r;
+    classify(d.wander_test, i, r);
+    wtrig += r.cls >= 0;
+  }
+  ev.wander = d.wander_test.count();
+  ev.false_trigger_wander = ev.wander ? double(wtrig) / ev.wander : 0;
   std::sort(ms.begin(), ms.end());
   double sum = 0;
   for (double m : ms) sum += m;

@@ -19,7 +19,7 @@ struct GestureTrainOptions {
   std::string checkpoint;  // default: out + ".ckpt"; resumed when present
   uint64_t seed = 1;       // weights and shuffle
   uint64_t data_seed = 1;  // the data sets
-  int epochs = 10;
+  int epochs = 6;
   int batch = 50;
   float lr = 0.01f;        // base rate; x0.1 at 60% and again at 85% of the epochs
   int threads = 2;
@@ -35,8 +35,10 @@ struct GestureEval {
   int confusion[kGestureClasses][kGestureClasses] = {};  // [true][predicted], held-out set
   int confusion_unseen[kGestureClasses][kGestureClasses] = {};
   double threshold = 0;
-  double false_trigger = 0;    // non-gesture test strokes classified as a gesture
+  double false_trigger = 0;    // geom's non-gesture test strokes classified as a gesture
   int non_gesture = 0;
+  double false_trigger_wander = 0;  // the same for wandering scribbles
+  int wander = 0;
   double held_out_rejected = 0, unseen_rejected = 0;  // gestures refused by the threshold
   double ms_mean = 0, ms_median = 0, ms_max = 0;  // one classification (net_forward), product path
 };

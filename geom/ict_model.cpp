@@ -32,19 +32,25 @@ bool is_ict_dir(const std::string& d) {
   return exists(d + "/ict_shapes.bin") || exists(d + "/identity000.obj");
 }
 
-// The integer array stored under `key` in vertex_indices.json.
+// The text between the brackets of the array stored under `key` in
+// vertex_indices.json, as [begin, end) offsets; false when there is none.
+bool json_array_span(const std::string& json, const std::string& key, size_t& begin, size_t& end) {
+  const size_t k = json.find("\"" + key + "\"");
+  if (k == std::string::npos) return false;
+  begin = json.find('[', k);
+  end = begin == std::string::npos ? std::string::npos : json.find(']', begin);
+  return end != std::string::npos;
+}
+
 bool json_int_array(const std::string& json, const std::string& key, std::vector<int>& out) {
-  size_t p = json.find("\"" + key + "\"");
-  if (p == std::string::npos) return false;
-  p = json.find('[', p);
-  const size_t e = json.find(']', p);
-  if (p == std::string::npos || e == std::string::npos) return false;
+  size_t b, e;
+  if (!json_array_span(json, key, b, e)) return false;
   out.clear();
-  const char* s = json.c_str() + p + 1;
+  const char* s = json.c_str() + b + 1;
   const char* end = json.c_str() + e;
   while (s < end) {
     char* next = nullptr;
-    long v = std::strtol(s, &next, 10);
+    const long v = std::strtol(s, &next, 10);
     if (next == s) {
       ++s;
       continue;
@@ -55,16 +61,12 @@ bool json_int_array(const std::string& json, const std::string& key, std::vector
   return true;
 }
 
-// The string array stored under `key` in vertex_indices.json.
 bool json_string_array(const std::string& json, const std::string& key,
                        std::vector<std::string>& out) {
-  size_t p = json.find("\"" + key + "\"");
-  if (p == std::string::npos) return false;
-  p = json.find('[', p);
-  const size_t e = json.find(']', p);
-  if (p == std::string::npos || e == std::string::npos) return false;
+  size_t b, e;
+  if (!json_array_span(json, key, b, e)) return false;
   out.clear();
-  for (size_t q = json.find('"', p); q != std::string::npos && q < e; q = json.find('"', q)) {
+  for (size_t q = json.find('"', b); q != std::string::npos && q < e; q = json.find('"', q)) {
     const size_t r = json.find('"', q + 1);
     out.push_back(json.substr(q + 1, r - q - 1));
     q = r + 1;

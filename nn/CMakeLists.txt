@@ -28,5 +28,12 @@ if(TARGET fuzz_weights AND S2F_BUILD_TESTS)
   enable_testing()
   add_test(NAME nn/fuzz_weights COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20
            $<TARGET_FILE:fuzz_weights>)
+elseif(S2F_BUILD_TESTS AND NOT S2F_SANITIZE)
+  # A gcc build still fuzzes in its test suite: run_fuzz.sh builds the target
+  # with clang in a side folder (skipped with a message when clang is absent).
+  enable_testing()
+  add_test(NAME nn/fuzz_weights COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20)
+  set_tests_properties(nn/fuzz_weights PROPERTIES TIMEOUT 900
+                       ENVIRONMENT "S2F_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
 endif()
 add_subdirectory(train)

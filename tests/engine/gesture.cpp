@@ -22,6 +22,7 @@ GestureDataOptions tiny_options() {
   GestureDataOptions o;
   o.per_class_style = 2, o.held_out = 20, o.unseen_per_class = 1;
   o.calibration_per_class = 5, o.calibration_non_gesture = 6, o.outliers = 3, o.non_gesture_test = 6;
+  o.wander_test = 4;
   return o;
 }
 
@@ -52,7 +53,8 @@ TEST_CASE("gesture data: sizes, labels, split and determinism", "[gesture]") {
   CHECK(a.train.count() + a.held_out.count() == 5 * 10 * 2);
   CHECK(a.held_out.count() == 20);
   CHECK(a.unseen.count() == 10);
-  CHECK(a.outliers.count() == 3);
+  CHECK(a.outliers.count() == 6);  // geom's kinds + as many wandering scribbles
+  CHECK(a.wander_test.count() == 4);
   CHECK(a.non_gesture_test.count() == 6);
   for (int l : a.outliers.labels) CHECK(l == -1);
   std::vector<int> per(10, 0);
@@ -64,6 +66,7 @@ TEST_CASE("gesture data: sizes, labels, split and determinism", "[gesture]") {
   CHECK(a.train.bits == b.train.bits);
   CHECK(a.train.labels == b.train.labels);
   CHECK(a.unseen.bits == b.unseen.bits);
+  CHECK(a.wander_test.bits == b.wander_test.bits);
   // Images are binary line drawings: some ink, mostly paper.
   std::vector<float> x(size_t(kGestureImage) * kGestureImage);
   a.train.image(0, x.data());

@@ -112,10 +112,10 @@ int run_eval(int argc, char** argv) {
   if (a.has("--json")) {
     std::printf("{\"weights\": \"%s\", \"held_out_accuracy\": %.4f, \"held_out\": %d, \"unseen_style_accuracy\": %.4f, "
                 "\"unseen\": %d, \"threshold\": %.4f, \"false_trigger_rate\": %.4f, \"non_gesture\": %d, "
-                "\"held_out_rejected\": %.4f, \"unseen_rejected\": %.4f, \"ms_mean\": %.3f, \"ms_median\": %.3f, "
+                "\"false_trigger_rate_wander\": %.4f, \"wander\": %d, \"held_out_rejected\": %.4f, \"unseen_rejected\": %.4f, \"ms_mean\": %.3f, \"ms_median\": %.3f, "
                 "\"ms_max\": %.3f, \"classes\": [",
                 w.c_str(), ev.held_out_accuracy, ev.held_out, ev.unseen_accuracy, ev.unseen, ev.threshold,
-                ev.false_trigger, ev.non_gesture, ev.held_out_rejected, ev.unseen_rejected, ev.ms_mean, ev.ms_median,
+                ev.false_trigger, ev.non_gesture, ev.false_trigger_wander, ev.wander, ev.held_out_rejected, ev.unseen_rejected, ev.ms_mean, ev.ms_median,
                 ev.ms_max);
     for (int i = 0; i < kGestureClasses; ++i) std::printf("%s\"%s\"", i ? ", " : "", gesture_name(Gesture(i)));
     std::printf("], \"confusion_held_out\": ");
@@ -129,6 +129,7 @@ int run_eval(int argc, char** argv) {
   std::printf("unseen-style accuracy %.2f%% (%d images)\n", 100 * ev.unseen_accuracy, ev.unseen);
   std::printf("threshold %.3f: false triggers %.2f%% of %d non-gesture strokes; refuses %.2f%% held-out, %.2f%% unseen\n",
               ev.threshold, 100 * ev.false_trigger, ev.non_gesture, 100 * ev.held_out_rejected, 100 * ev.unseen_rejected);
+  std::printf("wandering scribbles: false triggers %.2f%% of %d\n", 100 * ev.false_trigger_wander, ev.wander);
   std::printf("classification %.3f ms mean, %.3f median, %.3f max\n", ev.ms_mean, ev.ms_median, ev.ms_max);
   std::printf("confusion (held out; rows true, columns predicted):\n");
   for (int i = 0; i < kGestureClasses; ++i) {
