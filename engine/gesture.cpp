@@ -7,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "geom/file_util.h"
 #include "nn/weights.h"
 
 namespace s2f::engine {
@@ -254,14 +255,8 @@ struct json_reader {
 }  // namespace
 
 bool gesture_read_stroke_json(const std::string& path, Eigen::MatrixX2d& stroke, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open";
-    return false;
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string s = ss.str();
+  std::string s;
+  if (!read_whole_file(path, s, error)) return false;
   json_reader r{s};
   std::vector<Eigen::Vector2d> pts;
   std::string err;
