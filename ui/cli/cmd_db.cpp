@@ -1,4 +1,6 @@
 // sketch2face db build | db sample
+#include <unistd.h>
+
 #include <cstdio>
 #include <string>
 
@@ -59,20 +61,21 @@ int db_build(int argc, char** argv) {
   engine::BuildReport r;
   std::string last_stage;
   int last_pct = -1;
+  // On a terminal one line per stage, redrawn in place; in logs a line per 10%.
+  const bool tty = isatty(fileno(stderr));
   auto progress = [&](const char* stage, double f) {
-    const int pct = int(f * 100);
-    if (stage != last_stage || pct != last_pct) {
-      std::fprintf(stderr, "\r%-24s %3d%%", stage, pct);
-      if (stage != last_stage && !last_stage.empty()) std::fprintf(stderr, "\n");
-      last_stage = stage;
-      last_pct = pct;
-    }
+    const int pct = tty ? int(f * 100) : int(f * 10) * 10;
+    if (stage == last_stage && pct == last_pct) return;
+    if (tty && stage != last_stage && !last_stage.empty()) std::fprintf(stderr, "\n");
+    std::fprintf(stderr, tty ? "\r%-24s %3d%%" : "%-24s %3d%%\n", stage, pct);
+    last_stage = stage;
+    last_pct = pct;
   };
   if (!engine::face_model_build(o, r, error, progress)) {
-    std::fprintf(stderr, "\n");
+    if (tty) std::fprintf(stderr, "\n");
     return fail("db build", error);
   }
-  std::fprintf(stderr, "\n");
+  if (tty) std::fprintf(stderr, "\n");
   if (json) {
     std::printf(
         "{\"meshes\": %ld, \"interpolated\": %ld, \"identities\": %d, \"expressions\": %d, "
