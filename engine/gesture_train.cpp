@@ -269,22 +269,19 @@ bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, 
   run(d.held_out, ev.confusion, ev.held_out_accuracy, ev.held_out_rejected);
   run(d.unseen, ev.confusion_unseen, ev.unseen_accuracy, ev.unseen_rejected);
   ev.held_out = d.held_out.count(), ev.unseen = d.unseen.count();
-  int trig = 0;
-  for (int i = 0; i < d.non_gesture_test.count(); ++i) {
-    GestureResult r;
-    classify(d.non_gesture_test, i, r);
-    trig += r.cls >= 0;
-  }
-  ev.non_gesture = d.non_gesture_test.count();
-  ev.false_trigger = ev.non_gesture ? double(trig) / ev.non_gesture : 0;
-  int wtrig = 0;
-  for (int i = 0; i < d.wander_test.count(); ++i) {
-    GestureResult r;
-    classify(d.wander_test, i, r);
-    wtrig += r.cls >= 0;
-  }
-  ev.wander = d.wander_test.count();
-  ev.false_trigger_wander = ev.wander ? double(wtrig) / ev.wander : 0;
+  // Share of a non-gesture set that would trigger an edit.
+  auto trigger_rate = [&](const auto& set, int& count) {
+    int trig = 0;
+    for (int i = 0; i < set.count(); ++i) {
+      GestureResult r;
+      classify(set, i, r);
+      trig += r.cls >= 0;
+    }
+    count = set.count();
+    return count ? double(trig) / count : 0.0;
+  };
+  ev.false_trigger = trigger_rate(d.non_gesture_test, ev.non_gesture);
+  ev.false_trigger_wander = trigger_rate(d.wander_test, ev.wander);
   std::sort(ms.begin(), ms.end());
   double sum = 0;
   for (double m : ms) sum += m;

@@ -1,5 +1,7 @@
 #include "test_util.h"
 
+#include "geom/rasterize_sketch.h"
+
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <memory>
@@ -21,6 +23,12 @@ const IctModel& test_ict_model() {
     model = std::move(m);
   }
   return *model;
+}
+
+long test_ink_pixels(const Image& image) {
+  long n = 0;
+  for (uint8_t p : image.pixels) n += p == kInk;
+  return n;
 }
 
 std::string test_temp_dir(const std::string& tag) {

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "geom/ict_model.h"
+#include "geom/image.h"
 
 namespace s2f {
 
@@ -10,6 +11,8 @@ namespace s2f {
 std::string test_ict_dir();
 // The ICT model, loaded once per test process.
 const IctModel& test_ict_model();
+// Pixels of a grey sketch that are ink (geom/rasterize_sketch.h's kInk).
+long test_ink_pixels(const Image& image);
 // A fresh, empty temporary folder whose name starts with `tag`.
 std::string test_temp_dir(const std::string& tag);
 

@@ -12,12 +12,6 @@ using namespace s2f;
 
 namespace {
 
-long ink(const Image& im) {
-  long n = 0;
-  for (uint8_t p : im.pixels) n += p == kInk;
-  return n;
-}
-
 // Net signed turning of a stroke, in full turns (loops add one each).
 double turns(const Eigen::MatrixX2d& P) {
   double total = 0;
@@ -93,9 +87,9 @@ TEST_CASE("gesture images are centred, keep size, refuse bad strokes", "[gesture
   CHECK(moved.pixels == im.pixels);
   // A dot stays small, a huge loop stays huge.
   REQUIRE(gesture_image(non_gesture_stroke(NonGesture::dot, rng), im, error));
-  CHECK(ink(im) < 60);
+  CHECK(test_ink_pixels(im) < 60);
   REQUIRE(gesture_image(non_gesture_stroke(NonGesture::huge_loop, rng), im, error));
-  CHECK(ink(im) > 500);
+  CHECK(test_ink_pixels(im) > 500);
   CHECK_FALSE(gesture_image(Eigen::MatrixX2d(0, 2), im, error));
   CHECK(error.find("empty") != std::string::npos);
   Eigen::MatrixX2d bad = s;

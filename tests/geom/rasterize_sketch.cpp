@@ -3,17 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "test_util.h"
+
 using namespace s2f;
-
-namespace {
-
-long ink(const Image& im) {
-  long n = 0;
-  for (uint8_t p : im.pixels) n += p == kInk;
-  return n;
-}
-
-}  // namespace
 
 TEST_CASE("canvas convention maps model centimetres to pixels", "[sketch]") {
   CHECK(canvas_from_model(0, 2).isApprox(Eigen::Vector2d(128, 128)));
@@ -23,7 +15,7 @@ TEST_CASE("canvas convention maps model centimetres to pixels", "[sketch]") {
   const Image c = sketch_canvas();
   CHECK(c.width == kSketchSize);
   CHECK(c.height == kSketchSize);
-  CHECK(ink(c) == 0);
+  CHECK(test_ink_pixels(c) == 0);
 }
 
 TEST_CASE("strokes are 2 to 3 pixels wide, hard-edged", "[sketch]") {
@@ -45,8 +37,8 @@ TEST_CASE("strokes are 2 to 3 pixels wide, hard-edged", "[sketch]") {
   P << 40, 40, 200, 200;
   rasterize_stroke(P, false, d);
   const double length = std::sqrt(2.0) * 160;
-  CHECK(ink(d) / length > 2.0);
-  CHECK(ink(d) / length < 3.6);
+  CHECK(test_ink_pixels(d) / length > 2.0);
+  CHECK(test_ink_pixels(d) / length < 3.6);
 }
 
 TEST_CASE("stroke rasteriser clips, skips non-finite points and translates exactly", "[sketch]") {
@@ -54,7 +46,7 @@ TEST_CASE("stroke rasteriser clips, skips non-finite points and translates exact
   Eigen::MatrixX2d P(4, 2);
   P << -1e9, 50, 300, 50, NAN, 10, 100, 100;
   rasterize_stroke(P, false, im);  // first segment clipped; segments touching NaN skipped
-  CHECK(ink(im) > 0);
+  CHECK(test_ink_pixels(im) > 0);
   CHECK(*im.at(128, 50) == kInk);
   CHECK(*im.at(100, 100) == kPaper);
   // An integer shift of the polyline shifts the pixels.
