@@ -69,32 +69,6 @@ bool write_db_json(const std::string& path, const BuildOptions& o, const BuildRe
   return write_file_atomically(path, j.str(), error);
 }
 
-// The 2D shape-code model (paper 4.3) over the same database: modes committed
-// like the face model's, core rebuilt from the database.
-bool build_shape_model(const BuildOptions& o, const FaceDatabase& db, const Eigen::MatrixXi& F,
-                       std::string& error) {
-  CurveHandles handles;
-  if (!read_curve_handles(o.handles_path, F, handles, error)) return false;
-  ShapeModel shape;
-  if (o.recompute_modes) {
-    if (!shape_model_build(db, handles, shape, error, kShapeCodeIdentity, kShapeCodeExpression, o.threads))
-      return false;
-    const std::string note =
-        "2D shape-code model (geom/shape_code.h): identity (600 x 50) and expression\n"
-        "(25 x 16) mode matrices of the projected curve-handle samples of the face\n"
-        "database, computed from the ICT Face Model (see weights/LICENSE-ICT-FaceKit)\n"
-        "by `sketch2face db build --recompute-modes`.";
-    if (!write_modes(o.shape_modes_path, shape.bilinear.mode_id, shape.bilinear.mode_ex, note, error))
-      return false;
-  } else {
-    Eigen::MatrixXd mode_id, mode_ex;
-    if (!read_modes(o.shape_modes_path, mode_id, mode_ex, error) ||
-        !shape_model_from_modes(db, handles, mode_id, mode_ex, shape, error, o.threads))
-      return false;
-  }
-  return write_shape_model(o.model_dir + "/shape_model.bin", shape, error);
-}
-
 }  // namespace
 
 std::string default_modes_path() { return std::string(S2F_SOURCE_DIR) + "/weights/face_modes.txt"; }
@@ -284,6 +258,37 @@ bool face_model_build(const BuildOptions& o, BuildReport& r, std::string& error,
   if (!write_interpolated(o.model_dir + "/interpolated.bin", U, W, error)) return false;
   r.seconds_total = seconds_since(t0);
   return write_db_json(o.model_dir + "/db.json", o, r, ict.source, error);
+}
+
+bool build_shape_model(const BuildOptions& o, const FaceDatabase& db, const Eigen::MatrixXi& F,
+                       std::string& error, ShapeModel* out) {
+  CurveHandles handles;
+  if (!read_curve_handles(o.handles_path, F, handles, error)) return false;
+  ShapeModel shape;
+  if (o.recompute_modes) {
+    if (!shape_model_build(db, handles, shape, error, kShapeCodeIdentity, kShapeCodeExpression, o.threads))
+      return false;
+    const std::string note =
+        "2D shape-code model (geom/shape_code.h): identity (600 x 50) and expression\n"
+        "(25 x 16) mode matrices of the projected curve-handle samples of the face\n"
+        "database, computed from the ICT Face Model (see weights/LICENSE-ICT-FaceKit)\n"
+        "by `sketch2face db build --recompute-modes`.";
+    if (!write_modes(o.shape_modes_path, shape.bilinear.mode_id, shape.bilinear.mode_ex, note, error))
+      return false;
+  } else {
+    Eigen::MatrixXd mode_id, mode_ex;
+    if (!read_modes(o.shape_modes_path, mode_id, mode_ex, error) ||
+        !shape_model_from_modes(db, handles, mode_id, mode_ex, shape, error, o.threads))
+      return false;
+  }
+  if (!write_shape_model(o.model_dir + "/shape_model.bin", shape, error)) return false;
+  if (out) *out = std::move(shape);
+  return true;
+}
+
+Eigen::MatrixXd vertices_from_coords(const float* xyz, long n_vertices) {
+  return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(xyz, n_vertices, 3)
+      .cast<double>();
 }
 
 bool face_model_load(const std::string& dir, FaceModel& model, std::string& error) {

@@ -13,6 +13,7 @@
 
 #include "geom/bilinear_model.h"
 #include "geom/face_database.h"
+#include "geom/shape_code.h"
 
 namespace s2f::engine {
 
@@ -70,6 +71,18 @@ void bilinear_model_error(const BilinearModel& model, const FaceDatabase& db, do
                           double& p95_mm, double& max_mm);
 
 bool face_model_load(const std::string& model_dir, FaceModel& model, std::string& error);
+
+// The 2D shape-code model over `db` (paper 4.3), its modes committed like the
+// face model's: options.recompute_modes runs the N-mode SVD and rewrites
+// options.shape_modes_path, else the modes are read from it and only the core
+// is rebuilt. Writes options.model_dir/shape_model.bin; `shape`, when given,
+// receives the model. F: #F by 3 template triangles.
+bool build_shape_model(const BuildOptions& options, const FaceDatabase& db, const Eigen::MatrixXi& F,
+                       std::string& error, ShapeModel* shape = nullptr);
+
+// #V by 3 positions of xyz-interleaved coordinates (a bilinear_eval result or a
+// database mesh).
+Eigen::MatrixXd vertices_from_coords(const float* xyz, long n_vertices);
 
 // The interpolated faces' codes: U (#faces by r_id) and W (#faces by r_ex), each
 // blended between two database meshes' mode rows (face_database_interpolations).

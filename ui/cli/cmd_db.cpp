@@ -122,7 +122,7 @@ int db_sample_interpolated(const Args& a) {
   if (k < 0 || k >= U.rows())
     return fail("db sample", "--interpolated must be 0.." + std::to_string(U.rows() - 1), 2);
   const Eigen::VectorXf x = bilinear_eval(model.bilinear, U.row(k).transpose(), W.row(k).transpose());
-  const Eigen::MatrixXd V = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(x.data(), x.size() / 3, 3).cast<double>();
+  const Eigen::MatrixXd V = engine::vertices_from_coords(x.data(), x.size() / 3);
   if (!write_mesh(a.get("-o"), V, model.F, error)) return fail("db sample", error);
   if (a.has("--json"))
     std::printf("{\"output\": \"%s\", \"interpolated\": %ld, \"vertices\": %ld}\n", a.get("-o").c_str(), k, long(V.rows()));
@@ -206,7 +206,7 @@ int db_gallery(int argc, char** argv) {
       Eigen::MatrixXd V;
       if (a.has("--preview")) {
         const float* m = preview.mesh(preview.row(int(identity), l - 1), columns[c]);
-        V = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(m, kTemplateVertices, 3).cast<double>();
+        V = engine::vertices_from_coords(m, kTemplateVertices);
       } else if (!engine::read_pack_mesh(dir, int(identity), columns[c], l, V, error)) {
         return fail("db gallery", error);
       }

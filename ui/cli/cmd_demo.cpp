@@ -46,9 +46,7 @@ int cmd_demo(int argc, char** argv) {
   const Eigen::VectorXf u = b.mode_id.row(row).transpose().cast<float>();
   const Eigen::VectorXf v = b.mode_ex.row(expr).transpose().cast<float>();
   const Eigen::VectorXf x = bilinear_eval(b, u, v);
-  Eigen::MatrixXd V(x.size() / 3, 3);
-  for (long i = 0; i < V.rows(); ++i)
-    for (int k = 0; k < 3; ++k) V(i, k) = x(3 * i + k);
+  const Eigen::MatrixXd V = engine::vertices_from_coords(x.data(), x.size() / 3);
   const std::string mesh_path = out + "/demo_face.obj", png_path = out + "/demo_face.png";
   if (!write_obj(mesh_path, V, model.F, error)) return fail("demo", error);
   Image pic(512, 256, 3, 255);

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/face_model.h"
 #include "engine/model_folder.h"
 #include "geom/curve_handles.h"
 #include "geom/expressions.h"
@@ -43,10 +44,6 @@ const char kHelp[] =
     "  folder) and its mode matrices into\n"
     "  --modes (default weights/shape_modes.txt).\n"
     "  Handles default to weights/curve_handles.txt of the checkout.\n";
-
-std::string default_handles_path() {
-  return std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt";
-}
 
 bool load_template(const std::string& ict_dir, IctModel& ict, Eigen::MatrixXd& V0,
                    Eigen::MatrixXi& F, std::string& error) {
@@ -117,7 +114,7 @@ int gallery(const Args& a) {
   Eigen::MatrixXi F;
   if (!load_template(a.get("--ict"), ict, V0, F, error)) return fail("render", error);
   CurveHandles h;
-  if (!read_curve_handles(a.get("--handles", default_handles_path()), F, h, error))
+  if (!read_curve_handles(a.get("--handles", engine::default_handles_path()), F, h, error))
     return fail("render", error);
   SketchRenderData data;
   if (!render_sketch_precompute(V0, F, h, data, error)) return fail("render", error);
@@ -170,27 +167,20 @@ int shape_model(const Args& a) {
   Eigen::MatrixXd V0;
   Eigen::MatrixXi F;
   if (!load_template(a.get("--ict"), ict, V0, F, error)) return fail("render", error);
-  CurveHandles h;
-  if (!read_curve_handles(a.get("--handles", default_handles_path()), F, h, error))
-    return fail("render", error);
   const std::string dir = engine::model_folder(a.get("--model"));
   const auto t0 = std::chrono::steady_clock::now();
   FaceDatabase db;
   if (!read_mesh_pack(dir + "/meshes.pack", db, error)) return fail("render", error);
+  engine::BuildOptions o;
+  o.handles_path = a.get("--handles", engine::default_handles_path());
+  o.shape_modes_path = a.get("--modes", engine::default_shape_modes_path());
+  o.model_dir = a.get("--out", dir);
+  o.recompute_modes = true;
   ShapeModel model;
-  if (!shape_model_build(db, h, model, error)) return fail("render", error);
+  if (!engine::build_shape_model(o, db, F, error, &model)) return fail("render", error);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string modes =
-      a.get("--modes", std::string(S2F_SOURCE_DIR) + "/weights/shape_modes.txt");
-  const std::string comment =
-      "2D shape-code model (geom/shape_code.h): identity (600 x 50) and expression\n"
-      "(25 x 16) mode matrices of the projected curve-handle samples of the face\n"
-      "database built from the ICT Face Model Light (MIT license, see LICENSE beside\n"
-      "this file). Written by `sketch2face render --shape-model`.";
-  const std::string out = a.get("--out", dir);
-  if (!write_modes(modes, model.bilinear.mode_id, model.bilinear.mode_ex, comment, error) ||
-      !write_shape_model(out + "/shape_model.bin", model, error))
-    return fail("render", error);
+  const std::string& out = o.model_dir;
+  const std::string& modes = o.shape_modes_path;
   if (a.has("--json"))
     std::printf(
         "{\"shape_model\": \"%s/shape_model.bin\", \"modes\": \"%s\", \"coordinates\": %ld, "
@@ -238,7 +228,7 @@ int cmd_render(int argc, char** argv) {
     return fail("render", a.positional[0] + ": " + std::to_string(V.rows()) +
                               " vertices, a template mesh has " + std::to_string(V0.rows()));
   CurveHandles h;
-  if (!read_curve_handles(a.get("--handles", default_handles_path()), F, h, error))
+  if (!read_curve_handles(a.get("--handles", engine::default_handles_path()), F, h, error))
     return fail("render", error);
   SketchRenderData data;
   if (!render_sketch_precompute(V0, F, h, data, error)) return fail("render", error);
