@@ -4,8 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <sys/stat.h>
 
+#include "engine/run_util.h"
 #include "nn/train/checkpoint.h"
 #include "nn/train/loss.h"
 #include "nn/train/sgd.h"
@@ -17,18 +17,6 @@ namespace {
 
 using clock_t_ = std::chrono::steady_clock;
 
-bool file_exists(const std::string& p) {
-  struct stat st;
-  return ::stat(p.c_str(), &st) == 0;
-}
-
-std::string hms(double s) {
-  if (!(s >= 0) || s > 1e7) return "?";
-  char b[32];
-  const long t = long(s + 0.5);
-  std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-  return b;
-}
 
 float lr_at(const GestureTrainOptions& o, int64_t step, int64_t total) {
   const double f = double(step) / double(std::max<int64_t>(1, total));
@@ -195,8 +183,8 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
     char line[256];
     std::snprintf(line, sizeof line, "epoch %lld/%d step %lld/%lld loss %.4f lr %.4g | %.1f img/s | %s elapsed, %s left",
                   (long long)(epoch + 1), o.epochs, (long long)st.step, (long long)total, loss_avg,
-                  lr_at(o, st.step - 1, total), rate, hms(el).c_str(),
-                  hms(double(total - st.step) * o.batch / std::max(1e-9, rate)).c_str());
+                  lr_at(o, st.step - 1, total), rate, format_hms(el).c_str(),
+                  format_hms(double(total - st.step) * o.batch / std::max(1e-9, rate)).c_str());
     say(line, false);
     if (st.step % steps_per_epoch == 0) {
       const double acc = trainer_accuracy(t, d.held_out, &pool);

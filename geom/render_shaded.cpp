@@ -11,7 +11,8 @@
 namespace s2f {
 
 Image render_shaded(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int width, int height,
-                    const ShadedView& view) {
+                    const ShadedView& view, const Eigen::MatrixXd* vertex_colors) {
+  const bool colored = vertex_colors && vertex_colors->rows() == V.rows() && vertex_colors->cols() == 3;
   Image img(width, height, 3, 255);
   const double a = view.yaw_degrees * M_PI / 180.0;
   Eigen::Matrix3d R;
@@ -47,7 +48,10 @@ Image render_shaded(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int widt
         const Eigen::Vector3d n = (w0 * N.row(i0) + w1 * N.row(i1) + w2 * N.row(i2)).normalized();
         const double light = 0.15 + 0.85 * std::abs(n.z());
         uint8_t* px = img.at(x, y);
-        for (int c = 0; c < 3; ++c) px[c] = uint8_t(std::clamp(255.0 * view.color(c) * light, 0.0, 255.0));
+        const Eigen::Vector3d base =
+            colored ? Eigen::Vector3d(w0 * vertex_colors->row(i0) + w1 * vertex_colors->row(i1) + w2 * vertex_colors->row(i2))
+                    : view.color;
+        for (int c = 0; c < 3; ++c) px[c] = uint8_t(std::clamp(255.0 * base(c) * light, 0.0, 255.0));
       }
   }
   return img;

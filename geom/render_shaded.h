@@ -14,8 +14,10 @@ struct ShadedView {
   Eigen::Vector3d color{0.82, 0.78, 0.74};
 };
 
-// Renders triangles F (#F by 3) over V (#V by 3) into a width x height RGB image.
+// Renders triangles F (#F by 3) over V (#V by 3) into a width x height RGB
+// image; `vertex_colors` (#V by 3, 0..1), when given, replaces view.color and
+// is interpolated over each triangle (error maps).
 Image render_shaded(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int width, int height,
-                    const ShadedView& view = {});
+                    const ShadedView& view = {}, const Eigen::MatrixXd* vertex_colors = nullptr);
 
 }  // namespace s2f

@@ -25,3 +25,12 @@ endfunction()
 s2f_add_test_dir(geom s2f_geom)
 s2f_add_test_dir(nn s2f_nn s2f_nn_train)
 s2f_add_test_dir(engine s2f_engine)
+
+# The CLI's infer on a hand-drawn sketch (docs/freehand), and its refusals.
+add_test(NAME cli/infer_freehand
+  COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/docs/freehand/smile.png -o ${CMAKE_BINARY_DIR}/test_infer_smile.obj --json)
+add_test(NAME cli/infer_refuses_wrong_size
+  COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/docs/curve_handles.png -o ${CMAKE_BINARY_DIR}/test_infer_bad.obj)
+set_tests_properties(cli/infer_refuses_wrong_size PROPERTIES PASS_REGULAR_EXPRESSION "sketch must be 256 x 256")
+add_test(NAME cli/train_refuses_bad_epochs COMMAND sketch2face train --epochs 1,x,3 --out ${CMAKE_BINARY_DIR}/x.s2fw)
+set_tests_properties(cli/train_refuses_bad_epochs PROPERTIES PASS_REGULAR_EXPRESSION "--epochs")

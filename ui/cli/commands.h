@@ -17,5 +17,8 @@ int cmd_demo(int argc, char** argv);
 int cmd_render(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
 int cmd_gesture(int argc, char** argv);
+int cmd_train(int argc, char** argv);
+int cmd_eval(int argc, char** argv);
+int cmd_infer(int argc, char** argv);
 
 }  // namespace s2f::cli

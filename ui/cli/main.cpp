@@ -15,6 +15,9 @@ const Command kCommands[] = {
     {"demo", "headless demo: sample a face, write a mesh and a picture", s2f::cli::cmd_demo},
     {"bench", "speed figures (nn kernels and networks); --json", s2f::cli::cmd_bench},
     {"gesture", "classify a pen gesture; train / eval the gesture CNN", s2f::cli::cmd_gesture},
+    {"train", "train a face regression network (three steps, resumable)", s2f::cli::cmd_train},
+    {"eval", "mean vertex error (mm) of the face networks on the held-out models; --json", s2f::cli::cmd_eval},
+    {"infer", "sketch PNG (or labelled strokes) to a face mesh", s2f::cli::cmd_infer},
 };
 
 void print_usage() {

@@ -1,0 +1,69 @@
+// Training of the face regression networks (paper 4.4) with the project's
+// own trainer (nn/train), in the paper's three steps:
+//   1. the image part as a classifier of the 600 identity rows and 25
+//      expressions (softmax, pack models only: interpolated faces have no class);
+//   2. u-v regression (L2 to the scaled mode rows) with the convolutions frozen;
+//   3. the vertex loss over all layers, sum_i w_i |V_i(u, v) - g_i|^2 with
+//      w_i = handle_weight on curve-handle vertices, 1 elsewhere, through the
+//      precomputed Gram matrix (engine/face_data.h, VertexLoss).
+// ShapeNN has no image and skips step 1 (and freezes nothing in step 2).
+// Outputs are trained in the whitened code space of CodeMap (face_data.h),
+// where step 2's L2 loss is the vertex loss linearised at the mean code; the
+// map is folded into the output layers when the weights are written, so the
+// file's "u" and "v" are the bilinear model's codes.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "engine/face_data.h"
+#include "nn/net_config.h"
+
+namespace s2f::engine {
+
+// The networks of the ablation table (paper 7.3).
+struct FaceVariant {
+  std::string name;   // pixel_shape_cnn, pixel_cnn, pixel_cnn_wrinkle, shape_nn, pixel_cnn_single
+  nn::net_config config;
+  bool wrinkles = true;  // sketches with wrinkle lines (false: PixelCNN-Wrinkle)
+  bool image() const { return config.input_size > 0; }
+  bool shape() const { return config.shape_dim > 0; }
+};
+bool face_variant(const std::string& name, FaceVariant& out, std::string& error);
+const char* const kFaceVariants[] = {"pixel_shape_cnn", "pixel_cnn", "pixel_cnn_wrinkle", "shape_nn",
+                                     "pixel_cnn_single"};
+
+struct FaceTrainOptions {
+  std::string variant = "pixel_shape_cnn";
+  std::string model_dir;
+  std::string out;         // weights file
+  std::string checkpoint;  // base path (default out + ".ckpt"): <base>.step1..3, resumed
+  std::string log;         // training curve CSV (default out + ".log.csv"), appended
+  uint64_t seed = 1;       // weights and shuffling
+  uint64_t data_seed = 1;  // split and augmentation
+  int sketch_variants = 3; // augmented sketches per training model (cached)
+  int epochs[3] = {2, 2, 8};
+  float lr[3] = {0.01f, 0.003f, 0.003f};  // base rates; x0.1 at 70% and 90% of each step
+  int batch = 50;
+  double clip = 5;         // global gradient-norm clip (0: none)
+  int threads = 2;
+  double handle_weight = 5;
+  int checkpoint_every = 100;  // steps
+  int max_steps = -1;          // stop (checkpointed) after this many steps in this run
+  int limit_models = 0;        // train on the first N training models only (tests; 0: all)
+  int val_models = 500;        // test models scored at the end of each epoch (the curve)
+  std::string command;         // recorded in the weights file
+  std::function<void(const std::string& line, bool final)> progress;
+};
+
+struct FaceTrainReport {
+  bool finished = false;
+  int64_t steps = 0;
+  double seconds = 0;       // this run, all steps
+  double seconds_data = 0;  // loading and rendering
+  double val_rms_mm = 0;    // last validation figure (weighted RMS, ICT mm)
+};
+
+bool face_train(const FaceTrainOptions& options, FaceTrainReport& report, std::string& error);
+
+}  // namespace s2f::engine

@@ -1,0 +1,135 @@
+// sketch2face eval: the paper's ablation table (7.3) on the held-out models.
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+
+#include "engine/face_eval.h"
+#include "engine/face_train.h"
+#include "engine/model_folder.h"
+#include "ui/cli/args.h"
+#include "ui/cli/commands.h"
+#include "ui/cli/plot_curves.h"
+
+namespace s2f::cli {
+
+namespace {
+
+const char kHelp[] =
+    "usage: sketch2face eval [--weights A.s2fw,B.s2fw,...] [--model DIR] [--limit N] [--clean]\n"
+    "                        [--no-mmfit] [--error-maps DIR] [--threads T] [--json]\n"
+    "  Mean vertex error (mm) on the held-out 10% of the 25,000 models, meshes scaled\n"
+    "  so the face is 200 mm tall (face height: the vertical extent of the template's\n"
+    "  silhouette handle), over all template vertices and over the face region\n"
+    "  (vertices inside the front-view silhouette, in front of its mean depth).\n"
+    "  One test sketch per model, augmented like the training sketches (--clean: not\n"
+    "  augmented), from a seed training never uses. Weights default to the five\n"
+    "  networks in weights/ (PixelShapeCNN, PixelCNN, PixelCNN-Wrinkle, ShapeNN,\n"
+    "  PixelCNNSingle); MMfitting fits u, v to the x, y of the test meshes' handle\n"
+    "  vertices. --limit scores the first N test models only. --error-maps writes\n"
+    "  a per-vertex error picture per network (colour bar 0 to 8 mm).\n";
+
+bool exists(const std::string& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0;
+}
+
+}  // namespace
+
+int cmd_eval(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 1, {"--weights", "--model", "--limit", "--error-maps", "--threads"},
+                  {"--clean", "--no-mmfit", "--json", "--help"}, a, error))
+    return fail("eval", error, 2);
+  if (a.has("--help")) return std::printf("%s", kHelp), 0;
+  long limit = 0, threads = 2;
+  if (a.values.count("--limit") && (!parse_int("--limit", a.get("--limit"), limit, error) || limit < 1))
+    return fail("eval", error.empty() ? "--limit must be >= 1" : error, 2);
+  if (a.values.count("--threads") && (!parse_int("--threads", a.get("--threads"), threads, error) || threads < 1 || threads > 64))
+    return fail("eval", error.empty() ? "--threads must be 1..64" : error, 2);
+  std::vector<std::string> paths;
+  if (a.values.count("--weights")) {
+    std::stringstream ss(a.get("--weights"));
+    for (std::string p; std::getline(ss, p, ',');)
+      if (!p.empty()) paths.push_back(p);
+  } else {
+    for (const char* n : engine::kFaceVariants) {
+      const std::string p = std::string(S2F_SOURCE_DIR) + "/weights/" + n + ".s2fw";
+      if (exists(p)) paths.push_back(p);
+      else std::fprintf(stderr, "eval: %s not found, skipped\n", p.c_str());
+    }
+  }
+  std::vector<engine::FaceRegressor> nets(paths.size());
+  for (size_t i = 0; i < paths.size(); ++i)
+    if (!engine::face_regressor_load(paths[i], 1, nets[i], error)) return fail("eval", error);
+  uint64_t data_seed = nets.empty() ? 1 : uint64_t(nets[0].data_seed);
+  for (const auto& n : nets)
+    if (uint64_t(n.data_seed) != data_seed) return fail("eval", n.path + " was trained on another split (data seed)", 2);
+  if (nets.empty() && a.has("--no-mmfit")) return fail("eval", "nothing to evaluate", 2);
+
+  engine::FaceDataOptions dopt;
+  dopt.model_dir = engine::model_folder(a.get("--model"));
+  dopt.seed = data_seed;
+  dopt.threads = int(threads);
+  engine::FaceData d;
+  if (!engine::face_data_load(dopt, d, error)) return fail("eval", error);
+  std::vector<int> models = d.test;
+  if (limit > 0 && size_t(limit) < models.size()) models.resize(size_t(limit));
+  engine::SketchSet with, without;
+  bool have_with = false, have_without = false;
+  std::vector<engine::FaceEvalResult> results;
+  for (auto& n : nets) {
+    engine::SketchSet& set = n.wrinkles ? with : without;
+    bool& have = n.wrinkles ? have_with : have_without;
+    if (!have) {
+      engine::SketchSetOptions so;
+      so.wrinkles = n.wrinkles;
+      so.augment = !a.has("--clean");
+      so.seed = engine::face_test_seed(data_seed);
+      so.threads = int(threads);
+      if (!engine::sketch_set_make(d, models, so, set, error)) return fail("eval", error);
+      have = true;
+    }
+    engine::FaceEvalResult r;
+    if (!engine::face_evaluate(d, n, set, int(threads), r, error)) return fail("eval", error);
+    results.push_back(r);
+  }
+  if (!a.has("--no-mmfit")) {
+    engine::FaceEvalResult r;
+    engine::face_evaluate_mmfit(d, models, int(threads), r);
+    results.push_back(r);
+  }
+  const std::string maps = a.get("--error-maps");
+  if (!maps.empty())
+    for (const auto& r : results)
+    {
+      Image img = engine::face_error_map(d, r.vertex_mm, 8.0);
+      for (int mm = 0; mm <= 8; mm += 2)  // colour bar ticks (mm), bar spans x 10 .. width - 11
+        draw_text(img, 10 + (img.width - 21) * mm / 8 - (mm == 8 ? 6 : 0), img.height - 12, std::to_string(mm), 2);
+      if (!write_png(maps + "/error_" + r.name + ".png", img, error)) return fail("eval", error);
+    }
+  if (a.has("--json")) {
+    std::printf("{\"test_models\": %zu, \"augmented\": %s, \"face_height_cm\": %.3f, \"mm_per_cm\": %.4f, "
+                "\"face_region_vertices\": %ld, \"results\": [",
+                models.size(), a.has("--clean") ? "false" : "true", d.metric.face_height_cm, d.metric.mm_per_unit,
+                d.metric.region_count);
+    for (size_t i = 0; i < results.size(); ++i) {
+      const auto& r = results[i];
+      std::printf("%s{\"net\": \"%s\", \"mean_mm\": %.4f, \"face_mm\": %.4f, \"median_model_mm\": %.4f, "
+                  "\"p95_model_mm\": %.4f, \"ms\": %.3f}",
+                  i ? ", " : "", r.name.c_str(), r.mean_mm, r.face_mm, r.median_model_mm, r.p95_model_mm, r.ms_mean);
+    }
+    std::printf("]}\n");
+    return 0;
+  }
+  std::printf("%zu test models, %s sketches; face height %.2f cm -> 200 mm\n", models.size(),
+              a.has("--clean") ? "clean" : "augmented", d.metric.face_height_cm);
+  std::printf("%-20s %10s %10s %10s %10s %8s\n", "network", "all (mm)", "face (mm)", "median", "p95", "ms");
+  for (const auto& r : results)
+    std::printf("%-20s %10.3f %10.3f %10.3f %10.3f %8.3f\n", r.name.c_str(), r.mean_mm, r.face_mm, r.median_model_mm,
+                r.p95_model_mm, r.ms_mean);
+  return 0;
+}
+
+}  // namespace s2f::cli

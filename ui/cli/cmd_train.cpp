@@ -1,0 +1,144 @@
+// sketch2face train: trains a face regression network (paper 4.4) in the
+// paper's three steps, resumable from its checkpoints.
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "engine/face_train.h"
+#include "engine/model_folder.h"
+#include "ui/cli/args.h"
+#include "ui/cli/commands.h"
+#include "ui/cli/plot_curves.h"
+
+namespace s2f::cli {
+
+namespace {
+
+const char kHelp[] =
+    "usage: sketch2face train [--net NAME] [--out FILE] [--model DIR] [--seed S] [--data-seed D]\n"
+    "                         [--sketches K] [--epochs E1,E2,E3] [--lr R1,R2,R3] [--threads T]\n"
+    "                         [--handle-weight W] [--max-steps N] [--json]\n"
+    "  Trains NAME (pixel_shape_cnn, the default and shipped network; pixel_cnn,\n"
+    "  pixel_cnn_wrinkle, shape_nn, pixel_cnn_single for the ablation table) on the\n"
+    "  25,000 database models of the model folder, 10% held out by --data-seed.\n"
+    "  Step 1 classifies the 600 identity rows and 25 expressions, step 2 regresses\n"
+    "  u and v with the convolutions frozen, step 3 minimises the vertex loss (curve\n"
+    "  handle vertices weighted W, default 5) over all layers; E1,E2,E3 epochs each\n"
+    "  (default 2,2,8), K augmented sketches per model rendered once (default 3).\n"
+    "  Checkpoints go to FILE.ckpt.step1..3 and a rerun resumes from them;\n"
+    "  --max-steps stops early. The training curve is appended to FILE.log.csv.\n"
+    "  --limit-models N trains on the first N training models only (quick trials).\n"
+    "  FILE defaults to weights/NAME.s2fw of the checkout.\n"
+    "       sketch2face train plot LOG.csv [LOG2.csv ...] -o CURVES.png\n"
+    "  Draws training logs: a row per log, a panel per step, loss (log scale; blue)\n"
+    "  against the batch, the end-of-epoch test RMS squared (mm^2; red dots).\n";
+
+// "a,b,c" into three numbers.
+bool parse_triple(const std::string& name, const std::string& text, double out[3], std::string& error) {
+  std::stringstream ss(text);
+  std::string part;
+  int n = 0;
+  while (std::getline(ss, part, ',')) {
+    if (n == 3 || !parse_float(name, part, out[n], error)) {
+      if (error.empty()) error = name + " takes three comma-separated numbers";
+      return false;
+    }
+    ++n;
+  }
+  if (n != 3) error = name + " takes three comma-separated numbers";
+  return n == 3;
+}
+
+int run_plot(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 2, {"-o"}, {"--help"}, a, error)) return fail("train plot", error, 2);
+  if (a.has("--help")) return std::printf("%s", kHelp), 0;
+  if (a.positional.empty() || a.get("-o").empty()) return fail("train plot", "give logs and -o CURVES.png", 2);
+  std::vector<CurveLog> logs(a.positional.size());
+  for (size_t i = 0; i < logs.size(); ++i)
+    if (!read_curve_log(a.positional[i], logs[i], error)) return fail("train plot", error, 2);
+  if (!write_png(a.get("-o"), plot_curves(logs), error)) return fail("train plot", error);
+  return 0;
+}
+
+}  // namespace
+
+int cmd_train(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "plot") return run_plot(argc, argv);
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 1,
+                  {"--net", "--out", "--model", "--seed", "--data-seed", "--sketches", "--epochs", "--lr", "--threads",
+                   "--handle-weight", "--max-steps", "--limit-models"},
+                  {"--json", "--help"}, a, error))
+    return fail("train", error, 2);
+  if (a.has("--help")) return std::printf("%s", kHelp), 0;
+  if (!a.positional.empty()) return fail("train", "unexpected argument '" + a.positional[0] + "'", 2);
+  engine::FaceTrainOptions o;
+  o.variant = a.get("--net", "pixel_shape_cnn");
+  engine::FaceVariant var;
+  if (!engine::face_variant(o.variant, var, error)) return fail("train", error, 2);
+  o.out = a.get("--out", std::string(S2F_SOURCE_DIR) + "/weights/" + o.variant + ".s2fw");
+  o.model_dir = engine::model_folder(a.get("--model"));
+  long v;
+  auto int_opt = [&](const char* name, long lo, long hi, long& out) {
+    if (!a.values.count(name)) return true;
+    if (!parse_int(name, a.get(name), v, error) || v < lo || v > hi) {
+      if (error.empty()) error = std::string(name) + " must be " + std::to_string(lo) + ".." + std::to_string(hi);
+      return false;
+    }
+    out = v;
+    return true;
+  };
+  long limit_models = 0;
+  if (!int_opt("--limit-models", 1, 1L << 30, limit_models)) return fail("train", error, 2);
+  o.limit_models = int(limit_models);
+  long seed = 1, data_seed = 1, sketches = o.sketch_variants, threads = o.threads, max_steps = -1;
+  if (!int_opt("--seed", 0, 1L << 40, seed) || !int_opt("--data-seed", 0, 1L << 40, data_seed) ||
+      !int_opt("--sketches", 1, 32, sketches) || !int_opt("--threads", 1, 64, threads) ||
+      !int_opt("--max-steps", 0, 1L << 40, max_steps))
+    return fail("train", error, 2);
+  o.seed = uint64_t(seed), o.data_seed = uint64_t(data_seed);
+  o.sketch_variants = int(sketches), o.threads = int(threads), o.max_steps = max_steps;
+  double e3[3], l3[3];
+  if (a.values.count("--epochs")) {
+    if (!parse_triple("--epochs", a.get("--epochs"), e3, error)) return fail("train", error, 2);
+    for (int i = 0; i < 3; ++i) {
+      if (!(e3[i] >= 0 && e3[i] <= 1000) || e3[i] != int(e3[i])) return fail("train", "--epochs must be whole numbers 0..1000", 2);
+      o.epochs[i] = int(e3[i]);
+    }
+  }
+  if (a.values.count("--lr")) {
+    if (!parse_triple("--lr", a.get("--lr"), l3, error)) return fail("train", error, 2);
+    for (int i = 0; i < 3; ++i) {
+      if (!(l3[i] > 0 && l3[i] < 10)) return fail("train", "--lr rates must be in (0, 10)", 2);
+      o.lr[i] = float(l3[i]);
+    }
+  }
+  if (a.values.count("--handle-weight")) {
+    double w;
+    if (!parse_float("--handle-weight", a.get("--handle-weight"), w, error) || !(w >= 1 && w <= 100))
+      return fail("train", error.empty() ? "--handle-weight must be 1..100" : error, 2);
+    o.handle_weight = w;
+  }
+  char cmd[400];
+  std::snprintf(cmd, sizeof cmd, "sketch2face train --net %s --seed %llu --data-seed %llu --sketches %d --epochs %d,%d,%d --lr %g,%g,%g --handle-weight %g",
+                o.variant.c_str(), (unsigned long long)o.seed, (unsigned long long)o.data_seed, o.sketch_variants,
+                o.epochs[0], o.epochs[1], o.epochs[2], o.lr[0], o.lr[1], o.lr[2], o.handle_weight);
+  o.command = cmd;
+  o.progress = [](const std::string& line, bool final) {
+    std::fprintf(stderr, final ? "\r%s\033[K\n" : "\r%s\033[K", line.c_str());
+    std::fflush(stderr);
+  };
+  engine::FaceTrainReport r;
+  if (!engine::face_train(o, r, error)) return fail("train", error);
+  if (a.has("--json"))
+    std::printf("{\"net\": \"%s\", \"finished\": %s, \"steps\": %lld, \"seconds\": %.1f, \"seconds_data\": %.1f, "
+                "\"val_rms_mm\": %.4f, \"out\": \"%s\"}\n",
+                o.variant.c_str(), r.finished ? "true" : "false", (long long)r.steps, r.seconds, r.seconds_data,
+                r.val_rms_mm, o.out.c_str());
+  return 0;
+}
+
+}  // namespace s2f::cli
