@@ -374,9 +374,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       if (epoch_end || (o.checkpoint_every > 0 && st.step % o.checkpoint_every == 0))
         if (!save()) return false;
     }
-    if (st.step == 0 || !resumed || stage_step0 < sg.total) {
-      if (!save()) return false;
-    }
+    if ((!resumed || stage_step0 < sg.total) && !save()) return false;
     all_done += sg.total;
     prev = std::move(t);
     have_prev = true;

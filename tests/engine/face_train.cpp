@@ -114,14 +114,31 @@ TEST_CASE("the Gram-matrix vertex loss equals the direct one and its gradient th
       y[size_t(j)] = keep;
       return (lp - lm) / (2 * h);
     };
+    // Whitened: at the mean code, the loss's curvature along any output is
+    // about 2 (|dy|^2 in mm^2), whichever mode it is.
+    if (m == models[0]) {
+      std::vector<float> zu(yu.size(), 0.0f), zv(yv.size(), 0.0f);
+      const double l0 = direct_loss(zu, zv);
+      auto curvature = [&](std::vector<float>& y, int j) {
+        y[size_t(j)] = 1;
+        const double lp = direct_loss(zu, zv);
+        y[size_t(j)] = -1;
+        const double lm = direct_loss(zu, zv);
+        y[size_t(j)] = 0;
+        return lp + lm - 2 * l0;
+      };
+      for (int a : {0, 10, 49}) CHECK(curvature(zu, a) == Approx(2.0).epsilon(0.25));
+      for (int b : {0, 8, 15}) CHECK(curvature(zv, b) == Approx(2.0).epsilon(0.25));
+    }
     for (int a : {0, 7, 31}) CHECK(du[size_t(a)] == Approx(fd(yu, a)).epsilon(2e-2).margin(2e-3 * (1 + L)));
     for (int b : {0, 5, 15}) CHECK(dv[size_t(b)] == Approx(fd(yv, b)).epsilon(2e-2).margin(2e-3 * (1 + L)));
   }
-  // Whitening: at the mean, a unit step in any output moves the loss by about one mm^2.
+  // The zero output is the mean code.
   std::vector<float> y0u(static_cast<size_t>(ru), 0.0f), y0v(static_cast<size_t>(rv), 0.0f);
   Eigen::VectorXf um, vm;
   engine::code_map_codes(cm, y0u.data(), y0v.data(), um, vm);
   CHECK((um - cm.u_mean).norm() < 1e-6);
+  CHECK((vm - cm.v_mean).norm() < 1e-6);
 }
 
 TEST_CASE("face training stopped and resumed gives the same weights as one run", "[face_train]") {
