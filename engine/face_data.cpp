@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "engine/run_util.h"
+#include "geom/region.h"
 #include "geom/rng.h"
 #include "nn/train/gemm.h"
 
@@ -23,15 +24,6 @@ uint64_t mix(uint64_t a, uint64_t b) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
-}
-
-bool inside_polygon(const Eigen::MatrixX2d& P, double x, double y) {
-  bool in = false;
-  for (long i = 0, j = P.rows() - 1; i < P.rows(); j = i++) {
-    const double xi = P(i, 0), yi = P(i, 1), xj = P(j, 0), yj = P(j, 1);
-    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
-  }
-  return in;
 }
 
 // Column-major X (rows x cols) = op(A) * op(B) through the trainer's SIMD
@@ -62,7 +54,7 @@ FaceMetric face_metric(const Eigen::MatrixXd& V, const CurveHandles& handles) {
   m.face_region.assign(size_t(V.rows()), 0);
   if (s < 0) return m;
   const std::vector<int>& sv = handles.curves[size_t(s)].vertices;
-  Eigen::MatrixX2d P(long(sv.size()), 2);
+  Eigen::MatrixXd P(long(sv.size()), 2);
   double ymin = 1e30, ymax = -1e30, zmean = 0;
   for (size_t i = 0; i < sv.size(); ++i) {
     P.row(long(i)) << V(sv[i], 0), V(sv[i], 1);
@@ -72,7 +64,7 @@ FaceMetric face_metric(const Eigen::MatrixXd& V, const CurveHandles& handles) {
   m.face_height_cm = ymax - ymin;
   m.mm_per_unit = m.face_height_cm > 0 ? 200.0 / m.face_height_cm : 10;
   for (long v = 0; v < V.rows(); ++v)
-    if (V(v, 2) >= zmean && inside_polygon(P, V(v, 0), V(v, 1))) m.face_region[size_t(v)] = 1, ++m.region_count;
+    if (V(v, 2) >= zmean && point_in_polygon(P, V(v, 0), V(v, 1))) m.face_region[size_t(v)] = 1, ++m.region_count;
   return m;
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "engine/face_eval.h"
 #include "engine/run_util.h"
@@ -267,12 +268,15 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
     if (!tr::train_net_init(sg.config, {}, o.seed + uint64_t(sg.index), t, error)) return false;
     tr::train_state st;
     st.rng = tr::train_rng(o.seed + uint64_t(sg.index));
+    // The settings a checkpoint must have been made with.
+    const std::map<std::string, int64_t> settings = {
+        {"seed", int64_t(o.seed)},        {"data_seed", int64_t(o.data_seed)},
+        {"epochs", o.epochs[sg.index - 1]}, {"batch", o.batch},
+        {"sketch_variants", o.sketch_variants}, {"data_version", kFaceDataVersion}};
     const bool resumed = file_exists(ckpt);
     if (resumed) {
       if (!tr::checkpoint_load(ckpt, t, st, error)) return false;
-      if (st.counters["seed"] != int64_t(o.seed) || st.counters["data_seed"] != int64_t(o.data_seed) ||
-          st.counters["epochs"] != o.epochs[sg.index - 1] || st.counters["batch"] != o.batch ||
-          st.counters["sketch_variants"] != o.sketch_variants || st.counters["data_version"] != kFaceDataVersion) {
+      if (st.counters != settings) {
         error = "face_train: " + ckpt + " is from a run with other settings; remove it to start afresh";
         return false;
       }
@@ -281,9 +285,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       say("step " + std::to_string(sg.index) + ": " + std::to_string(n) + " tensors from step " +
               std::to_string(sg.index - 1), true);
     }
-    st.counters["seed"] = int64_t(o.seed), st.counters["data_seed"] = int64_t(o.data_seed);
-    st.counters["epochs"] = o.epochs[sg.index - 1], st.counters["batch"] = o.batch;
-    st.counters["sketch_variants"] = o.sketch_variants, st.counters["data_version"] = kFaceDataVersion;
+    st.counters = settings;
     if (sg.index == 2 && var.image()) tr::train_net_freeze(t, "conv", true);
     if (resumed && st.step < sg.total) say("resuming step " + std::to_string(sg.index) + " from " + ckpt + " at " + std::to_string(st.step), true);
     auto save = [&]() { return tr::checkpoint_save(t, st, ckpt, error); };
