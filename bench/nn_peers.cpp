@@ -112,7 +112,11 @@ struct torch_net {
     for (const auto& b : c.branches) {
       torch::Tensor y = x;
       for (size_t i = 0; i < b.fc.size(); ++i) y = fc(b.name + ".fc" + std::to_string(i + 1), y, true);
-      if (b.shape_fc) y = torch::cat({y, fc(b.name + ".shape", shape, true)}, 1);
+      if (b.shape_fc) {
+        torch::Tensor s = shape;
+        for (int d = 0; d < b.shape_depth; ++d) s = fc(s2f::nn::shape_fc_name(b.name, d), s, true);
+        y = torch::cat({y, s}, 1);
+      }
       y = fc(b.name + ".out", y, false);
       if (b.softmax) y = torch::softmax(y, 1);
       y = y.contiguous();
@@ -205,6 +209,7 @@ struct cv_net {
       }
       if (b.shape_fc) {
         int s = fc(b.name + ".shape", 0, shape_out, b.shape_fc, true);
+        for (int d = 1; d < b.shape_depth; ++d) s = fc(s2f::nn::shape_fc_name(b.name, d), s, 0, b.shape_fc, true);
         cv::dnn::LayerParams cp;
         cp.set("axis", 1);
         cp.name = b.name + ".concat";

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <new>
 
 #include "engine/face_eval.h"
 #include "engine/run_util.h"
@@ -66,32 +67,92 @@ void fold_code_map(tr::train_net& t, const std::string& b, const Eigen::MatrixXf
 }
 
 struct Batch {
-  std::vector<float> img, shape, target_u, target_v, q_id, q_ex;
+  std::vector<float> img, features, shape, target_u, target_v, q_id, q_ex;
   std::vector<int> models;
 };
 
 struct Stage {
   int index = 0;  // 1, 2, 3
+  bool head = false;  // step 3 with the convolutions still frozen (its first part)
   const char* what = "";
+  std::string tag;    // checkpoint suffix: step1, step2, step3h, step3
   nn::net_config config;
   std::vector<int> entries;  // usable training slots (stage 1: pack models only)
+  int epochs = 0;
+  float lr = 0;
   int64_t steps_per_epoch = 0, total = 0;
+  int64_t log_offset = 0;  // step 3's all-layer part continues the head's curve
 };
 
 // Scales all gradients down to a global norm of at most `max_norm`: the
 // regression losses start far from their minimum and SGD would blow up.
-void clip_gradients(tr::train_net& t, double max_norm) {
-  if (!(max_norm > 0)) return;
+// Per tensor: each of the T trainable tensors is clipped to max_norm / sqrt(T)
+// (so the whole stays within max_norm), where one global norm would let the
+// largest layers set every layer's step and starve the small ones.
+bool clip_gradients_per_tensor(tr::train_net& t, double max_norm) {
+  int T = 0;
+  for (const tr::train_param& p : t.params) T += p.frozen ? 0 : 1;
+  if (!(max_norm > 0) || T == 0) return false;
+  const double limit = max_norm / std::sqrt(double(T));
+  bool any = false;
+  for (tr::train_param& p : t.params) {
+    if (p.frozen) continue;
+    double sq = 0;
+    for (float g : p.grad) sq += double(g) * g;
+    const double norm = std::sqrt(sq);
+    if (!(norm > limit)) continue;
+    const float s = float(limit / norm);
+    for (float& g : p.grad) g *= s;
+    any = true;
+  }
+  return any;
+}
+
+// True when it clipped.
+bool clip_gradients(tr::train_net& t, double max_norm) {
+  if (!(max_norm > 0)) return false;
   double sq = 0;
   for (const tr::train_param& p : t.params)
     if (!p.frozen)
       for (float g : p.grad) sq += double(g) * g;
   const double norm = std::sqrt(sq);
-  if (!(norm > max_norm)) return;
+  if (!(norm > max_norm)) return false;
   const float s = float(max_norm / norm);
   for (tr::train_param& p : t.params)
     if (!p.frozen)
       for (float& g : p.grad) g *= s;
+  return true;
+}
+
+// The conv features of every entry of `set` (entries x feature size), in
+// batches through the frozen image layers of `t`. False when out of memory.
+bool cache_features(tr::train_net& t, const SketchSet& set, int batch, nn::thread_pool& pool,
+                    std::vector<float>& out, int64_t& size,
+                    const std::function<void(const std::string&, bool)>& say) {
+  size = t.layers[size_t(tr::train_net_feature_layer(t))].size();
+  const int S = kSketchSize * kSketchSize, N = set.count();
+  try {
+    out.assign(size_t(N) * size_t(size), 0.0f);
+  } catch (const std::bad_alloc&) {
+    return false;
+  }
+  std::vector<float> img(size_t(batch) * S);
+  const auto t0 = clock_t_::now();
+  for (int e0 = 0; e0 < N; e0 += batch) {
+    const int n = std::min(batch, N - e0);
+    for (int i = 0; i < n; ++i) set.image(e0 + i, img.data() + size_t(i) * S);
+    tr::train_features(t, n, img.data(), out.data() + size_t(e0) * size_t(size), &pool);
+    if ((e0 / batch) % 20 == 0) {
+      char b[128];
+      std::snprintf(b, sizeof b, "step 2: conv features of %d sketches: %.0f%%", N, 100.0 * e0 / N);
+      say(b, false);
+    }
+  }
+  char b[128];
+  std::snprintf(b, sizeof b, "step 2: conv features of %d sketches (%.0f MB) in %.0f s", N,
+                double(out.size()) * 4 / 1e6, since(t0));
+  say(b, true);
+  return true;
 }
 
 float lr_at(float base, int64_t step, int64_t total) {
@@ -100,6 +161,41 @@ float lr_at(float base, int64_t step, int64_t total) {
 }
 
 }  // namespace
+
+InputNorm shape_input_norm(const SketchSet& set) {
+  InputNorm n;
+  const int N = set.count();
+  std::vector<double> s(kShapeCodeSize, 0.0), sq(kShapeCodeSize, 0.0);
+  for (int e = 0; e < N; ++e)
+    for (int i = 0; i < kShapeCodeSize; ++i) s[size_t(i)] += set.code(e)[i], sq[size_t(i)] += double(set.code(e)[i]) * set.code(e)[i];
+  for (int i = 0; i < kShapeCodeSize; ++i) {
+    const double m = N ? s[size_t(i)] / N : 0, var = N ? sq[size_t(i)] / N - m * m : 0;
+    n.mean.push_back(float(m));
+    n.inv_std.push_back(var > 1e-12 ? float(1 / std::sqrt(var)) : 1.0f);
+  }
+  return n;
+}
+
+void normalise_code(const InputNorm& n, const float* code, float* out) {
+  for (int i = 0; i < kShapeCodeSize; ++i) out[i] = (code[i] - n.mean[size_t(i)]) * n.inv_std[size_t(i)];
+}
+
+void fold_input_norm(tr::train_net& t, const InputNorm& n) {
+  for (const tr::train_layer& l : t.layers) {
+    if (l.op != tr::layer_op::fc || l.in0 != tr::kTrainShape) continue;
+    std::vector<float>& W = t.params[size_t(l.weight)].value;
+    std::vector<float>& B = t.params[size_t(l.bias)].value;
+    for (int o = 0; o < l.c; ++o) {
+      double shift = 0;
+      for (int i = 0; i < l.in; ++i) {
+        float& w = W[size_t(o) * l.in + i];
+        w *= n.inv_std[size_t(i)];
+        shift += double(w) * n.mean[size_t(i)];
+      }
+      B[size_t(o)] -= float(shift);
+    }
+  }
+}
 
 bool face_variant(const std::string& name, FaceVariant& v, std::string& error) {
   v = FaceVariant{};
@@ -130,6 +226,10 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       error = "face_train: epochs must be >= 0 and rates > 0";
       return false;
     }
+  if (o.head_epochs < 0 || (o.head_epochs > 0 && !(o.head_lr > 0))) {
+    error = "face_train: head epochs must be >= 0 with a rate > 0";
+    return false;
+  }
   auto say = [&](const std::string& s, bool final) {
     if (o.progress) o.progress(s, final);
   };
@@ -206,11 +306,18 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
     stages.push_back(s2);
     Stage s3 = s2;
     s3.index = 3, s3.what = "vertex loss";
+    if (var.image() && o.head_epochs > 0) {
+      Stage h = s3;
+      h.head = true, h.what = "vertex loss, convs frozen", h.tag = "step3h", h.epochs = o.head_epochs, h.lr = o.head_lr;
+      stages.push_back(h);
+    }
     stages.push_back(s3);
     for (Stage& s : stages) {
+      if (s.tag.empty()) s.tag = "step" + std::to_string(s.index), s.epochs = o.epochs[s.index - 1], s.lr = o.lr[s.index - 1];
       s.steps_per_epoch = int64_t(s.entries.size()) / o.batch;
-      s.total = s.steps_per_epoch * o.epochs[s.index - 1];
+      s.total = s.steps_per_epoch * s.epochs;
     }
+    if (stages.size() >= 2 && stages[stages.size() - 2].head) stages.back().log_offset = stages[stages.size() - 2].total;
   }
   const std::string ckpt_base = o.checkpoint.empty() ? o.out + ".ckpt" : o.checkpoint;
   const std::string log_path = o.log.empty() ? o.out + ".log.csv" : o.log;
@@ -226,6 +333,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   if (std::ftell(log) == 0) std::fprintf(log, "stage,step,epoch,loss,val_rms_mm,lr,seconds\n");
 
   nn::thread_pool pool(o.threads);
+  const InputNorm code_norm = shape_input_norm(train_set);
   const int S = kSketchSize * kSketchSize;
   Batch bt;
   bt.img.resize(size_t(o.batch) * S);
@@ -240,6 +348,8 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   int64_t all_total = 0, all_done = 0;
   for (const Stage& s : stages) all_total += s.total;
   tr::train_net prev;  // the previous stage's network
+  std::vector<float> features;  // frozen conv features per training sketch (steps 2, 3h)
+  int64_t feature_size = 0;
   bool have_prev = false;
   const auto t0 = clock_t_::now();
 
@@ -252,7 +362,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       std::vector<int> models;
       for (int i = 0; i < cnt; ++i) {
         val_set.image(e0 + i, bt.img.data() + size_t(i) * S);
-        std::copy(val_set.code(e0 + i), val_set.code(e0 + i) + kShapeCodeSize, bt.shape.data() + size_t(i) * kShapeCodeSize);
+        normalise_code(code_norm, val_set.code(e0 + i), bt.shape.data() + size_t(i) * kShapeCodeSize);
         models.push_back(val_set.model(e0 + i));
       }
       tr::train_forward(t, cnt, var.image() ? bt.img.data() : nullptr, var.shape() ? bt.shape.data() : nullptr, &pool);
@@ -263,16 +373,17 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   };
 
   for (const Stage& sg : stages) {
-    const std::string ckpt = ckpt_base + ".step" + std::to_string(sg.index);
+    const std::string ckpt = ckpt_base + "." + sg.tag;
     tr::train_net t;
     if (!tr::train_net_init(sg.config, {}, o.seed + uint64_t(sg.index), t, error)) return false;
     tr::train_state st;
     st.rng = tr::train_rng(o.seed + uint64_t(sg.index));
     // The settings a checkpoint must have been made with.
-    const std::map<std::string, int64_t> settings = {
+    std::map<std::string, int64_t> settings = {
         {"seed", int64_t(o.seed)},        {"data_seed", int64_t(o.data_seed)},
-        {"epochs", o.epochs[sg.index - 1]}, {"batch", o.batch},
+        {"epochs", sg.epochs}, {"batch", o.batch},
         {"sketch_variants", o.sketch_variants}, {"data_version", kFaceDataVersion}};
+    if (sg.index >= 2) settings["shape_input_norm"] = 1;  // regressors train on standardised codes
     const bool resumed = file_exists(ckpt);
     if (resumed) {
       if (!tr::checkpoint_load(ckpt, t, st, error)) return false;
@@ -282,16 +393,29 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       }
     } else if (have_prev) {
       const int n = copy_params(prev, t);
-      say("step " + std::to_string(sg.index) + ": " + std::to_string(n) + " tensors from step " +
-              std::to_string(sg.index - 1), true);
+      say(sg.tag + ": " + std::to_string(n) + " tensors from the step before", true);
     }
     st.counters = settings;
-    if (sg.index == 2 && var.image()) tr::train_net_freeze(t, "conv", true);
-    if (resumed && st.step < sg.total) say("resuming step " + std::to_string(sg.index) + " from " + ckpt + " at " + std::to_string(st.step), true);
+    // Step 2 freezes the convolutions: their features are computed once per
+    // cached sketch and the epochs train the fully connected layers only.
+    // Step 3's head part keeps them frozen (the same features: reused).
+    const bool frozen_convs = (sg.index == 2 || sg.head) && var.image();
+    if (frozen_convs) {
+      tr::train_net_freeze(t, "conv", true);
+      if (st.step < sg.total && features.empty() &&
+          !cache_features(t, train_set, o.batch, pool, features, feature_size, say)) {
+        error = "face_train: out of memory for the step-2 feature cache";
+        return false;
+      }
+    }
+    bt.features.resize(size_t(o.batch) * size_t(feature_size));
+    if (!frozen_convs) std::vector<float>().swap(features);  // the convs train from here on
+    if (resumed && st.step < sg.total) say("resuming " + sg.tag + " from " + ckpt + " at " + std::to_string(st.step), true);
     auto save = [&]() { return tr::checkpoint_save(t, st, ckpt, error); };
     const int64_t stage_step0 = st.step;
     const auto ts = clock_t_::now();
     double loss_avg = 0;
+    int64_t clipped = 0;  // steps of this run whose gradient was clipped
     int64_t epoch_cached = -1;
     std::vector<int> order;
     while (st.step < sg.total) {
@@ -299,7 +423,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
         if (!save()) return false;
         report.steps = steps_this_run;
         report.seconds = since(t_start);
-        say("stopped in step " + std::to_string(sg.index) + " at " + std::to_string(st.step) + " of " +
+        say("stopped in " + sg.tag + " at " + std::to_string(st.step) + " of " +
                 std::to_string(sg.total) + "; checkpoint " + ckpt + " (rerun the command to resume)", true);
         return true;
       }
@@ -315,8 +439,11 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
         const int e = slot * train_set.variants + int((uint64_t(epoch) + uint64_t(slot)) % uint64_t(train_set.variants));
         const int m = train_set.model(e);
         bt.models.push_back(m);
-        if (var.image()) train_set.image(e, bt.img.data() + size_t(i) * S);
-        std::copy(train_set.code(e), train_set.code(e) + kShapeCodeSize, bt.shape.data() + size_t(i) * kShapeCodeSize);
+        if (frozen_convs)
+          std::copy_n(features.data() + size_t(e) * feature_size, feature_size, bt.features.data() + size_t(i) * feature_size);
+        else if (var.image())
+          train_set.image(e, bt.img.data() + size_t(i) * S);
+        normalise_code(code_norm, train_set.code(e), bt.shape.data() + size_t(i) * kShapeCodeSize);
         std::copy(Yu.col(m).data(), Yu.col(m).data() + ru, bt.target_u.data() + size_t(i) * ru);
         std::copy(Yv.col(m).data(), Yv.col(m).data() + rv, bt.target_v.data() + size_t(i) * rv);
         if (sg.index == 1) {
@@ -325,7 +452,10 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
         }
       }
       const bool has_shape = sg.config.shape_dim > 0;
-      tr::train_forward(t, o.batch, var.image() ? bt.img.data() : nullptr, has_shape ? bt.shape.data() : nullptr, &pool);
+      if (frozen_convs)
+        tr::train_forward_features(t, o.batch, bt.features.data(), has_shape ? bt.shape.data() : nullptr, &pool);
+      else
+        tr::train_forward(t, o.batch, var.image() ? bt.img.data() : nullptr, has_shape ? bt.shape.data() : nullptr, &pool);
       double L = 0;
       if (sg.index == 1) {
         L = tr::softmax_xent(t.outputs[0].data(), bt.q_id.data(), o.batch, d.pack.n_rows, t.d_outputs[0].data()) +
@@ -343,8 +473,8 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
         return false;
       }
       tr::train_backward(t, &pool);
-      clip_gradients(t, o.clip);
-      const float lr = lr_at(o.lr[sg.index - 1], st.step, sg.total);
+      clipped += (o.clip_per_tensor ? clip_gradients_per_tensor(t, o.clip) : clip_gradients(t, o.clip)) ? 1 : 0;
+      const float lr = lr_at(sg.lr, st.step, sg.total);
       tr::sgd_step(t, {}, lr, &pool);
       ++st.step, ++steps_this_run;
       loss_avg = st.step - stage_step0 == 1 ? L : 0.98 * loss_avg + 0.02 * L;
@@ -353,9 +483,10 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       const int64_t left_all = all_total - all_done - st.step;
       char line[300];
       std::snprintf(line, sizeof line,
-                    "step %d (%s) epoch %lld/%d batch %lld/%lld loss %.4f%s lr %.3g | %.0f img/s | %s, %s left (all steps %s)",
-                    sg.index, sg.what, (long long)(epoch + 1), o.epochs[sg.index - 1], (long long)st.step,
-                    (long long)sg.total, loss_avg, sg.index == 3 ? " mm^2" : "", lr, rate, format_hms(el).c_str(),
+                    "step %d (%s) epoch %lld/%d batch %lld/%lld loss %.4f%s lr %.3g clipped %.0f%% | %.0f img/s | %s, %s left (all steps %s)",
+                    sg.index, sg.what, (long long)(epoch + 1), sg.epochs, (long long)st.step,
+                    (long long)sg.total, loss_avg, sg.index == 3 ? " mm^2" : "", lr,
+                    100.0 * double(clipped) / double(st.step - stage_step0), rate, format_hms(el).c_str(),
                     format_hms(double(sg.total - st.step) * o.batch / std::max(1e-9, rate)).c_str(),
                     format_hms(double(left_all) * o.batch / std::max(1e-9, rate)).c_str());
       say(line, false);
@@ -363,12 +494,12 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       if (st.step % 20 == 0 || epoch_end) {
         double val = -1;
         if (epoch_end && sg.index >= 2) val = validate(t), report.val_rms_mm = val;
-        std::fprintf(log, "%d,%lld,%.4f,%.6g,%.6g,%.4g,%.1f\n", sg.index, (long long)st.step,
-                     double(st.step) / sg.steps_per_epoch, loss_avg, val, lr, since(t0));
+        std::fprintf(log, "%d,%lld,%.4f,%.6g,%.6g,%.4g,%.1f\n", sg.index, (long long)(sg.log_offset + st.step),
+                     double(sg.log_offset + st.step) / sg.steps_per_epoch, loss_avg, val, lr, since(t0));
         std::fflush(log);
         if (epoch_end) {
           char e[200];
-          std::snprintf(e, sizeof e, "step %d epoch %lld done: loss %.4f%s", sg.index, (long long)(epoch + 1), loss_avg,
+          std::snprintf(e, sizeof e, "%s epoch %lld done: loss %.4f%s", sg.tag.c_str(), (long long)(epoch + 1), loss_avg,
                         val >= 0 ? (", test RMS " + std::to_string(val).substr(0, 6) + " mm (weighted, 500 models)").c_str() : "");
           say(e, true);
         }
@@ -384,6 +515,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   // The regressor of step 3, scale folded in, with what it was trained on.
   fold_code_map(prev, "u", cm.R_u_inv, cm.u_mean);
   fold_code_map(prev, "v", cm.R_v_inv, cm.v_mean);
+  fold_input_norm(prev, code_norm);
   nn::weights_builder b;
   tr::train_net_to_builder(prev, b);
   nn::weights_builder_set_str(b, "face.variant", var.name);
@@ -394,6 +526,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   nn::weights_builder_set_i64(b, "face.epochs1", o.epochs[0]);
   nn::weights_builder_set_i64(b, "face.epochs2", o.epochs[1]);
   nn::weights_builder_set_i64(b, "face.epochs3", o.epochs[2]);
+  nn::weights_builder_set_i64(b, "face.head_epochs", var.image() ? o.head_epochs : 0);
   // The figure CI checks the committed file against: the product path on the
   // first kFaceCheckModels test models.
   const std::string tmp = o.out + ".unchecked";

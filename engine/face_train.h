@@ -3,9 +3,11 @@
 //   1. the image part as a classifier of the 600 identity rows and 25
 //      expressions (softmax, pack models only: interpolated faces have no class);
 //   2. u-v regression (L2 to the scaled mode rows) with the convolutions frozen;
-//   3. the vertex loss over all layers, sum_i w_i |V_i(u, v) - g_i|^2 with
+//   3. the vertex loss, sum_i w_i |V_i(u, v) - g_i|^2 with
 //      w_i = handle_weight on curve-handle vertices, 1 elsewhere, through the
-//      precomputed Gram matrix (engine/face_data.h, VertexLoss).
+//      precomputed Gram matrix (engine/face_data.h, VertexLoss): optionally
+//      first on the fully connected layers alone (head_epochs, convolutions
+//      still frozen), then over all layers.
 // ShapeNN has no image and skips step 1 (and freezes nothing in step 2).
 // Outputs are trained in the whitened code space of CodeMap (face_data.h),
 // where step 2's L2 loss is the vertex loss linearised at the mean code; the
@@ -18,6 +20,7 @@
 
 #include "engine/face_data.h"
 #include "nn/net_config.h"
+#include "nn/train/train_net.h"
 
 namespace s2f::engine {
 
@@ -44,8 +47,15 @@ struct FaceTrainOptions {
   int sketch_variants = 3; // augmented sketches per training model (cached)
   int epochs[3] = {2, 2, 8};
   float lr[3] = {0.01f, 0.003f, 0.003f};  // base rates; x0.1 at 70% and 90% of each step
+  // Step 3 starts with this many epochs of the fully connected layers alone
+  // (convolutions still frozen, their features computed once), at head_lr
+  // with its own decay, then runs epochs[2] over all layers. The FC layers
+  // need many epochs and the convs cost 95% of an all-layer step.
+  int head_epochs = 0;
+  float head_lr = 0.01f;
   int batch = 50;
   double clip = 5;         // global gradient-norm clip (0: none)
+  bool clip_per_tensor = false;  // clip each tensor to clip / sqrt(tensors) instead
   int threads = 2;
   double handle_weight = 5;
   int checkpoint_every = 100;  // steps
@@ -65,5 +75,19 @@ struct FaceTrainReport {
 };
 
 bool face_train(const FaceTrainOptions& options, FaceTrainReport& report, std::string& error);
+
+// The shape code's entries differ in scale by 10x and are small (mode rows
+// of an orthonormal basis), so the layers reading them would train far slower
+// than the rest: they are standardised over the training sketches while
+// training, and the standardisation is folded into those layers when the
+// weights are written (the file reads the raw code).
+struct InputNorm {
+  std::vector<float> mean, inv_std;  // per code entry
+};
+InputNorm shape_input_norm(const SketchSet& set);
+void normalise_code(const InputNorm& n, const float* code, float* out);
+// x' = (x - mean) * inv_std folded into every FC of `t` reading the shape
+// input: W' = W diag(inv_std), bias' = bias - W' mean.
+void fold_input_norm(nn::train::train_net& t, const InputNorm& n);
 
 }  // namespace s2f::engine

@@ -194,7 +194,8 @@ struct builder {
       if (b.shape_fc) {
         if (bsc) return fail("branch " + b.name + ": shape FC needs a hidden FC before it");
         int s = kInputShape;
-        if (!fc(b.name + ".shape", s, c.shape_dim, b.shape_fc, true, 0, 0)) return false;
+        for (int d = 0; d < b.shape_depth; ++d)
+          if (!fc(shape_fc_name(b.name, d), s, d ? b.shape_fc : c.shape_dim, b.shape_fc, true, 0, 0)) return false;
         node cat = make_node(node_op::concat, b.name + ".concat", x, s);
         cat.c = int(w) + b.shape_fc;
         x = add(std::move(cat));

@@ -54,8 +54,12 @@ std::vector<int64_t> to64(const std::vector<int>& v) { return std::vector<int64_
 net_config net_config_pixel_shape_cnn(bool full) {
   net_config c = pixel_base("pixel_shape_cnn", full);
   c.shape_dim = 66;
-  const int h = full ? 1024 : 256, s = full ? 512 : 128;
+  const int h = full ? 1024 : 256, s = full ? 512 : 256;
   c.branches = {{"u", {h, h, h}, s, 50, false}, {"v", {h}, s, 16, false}};
+  // The paper's single shape FC in full; ours takes the code through three
+  // (it carries most of the identity, and one layer underfits it).
+  if (!full)
+    for (auto& b : c.branches) b.shape_depth = 3;
   return c;
 }
 
@@ -162,6 +166,7 @@ bool net_config_validate(const net_config& c, std::string& error) {
       if (w < 1 || w > kMaxWidth) return fail(error, "branch " + b.name + ": bad FC width");
     if (b.out < 1 || b.out > kMaxWidth) return fail(error, "branch " + b.name + ": bad output width");
     if (b.shape_fc < 0 || b.shape_fc > kMaxWidth) return fail(error, "branch " + b.name + ": bad shape FC");
+    if (b.shape_depth < 1 || b.shape_depth > 8) return fail(error, "branch " + b.name + ": bad shape FC depth");
     if (b.shape_fc && (!has_image || c.shape_dim == 0))
       return fail(error, "branch " + b.name + ": shape FC without an image and a shape code");
   }
@@ -228,6 +233,7 @@ void net_config_to_metadata(const net_config& c, weights_builder& b) {
     const std::string pre = "net.branch." + br.name + ".";
     weights_builder_set_i64_array(b, pre + "fc", to64(br.fc));
     weights_builder_set_i64(b, pre + "shape_fc", br.shape_fc);
+    if (br.shape_depth != 1) weights_builder_set_i64(b, pre + "shape_depth", br.shape_depth);
     weights_builder_set_i64(b, pre + "out", br.out);
     weights_builder_set_i64(b, pre + "softmax", br.softmax);
   }
@@ -298,10 +304,15 @@ bool net_config_from_metadata(const weights_file& f, net_config& c, std::string&
     if (!arr(pre + "fc", b.fc) || !i32(pre + "shape_fc", b.shape_fc) || !i32(pre + "out", b.out) ||
         !i32(pre + "softmax", softmax))
       return false;
+    if (weights_find_kv(f, pre + "shape_depth") && !i32(pre + "shape_depth", b.shape_depth)) return false;  // absent: 1
     b.softmax = softmax != 0;
     c.branches.push_back(b);
   }
   return net_config_validate(c, error);
+}
+
+std::string shape_fc_name(const std::string& branch, int d) {
+  return branch + ".shape" + (d ? std::to_string(d + 1) : std::string());
 }
 
 std::vector<param_spec> net_config_params(const net_config& c) {
@@ -331,7 +342,8 @@ std::vector<param_spec> net_config_params(const net_config& c) {
       fc(b.name + ".fc" + std::to_string(i + 1), w, b.fc[i]);
       w = b.fc[i];
     }
-    if (b.shape_fc) fc(b.name + ".shape", c.shape_dim, b.shape_fc);
+    if (b.shape_fc)
+      for (int d = 0; d < b.shape_depth; ++d) fc(shape_fc_name(b.name, d), d ? b.shape_fc : c.shape_dim, b.shape_fc);
     fc(b.name + ".out", w + b.shape_fc, b.out);
   }
   return v;

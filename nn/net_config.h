@@ -23,9 +23,10 @@ struct conv_layer_config {
 struct branch_config {
   std::string name;      // output name: "u", "v", "id", "expr", "class"
   std::vector<int> fc;   // hidden FC widths (ReLU after each)
-  int shape_fc = 0;      // width of the shape-code FC concatenated before the output (0: none)
+  int shape_fc = 0;      // width of the shape-code FCs concatenated before the output (0: none)
   int out = 0;           // output width
   bool softmax = false;
+  int shape_depth = 1;   // how many shape-code FCs, one after the other (ReLU after each)
 };
 
 struct net_config {
@@ -67,6 +68,8 @@ struct param_spec {
   bool fc_weight;  // may be f32, f16 or bf16; all others are f32
 };
 std::vector<param_spec> net_config_params(const net_config& c);
+// Tensor base name of shape FC `d` (0-based) of a branch: "u.shape", "u.shape2", ...
+std::string shape_fc_name(const std::string& branch, int d);
 
 // Random weights (He-uniform, seeded) for tests and the bench, FC weights in `fc_type`.
 void net_config_random_weights(const net_config& c, uint64_t seed, dtype fc_type,

@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
-# Trains the shipped face networks into weights/ (about 1.5 hours on 2 cores):
-# (step 1 of PixelShapeCNN: 3.5 min; its steps 2-3: 30 min; each ablation 12-18 min)
-# PixelShapeCNN on the full budget, the ablation networks on a shorter one.
-# Resumable: rerun after an interruption and each run continues from its
-# checkpoints (weights/<net>.s2fw.ckpt.step1..3); finished networks are kept.
+# Trains the shipped face networks into weights/ (about 1 hour on 2 cores):
+# PixelShapeCNN (about 20 min) on the full budget, the ablation networks on a
+# shorter one (10-12 min each). Resumable: rerun after an interruption and each run continues
+# from its checkpoints (weights/<net>.s2fw.ckpt.*); finished networks are kept.
 # Needs the model folder (scripts/model.sh). Logs: weights/<net>.s2fw.log.csv.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${BUILD_DIR:-$root/build}/sketch2face"
-train() {  # net epochs
-  local out="$root/weights/$1.s2fw"
+train() {  # net epochs rates [more options]
+  local out="$root/weights/$1.s2fw" net="$1" epochs="$2" rates="$3"
+  shift 3
   # The weights file is written only when all three steps are done.
   if [ -f "$out" ]; then echo "train: $out exists (remove it to retrain), skipped"; return; fi
-  "$bin" train --net "$1" --epochs "$2" --lr 0.01,0.01,0.01 --seed 1 --data-seed 1 --json
+  "$bin" train --net "$net" --epochs "$epochs" --lr "$rates" --seed 1 --data-seed 1 --json "$@"
 }
 # Step 1 (the classifier) is the same network, seed and data for every net
 # that reads sketches with wrinkles, so they start from PixelShapeCNN's.
@@ -21,11 +21,15 @@ share_step1() {
   if [ -f "$from" ] && [ ! -f "$to" ] && [ ! -f "$root/weights/$1.s2fw" ]; then cp "$from" "$to"; fi
 }
 nets="${*:-pixel_shape_cnn pixel_cnn pixel_cnn_wrinkle pixel_cnn_single shape_nn}"
+# Step 3 starts with 60 epochs of the FC layers on cached conv features
+# (cheap); PixelShapeCNN then trains all layers for 5 more, the image
+# ablations stop there (a shorter budget). ShapeNN has no convs: 65 epochs.
+head="--head-epochs 60 --head-lr 0.01"
 for n in $nets; do
   case "$n" in
-    pixel_shape_cnn) train "$n" 3,3,14 ;;
-    pixel_cnn|pixel_cnn_single) share_step1 "$n"; train "$n" 3,2,5 ;;
-    pixel_cnn_wrinkle) train "$n" 2,2,5 ;;
-    shape_nn) train "$n" 0,3,14 ;;
+    pixel_shape_cnn) train "$n" 3,5,5 0.01,0.01,0.001 $head ;;
+    pixel_cnn|pixel_cnn_single) share_step1 "$n"; train "$n" 3,5,0 0.01,0.01,0.001 $head ;;
+    pixel_cnn_wrinkle) train "$n" 2,5,0 0.01,0.01,0.001 $head ;;
+    shape_nn) train "$n" 0,5,65 0.01,0.01,0.01 ;;
   esac
 done

@@ -130,7 +130,8 @@ bool train_net_init(const net_config& config, const train_options& opt, uint64_t
       w = br.fc[i];
     }
     if (br.shape_fc) {
-      const int s = b.fc(br.name + ".shape", kTrainShape, c.shape_dim, br.shape_fc, true);
+      int s = kTrainShape;
+      for (int d = 0; d < br.shape_depth; ++d) s = b.fc(shape_fc_name(br.name, d), s, d ? br.shape_fc : c.shape_dim, br.shape_fc, true);
       train_layer cat;
       cat.op = layer_op::concat, cat.name = br.name + ".concat", cat.in0 = x, cat.in1 = s;
       cat.c = w + br.shape_fc;
@@ -239,9 +240,10 @@ int64_t input_width(const train_net& t, int idx) {
   return t.layers[idx].size();
 }
 
-void forward_shard(train_net& t, train_shard& sh) {
+// Runs layers [first, end) of the shard.
+void forward_shard(train_net& t, train_shard& sh, size_t first, size_t end) {
   const int n = sh.count;
-  for (size_t li = 0; li < t.layers.size(); ++li) {
+  for (size_t li = first; li < end; ++li) {
     const train_layer& l = t.layers[li];
     float* y = sh.act[li].data();
     const float* x = shard_input(t, sh, l.in0);
@@ -422,6 +424,16 @@ void backward_shard(train_net& t, train_shard& sh, const std::vector<char>& live
   }
 }
 
+// The output FCs of every shard into t.outputs.
+void copy_outputs(train_net& t) {
+  for (size_t b = 0; b < t.branch_out.size(); ++b) {
+    const int out = t.config.branches[b].out;
+    for (const train_shard& sh : t.shards)
+      std::memcpy(t.outputs[b].data() + size_t(sh.begin) * out, sh.act[t.branch_out[b]].data(),
+                  size_t(sh.count) * out * 4);
+  }
+}
+
 void run_shards(train_net& t, thread_pool* pool, const std::function<void(train_shard&)>& fn) {
   const int s = int(t.shards.size());
   if (pool) pool->run(s, [&](int i) { fn(t.shards[i]); });
@@ -463,13 +475,39 @@ void prepare(train_net& t, int batch) {
 void train_forward(train_net& t, int batch, const float* images, const float* shapes, thread_pool* pool) {
   prepare(t, batch);
   t.images = images, t.shapes = shapes;
-  run_shards(t, pool, [&](train_shard& sh) { forward_shard(t, sh); });
-  for (size_t b = 0; b < t.branch_out.size(); ++b) {
-    const int out = t.config.branches[b].out;
-    for (const train_shard& sh : t.shards)
-      std::memcpy(t.outputs[b].data() + size_t(sh.begin) * out, sh.act[t.branch_out[b]].data(),
-                  size_t(sh.count) * out * 4);
-  }
+  run_shards(t, pool, [&](train_shard& sh) { forward_shard(t, sh, 0, t.layers.size()); });
+  copy_outputs(t);
+}
+
+int train_net_feature_layer(const train_net& t) {
+  int f = -1;
+  for (size_t i = 0; i < t.layers.size(); ++i)
+    if (t.layers[i].op == layer_op::conv || t.layers[i].op == layer_op::maxpool) f = int(i);
+  return f;
+}
+
+void train_features(train_net& t, int batch, const float* images, float* features, thread_pool* pool) {
+  const int f = train_net_feature_layer(t);
+  if (f < 0) return;
+  prepare(t, batch);
+  t.images = images, t.shapes = nullptr;
+  const int64_t w = t.layers[size_t(f)].size();
+  run_shards(t, pool, [&](train_shard& sh) {
+    forward_shard(t, sh, 0, size_t(f) + 1);
+    std::memcpy(features + size_t(sh.begin) * w, sh.act[size_t(f)].data(), size_t(sh.count) * w * 4);
+  });
+}
+
+void train_forward_features(train_net& t, int batch, const float* features, const float* shapes, thread_pool* pool) {
+  const int f = train_net_feature_layer(t);
+  prepare(t, batch);
+  t.images = nullptr, t.shapes = shapes;
+  const int64_t w = f < 0 ? 0 : t.layers[size_t(f)].size();
+  run_shards(t, pool, [&](train_shard& sh) {
+    if (f >= 0) std::memcpy(sh.act[size_t(f)].data(), features + size_t(sh.begin) * w, size_t(sh.count) * w * 4);
+    forward_shard(t, sh, size_t(f + 1), t.layers.size());
+  });
+  copy_outputs(t);
 }
 
 void train_backward(train_net& t, thread_pool* pool) {

@@ -103,6 +103,17 @@ void train_net_freeze(train_net& t, const std::string& prefix, bool frozen);
 // The inputs must stay alive until train_backward.
 void train_forward(train_net& t, int batch, const float* images, const float* shapes,
                    thread_pool* pool);
+// Frozen convolutions give the same features every epoch, so a training step
+// that freezes them can compute them once per sketch and train the rest:
+// the index of the layer holding the flattened conv features (the last conv
+// or pool layer; -1 without an image) ...
+int train_net_feature_layer(const train_net& t);
+// ... the features of `batch` images (features: batch x that layer's size) ...
+void train_features(train_net& t, int batch, const float* images, float* features, thread_pool* pool);
+// ... and the forward pass from them (the image layers are skipped: they must
+// be frozen before train_backward). Same outputs as train_forward.
+void train_forward_features(train_net& t, int batch, const float* features, const float* shapes,
+                            thread_pool* pool);
 // Backward pass from t.d_outputs (dLoss/d output FC values, batch x out per
 // branch): fills params[i].grad (summed over the batch; frozen params left 0).
 void train_backward(train_net& t, thread_pool* pool);

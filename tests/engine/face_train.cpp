@@ -148,6 +148,7 @@ TEST_CASE("face training stopped and resumed gives the same weights as one run",
   o.model_dir = engine::model_folder("");
   o.limit_models = 200, o.val_models = 50, o.sketch_variants = 1;
   o.epochs[0] = 1, o.epochs[1] = 1, o.epochs[2] = 1;
+  o.head_epochs = 1;  // step 3 in both parts: convs frozen on cached features, then all layers
   o.batch = 10;
   engine::FaceTrainReport r;
   std::string error;
@@ -155,7 +156,9 @@ TEST_CASE("face training stopped and resumed gives the same weights as one run",
   REQUIRE(engine::face_train(o, r, error));
   REQUIRE(r.finished);
   o.out = dir + "/two.s2fw";
-  o.max_steps = 17;  // stops inside step 1, then inside step 2
+  o.max_steps = 17;  // stops inside step 1, step 2 (its feature cache rebuilt on resume) and step 3's head
+  REQUIRE(engine::face_train(o, r, error));
+  REQUIRE(!r.finished);
   REQUIRE(engine::face_train(o, r, error));
   REQUIRE(!r.finished);
   REQUIRE(engine::face_train(o, r, error));
@@ -172,6 +175,39 @@ TEST_CASE("face training stopped and resumed gives the same weights as one run",
   o.out = dir + "/two.s2fw";
   CHECK_FALSE(engine::face_train(o, r, error));
   CHECK(error.find("other settings") != std::string::npos);
+}
+
+TEST_CASE("the shape-code standardisation folded into the weights gives the trained outputs on raw codes", "[face_train]") {
+  namespace tr = nn::train;
+  tr::train_net t;
+  std::string error;
+  REQUIRE(tr::train_net_init(nn::net_config_pixel_shape_cnn(false), {}, 3, t, error));
+  for (auto& p : t.params)  // non-zero biases everywhere
+    if (p.dims.size() == 1)
+      for (size_t i = 0; i < p.value.size(); ++i) p.value[i] = 0.05f * float((i * 7) % 11) - 0.25f;
+  engine::InputNorm n;
+  std::vector<float> raw(2 * kShapeCodeSize), normed(raw.size());
+  for (int i = 0; i < kShapeCodeSize; ++i) {
+    n.mean.push_back(0.01f * float(i % 5) - 0.02f);
+    n.inv_std.push_back(5.0f + float(i % 7));
+    raw[size_t(i)] = 0.03f * float(i % 9) - 0.1f, raw[size_t(i + kShapeCodeSize)] = 0.02f * float(i % 4);
+  }
+  for (int s = 0; s < 2; ++s) engine::normalise_code(n, raw.data() + s * kShapeCodeSize, normed.data() + s * kShapeCodeSize);
+  std::vector<float> img(size_t(2) * 256 * 256, 0.0f);
+  for (size_t i = 0; i < img.size(); i += 97) img[i] = 1;
+  tr::train_forward(t, 2, img.data(), normed.data(), nullptr);
+  const auto u0 = t.outputs[0], v0 = t.outputs[1];
+  engine::fold_input_norm(t, n);
+  tr::train_forward(t, 2, img.data(), raw.data(), nullptr);
+  double diff = 0, mag = 0;
+  for (size_t i = 0; i < u0.size(); ++i) diff += std::abs(t.outputs[0][i] - u0[i]), mag += std::abs(u0[i]);
+  for (size_t i = 0; i < v0.size(); ++i) diff += std::abs(t.outputs[1][i] - v0[i]), mag += std::abs(v0[i]);
+  CHECK(mag > 1e-3);
+  CHECK(diff < 1e-4 * mag);
+  // The code does reach the outputs: another code gives other outputs.
+  raw[0] += 1;
+  tr::train_forward(t, 2, img.data(), raw.data(), nullptr);
+  CHECK(t.outputs[0][0] != u0[0]);
 }
 
 TEST_CASE("the committed face networks load and score their recorded figure on the check subset", "[face_train]") {

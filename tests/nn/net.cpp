@@ -200,8 +200,11 @@ TEST_CASE("golden: the shipped PixelShapeCNN on the bench input gives the record
   // Recorded from the scalar reference when this test was written. A change
   // means the weights format, the seeded generator, the bench input or the
   // forward pass changed: check which before re-recording.
+  // The network as first shipped: one shape FC of 128 per branch.
+  net_config c = net_config_pixel_shape_cnn(false);
+  for (auto& br : c.branches) br.shape_fc = 128, br.shape_depth = 1;
   weights_builder b;
-  net_config_random_weights(net_config_pixel_shape_cnn(false), kBenchSeed, dtype::f32, b);
+  net_config_random_weights(c, kBenchSeed, dtype::f32, b);
   auto image = weights_serialize(b);
   CHECK(hash64(image.data(), image.size()) == 0x0dfa2910ad1a0e3cull);
   const float u_want[6] = {1.083952f, 1.664223f, -1.53442f, 0.69841f, -0.8967502f, -1.309284f};
@@ -228,4 +231,30 @@ TEST_CASE("golden: the shipped PixelShapeCNN on the bench input gives the record
     CHECK(su == Approx(2.05343904).epsilon(1e-4));
     CHECK(sv == Approx(0.907738104).epsilon(1e-4));
   }
+}
+
+TEST_CASE("shape_depth: in the file only when not 1, read back, absent reads as 1, out of range refused", "[net]") {
+  std::string error;
+  for (int depth : {1, 3}) {
+    INFO("depth " << depth);
+    net_config c = net_config_pixel_shape_cnn(false);
+    for (auto& br : c.branches) br.shape_depth = depth;
+    weights_builder b;
+    net_config_random_weights(c, 1, dtype::f32, b);
+    auto image = weights_serialize(b);
+    weights_file f;
+    REQUIRE(weights_parse(image.data(), image.size(), {}, f, error));
+    CHECK((weights_find_kv(f, "net.branch.u.shape_depth") != nullptr) == (depth != 1));
+    CHECK((weights_find_tensor(f, "v.shape3.weight") != nullptr) == (depth == 3));
+    net_config back;
+    REQUIRE(net_config_from_metadata(f, back, error));
+    CHECK(back.branches[0].shape_depth == depth);
+    CHECK(back.branches[1].shape_depth == depth);
+  }
+  net_config c = net_config_pixel_shape_cnn(false);
+  c.branches[0].shape_depth = 0;
+  CHECK_FALSE(net_config_validate(c, error));
+  c.branches[0].shape_depth = 9;
+  CHECK_FALSE(net_config_validate(c, error));
+  CHECK(error.find("depth") != std::string::npos);
 }

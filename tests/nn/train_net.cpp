@@ -175,3 +175,35 @@ TEST_CASE("losses: softmax cross-entropy and L2 values and gradients", "[train]"
   CHECK(dy[0] == Approx(2));
   CHECK(dy[1] == Approx(2));
 }
+
+TEST_CASE("train_net from cached conv features gives the same outputs and gradients as from images", "[train]") {
+  std::string error;
+  train::train_net a, b;
+  REQUIRE(train::train_net_init(small_pixel_shape(), {}, 9, a, error));
+  REQUIRE(train::train_net_init(small_pixel_shape(), {}, 9, b, error));
+  train::train_net_freeze(a, "conv", true);
+  train::train_net_freeze(b, "conv", true);
+  const problem p = make_problem(a, 31);
+  thread_pool pool(2);
+  const int f = train::train_net_feature_layer(a);
+  REQUIRE(f >= 0);
+  REQUIRE(a.layers[size_t(f)].op == train::layer_op::maxpool);
+  std::vector<float> feat(size_t(p.batch) * size_t(a.layers[size_t(f)].size()), -1.0f);
+  train::train_features(b, p.batch, p.images.data(), feat.data(), &pool);
+  loss(a, p, &pool);
+  train::train_backward(a, &pool);
+  train::train_forward_features(b, p.batch, feat.data(), p.shapes.data(), &pool);
+  for (size_t br = 0; br < b.outputs.size(); ++br) {
+    REQUIRE(b.outputs[br] == a.outputs[br]);  // the same arithmetic, bit for bit
+    train::l2_loss(b.outputs[br].data(), p.targets[br].data(), nullptr, p.batch, b.config.branches[br].out,
+                   b.d_outputs[br].data());
+  }
+  train::train_backward(b, &pool);
+  double g = 0;
+  for (size_t i = 0; i < a.params.size(); ++i) {
+    INFO("parameter " << a.params[i].name);
+    REQUIRE(b.params[i].grad == a.params[i].grad);
+    for (float x : b.params[i].grad) g += std::fabs(x);
+  }
+  CHECK(g > 0);
+}

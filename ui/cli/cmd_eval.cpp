@@ -17,7 +17,7 @@ namespace {
 
 const char kHelp[] =
     "usage: sketch2face eval [--weights A.s2fw,B.s2fw,...] [--model DIR] [--limit N] [--clean]\n"
-    "                        [--no-mmfit] [--error-maps DIR] [--threads T] [--json]\n"
+    "                        [--no-mmfit] [--targets] [--error-maps DIR] [--threads T] [--json]\n"
     "  Mean vertex error (mm) on the held-out 10% of the 25,000 models, meshes scaled\n"
     "  so the face is 200 mm tall (face height: the vertical extent of the template's\n"
     "  silhouette handle), over all template vertices and over the face region\n"
@@ -26,7 +26,8 @@ const char kHelp[] =
     "  augmented), from a seed training never uses. Weights default to the five\n"
     "  networks in weights/ (PixelShapeCNN, PixelCNN, PixelCNN-Wrinkle, ShapeNN,\n"
     "  PixelCNNSingle); MMfitting fits u, v to the x, y of the test meshes' handle\n"
-    "  vertices. --limit scores the first N test models only. --error-maps writes\n"
+    "  vertices. --targets adds the test models' own target codes (the error the\n"
+    "  truncated bilinear model cannot avoid). --limit scores the first N test models only. --error-maps writes\n"
     "  a per-vertex error picture per network (colour bar 0 to 8 mm).\n";
 
 bool exists(const std::string& p) {
@@ -40,7 +41,7 @@ int cmd_eval(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"--weights", "--model", "--limit", "--error-maps", "--threads"},
-                  {"--clean", "--no-mmfit", "--json", "--help"}, a, error))
+                  {"--clean", "--no-mmfit", "--targets", "--json", "--help"}, a, error))
     return fail("eval", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   long limit = 0, threads = 2;
@@ -98,6 +99,14 @@ int cmd_eval(int argc, char** argv) {
   if (!a.has("--no-mmfit")) {
     engine::FaceEvalResult r;
     engine::face_evaluate_mmfit(d, models, int(threads), r);
+    results.push_back(r);
+  }
+  if (a.has("--targets")) {  // the floor: codes a perfect network would output
+    Eigen::MatrixXf U(models.size(), d.U.cols()), W(models.size(), d.W.cols());
+    for (size_t i = 0; i < models.size(); ++i) U.row(Eigen::Index(i)) = d.U.row(models[i]), W.row(Eigen::Index(i)) = d.W.row(models[i]);
+    engine::FaceEvalResult r;
+    engine::face_score_codes(d, models, U, W, int(threads), r);
+    r.name = "target_codes";
     results.push_back(r);
   }
   const std::string maps = a.get("--error-maps");

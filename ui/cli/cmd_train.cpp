@@ -17,7 +17,8 @@ namespace {
 const char kHelp[] =
     "usage: sketch2face train [--net NAME] [--out FILE] [--model DIR] [--seed S] [--data-seed D]\n"
     "                         [--sketches K] [--epochs E1,E2,E3] [--lr R1,R2,R3] [--threads T]\n"
-    "                         [--handle-weight W] [--max-steps N] [--json]\n"
+    "                         [--head-epochs H] [--head-lr R] [--clip C] [--handle-weight W]\n"
+    "                         [--clip-per-tensor] [--max-steps N] [--json]\n"
     "  Trains NAME (pixel_shape_cnn, the default and shipped network; pixel_cnn,\n"
     "  pixel_cnn_wrinkle, shape_nn, pixel_cnn_single for the ablation table) on the\n"
     "  25,000 database models of the model folder, 10% held out by --data-seed.\n"
@@ -25,7 +26,12 @@ const char kHelp[] =
     "  u and v with the convolutions frozen, step 3 minimises the vertex loss (curve\n"
     "  handle vertices weighted W, default 5) over all layers; E1,E2,E3 epochs each\n"
     "  (default 2,2,8), K augmented sketches per model rendered once (default 3).\n"
-    "  Checkpoints go to FILE.ckpt.step1..3 and a rerun resumes from them;\n"
+    "  --head-epochs H starts step 3 with H epochs of the fully connected layers\n"
+    "  alone (convolutions still frozen, their features computed once; rate R,\n"
+    "  default 0.01). Step 2 always trains on such cached features. Gradients are\n"
+    "  clipped to a global norm of C (default 5; 0: no clipping); --clip-per-tensor\n"
+    "  clips each of the T trainable tensors to C / sqrt(T) instead.\n"
+    "  Checkpoints go to FILE.ckpt.step1, .step2, .step3h, .step3; a rerun resumes;\n"
     "  --max-steps stops early. The training curve is appended to FILE.log.csv.\n"
     "  --limit-models N trains on the first N training models only (quick trials).\n"
     "  FILE defaults to weights/NAME.s2fw of the checkout.\n"
@@ -70,8 +76,8 @@ int cmd_train(int argc, char** argv) {
   std::string error;
   if (!parse_args(argc, argv, 1,
                   {"--net", "--out", "--model", "--seed", "--data-seed", "--sketches", "--epochs", "--lr", "--threads",
-                   "--handle-weight", "--max-steps", "--limit-models"},
-                  {"--json", "--help"}, a, error))
+                   "--handle-weight", "--max-steps", "--limit-models", "--head-epochs", "--head-lr", "--clip"},
+                  {"--clip-per-tensor", "--json", "--help"}, a, error))
     return fail("train", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (!a.positional.empty()) return fail("train", "unexpected argument '" + a.positional[0] + "'", 2);
@@ -116,6 +122,22 @@ int cmd_train(int argc, char** argv) {
       o.lr[i] = float(l3[i]);
     }
   }
+  long head = 0;
+  if (!int_opt("--head-epochs", 0, 1000, head)) return fail("train", error, 2);
+  o.head_epochs = int(head);
+  if (a.values.count("--head-lr")) {
+    double r;
+    if (!parse_float("--head-lr", a.get("--head-lr"), r, error) || !(r > 0 && r < 10))
+      return fail("train", error.empty() ? "--head-lr must be in (0, 10)" : error, 2);
+    o.head_lr = float(r);
+  }
+  if (a.values.count("--clip")) {
+    double c;
+    if (!parse_float("--clip", a.get("--clip"), c, error) || !(c >= 0 && c <= 1e6))
+      return fail("train", error.empty() ? "--clip must be 0 (none) .. 1e6" : error, 2);
+    o.clip = c;
+  }
+  o.clip_per_tensor = a.has("--clip-per-tensor");
   if (a.values.count("--handle-weight")) {
     double w;
     if (!parse_float("--handle-weight", a.get("--handle-weight"), w, error) || !(w >= 1 && w <= 100))
@@ -123,9 +145,10 @@ int cmd_train(int argc, char** argv) {
     o.handle_weight = w;
   }
   char cmd[400];
-  std::snprintf(cmd, sizeof cmd, "sketch2face train --net %s --seed %llu --data-seed %llu --sketches %d --epochs %d,%d,%d --lr %g,%g,%g --handle-weight %g",
+  std::snprintf(cmd, sizeof cmd, "sketch2face train --net %s --seed %llu --data-seed %llu --sketches %d --epochs %d,%d,%d --lr %g,%g,%g "
+                "--head-epochs %d --head-lr %g --clip %g%s --handle-weight %g",
                 o.variant.c_str(), (unsigned long long)o.seed, (unsigned long long)o.data_seed, o.sketch_variants,
-                o.epochs[0], o.epochs[1], o.epochs[2], o.lr[0], o.lr[1], o.lr[2], o.handle_weight);
+                o.epochs[0], o.epochs[1], o.epochs[2], o.lr[0], o.lr[1], o.lr[2], o.head_epochs, o.head_lr, o.clip, o.clip_per_tensor ? " --clip-per-tensor" : "", o.handle_weight);
   o.command = cmd;
   o.progress = [](const std::string& line, bool final) {
     std::fprintf(stderr, final ? "\r%s\033[K\n" : "\r%s\033[K", line.c_str());
