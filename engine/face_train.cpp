@@ -84,8 +84,6 @@ struct Stage {
   int64_t log_offset = 0;  // step 3's all-layer part continues the head's curve
 };
 
-// Scales all gradients down to a global norm of at most `max_norm`: the
-// regression losses start far from their minimum and SGD would blow up.
 // Per tensor: each of the T trainable tensors is clipped to max_norm / sqrt(T)
 // (so the whole stays within max_norm), where one global norm would let the
 // largest layers set every layer's step and starve the small ones.
@@ -108,6 +106,8 @@ bool clip_gradients_per_tensor(tr::train_net& t, double max_norm) {
   return any;
 }
 
+// Scales all gradients down to a global norm of at most `max_norm`: the
+// regression losses start far from their minimum and SGD would blow up.
 // True when it clipped.
 bool clip_gradients(tr::train_net& t, double max_norm) {
   if (!(max_norm > 0)) return false;
@@ -144,12 +144,12 @@ bool cache_features(tr::train_net& t, const SketchSet& set, int batch, nn::threa
     tr::train_features(t, n, img.data(), out.data() + size_t(e0) * size_t(size), &pool);
     if ((e0 / batch) % 20 == 0) {
       char b[128];
-      std::snprintf(b, sizeof b, "step 2: conv features of %d sketches: %.0f%%", N, 100.0 * e0 / N);
+      std::snprintf(b, sizeof b, "conv features of %d sketches: %.0f%%", N, 100.0 * e0 / N);
       say(b, false);
     }
   }
   char b[128];
-  std::snprintf(b, sizeof b, "step 2: conv features of %d sketches (%.0f MB) in %.0f s", N,
+  std::snprintf(b, sizeof b, "conv features of %d sketches (%.0f MB) in %.0f s", N,
                 double(out.size()) * 4 / 1e6, since(t0));
   say(b, true);
   return true;
