@@ -97,6 +97,18 @@ int cmd_train(int argc, char** argv) {
     out = v;
     return true;
   };
+  // A number option in (lo, hi) or [lo, hi] (`closed_lo`), `message` when it is not.
+  auto float_opt = [&](const char* name, double lo, bool closed_lo, double hi, const char* message, double& out) {
+    if (!a.values.count(name)) return true;
+    double x;
+    if (!parse_float(name, a.get(name), x, error) || !(closed_lo ? x >= lo : x > lo) || !(x <= hi) ||
+        (!closed_lo && !(x < hi))) {
+      if (error.empty()) error = message;
+      return false;
+    }
+    out = x;
+    return true;
+  };
   long limit_models = 0;
   if (!int_opt("--limit-models", 1, 1L << 30, limit_models)) return fail("train", error, 2);
   o.limit_models = int(limit_models);
@@ -125,25 +137,13 @@ int cmd_train(int argc, char** argv) {
   long head = 0;
   if (!int_opt("--head-epochs", 0, 1000, head)) return fail("train", error, 2);
   o.head_epochs = int(head);
-  if (a.values.count("--head-lr")) {
-    double r;
-    if (!parse_float("--head-lr", a.get("--head-lr"), r, error) || !(r > 0 && r < 10))
-      return fail("train", error.empty() ? "--head-lr must be in (0, 10)" : error, 2);
-    o.head_lr = float(r);
-  }
-  if (a.values.count("--clip")) {
-    double c;
-    if (!parse_float("--clip", a.get("--clip"), c, error) || !(c >= 0 && c <= 1e6))
-      return fail("train", error.empty() ? "--clip must be 0 (none) .. 1e6" : error, 2);
-    o.clip = c;
-  }
+  double head_lr = o.head_lr;
+  if (!float_opt("--head-lr", 0, false, 10, "--head-lr must be in (0, 10)", head_lr) ||
+      !float_opt("--clip", 0, true, 1e6, "--clip must be 0 (none) .. 1e6", o.clip) ||
+      !float_opt("--handle-weight", 1, true, 100, "--handle-weight must be 1..100", o.handle_weight))
+    return fail("train", error, 2);
+  o.head_lr = float(head_lr);
   o.clip_per_tensor = a.has("--clip-per-tensor");
-  if (a.values.count("--handle-weight")) {
-    double w;
-    if (!parse_float("--handle-weight", a.get("--handle-weight"), w, error) || !(w >= 1 && w <= 100))
-      return fail("train", error.empty() ? "--handle-weight must be 1..100" : error, 2);
-    o.handle_weight = w;
-  }
   char cmd[400];
   std::snprintf(cmd, sizeof cmd, "sketch2face train --net %s --seed %llu --data-seed %llu --sketches %d --epochs %d,%d,%d --lr %g,%g,%g "
                 "--head-epochs %d --head-lr %g --clip %g%s --handle-weight %g",
