@@ -8,27 +8,14 @@
 #include "engine/face_eval.h"
 #include "engine/face_train.h"
 #include "engine/model_folder.h"
+#include "face_fixture.h"
 #include "test_util.h"
 
 using namespace s2f;
+using s2f::face_test::committed;
+using s2f::face_test::face_data;
 
 namespace {
-
-const engine::FaceData& face_data() {
-  static engine::FaceData* d = nullptr;
-  if (!d) {
-    auto* p = new engine::FaceData;
-    engine::FaceDataOptions o;
-    o.model_dir = engine::model_folder("");
-    o.cache_interpolated = false;
-    std::string error;
-    if (!engine::face_data_load(o, *p, error)) FAIL(error + " -- run scripts/model.sh first");
-    d = p;
-  }
-  return *d;
-}
-
-std::string committed(const char* name) { return std::string(S2F_SOURCE_DIR) + "/weights/" + name; }
 
 std::vector<char> file_bytes(const std::string& p) {
   std::ifstream f(p, std::ios::binary);

@@ -1,10 +1,13 @@
 // sketch2face infer: a sketch PNG to a face mesh through the shipped networks.
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
-#include "engine/face_eval.h"
+#include "engine/face_infer.h"
 #include "engine/model_folder.h"
+#include "geom/rasterize_sketch.h"
 #include "geom/render_shaded.h"
+#include "geom/render_sketch.h"
 #include "geom/write_mesh.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
@@ -15,15 +18,20 @@ namespace {
 
 const char kHelp[] =
     "usage: sketch2face infer SKETCH.png -o FACE.obj [--picture FACE.png] [--model DIR]\n"
-    "                         [--pixel FILE] [--shape FILE] [--pixel-only] [--json]\n"
+    "                         [--pixel FILE] [--shape FILE] [--snap-rounds N] [--pixel-only] [--json]\n"
     "  SKETCH.png: 256 x 256, dark lines on white, in the canvas convention of\n"
     "  docs/system.md. Freehand lines carry no labels, so the shape code comes from a\n"
     "  first pass: PixelCNN (--pixel, default weights/pixel_cnn.s2fw) gives a face,\n"
-    "  its curve handles are projected and encoded as the shape code, and\n"
-    "  PixelShapeCNN (--shape, default weights/pixel_shape_cnn.s2fw) reads the sketch\n"
-    "  with that code. --pixel-only stops after the first pass. FACE.obj is in the\n"
-    "  template's vertex order (ICT centimetres); --picture draws the sketch beside\n"
-    "  the face seen from the front and from the side.\n";
+    "  its curve handles are projected, snapped onto the drawn lines within 5 px\n"
+    "  and encoded as the shape code, and PixelShapeCNN (--shape, default\n"
+    "  weights/pixel_shape_cnn.s2fw) reads the sketch with that code; N rounds\n"
+    "  (default 3), each snapping from the face before (0: one round, no\n"
+    "  snapping). --pixel-only stops after the first pass. FACE.obj is in the\n"
+    "  template's vertex order (ICT centimetres); --picture draws the sketch, the\n"
+    "  face's projected curve handles over it (red), and the face seen from the\n"
+    "  front and from the side. It reports how far the\n"
+    "  face's projected curve handles lie from the sketch's lines (symmetric mean\n"
+    "  distance, pixels) beside the same for the template face.\n";
 
 std::string weights_path(const char* name) { return std::string(S2F_SOURCE_DIR) + "/weights/" + name; }
 
@@ -32,7 +40,7 @@ std::string weights_path(const char* name) { return std::string(S2F_SOURCE_DIR) 
 int cmd_infer(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 1, {"-o", "--out", "--picture", "--model", "--pixel", "--shape"},
+  if (!parse_args(argc, argv, 1, {"-o", "--out", "--picture", "--model", "--pixel", "--shape", "--snap-rounds"},
                   {"--pixel-only", "--json", "--help"}, a, error))
     return fail("infer", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
@@ -41,60 +49,49 @@ int cmd_infer(int argc, char** argv) {
   if (out.empty()) return fail("infer", "give the output mesh with -o FACE.obj", 2);
   Image sketch;
   if (!read_png(a.positional[0], 1, sketch, error)) return fail("infer", error, 2);
-  if (sketch.width != kSketchSize || sketch.height != kSketchSize)
-    return fail("infer", a.positional[0] + ": sketch must be 256 x 256, got " + std::to_string(sketch.width) + " x " +
-                             std::to_string(sketch.height), 2);
-  std::vector<float> x(size_t(kSketchSize) * kSketchSize);
-  engine::sketch_image_input(sketch, x.data());
-  long ink = 0;
-  for (float f : x) ink += f > 0;
-  if (ink < 50) return fail("infer", a.positional[0] + ": the sketch is (nearly) empty: " + std::to_string(ink) + " ink pixels", 2);
-
-  engine::FaceModel model;
-  const std::string dir = engine::model_folder(a.get("--model"));
-  if (!engine::face_model_load(dir, model, error)) return fail("infer", error);
-  CurveHandles handles;
-  ShapeModel shape;
   const bool two_pass = !a.has("--pixel-only");
-  if (two_pass && (!read_curve_handles(engine::default_handles_path(), model.F, handles, error) ||
-                   !read_shape_model(dir + "/shape_model.bin", handles, shape, error)))
+  engine::FaceInfer fi;
+  const std::string rounds = a.get("--snap-rounds", "3");
+  char* end = nullptr;
+  const long nr = std::strtol(rounds.c_str(), &end, 10);
+  if (rounds.empty() || *end || nr < 0 || nr > 10) return fail("infer", "--snap-rounds takes 0 to 10, got '" + rounds + "'", 2);
+  fi.snap_rounds = int(nr);
+  if (!engine::face_infer_load(engine::model_folder(a.get("--model")), a.get("--pixel", weights_path("pixel_cnn.s2fw")),
+                               two_pass ? a.get("--shape", weights_path("pixel_shape_cnn.s2fw")) : "", fi, error))
     return fail("infer", error);
-  engine::FaceRegressor pixel, full;
-  if (!engine::face_regressor_load(a.get("--pixel", weights_path("pixel_cnn.s2fw")), 1, pixel, error))
-    return fail("infer", error);
-  if (pixel.shape()) return fail("infer", pixel.path + " needs a shape code; --pixel takes a PixelCNN", 2);
-  Eigen::VectorXf u, v;
-  if (!engine::face_regress(pixel, x.data(), nullptr, u, v, error)) return fail("infer", error);
-  double fit_rms = -1;
-  if (two_pass) {
-    if (!engine::face_regressor_load(a.get("--shape", weights_path("pixel_shape_cnn.s2fw")), 1, full, error))
-      return fail("infer", error);
-    const Eigen::MatrixXd V1 = engine::vertices_from_coords(bilinear_eval(model.bilinear, u, v).data(), model.V_template.rows());
-    SketchLines lines;
-    ShapeFitResult fit;
-    if (!sketch_handle_lines(handles, V1, lines, error) || !shape_code_fit(shape, lines, fit, error))
-      return fail("infer", error);
-    fit_rms = fit.rms_pixels;
-    if (!engine::face_regress(full, x.data(), fit.code.data(), u, v, error)) return fail("infer", error);
-  }
-  const Eigen::VectorXf g = bilinear_eval(model.bilinear, u, v);
-  const Eigen::MatrixXd V = engine::vertices_from_coords(g.data(), model.V_template.rows());
+  engine::FaceInferResult r;
+  if (!engine::face_infer(fi, sketch, r, error)) return fail("infer", a.positional[0] + ": " + error, 2);
+  const Eigen::MatrixXd& V = r.V;
+  const engine::FaceModel& model = fi.model;
   if (!write_mesh(out, V, model.F, error)) return fail("infer", error);
   const std::string pic = a.get("--picture");
   if (!pic.empty()) {
-    Image img(768, 256, 3, 255);  // the sketch, the face from the front and from the side
+    // The sketch, the face's projected curve handles (red) over it, the face from the front and from the side.
+    Image img(1024, 256, 3, 255);
     image_paste(sketch, 0, 0, img);
+    Image over(256, 256, 3, 255);
+    image_paste(sketch, 0, 0, over);
+    for (uint8_t& p : over.pixels) p = p < 128 ? 150 : 255;
+    SketchLines lines;
+    if (!sketch_handle_lines(fi.handles, V, lines, error)) return fail("infer", error);
+    const uint8_t red[3] = {220, 30, 30};
+    for (const SketchCurve& c : lines) rasterize_polyline(c.points, c.closed, 1.5, over, red);
+    image_paste(over, 256, 0, img);
     ShadedView view;
-    image_paste(render_shaded(V, model.F, 256, 256, view), 256, 0, img);
-    view.yaw_degrees = 60;
     image_paste(render_shaded(V, model.F, 256, 256, view), 512, 0, img);
+    view.yaw_degrees = 60;
+    image_paste(render_shaded(V, model.F, 256, 256, view), 768, 0, img);
     if (!write_png(pic, img, error)) return fail("infer", error);
   }
   if (a.has("--json"))
-    std::printf("{\"out\": \"%s\", \"networks\": \"%s\", \"shape_fit_rms_px\": %.3f}\n", out.c_str(),
-                two_pass ? "pixel_cnn -> shape code -> pixel_shape_cnn" : "pixel_cnn", fit_rms);
+    std::printf("{\"out\": \"%s\", \"networks\": \"%s\", \"shape_fit_rms_px\": %.3f, "
+                "\"sketch_distance_px\": {\"face\": %.3f, \"template\": %.3f}}\n",
+                out.c_str(), two_pass ? "pixel_cnn -> shape code -> pixel_shape_cnn" : "pixel_cnn", r.shape_fit_rms_px,
+                r.sketch_px, r.template_px);
   else
-    std::printf("wrote %s (%s)\n", out.c_str(), two_pass ? "PixelCNN, then PixelShapeCNN with its shape code" : "PixelCNN");
+    std::printf("wrote %s (%s); its curve handles lie %.2f px from the sketch's lines (the template face's: %.2f)\n",
+                out.c_str(), two_pass ? "PixelCNN, then PixelShapeCNN with its shape code" : "PixelCNN", r.sketch_px,
+                r.template_px);
   return 0;
 }
 

@@ -1,0 +1,86 @@
+#include "engine/face_infer.h"
+
+#include <algorithm>
+
+#include "engine/face_data.h"
+#include "geom/ink_distance.h"
+#include "geom/rasterize_sketch.h"
+#include "geom/render_sketch.h"
+#include "geom/snap_to_ink.h"
+
+namespace s2f::engine {
+
+namespace {
+
+constexpr long kMinInkPixels = 50;
+
+Eigen::MatrixXd face_vertices(const FaceModel& m, const Eigen::VectorXf& u, const Eigen::VectorXf& v) {
+  return vertices_from_coords(bilinear_eval(m.bilinear, u, v).data(), m.V_template.rows());
+}
+
+}  // namespace
+
+bool face_infer_load(const std::string& model_dir, const std::string& pixel_path, const std::string& full_path,
+                     FaceInfer& fi, std::string& error) {
+  fi.two_pass = !full_path.empty();
+  if (!face_model_load(model_dir, fi.model, error) ||
+      !read_curve_handles(default_handles_path(), fi.model.F, fi.handles, error))
+    return false;
+  if (fi.two_pass && !read_shape_model(model_dir + "/shape_model.bin", fi.handles, fi.shape, error)) return false;
+  if (!face_regressor_load(pixel_path, 1, fi.pixel, error)) return false;
+  if (fi.pixel.shape() || !fi.pixel.image()) {
+    error = fi.pixel.path + ": the first pass needs a network that reads the image alone (PixelCNN)";
+    return false;
+  }
+  if (!fi.two_pass) return true;
+  if (!face_regressor_load(full_path, 1, fi.full, error)) return false;
+  if (!fi.full.image()) {
+    error = fi.full.path + ": the second pass needs a network that reads the image (PixelShapeCNN)";
+    return false;
+  }
+  return true;
+}
+
+bool face_sketch_distance(const CurveHandles& handles, const Eigen::MatrixXd& V, const Image& sketch, double& px,
+                          std::string& error) {
+  SketchLines lines;
+  if (!sketch_handle_lines(handles, V, lines, error)) return false;
+  Image drawn = sketch_canvas();
+  rasterize_sketch_lines(lines, drawn);
+  px = ink_distance(sketch, drawn);
+  return true;
+}
+
+bool face_infer(FaceInfer& fi, const Image& sketch, FaceInferResult& out, std::string& error) {
+  if (sketch.width != kSketchSize || sketch.height != kSketchSize || sketch.channels != 1) {
+    error = "sketch must be " + std::to_string(kSketchSize) + " x " + std::to_string(kSketchSize) + " grey, got " +
+            std::to_string(sketch.width) + " x " + std::to_string(sketch.height) + " x " + std::to_string(sketch.channels);
+    return false;
+  }
+  std::vector<float> x(size_t(kSketchSize) * kSketchSize);
+  sketch_image_input(sketch, x.data());
+  long ink = 0;
+  for (float f : x) ink += f > 0;
+  if (ink < kMinInkPixels) {
+    error = "the sketch is (nearly) empty: " + std::to_string(ink) + " ink pixels";
+    return false;
+  }
+  if (!face_regress(fi.pixel, x.data(), nullptr, out.u, out.v, error)) return false;
+  out.shape_fit_rms_px = -1;
+  for (int round = 0; fi.two_pass && round < std::max(1, fi.snap_rounds); ++round) {
+    SketchLines lines;
+    ShapeFitResult fit;
+    if (!sketch_handle_lines(fi.handles, face_vertices(fi.model, out.u, out.v), lines, error)) return false;
+    if (fi.snap_rounds > 0)
+      for (SketchCurve& c : lines) snap_to_ink(sketch, fi.snap_radius_px, c.points);
+    if (!shape_code_fit(fi.shape, lines, fit, error)) return false;
+    out.shape_fit_rms_px = fit.rms_pixels;
+    if (!face_regress(fi.full, x.data(), fi.full.shape() ? fit.code.data() : nullptr, out.u, out.v, error))
+      return false;
+  }
+  out.V = face_vertices(fi.model, out.u, out.v);
+  return face_sketch_distance(fi.handles, out.V, sketch, out.sketch_px, error) &&
+         face_sketch_distance(fi.handles, fi.model.V_template, sketch, out.template_px, error);
+}
+
+}  // namespace s2f::engine

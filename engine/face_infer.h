@@ -1,0 +1,57 @@
+// A freehand sketch to a face (what `sketch2face infer` and the interactive
+// engine run after a stroke). Freehand lines carry no labels, so the shape
+// code comes from a first pass: PixelCNN reads the image alone, the curve
+// handles of its face are projected, snapped onto the nearest drawn lines
+// (which labels them) and encoded (shape_code_fit), and PixelShapeCNN reads
+// the image with that code; further rounds snap from PixelShapeCNN's face.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+
+#include "engine/face_eval.h"
+#include "engine/face_model.h"
+#include "geom/curve_handles.h"
+#include "geom/image.h"
+#include "geom/shape_code.h"
+
+namespace s2f::engine {
+
+struct FaceInfer {
+  FaceModel model;
+  CurveHandles handles;
+  ShapeModel shape;           // loaded only with a second pass
+  FaceRegressor pixel, full;  // full: not loaded for pixel-only inference
+  bool two_pass = true;
+  // The code PixelShapeCNN reads: the face's projected curve handles snapped
+  // onto the sketch's lines within snap_radius_px, then encoded; snap_rounds
+  // passes, each from the face of the one before. 0: one pass, the first
+  // face's curves encoded as they are (no snapping).
+  int snap_rounds = 3;
+  double snap_radius_px = 5;
+};
+
+// Loads the model folder `model_dir`, the committed curve handles and the two
+// networks (`full_path` empty: PixelCNN only). Refuses a first-pass network
+// that needs a shape code and a second-pass one that does not read images.
+bool face_infer_load(const std::string& model_dir, const std::string& pixel_path, const std::string& full_path,
+                     FaceInfer& fi, std::string& error);
+
+struct FaceInferResult {
+  Eigen::VectorXf u, v;       // identity and expression codes
+  Eigen::MatrixXd V;          // #V by 3, template order, centimetres
+  double shape_fit_rms_px = -1;  // the first pass's shape-code fit (-1: pixel only)
+  // How well the face matches the drawing: ink_distance between the sketch
+  // and the face's projected curve handles, and the same for the template
+  // face (what the canvas shows before the first stroke), in pixels.
+  double sketch_px = -1, template_px = -1;
+};
+
+// `sketch`: kSketchSize square, dark lines on white, the canvas convention.
+// Refuses other sizes and sketches with fewer than 50 ink pixels.
+bool face_infer(FaceInfer& fi, const Image& sketch, FaceInferResult& out, std::string& error);
+
+// ink_distance between `sketch` and the projected curve handles of V.
+bool face_sketch_distance(const CurveHandles& handles, const Eigen::MatrixXd& V, const Image& sketch, double& px,
+                          std::string& error);
+
+}  // namespace s2f::engine
