@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Trains the shipped face networks into weights/ (about 80 min on 2 cores):
-# PixelShapeCNN (about 40 min) on the full budget, the ablation networks on a
-# shorter one (9-14 min each; ShapeNN 8). Resumable: rerun after an interruption and each run continues
+# Trains the shipped face networks into weights/ (about 90 min on 2 cores):
+# PixelShapeCNN (about 43 min) on the full budget, the ablation networks on a
+# shorter one (9-14 min each; ShapeNN 10). Resumable: rerun after an interruption and each run continues
 # from its checkpoints (weights/<net>.s2fw.ckpt.*); finished networks are kept.
 # Needs the model folder (scripts/model.sh). Logs: weights/<net>.s2fw.log.csv.
 set -euo pipefail
@@ -16,23 +16,23 @@ train() {  # net epochs rates [more options]
 }
 # Step 1 (the classifier) is the same network, seed and data for PixelCNN and
 # PixelCNNSingle (3 sketches per model, wrinkles), so the second starts from
-# the first's. PixelShapeCNN trains on 6 sketches per model: its own step 1.
+# the first's. PixelShapeCNN trains on 12 sketches per model: its own step 1.
 share_step1() {
   local from="$root/weights/pixel_cnn.s2fw.ckpt.step1" to="$root/weights/$1.s2fw.ckpt.step1"
   if [ -f "$from" ] && [ ! -f "$to" ] && [ ! -f "$root/weights/$1.s2fw" ]; then cp "$from" "$to"; fi
 }
 nets="${*:-pixel_shape_cnn pixel_cnn pixel_cnn_wrinkle pixel_cnn_single shape_nn}"
 # Step 3 starts with epochs of the FC layers on cached conv features (cheap):
-# PixelShapeCNN 160 on 6 sketches per model, then all layers for 5 more; the
+# PixelShapeCNN 160 on 12 sketches per model, then all layers for 5 more; the
 # image ablations 60 on 3 sketches per model and stop there (a shorter
 # budget). ShapeNN has no convs: 165 epochs on the shipped network's data.
 head="--head-epochs 60 --head-lr 0.01"
 for n in $nets; do
   case "$n" in
-    pixel_shape_cnn) train "$n" 3,5,5 0.01,0.01,0.001 --sketches 6 --head-epochs 160 --head-lr 0.01 ;;
+    pixel_shape_cnn) train "$n" 3,5,5 0.01,0.01,0.001 --sketches 12 --head-epochs 160 --head-lr 0.01 ;;
     pixel_cnn) train "$n" 3,5,0 0.01,0.01,0.001 $head ;;
     pixel_cnn_single) share_step1 "$n"; train "$n" 3,5,0 0.01,0.01,0.001 $head ;;
     pixel_cnn_wrinkle) train "$n" 2,5,0 0.01,0.01,0.001 $head ;;
-    shape_nn) train "$n" 0,5,165 0.01,0.01,0.01 --sketches 6 ;;
+    shape_nn) train "$n" 0,5,165 0.01,0.01,0.01 --sketches 12 ;;
   esac
 done
