@@ -29,9 +29,9 @@ const char kHelp[] =
     "  snapping). --pixel-only stops after the first pass. FACE.obj is in the\n"
     "  template's vertex order (ICT centimetres); --picture draws the sketch, the\n"
     "  face's projected curve handles over it (red), and the face seen from the\n"
-    "  front and from the side. It reports how far the\n"
-    "  face's projected curve handles lie from the sketch's lines (symmetric mean\n"
-    "  distance, pixels) beside the same for the template face.\n";
+    "  front and from the side. It reports how far the face's projected curve\n"
+    "  handles lie from the sketch's lines (symmetric mean distance, pixels),\n"
+    "  beside the same for the template face.\n";
 
 std::string weights_path(const char* name) { return std::string(S2F_SOURCE_DIR) + "/weights/" + name; }
 
