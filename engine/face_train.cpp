@@ -404,7 +404,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       tr::train_net_freeze(t, "conv", true);
       if (st.step < sg.total && features.empty() &&
           !cache_features(t, train_set, o.batch, pool, features, feature_size, say)) {
-        error = "face_train: out of memory for the step-2 feature cache";
+        error = "face_train: out of memory for the conv feature cache (steps 2 and 3h)";
         return false;
       }
     }

@@ -27,8 +27,9 @@ const char kHelp[] =
     "  networks in weights/ (PixelShapeCNN, PixelCNN, PixelCNN-Wrinkle, ShapeNN,\n"
     "  PixelCNNSingle); MMfitting fits u, v to the x, y of the test meshes' handle\n"
     "  vertices. --targets adds the test models' own target codes (the error the\n"
-    "  truncated bilinear model cannot avoid). --limit scores the first N test models only. --error-maps writes\n"
-    "  a per-vertex error picture per network (colour bar 0 to 8 mm).\n";
+    "  truncated bilinear model cannot avoid). --limit scores the first N test\n"
+    "  models only. --error-maps writes a per-vertex error picture per network\n"
+    "  (colour bar 0 to 8 mm).\n";
 
 bool exists(const std::string& p) {
   struct stat st;
