@@ -34,15 +34,14 @@ find_package(Threads REQUIRED)
 add_compile_definitions(S2F_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                         S2F_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
+add_subdirectory(base)
 add_subdirectory(geom)
 add_subdirectory(nn)
 add_subdirectory(engine)
+add_subdirectory(bench)
 add_subdirectory(ui)
 
 if(S2F_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(S2F_BUILD_BENCH)
-  add_subdirectory(bench)
 endif()

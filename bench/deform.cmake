@@ -1,10 +1,10 @@
-# bench/deform_bench: our prefactored Laplacian deformation figures (issue 6).
+# bench/deform_bench: our prefactored Laplacian deformation figures.
 # bench/deform_peers: the same case beside CHOLMOD's supernodal Cholesky and
 # CGAL's Surface_mesh_deformation (bench/setup_deform.sh installs them). The
 # peers program is built only when a peer is found and never linked into
 # sketch2face or any s2f_* library.
 add_executable(deform_bench ${CMAKE_CURRENT_LIST_DIR}/deform_bench.cpp)
-target_link_libraries(deform_bench PRIVATE s2f_geom)
+target_link_libraries(deform_bench PRIVATE s2f_bench)
 set_target_properties(deform_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(S2F_BENCH_PEERS)
@@ -14,7 +14,7 @@ if(S2F_BENCH_PEERS)
 endif()
 if(S2F_BENCH_PEERS AND ((S2F_CHOLMOD_INCLUDE_DIR AND S2F_CHOLMOD_LIBRARY) OR CGAL_FOUND))
   add_executable(deform_peers ${CMAKE_CURRENT_LIST_DIR}/deform_peers.cpp)
-  target_link_libraries(deform_peers PRIVATE s2f_geom)
+  target_link_libraries(deform_peers PRIVATE s2f_bench)
   if(S2F_CHOLMOD_INCLUDE_DIR AND S2F_CHOLMOD_LIBRARY)
     target_compile_definitions(deform_peers PRIVATE S2F_HAVE_CHOLMOD)
     target_include_directories(deform_peers SYSTEM PRIVATE ${S2F_CHOLMOD_INCLUDE_DIR})

@@ -1,12 +1,12 @@
 // bench/deform_bench: per-edit, factorisation and 100-edit figures of the
-// prefactored Laplacian deformation on the ICT template (issue 6).
+// prefactored Laplacian deformation on the ICT template.
 //   deform_bench [--ict DIR] [--repeats N] [--json]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 
-#include "geom/deform_bench.h"
+#include "bench/deform_cases.h"
 
 int main(int argc, char** argv) {
   std::string ict;
@@ -25,16 +25,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "deform_bench: --repeats must be at least 1\n");
     return 2;
   }
-  s2f::DeformBenchResult r;
+  s2f::bench::DeformBenchResult r;
   std::string error;
-  if (!s2f::bench_deform(ict, repeats, r, error)) {
+  if (!s2f::bench::bench_deform(ict, repeats, r, error)) {
     std::fprintf(stderr, "deform_bench: %s\n", error.c_str());
     return 1;
   }
   if (json) {
-    std::printf("%s\n", s2f::bench_deform_json(r).c_str());
+    std::printf("%s\n", s2f::bench::bench_deform_json(r).c_str());
     return 0;
   }
-  std::fputs(s2f::bench_deform_text(r).c_str(), stdout);
+  std::fputs(s2f::bench::bench_deform_text(r).c_str(), stdout);
   return 0;
 }

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "geom/cotmatrix.h"
-#include "geom/deform_bench.h"
-#include "geom/ict_model.h"
-#include "geom/laplacian_deform.h"
+#include "geom/mesh/cotmatrix.h"
+#include "bench/deform_cases.h"
+#include "geom/face/ict_model.h"
+#include "geom/deform/laplacian_deform.h"
 
 #ifdef S2F_HAVE_CHOLMOD
 #include <cholmod.h>
@@ -64,7 +64,7 @@ struct Cholmod {
 
 // Factorises the data's A^T A with CHOLMOD, times edits like laplacian_deform_solve
 // (plain, no rotations): rhs = -A^T A_h (t - base_h), x = base + solve(rhs).
-bool run_cholmod(const s2f::LaplacianDeformData& d, const s2f::DeformBenchCase& c,
+bool run_cholmod(const s2f::geom::LaplacianDeformData& d, const s2f::bench::DeformBenchCase& c,
                  const std::vector<Eigen::MatrixXd>& edits, int repeats, double& factor_ms,
                  double& edit_ms, double& solve_ms, double& total_ms, double& max_diff,
                  std::string& note) {
@@ -128,7 +128,7 @@ bool run_cholmod(const s2f::LaplacianDeformData& d, const s2f::DeformBenchCase& 
     const double t1 = now_ms();
     edit(T);
     ts.push_back(now_ms() - t1);
-    if (k < 3 && s2f::laplacian_deform_solve(d, c.V, T, 0, ours, error))
+    if (k < 3 && s2f::geom::laplacian_deform_solve(d, c.V, T, 0, ours, error))
       max_diff = std::max(max_diff, (U - ours).cwiseAbs().maxCoeff());
   }
   edit_ms = median(ts);
@@ -157,7 +157,7 @@ using Deformation = CGAL::Surface_mesh_deformation<Mesh>;
 
 // CGAL on a copy of the mesh: preprocess() is its factorisation, deform(k, 0)
 // k local/global iterations of its ARAP.
-bool run_cgal(const s2f::DeformBenchCase& c, const std::vector<int>& handles,
+bool run_cgal(const s2f::bench::DeformBenchCase& c, const std::vector<int>& handles,
               const std::vector<int>& roi, const std::vector<Eigen::MatrixXd>& edits, int repeats,
               double& factor_ms, double& edit1_ms, double& edit2_ms, double* total_ms,
               std::string& note) {
@@ -229,29 +229,29 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string dir, error;
-  s2f::IctModel m;
-  if (!s2f::ict_locate(ict, dir, error) || !s2f::ict_load(dir, m, error)) {
+  s2f::geom::IctModel m;
+  if (!s2f::geom::ict_locate(ict, dir, error) || !s2f::geom::ict_load(dir, m, error)) {
     std::fprintf(stderr, "deform_peers: %s\n", error.c_str());
     return 1;
   }
-  const Eigen::MatrixXd V = s2f::ict_synthesize(m, Eigen::VectorXd::Zero(m.n_identity),
+  const Eigen::MatrixXd V = s2f::geom::ict_synthesize(m, Eigen::VectorXd::Zero(m.n_identity),
                                                 Eigen::VectorXd::Zero(m.n_expression));
-  s2f::DeformBenchCase c;
-  s2f::DeformBenchResult ours;
-  if (!s2f::deform_bench_case(V, s2f::ict_template_faces(m), m.landmarks68, 100, c, error) ||
-      !s2f::deform_bench_run(c, repeats, ours, error)) {
+  s2f::bench::DeformBenchCase c;
+  s2f::bench::DeformBenchResult ours;
+  if (!s2f::bench::deform_bench_case(V, s2f::geom::ict_template_faces(m), m.landmarks68, 100, c, error) ||
+      !s2f::bench::deform_bench_run(c, repeats, ours, error)) {
     std::fprintf(stderr, "deform_peers: %s\n", error.c_str());
     return 1;
   }
   Peer chol, cgal;
 #ifdef S2F_HAVE_CHOLMOD
   {
-    const Eigen::SparseMatrix<double> L = s2f::cotmatrix(c.V, c.F);
-    s2f::LaplacianDeformData full, region;
+    const Eigen::SparseMatrix<double> L = s2f::geom::cotmatrix(c.V, c.F);
+    s2f::geom::LaplacianDeformData full, region;
     double dummy_solve = 0, dummy_total = 0, dummy_diff = 0;
     std::string note2;
-    if (s2f::laplacian_deform_precompute(L, c.handles, {}, full, error) &&
-        s2f::laplacian_deform_precompute(L, c.region_handles, c.region, region, error)) {
+    if (s2f::geom::laplacian_deform_precompute(L, c.handles, {}, full, error) &&
+        s2f::geom::laplacian_deform_precompute(L, c.region_handles, c.region, region, error)) {
       chol.ran = run_cholmod(full, c, c.edits, repeats, chol.factor_ms, chol.edit_ms, chol.solve_ms,
                              chol.edits_total_ms, chol.max_diff, chol.note) &&
                  run_cholmod(region, c, c.region_edits, repeats, chol.region_factor_ms,
@@ -282,7 +282,7 @@ int main(int argc, char** argv) {
                 "\"cgal\": {\"ran\": %s, \"factor_ms\": %.3f, \"edit_1iter_ms\": %.4f, "
                 "\"edit_2iter_ms\": %.4f, \"edits_total_ms\": %.3f, \"region_factor_ms\": %.3f, "
                 "\"region_edit_1iter_ms\": %.4f, \"note\": \"%s\"}}\n",
-                s2f::bench_deform_json(ours).c_str(), chol.ran ? "true" : "false", chol.factor_ms,
+                s2f::bench::bench_deform_json(ours).c_str(), chol.ran ? "true" : "false", chol.factor_ms,
                 chol.edit_ms, chol.solve_ms, chol.edits_total_ms, chol.region_factor_ms,
                 chol.region_edit_ms, chol.max_diff, chol.note.c_str(), cgal.ran ? "true" : "false",
                 cgal.factor_ms, cgal.edit_ms, cgal.edit_rot1_ms, cgal.edits_total_ms,
@@ -308,7 +308,7 @@ int main(int argc, char** argv) {
   row("region: per edit (1 solve)", ours.region_edit_ms, chol.region_edit_ms, cgal.region_edit_ms);
   std::printf("\nours: solve kernel %s, factor %zu nonzeros (AMD, relaxed supernodes); Eigen's own "
               "3-column solve on it %.3f ms; 100 edits %.2f ms CPU time\n",
-              s2f::laplacian_deform_kernel(), ours.factor_nonzeros, ours.eigen_solve_ms,
+              s2f::geom::laplacian_deform_kernel(), ours.factor_nonzeros, ours.eigen_solve_ms,
               ours.edits_total_cpu_ms);
   std::printf("CHOLMOD: %s; |U - ours| %.2g cm\n", chol.note.c_str(), chol.max_diff);
   std::printf("CGAL: %s; its per edit is deform(1 iteration) = 1 solve + rotation fit, "

@@ -77,8 +77,8 @@ double nmse(const std::vector<float>& a, const std::vector<float>& ref) {
 }
 
 // fp32 copy of a file tensor (the peers take f32 weights).
-std::vector<float> f32_of(const weights_file& f, const std::string& name) {
-  const weights_tensor* t = weights_find_tensor(f, name);
+std::vector<float> f32_of(const WeightsFile& f, const std::string& name) {
+  const WeightsTensor* t = weights_find_tensor(f, name);
   std::vector<float> v(static_cast<size_t>(t->numel()));
   for (size_t i = 0; i < v.size(); ++i) v[i] = weights_tensor_get(*t, int64_t(i));
   return v;
@@ -87,9 +87,9 @@ std::vector<float> f32_of(const weights_file& f, const std::string& name) {
 #ifdef S2F_HAVE_TORCH
 struct torch_net {
   std::map<std::string, torch::Tensor> p;
-  net_config c;
-  torch_net(const weights_file& f, const net_config& cfg) : c(cfg) {
-    for (const param_spec& s : net_config_params(c)) {
+  NetConfig c;
+  torch_net(const WeightsFile& f, const NetConfig& cfg) : c(cfg) {
+    for (const ParamSpec& s : net_config_params(c)) {
       std::vector<float> v = f32_of(f, s.name);
       p[s.name] = torch::from_blob(v.data(), s.dims, torch::kFloat32).clone();
     }
@@ -138,7 +138,7 @@ struct cv_net {
     std::memcpy(m.ptr<float>(), v.data(), v.size() * 4);
     return m;
   }
-  cv_net(const weights_file& f, const net_config& c) {
+  cv_net(const WeightsFile& f, const NetConfig& c) {
     // Input layer 0 has one output per name: the image (if any), then the shape code.
     const bool has_image = !c.convs.empty(), has_shape = c.shape_dim > 0 || c.convs.empty();
     std::vector<cv::String> inputs;
@@ -164,7 +164,7 @@ struct cv_net {
       lp.set("num_output", out);
       lp.set("bias_term", true);
       lp.set("axis", 1);
-      const weights_tensor* w = weights_find_tensor(f, n + ".weight");
+      const WeightsTensor* w = weights_find_tensor(f, n + ".weight");
       lp.blobs.push_back(blob(f32_of(f, n + ".weight"), w->dims));
       lp.blobs.push_back(blob(f32_of(f, n + ".bias"), {1, int64_t(out)}));
       int id = add(n, "InnerProduct", lp, from, from_out);
@@ -260,7 +260,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const kernels& k = kernels_best();
+  const Kernels& k = kernels_best();
   auto img = bench_image(256);
   auto shape = bench_shape_code(66);
   std::string js = "{\"isa\":\"" + std::string(isa_name(k.isa)) + "\",\"runs\":" + std::to_string(runs) + ",";
@@ -279,21 +279,21 @@ int main(int argc, char** argv) {
   js += "\"cases\":[";
   bool first = true, disagree = false;
   const double kAgreeTol = 1e-6;
-  for (const bench_case& c : bench_cases()) {
+  for (const BenchCase& c : bench_cases()) {
     if (!only.empty() && c.name != only) continue;
-    weights_builder b;
+    WeightsBuilder b;
     net_config_random_weights(c.config, kBenchSeed, c.fc_type, b);
     std::vector<uint8_t> image = weights_serialize(b);
-    b = weights_builder();
-    weights_file f;
+    b = WeightsBuilder();
+    WeightsFile f;
     std::string error;
-    net ours;
+    Net ours;
     if (!weights_parse(image.data(), image.size(), {}, f, error) || !net_build(f, k, {}, ours, error)) {
       std::fprintf(stderr, "nn_peers: %s\n", error.c_str());
       return 1;
     }
-    std::unique_ptr<thread_pool> pool;
-    if (c.threads > 1) pool = std::make_unique<thread_pool>(c.threads);
+    std::unique_ptr<ThreadPool> pool;
+    if (c.threads > 1) pool = std::make_unique<ThreadPool>(c.threads);
     timing t_ours = measure([&] { net_forward(ours, img.data(), shape.data(), pool.get()); }, runs);
     for (auto& br : ours.config.branches) {
       int n = 0;
@@ -338,7 +338,7 @@ int main(int argc, char** argv) {
     auto ratio = [&](const timing& t) { return t.ran ? t.median_ms / t_ours.median_ms : 0.0; };
     if (!json)
       std::printf("  %-26s %3d  %-15s %-15s %-15s %7.2f %7.2f %9.2g %9.2g   %s\n",
-                  (c.name + (c.fc_type == dtype::f32 ? "" : "*")).c_str(), c.threads, cell(t_ours).c_str(),
+                  (c.name + (c.fc_type == DType::f32 ? "" : "*")).c_str(), c.threads, cell(t_ours).c_str(),
                   cell(t_torch).c_str(), cell(t_cv).c_str(), ratio(t_torch), ratio(t_cv), e_t, e_cv,
                   c.threads == 1 ? (std::to_string(t_ours.cpu_ms).substr(0, 6) + "/" + std::to_string(t_torch.cpu_ms).substr(0, 6) +
                                     "/" + std::to_string(t_cv.cpu_ms).substr(0, 6)).c_str()

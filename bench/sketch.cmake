@@ -1,4 +1,4 @@
-# bench/sketch_bench: sketch rendering and shape-code fit figures (issue 3),
+# bench/sketch_bench: sketch rendering and shape-code fit figures,
 # each beside a peer measured in the same run: rendering without the
 # precompute, and the generic bilinear_fit.
 add_executable(sketch_bench ${CMAKE_CURRENT_LIST_DIR}/sketch_bench.cpp)

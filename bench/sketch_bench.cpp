@@ -6,7 +6,7 @@
 //
 // Peers, measured in the same run: "no precompute" renders each sketch with
 // a fresh render_sketch_precompute (what the precompute saves); the generic
-// bilinear_fit (geom/bilinear_model.h) fits the same samples with the same
+// bilinear_fit (geom/face/bilinear_model.h) fits the same samples with the same
 // number of rounds. Faces are ICT faces with identities drawn from a seed the
 // database does not use, in the database's 25 expressions (held out).
 #include <algorithm>
@@ -17,12 +17,13 @@
 #include <string>
 #include <vector>
 
-#include "geom/curve_handles.h"
-#include "geom/expressions.h"
-#include "geom/ict_model.h"
-#include "geom/render_sketch.h"
-#include "geom/rng.h"
-#include "geom/shape_code.h"
+#include "geom/sketch/curve_handles.h"
+#include "geom/face/expressions.h"
+#include "geom/face/ict_model.h"
+#include "geom/sketch/render_sketch.h"
+#include "base/rng.h"
+#include "geom/sketch/shape_code.h"
+#include "base/timer.h"
 
 using namespace s2f;
 
@@ -42,14 +43,10 @@ Stat stats(std::vector<double> v) {
   return s;
 }
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-SketchLines handle_curves_only(const SketchLines& lines) {
-  SketchLines out;
+geom::SketchLines handle_curves_only(const geom::SketchLines& lines) {
+  geom::SketchLines out;
   for (const auto& l : lines)
-    if (l.handle >= 0 && l.kind != CurveKind::wrinkle) out.push_back(l);
+    if (l.handle >= 0 && l.kind != geom::CurveKind::wrinkle) out.push_back(l);
   return out;
 }
 
@@ -74,98 +71,98 @@ int main(int argc, char** argv) {
     }
   }
   std::string dir, error;
-  IctModel ict;
-  if (!ict_locate("", dir, error) || !ict_load(dir, ict, error)) {
+  geom::IctModel ict;
+  if (!geom::ict_locate("", dir, error) || !geom::ict_load(dir, ict, error)) {
     std::fprintf(stderr, "sketch_bench: %s\n", error.c_str());
     return 1;
   }
-  const Eigen::MatrixXi F = ict_template_faces(ict);
-  const Eigen::MatrixXd V0 = ict.neutral.topRows(kTemplateVertices).cast<double>();
-  CurveHandles h;
-  if (!read_curve_handles(std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt", F, h,
+  const Eigen::MatrixXi F = geom::ict_template_faces(ict);
+  const Eigen::MatrixXd V0 = ict.neutral.topRows(geom::kTemplateVertices).cast<double>();
+  geom::CurveHandles h;
+  if (!geom::read_curve_handles(std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt", F, h,
                           error)) {
     std::fprintf(stderr, "sketch_bench: %s\n", error.c_str());
     return 1;
   }
-  auto t0 = std::chrono::steady_clock::now();
-  SketchRenderData data;
-  if (!render_sketch_precompute(V0, F, h, data, error)) {
+  const Timer t0;
+  geom::SketchRenderData data;
+  if (!geom::render_sketch_precompute(V0, F, h, data, error)) {
     std::fprintf(stderr, "sketch_bench: %s\n", error.c_str());
     return 1;
   }
-  const double precompute_ms = ms_since(t0);
+  const double precompute_ms = t0.ms();
 
   // Held-out faces.
-  const auto& recipes = expression_recipes();
+  const auto& recipes = geom::expression_recipes();
   std::vector<Eigen::MatrixXd> faces;
   Rng rng(424242);
   for (int f = 0; f < n_faces; ++f) {
     Eigen::VectorXd id(ict.n_identity);
     for (long k = 0; k < id.size(); ++k) id(k) = rng.normal();
     Eigen::VectorXd w;
-    if (!expression_weights(ict, recipes[size_t(f) % recipes.size()], w, error)) {
+    if (!geom::expression_weights(ict, recipes[size_t(f) % recipes.size()], w, error)) {
       std::fprintf(stderr, "sketch_bench: %s\n", error.c_str());
       return 1;
     }
-    faces.push_back(ict_synthesize(ict, id, w));
+    faces.push_back(geom::ict_synthesize(ict, id, w));
   }
 
   // Rendering.
-  auto time_render = [&](const SketchOptions& o) {
+  auto time_render = [&](const geom::SketchOptions& o) {
     std::vector<double> t;
-    Image sk;
+    geom::Image sk;
     for (int r = 0; r < runs; ++r)
       for (size_t f = 0; f < faces.size(); ++f) {
-        SketchOptions oo = o;
+        geom::SketchOptions oo = o;
         oo.seed = uint64_t(f * 131 + r);
-        const auto s = std::chrono::steady_clock::now();
-        if (!render_sketch(data, faces[f], oo, sk, error)) return Stat();
-        t.push_back(ms_since(s));
+        const Timer s;
+        if (!geom::render_sketch(data, faces[f], oo, sk, error)) return Stat();
+        t.push_back(s.ms());
       }
     return stats(t);
   };
-  SketchOptions plain, nowr, aug;
+  geom::SketchOptions plain, nowr, aug;
   nowr.wrinkles = false;
   aug.augment = true;
   const Stat r_plain = time_render(plain), r_nowr = time_render(nowr), r_aug = time_render(aug);
   std::vector<double> tp;
   for (size_t f = 0; f < std::min<size_t>(faces.size(), 10); ++f) {
-    const auto s = std::chrono::steady_clock::now();
-    SketchRenderData d;
-    Image sk;
-    render_sketch_precompute(V0, F, h, d, error);
-    render_sketch(d, faces[f], plain, sk, error);
-    tp.push_back(ms_since(s));
+    const Timer s;
+    geom::SketchRenderData d;
+    geom::Image sk;
+    geom::render_sketch_precompute(V0, F, h, d, error);
+    geom::render_sketch(d, faces[f], plain, sk, error);
+    tp.push_back(s.ms());
   }
   const Stat r_peer = stats(tp);
 
   // Shape-code fit.
-  ShapeModel model;
+  geom::ShapeModel model;
   const std::string model_path = model_dir + "/shape_model.bin";
-  const bool have_model = read_shape_model(model_path, h, model, error);
+  const bool have_model = geom::read_shape_model(model_path, h, model, error);
   Stat fit_t, peer_t, err_plain, err_aug, err_peer;
   if (have_model) {
     std::vector<double> ft, pt, ep, ea, epp;
     for (size_t f = 0; f < faces.size(); ++f) {
-      SketchLines lines, alines;
-      sketch_handle_lines(h, faces[f], lines, error);
-      SketchOptions o;
+      geom::SketchLines lines, alines;
+      geom::sketch_handle_lines(h, faces[f], lines, error);
+      geom::SketchOptions o;
       o.augment = true;
       o.wrinkles = false;
       o.seed = f;
-      sketch_lines(data, faces[f], o, alines, error);
+      geom::sketch_lines(data, faces[f], o, alines, error);
       alines = handle_curves_only(alines);
-      ShapeFitResult res;
+      geom::ShapeFitResult res;
       for (int r = 0; r < runs; ++r) {
-        const auto s = std::chrono::steady_clock::now();
-        shape_code_fit(model, lines, res, error);
-        ft.push_back(ms_since(s));
+        const Timer s;
+        geom::shape_code_fit(model, lines, res, error);
+        ft.push_back(s.ms());
       }
       ep.push_back(res.rms_pixels);
-      if (shape_code_fit(model, alines, res, error)) ea.push_back(res.rms_pixels);
+      if (geom::shape_code_fit(model, alines, res, error)) ea.push_back(res.rms_pixels);
       // Peer: generic bilinear_fit over the same samples, same rounds, from the mean.
       Eigen::VectorXf t, present;
-      shape_samples(h, lines, t, present, error);
+      geom::shape_samples(h, lines, t, present, error);
       std::vector<int> rows;
       for (long k = 0; k < present.size(); ++k)
         if (present(k) > 0) rows.push_back(int(k));
@@ -174,11 +171,11 @@ int main(int argc, char** argv) {
       for (int r = 0; r < runs; ++r) {
         u = model.u_mean;
         v = model.v_mean;
-        const auto s = std::chrono::steady_clock::now();
-        bilinear_fit(model.bilinear, t, R, 4, 1e-4, u, v);
-        pt.push_back(ms_since(s));
+        const Timer s;
+        geom::bilinear_fit(model.bilinear, t, R, 4, 1e-4, u, v);
+        pt.push_back(s.ms());
       }
-      const Eigen::VectorXf fitted = bilinear_eval(model.bilinear, u, v);
+      const Eigen::VectorXf fitted = geom::bilinear_eval(model.bilinear, u, v);
       epp.push_back(std::sqrt(double((fitted - t).squaredNorm()) / (double(t.size()) / 2)));
     }
     fit_t = stats(ft);

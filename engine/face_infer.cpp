@@ -2,11 +2,11 @@
 
 #include <algorithm>
 
-#include "engine/face_data.h"
-#include "geom/ink_distance.h"
-#include "geom/rasterize_sketch.h"
-#include "geom/render_sketch.h"
-#include "geom/snap_to_ink.h"
+#include "geom/mesh/render_shaded.h"
+#include "geom/sketch/ink_distance.h"
+#include "geom/sketch/rasterize_sketch.h"
+#include "geom/sketch/render_sketch.h"
+#include "geom/sketch/snap_to_ink.h"
 
 namespace s2f::engine {
 
@@ -14,19 +14,15 @@ namespace {
 
 constexpr long kMinInkPixels = 50;
 
-Eigen::MatrixXd face_vertices(const FaceModel& m, const Eigen::VectorXf& u, const Eigen::VectorXf& v) {
-  return vertices_from_coords(bilinear_eval(m.bilinear, u, v).data(), m.V_template.rows());
-}
-
 }  // namespace
 
 bool face_infer_load(const std::string& model_dir, const std::string& pixel_path, const std::string& full_path,
                      FaceInfer& fi, std::string& error) {
   fi.two_pass = !full_path.empty();
   if (!face_model_load(model_dir, fi.model, error) ||
-      !read_curve_handles(default_handles_path(), fi.model.F, fi.handles, error))
+      !geom::read_curve_handles(default_handles_path(), fi.model.F, fi.handles, error))
     return false;
-  if (fi.two_pass && !read_shape_model(model_dir + "/shape_model.bin", fi.handles, fi.shape, error)) return false;
+  if (fi.two_pass && !geom::read_shape_model(model_dir + "/shape_model.bin", fi.handles, fi.shape, error)) return false;
   if (!face_regressor_load(pixel_path, 1, fi.pixel, error)) return false;
   if (fi.pixel.shape() || !fi.pixel.image()) {
     error = fi.pixel.path + ": the first pass needs a network that reads the image alone (PixelCNN)";
@@ -41,23 +37,23 @@ bool face_infer_load(const std::string& model_dir, const std::string& pixel_path
   return true;
 }
 
-bool face_sketch_distance(const CurveHandles& handles, const Eigen::MatrixXd& V, const Image& sketch, double& px,
+bool face_sketch_distance(const geom::CurveHandles& handles, const Eigen::MatrixXd& V, const geom::Image& sketch, double& px,
                           std::string& error) {
-  SketchLines lines;
-  if (!sketch_handle_lines(handles, V, lines, error)) return false;
-  Image drawn = sketch_canvas();
-  rasterize_sketch_lines(lines, drawn);
-  px = ink_distance(sketch, drawn);
+  geom::SketchLines lines;
+  if (!geom::sketch_handle_lines(handles, V, lines, error)) return false;
+  geom::Image drawn = geom::sketch_canvas();
+  geom::rasterize_sketch_lines(lines, drawn);
+  px = geom::ink_distance(sketch, drawn);
   return true;
 }
 
-bool face_infer(FaceInfer& fi, const Image& sketch, FaceInferResult& out, std::string& error) {
-  if (sketch.width != kSketchSize || sketch.height != kSketchSize || sketch.channels != 1) {
-    error = "sketch must be " + std::to_string(kSketchSize) + " x " + std::to_string(kSketchSize) + " grey, got " +
+bool face_infer(FaceInfer& fi, const geom::Image& sketch, FaceInferResult& out, std::string& error) {
+  if (sketch.width != geom::kSketchSize || sketch.height != geom::kSketchSize || sketch.channels != 1) {
+    error = "sketch must be " + std::to_string(geom::kSketchSize) + " x " + std::to_string(geom::kSketchSize) + " grey, got " +
             std::to_string(sketch.width) + " x " + std::to_string(sketch.height) + " x " + std::to_string(sketch.channels);
     return false;
   }
-  std::vector<float> x(size_t(kSketchSize) * kSketchSize);
+  std::vector<float> x(size_t(geom::kSketchSize) * geom::kSketchSize);
   sketch_image_input(sketch, x.data());
   long ink = 0;
   for (float f : x) ink += f > 0;
@@ -68,19 +64,35 @@ bool face_infer(FaceInfer& fi, const Image& sketch, FaceInferResult& out, std::s
   if (!face_regress(fi.pixel, x.data(), nullptr, out.u, out.v, error)) return false;
   out.shape_fit_rms_px = -1;
   for (int round = 0; fi.two_pass && round < std::max(1, fi.snap_rounds); ++round) {
-    SketchLines lines;
-    ShapeFitResult fit;
-    if (!sketch_handle_lines(fi.handles, face_vertices(fi.model, out.u, out.v), lines, error)) return false;
+    geom::SketchLines lines;
+    geom::ShapeFitResult fit;
+    if (!geom::sketch_handle_lines(fi.handles, face_model_vertices(fi.model, out.u, out.v), lines, error)) return false;
     if (fi.snap_rounds > 0)
-      for (SketchCurve& c : lines) snap_to_ink(sketch, fi.snap_radius_px, c.points);
-    if (!shape_code_fit(fi.shape, lines, fit, error)) return false;
+      for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
+    if (!geom::shape_code_fit(fi.shape, lines, fit, error)) return false;
     out.shape_fit_rms_px = fit.rms_pixels;
     if (!face_regress(fi.full, x.data(), fi.full.shape() ? fit.code.data() : nullptr, out.u, out.v, error))
       return false;
   }
-  out.V = face_vertices(fi.model, out.u, out.v);
+  out.V = face_model_vertices(fi.model, out.u, out.v);
   return face_sketch_distance(fi.handles, out.V, sketch, out.sketch_px, error) &&
          face_sketch_distance(fi.handles, fi.model.V_template, sketch, out.template_px, error);
+}
+
+bool face_infer_picture(const FaceInfer& fi, const Image& sketch, const FaceInferResult& r, Image& img,
+                        std::string& error) {
+  img = Image(1024, 256, 3, 255);
+  geom::image_paste(sketch, 0, 0, img);
+  Image over(256, 256, 3, 255);
+  geom::image_paste(sketch, 0, 0, over);
+  for (uint8_t& p : over.pixels) p = p < 128 ? 150 : 255;
+  geom::SketchLines lines;
+  if (!geom::sketch_handle_lines(fi.handles, r.V, lines, error)) return false;
+  const uint8_t red[3] = {220, 30, 30};
+  for (const geom::SketchCurve& c : lines) geom::rasterize_polyline(c.points, c.closed, 1.5, over, red);
+  geom::image_paste(over, 256, 0, img);
+  geom::image_paste(face_picture(r.V, fi.model.F, 256), 512, 0, img);
+  return true;
 }
 
 }  // namespace s2f::engine

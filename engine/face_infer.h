@@ -8,18 +8,18 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "engine/face_eval.h"
+#include "engine/face_regressor.h"
 #include "engine/face_model.h"
-#include "geom/curve_handles.h"
-#include "geom/image.h"
-#include "geom/shape_code.h"
+#include "geom/sketch/curve_handles.h"
+#include "engine/pictures.h"
+#include "geom/sketch/shape_code.h"
 
 namespace s2f::engine {
 
 struct FaceInfer {
   FaceModel model;
-  CurveHandles handles;
-  ShapeModel shape;           // loaded only with a second pass
+  geom::CurveHandles handles;
+  geom::ShapeModel shape;           // loaded only with a second pass
   FaceRegressor pixel, full;  // full: not loaded for pixel-only inference
   bool two_pass = true;
   // The code PixelShapeCNN reads: the face's projected curve handles snapped
@@ -48,10 +48,15 @@ struct FaceInferResult {
 
 // `sketch`: kSketchSize square, dark lines on white, the canvas convention.
 // Refuses other sizes and sketches with fewer than 50 ink pixels.
-bool face_infer(FaceInfer& fi, const Image& sketch, FaceInferResult& out, std::string& error);
+bool face_infer(FaceInfer& fi, const geom::Image& sketch, FaceInferResult& out, std::string& error);
 
 // ink_distance between `sketch` and the projected curve handles of V.
-bool face_sketch_distance(const CurveHandles& handles, const Eigen::MatrixXd& V, const Image& sketch, double& px,
+bool face_sketch_distance(const geom::CurveHandles& handles, const Eigen::MatrixXd& V, const geom::Image& sketch, double& px,
                           std::string& error);
+
+// The picture `infer --picture` writes (1024 x 256): the sketch, the face's
+// projected curve handles in red over it, the face from the front and the side.
+bool face_infer_picture(const FaceInfer& fi, const Image& sketch, const FaceInferResult& r, Image& picture,
+                        std::string& error);
 
 }  // namespace s2f::engine

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "geom/bulge.h"
-#include "geom/region.h"
-#include "geom/silhouette_edit.h"
+#include "geom/deform/bulge.h"
+#include "geom/deform/region.h"
+#include "geom/deform/silhouette_edit.h"
 
 namespace s2f::engine {
 
@@ -50,13 +50,13 @@ bool deform(RefineState& s, const std::vector<int>& handles, const Eigen::Matrix
     region.erase(std::unique(region.begin(), region.end()), region.end());
   }
   if (!s.deform_valid || s.deform_handles != handles || s.deform_region != region) {
-    LaplacianDeformData d;
-    if (!laplacian_deform_precompute(s.V_ref, s.F, handles, region, d, error)) return false;
+    geom::LaplacianDeformData d;
+    if (!geom::laplacian_deform_precompute(s.V_ref, s.F, handles, region, d, error)) return false;
     s.deform = std::move(d);
     s.deform_handles = handles, s.deform_region = region, s.deform_valid = true;
   }
   Eigen::MatrixXd U;
-  if (!laplacian_deform_solve(s.deform, s.V, targets, s.rotation_iterations, U, error)) return false;
+  if (!geom::laplacian_deform_solve(s.deform, s.V, targets, s.rotation_iterations, U, error)) return false;
   if (!edit_history_record(s.history, s.V, U, label, error)) return false;
   s.V = std::move(U);
   return true;
@@ -80,7 +80,7 @@ bool gesture_apply(Gesture g, const Eigen::MatrixXd& stroke, RefineState& s, std
     case GestureOp::redo: return edit_history_redo(s.history, s.V, error);
     case GestureOp::set_region: {
       std::vector<int> r;
-      if (!region_lasso(s.V, s.F, s.view, stroke, r, error)) return false;
+      if (!geom::region_lasso(s.V, s.F, s.view, stroke, r, error)) return false;
       s.region = std::move(r);
       return true;
     }
@@ -99,7 +99,7 @@ bool gesture_apply(Gesture g, const Eigen::MatrixXd& stroke, RefineState& s, std
     case GestureOp::silhouette_edit: {
       std::vector<int> h;
       Eigen::MatrixXd T;
-      if (!silhouette_edit_targets(s.V, s.F, s.view, stroke, s.silhouette_max_distance, h, T, error)) return false;
+      if (!geom::silhouette_edit_targets(s.V, s.F, s.view, stroke, s.silhouette_max_distance, h, T, error)) return false;
       return deform(s, h, T, label, error);
     }
     case GestureOp::bulge:
@@ -110,7 +110,7 @@ bool gesture_apply(Gesture g, const Eigen::MatrixXd& stroke, RefineState& s, std
       }
       Eigen::MatrixXd T;
       const int level = a.op == GestureOp::bulge ? a.strength : -a.strength;
-      if (!bulge_targets(s.V, s.F, s.handles, level, kBulgeStepCm, T, error)) return false;
+      if (!geom::bulge_targets(s.V, s.F, s.handles, level, geom::kBulgeStepCm, T, error)) return false;
       return deform(s, s.handles, T, label, error);
     }
   }

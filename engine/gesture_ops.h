@@ -1,4 +1,4 @@
-// What each pen gesture does (paper 3.3; docs/system.md section 5): the one
+// What each pen gesture does (paper 3.3; docs/gestures.md): the one
 // table the engine calls, and the refinement state the operations act on.
 //
 //   line        -> XY move of the marked handles (the stroke's start-to-end
@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "engine/edit_history.h"
-#include "geom/gesture_strokes.h"
-#include "geom/laplacian_deform.h"
+#include "engine/gesture_classes.h"
+#include "geom/deform/laplacian_deform.h"
 
 namespace s2f::engine {
 
@@ -42,7 +42,7 @@ struct RefineState {
   int rotation_iterations = 1;      // ARAP rounds per Laplacian edit
   double silhouette_max_distance = 3.0;  // cm from the silhouette to a line's ends
   // Factor cache: reused while the handle set and region stay the same.
-  LaplacianDeformData deform;
+  geom::LaplacianDeformData deform;
   std::vector<int> deform_handles, deform_region;
   bool deform_valid = false;
 };

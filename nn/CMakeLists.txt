@@ -11,7 +11,7 @@ set_source_files_properties(${S2F_NN_AVX512} PROPERTIES COMPILE_OPTIONS
 # (gcc 12 warns falsely inside its own _mm512_reduce_add_ps.)
 add_library(s2f_nn STATIC ${S2F_NN_SOURCES} ${S2F_NN_AVX2} ${S2F_NN_AVX512})
 target_include_directories(s2f_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(s2f_nn PUBLIC Threads::Threads)
+target_link_libraries(s2f_nn PUBLIC s2f_base)
 
 # Loader fuzz target: libFuzzer needs clang (S2F_FUZZ=ON or a clang build).
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (S2F_FUZZ OR S2F_BUILD_TESTS))
@@ -20,6 +20,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (S2F_FUZZ OR S2F_BUILD_TESTS))
   target_include_directories(fuzz_weights PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_compile_options(fuzz_weights PRIVATE -fsanitize=fuzzer,address,undefined -g)
   target_link_options(fuzz_weights PRIVATE -fsanitize=fuzzer,address,undefined)
+  file(GLOB S2F_FUZZ_BASE CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/base/*.cpp)
+  target_sources(fuzz_weights PRIVATE ${S2F_FUZZ_BASE})
   target_link_libraries(fuzz_weights PRIVATE Threads::Threads)
 endif()
 if(TARGET fuzz_weights AND S2F_BUILD_TESTS)

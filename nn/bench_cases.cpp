@@ -5,17 +5,17 @@
 
 namespace s2f::nn {
 
-std::vector<bench_case> bench_cases() {
+std::vector<BenchCase> bench_cases() {
   // AlexNet's widths without its two-GPU grouping: 1.7x the conv work.
-  net_config dense = net_config_pixel_shape_cnn(true);
+  NetConfig dense = net_config_pixel_shape_cnn(true);
   for (auto& l : dense.convs) l.groups = 1;
   return {
-      {"pixel_shape_cnn_full", net_config_pixel_shape_cnn(true), 1, dtype::f32},
-      {"pixel_shape_cnn_full", net_config_pixel_shape_cnn(true), 2, dtype::f32},
-      {"pixel_shape_cnn_full_bf16", net_config_pixel_shape_cnn(true), 2, dtype::bf16},
-      {"pixel_shape_cnn_full_dense", dense, 2, dtype::f32},
-      {"pixel_shape_cnn_shipped", net_config_pixel_shape_cnn(false), 1, dtype::f32},
-      {"gesture_cnn", net_config_gesture_cnn(), 1, dtype::f32},
+      {"pixel_shape_cnn_full", net_config_pixel_shape_cnn(true), 1, DType::f32},
+      {"pixel_shape_cnn_full", net_config_pixel_shape_cnn(true), 2, DType::f32},
+      {"pixel_shape_cnn_full_bf16", net_config_pixel_shape_cnn(true), 2, DType::bf16},
+      {"pixel_shape_cnn_full_dense", dense, 2, DType::f32},
+      {"pixel_shape_cnn_shipped", net_config_pixel_shape_cnn(false), 1, DType::f32},
+      {"gesture_cnn", net_config_gesture_cnn(), 1, DType::f32},
   };
 }
 

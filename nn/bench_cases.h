@@ -8,17 +8,17 @@
 
 namespace s2f::nn {
 
-struct bench_case {
+struct BenchCase {
   std::string name;   // "pixel_shape_cnn_full", ...
-  net_config config;
+  NetConfig config;
   int threads;
-  dtype fc_type;      // FC weight storage
+  DType fc_type;      // FC weight storage
 };
 
-// The table: full-width PixelShapeCNN on 1 and 2 threads (f32, and
+// The bench table: full-width PixelShapeCNN on 1 and 2 threads (f32, and
 // bf16 on 2 threads; and without AlexNet's conv groups on 2 threads), the
 // shipped network and the gesture CNN on 1 thread.
-std::vector<bench_case> bench_cases();
+std::vector<BenchCase> bench_cases();
 constexpr uint64_t kBenchSeed = 2017;
 
 // A deterministic 256 x 256 sketch-like image (1 = line, 0 = background) and a

@@ -6,11 +6,11 @@
 namespace s2f::nn {
 
 // Values are part of the weights file format (docs/weights_format.md): never renumber.
-enum class dtype : uint32_t { f32 = 0, f16 = 1, bf16 = 2 };
+enum class DType : uint32_t { f32 = 0, f16 = 1, bf16 = 2 };
 
-inline size_t dtype_size(dtype t) { return t == dtype::f32 ? 4 : 2; }
-inline const char* dtype_name(dtype t) {
-  return t == dtype::f32 ? "f32" : t == dtype::f16 ? "f16" : t == dtype::bf16 ? "bf16" : "?";
+inline size_t dtype_size(DType t) { return t == DType::f32 ? 4 : 2; }
+inline const char* dtype_name(DType t) {
+  return t == DType::f32 ? "f32" : t == DType::f16 ? "f16" : t == DType::bf16 ? "bf16" : "?";
 }
 inline bool dtype_valid(uint32_t t) { return t <= 2; }
 

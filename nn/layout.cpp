@@ -37,7 +37,7 @@ void pad_blocked(const float* in, int c, int h, int w, int cb, int pad, float* o
   }
 }
 
-void conv_pack(const float* oihw, const float* bias, int groups, int cb, conv_desc& d,
+void conv_pack(const float* oihw, const float* bias, int groups, int cb, ConvDesc& d,
                std::vector<float>& w_packed, std::vector<float>& b_packed) {
   const int icg_file = d.ic / groups, ocg = d.oc / groups;
   const bool aligned = groups == 1 || (icg_file % d.in_cb == 0 && ocg % cb == 0);

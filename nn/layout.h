@@ -23,7 +23,7 @@ void pad_blocked(const float* in, int c, int h, int w, int cb, int pad, float* o
 // set with output block `cb` and input block `in_cb`. A group split that is not
 // a whole number of blocks is packed densely (zeros across groups) and
 // d.groups is set to 1; d must have every other field filled in.
-void conv_pack(const float* oihw, const float* bias, int groups, int cb, conv_desc& d,
+void conv_pack(const float* oihw, const float* bias, int groups, int cb, ConvDesc& d,
                std::vector<float>& w_packed, std::vector<float>& b_packed);
 
 // The column permutation that lets an FC layer read a blocked [C][H][W]

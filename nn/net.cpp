@@ -12,15 +12,15 @@ namespace s2f::nn {
 
 namespace {
 
-node make_node(node_op op, const std::string& name, int in0, int in1 = kInputImage) {
-  node nd;
+Node make_node(NodeOp op, const std::string& name, int in0, int in1 = kInputImage) {
+  Node nd;
   nd.op = op, nd.name = name, nd.in0 = in0, nd.in1 = in1;
   return nd;
 }
 
 // Output-channel slices of a packed conv: up to kSlices parts of whole block
 // pairs (the kernels' NOB = 2 tile), never across a group.
-std::vector<conv_slice> conv_slices(const conv_desc& d, int cb) {
+std::vector<ConvSlice> conv_slices(const ConvDesc& d, int cb) {
   const int kSlices = 8;
   const int icg = d.ic / d.groups, ocg = d.oc / d.groups;
   const int nicb = (icg + d.in_cb - 1) / d.in_cb;
@@ -31,13 +31,13 @@ std::vector<conv_slice> conv_slices(const conv_desc& d, int cb) {
   const size_t out_ob = size_t(d.oh) * d.ow * cb;
   const int pairs_g = (nob_g + 1) / 2;
   const int per_g = std::max(1, std::min(pairs_g, kSlices / d.groups));
-  std::vector<conv_slice> v;
+  std::vector<ConvSlice> v;
   for (int g = 0; g < d.groups; ++g)
     for (int s = 0; s < per_g; ++s) {
       const int ob0 = g * nob_g + 2 * (pairs_g * s / per_g);
       const int ob1 = std::min(g * nob_g + 2 * (pairs_g * (s + 1) / per_g), (g + 1) * nob_g);
       if (ob0 >= ob1) continue;
-      conv_slice sl;
+      ConvSlice sl;
       sl.d = d;
       sl.d.groups = 1;
       sl.d.ic = icg;
@@ -52,11 +52,11 @@ std::vector<conv_slice> conv_slices(const conv_desc& d, int cb) {
   return v;
 }
 
-struct builder {
-  const weights_file& f;
-  const kernels& k;
-  const net_build_options& opt;
-  net& n;
+struct Builder {
+  const WeightsFile& f;
+  const Kernels& k;
+  const NetBuildOptions& opt;
+  Net& n;
   std::string& error;
 
   bool fail(const std::string& what) {
@@ -65,8 +65,8 @@ struct builder {
   }
 
   // The tensor `name` with exactly `dims`; f32 unless `any_type`.
-  const weights_tensor* tensor(const std::string& name, const std::vector<int64_t>& dims, bool any_type) {
-    const weights_tensor* t = weights_find_tensor(f, name);
+  const WeightsTensor* tensor(const std::string& name, const std::vector<int64_t>& dims, bool any_type) {
+    const WeightsTensor* t = weights_find_tensor(f, name);
     auto show = [](const std::vector<int64_t>& d) {
       std::string s = "[";
       for (size_t i = 0; i < d.size(); ++i) s += (i ? "," : "") + std::to_string(d[i]);
@@ -80,34 +80,34 @@ struct builder {
       fail("tensor '" + name + "' has shape " + show(t->dims) + ", the network needs " + show(dims));
       return nullptr;
     }
-    if (!any_type && t->dtype != dtype::f32) {
+    if (!any_type && t->dtype != DType::f32) {
       fail("tensor '" + name + "' is " + dtype_name(t->dtype) + ", must be f32");
       return nullptr;
     }
     return t;
   }
 
-  std::vector<float> f32(const weights_tensor& t) {
+  std::vector<float> f32(const WeightsTensor& t) {
     std::vector<float> v(static_cast<size_t>(t.numel()));
-    if (t.dtype == dtype::f32) std::memcpy(v.data(), t.data, v.size() * 4);
+    if (t.dtype == DType::f32) std::memcpy(v.data(), t.data, v.size() * 4);
     else
       for (size_t i = 0; i < v.size(); ++i) v[i] = weights_tensor_get(t, int64_t(i));
     return v;
   }
 
-  int add(node&& nd) {
+  int add(Node&& nd) {
     n.nodes.push_back(std::move(nd));
     return int(n.nodes.size()) - 1;
   }
 
   // Conv (+ fused ReLU) reading node `in` (c, h x h), then an optional pool.
-  bool conv(int idx, const conv_layer_config& l, int& in, int& c, int& h) {
+  bool conv(int idx, const ConvLayerConfig& l, int& in, int& c, int& h) {
     const std::string name = "conv" + std::to_string(idx + 1);
-    const weights_tensor* w = tensor(name + ".weight", {l.channels, c / l.groups, l.kernel, l.kernel}, false);
-    const weights_tensor* b = tensor(name + ".bias", {l.channels}, false);
+    const WeightsTensor* w = tensor(name + ".weight", {l.channels, c / l.groups, l.kernel, l.kernel}, false);
+    const WeightsTensor* b = tensor(name + ".bias", {l.channels}, false);
     if (!w || !b) return false;
-    node nd = make_node(node_op::conv, name, in);
-    conv_desc& d = nd.conv;
+    Node nd = make_node(NodeOp::conv, name, in);
+    ConvDesc& d = nd.conv;
     d.ic = c, d.ih = h, d.iw = h, d.oc = l.channels;
     d.kh = d.kw = l.kernel, d.stride = l.stride, d.pad = l.pad;
     d.oh = d.ow = (h + 2 * l.pad - l.kernel) / l.stride + 1;
@@ -122,7 +122,7 @@ struct builder {
     in = add(std::move(nd));
     c = l.channels, h = d.oh;
     if (l.pool) {
-      node p = make_node(node_op::maxpool, name + ".pool", in);
+      Node p = make_node(NodeOp::maxpool, name + ".pool", in);
       p.pool = {c, h, h, 0, 0, n.config.pool_size, n.config.pool_stride};
       p.pool.oh = p.pool.ow = (h - p.pool.k) / p.pool.stride + 1;
       p.c = c, p.h = p.w = p.pool.oh;
@@ -135,31 +135,31 @@ struct builder {
   // FC from node `in` of `width` inputs. `spatial` (c, hw): input is a blocked
   // conv output, so the columns are permuted to read it in place.
   bool fc(const std::string& name, int& in, int64_t width, int out, bool relu, int sc, int sh) {
-    const weights_tensor* w = tensor(name + ".weight", {out, width}, true);
-    const weights_tensor* b = tensor(name + ".bias", {out}, false);
+    const WeightsTensor* w = tensor(name + ".weight", {out, width}, true);
+    const WeightsTensor* b = tensor(name + ".bias", {out}, false);
     if (!w || !b) return false;
-    node nd = make_node(node_op::fc, name, in);
-    const dtype t = opt.override_fc_dtype ? opt.fc_dtype : w->dtype;
+    Node nd = make_node(NodeOp::fc, name, in);
+    const DType t = opt.override_fc_dtype ? opt.fc_dtype : w->dtype;
     std::vector<long> cols;
     if (sc > 0) cols = fc_blocked_columns(sc, sh, sh, k.cb);
     const int in_k = sc > 0 ? int(cols.size()) : int(width);
     nd.fc = {in_k, out, t, relu};
     // Packed row-major [out][in_k]; a padding column (-1) gets weight 0.
     const bool same = t == w->dtype;
-    if (t == dtype::f32) nd.w_f32.assign(size_t(out) * in_k, 0.0f);
+    if (t == DType::f32) nd.w_f32.assign(size_t(out) * in_k, 0.0f);
     else nd.w_half.assign(size_t(out) * in_k, 0);
     for (int o = 0; o < out; ++o)
       for (int i = 0; i < in_k; ++i) {
         const long src = sc > 0 ? cols[i] : i;
         if (src < 0) continue;
         const size_t at = size_t(o) * width + size_t(src), to = size_t(o) * in_k + i;
-        if (t == dtype::f32) {
+        if (t == DType::f32) {
           nd.w_f32[to] = weights_tensor_get(*w, int64_t(at));
         } else if (same) {
           std::memcpy(&nd.w_half[to], static_cast<const uint16_t*>(w->data) + at, 2);
         } else {
           float v = weights_tensor_get(*w, int64_t(at));
-          nd.w_half[to] = t == dtype::f16 ? f16_from_f32(v) : bf16_from_f32(v);
+          nd.w_half[to] = t == DType::f16 ? f16_from_f32(v) : bf16_from_f32(v);
         }
       }
     nd.bias = f32(*b);
@@ -170,7 +170,7 @@ struct builder {
   }
 
   bool build() {
-    const net_config& c = n.config;
+    const NetConfig& c = n.config;
     int in = c.convs.empty() ? kInputShape : kInputImage;
     int ch = 1, h = c.input_size;
     for (size_t i = 0; i < c.convs.size(); ++i)
@@ -184,7 +184,7 @@ struct builder {
     const int trunk = in;
     const int64_t trunk_width = width;
     const int trunk_sc = sc;
-    for (const branch_config& b : c.branches) {
+    for (const BranchConfig& b : c.branches) {
       int x = trunk, bsc = trunk_sc;
       int64_t w = trunk_width;
       for (size_t i = 0; i < b.fc.size(); ++i) {
@@ -196,14 +196,14 @@ struct builder {
         int s = kInputShape;
         for (int d = 0; d < b.shape_depth; ++d)
           if (!fc(shape_fc_name(b.name, d), s, d ? b.shape_fc : c.shape_dim, b.shape_fc, true, 0, 0)) return false;
-        node cat = make_node(node_op::concat, b.name + ".concat", x, s);
+        Node cat = make_node(NodeOp::concat, b.name + ".concat", x, s);
         cat.c = int(w) + b.shape_fc;
         x = add(std::move(cat));
         w += b.shape_fc;
       }
       if (!fc(b.name + ".out", x, w, b.out, false, bsc, sh)) return false;
       if (b.softmax) {
-        node sm = make_node(node_op::softmax, b.name + ".softmax", x);
+        Node sm = make_node(NodeOp::softmax, b.name + ".softmax", x);
         sm.c = b.out;
         x = add(std::move(sm));
       }
@@ -211,18 +211,18 @@ struct builder {
     }
     // Every tensor in the file must be one the network uses.
     std::set<std::string> expect;
-    for (const param_spec& p : net_config_params(c)) expect.insert(p.name);
-    for (const weights_tensor& t : f.tensors)
+    for (const ParamSpec& p : net_config_params(c)) expect.insert(p.name);
+    for (const WeightsTensor& t : f.tensors)
       if (!expect.count(t.name)) return fail("tensor '" + t.name + "' is not part of a " + c.kind);
     // Buffers: spatial outputs blocked, vectors plain; 64-byte aligned offsets.
     size_t off = 0, scratch = 0;
-    for (node& nd : n.nodes) {
-      nd.size = nd.op == node_op::conv || nd.op == node_op::maxpool ? blocked_size(nd.c, nd.h, nd.w, k.cb)
+    for (Node& nd : n.nodes) {
+      nd.size = nd.op == NodeOp::conv || nd.op == NodeOp::maxpool ? blocked_size(nd.c, nd.h, nd.w, k.cb)
                                                                      : size_t(nd.c);
       nd.offset = off;
       off += (nd.size + 15) / 16 * 16;
-      if (nd.op == node_op::conv && nd.conv.pad > 0) {
-        const conv_desc& d = nd.conv;
+      if (nd.op == NodeOp::conv && nd.conv.pad > 0) {
+        const ConvDesc& d = nd.conv;
         scratch = std::max(scratch, blocked_size(d.ic, d.ih + 2 * d.pad, d.iw + 2 * d.pad, d.in_cb));
       }
     }
@@ -234,37 +234,37 @@ struct builder {
 
 }  // namespace
 
-bool net_build(const weights_file& f, const kernels& k, const net_build_options& opt, net& out,
+bool net_build(const WeightsFile& f, const Kernels& k, const NetBuildOptions& opt, Net& out,
                std::string& error) {
-  net n;
+  Net n;
   n.k = &k;
   if (!net_config_from_metadata(f, n.config, error)) {
     error = "net_build: " + (f.path.empty() ? std::string() : f.path + ": ") + error;
     return false;
   }
-  builder b{f, k, opt, n, error};
+  Builder b{f, k, opt, n, error};
   if (!b.build()) return false;
   out = std::move(n);
   return true;
 }
 
-void net_forward(net& n, const float* image, const float* shape, thread_pool* pool,
+void net_forward(Net& n, const float* image, const float* shape, ThreadPool* pool,
                  std::vector<double>* node_ms) {
   assert((image || n.config.convs.empty()) && (shape || n.config.shape_dim == 0));
   if (node_ms) node_ms->assign(n.nodes.size(), 0.0);
   size_t index = 0;
-  const kernels& k = *n.k;
+  const Kernels& k = *n.k;
   float* arena = n.arena.data();
   auto src = [&](int idx) -> const float* {
     return idx == kInputImage ? image : idx == kInputShape ? shape : arena + n.nodes[idx].offset;
   };
-  for (node& nd : n.nodes) {
+  for (Node& nd : n.nodes) {
     const auto t0 = node_ms ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
     float* out = arena + nd.offset;
     const float* in = src(nd.in0);
     switch (nd.op) {
-      case node_op::conv: {
-        const conv_desc& d = nd.conv;
+      case NodeOp::conv: {
+        const ConvDesc& d = nd.conv;
         if (d.pad > 0) {  // zero border so the kernels need no bounds tests
           pad_blocked(in, d.ic, d.ih, d.iw, d.in_cb, d.pad, n.scratch.data());
           in = n.scratch.data();
@@ -274,19 +274,19 @@ void net_forward(net& n, const float* image, const float* shape, thread_pool* po
         } else {
           parallel_for(pool, int(nd.slices.size()), [&](int b, int e) {
             for (int i = b; i < e; ++i) {
-              const conv_slice& s = nd.slices[size_t(i)];
+              const ConvSlice& s = nd.slices[size_t(i)];
               k.conv(s.d, in + s.in_off, nd.w_f32.data() + s.w_off, nd.bias.data() + s.b_off, out + s.out_off, 0, s.d.oh);
             }
           });
         }
         break;
       }
-      case node_op::maxpool:
+      case NodeOp::maxpool:
         parallel_for(pool, nd.pool.oh, [&](int y0, int y1) { k.maxpool(nd.pool, in, out, y0, y1); });
         break;
-      case node_op::fc: {
-        const fc_desc& d = nd.fc;
-        const void* w = d.wtype == dtype::f32 ? static_cast<const void*>(nd.w_f32.data())
+      case NodeOp::fc: {
+        const FcDesc& d = nd.fc;
+        const void* w = d.wtype == DType::f32 ? static_cast<const void*>(nd.w_f32.data())
                                               : static_cast<const void*>(nd.w_half.data());
         // Split in whole groups of 4 rows (the SIMD kernels' row block).
         parallel_for(pool, (d.out + 3) / 4, [&](int b, int e) {
@@ -294,13 +294,13 @@ void net_forward(net& n, const float* image, const float* shape, thread_pool* po
         });
         break;
       }
-      case node_op::concat: {
-        const node& a = n.nodes[nd.in0];
-        const node& b = n.nodes[nd.in1];
+      case NodeOp::concat: {
+        const Node& a = n.nodes[nd.in0];
+        const Node& b = n.nodes[nd.in1];
         concat(in, a.c, src(nd.in1), b.c, out);
         break;
       }
-      case node_op::softmax:
+      case NodeOp::softmax:
         softmax(in, out, nd.c);
         break;
     }
@@ -310,10 +310,10 @@ void net_forward(net& n, const float* image, const float* shape, thread_pool* po
   }
 }
 
-const float* net_output(const net& n, const std::string& name, int* count) {
+const float* net_output(const Net& n, const std::string& name, int* count) {
   for (size_t i = 0; i < n.config.branches.size(); ++i)
     if (n.config.branches[i].name == name) {
-      const node& nd = n.nodes[n.outputs[i]];
+      const Node& nd = n.nodes[n.outputs[i]];
       if (count) *count = nd.c;
       return n.arena.data() + nd.offset;
     }

@@ -14,21 +14,21 @@ const int kMaxChannels = 8192, kMaxKernel = 15, kMaxStride = 8, kMaxWidth = 6553
 const int kMaxInput = 4096, kMaxShapeDim = 4096;
 const size_t kMaxActivation = size_t(16) << 20;  // floats in one tensor
 
-std::vector<conv_layer_config> alexnet_convs(bool full) {
+std::vector<ConvLayerConfig> alexnet_convs(bool full) {
   // Kernels 11/5/3/3/3, stride 4 then 1, pool after conv 1, 2, 5. Padding
   // 0/2/1/1/1 takes 256 -> 62 -> 30 -> 30 -> 14 -> 14 -> 6: AlexNet's 6x6 fc6 input.
   const int w_full[5] = {96, 256, 384, 384, 256}, w_small[5] = {24, 48, 64, 64, 48};
   const int g_full[5] = {1, 2, 1, 2, 2};  // AlexNet's two-GPU grouping
   const int k[5] = {11, 5, 3, 3, 3}, s[5] = {4, 1, 1, 1, 1}, p[5] = {0, 2, 1, 1, 1};
   const bool pool[5] = {true, true, false, false, true};
-  std::vector<conv_layer_config> v;
+  std::vector<ConvLayerConfig> v;
   for (int i = 0; i < 5; ++i)
     v.push_back({full ? w_full[i] : w_small[i], k[i], s[i], p[i], full ? g_full[i] : 1, true, pool[i]});
   return v;
 }
 
-net_config pixel_base(const char* kind, bool full) {
-  net_config c;
+NetConfig pixel_base(const char* kind, bool full) {
+  NetConfig c;
   c.kind = kind;
   c.input_size = 256;
   c.convs = alexnet_convs(full);
@@ -51,8 +51,8 @@ std::vector<int64_t> to64(const std::vector<int>& v) { return std::vector<int64_
 
 }  // namespace
 
-net_config net_config_pixel_shape_cnn(bool full) {
-  net_config c = pixel_base("pixel_shape_cnn", full);
+NetConfig net_config_pixel_shape_cnn(bool full) {
+  NetConfig c = pixel_base("pixel_shape_cnn", full);
   c.shape_dim = 66;
   const int h = full ? 1024 : 256, s = full ? 512 : 256;
   c.branches = {{"u", {h, h, h}, s, 50, false}, {"v", {h}, s, 16, false}};
@@ -63,25 +63,25 @@ net_config net_config_pixel_shape_cnn(bool full) {
   return c;
 }
 
-net_config net_config_pixel_cnn(bool full) {
-  net_config c = net_config_pixel_shape_cnn(full);
+NetConfig net_config_pixel_cnn(bool full) {
+  NetConfig c = net_config_pixel_shape_cnn(full);
   c.kind = "pixel_cnn";
   c.shape_dim = 0;
   for (auto& b : c.branches) b.shape_fc = 0;
   return c;
 }
 
-net_config net_config_pixel_cnn_single(bool full) {
+NetConfig net_config_pixel_cnn_single(bool full) {
   // One stack of three FCs feeds both output layers (paper, ablation study).
-  net_config c = pixel_base("pixel_cnn_single", full);
+  NetConfig c = pixel_base("pixel_cnn_single", full);
   const int h = full ? 1024 : 256;
   c.fc.insert(c.fc.end(), {h, h, h});
   c.branches = {{"u", {}, 0, 50, false}, {"v", {}, 0, 16, false}};
   return c;
 }
 
-net_config net_config_shape_nn(bool full) {
-  net_config c;
+NetConfig net_config_shape_nn(bool full) {
+  NetConfig c;
   c.kind = "shape_nn";
   c.input_size = 0;
   c.shape_dim = 66;
@@ -91,18 +91,18 @@ net_config net_config_shape_nn(bool full) {
   return c;
 }
 
-net_config net_config_classifier(bool full) {
-  net_config c = net_config_pixel_cnn(full);
+NetConfig net_config_classifier(bool full) {
+  NetConfig c = net_config_pixel_cnn(full);
   c.kind = "classifier";
   c.branches[0].name = "id", c.branches[0].out = 600, c.branches[0].softmax = true;
   c.branches[1].name = "expr", c.branches[1].out = 25, c.branches[1].softmax = true;
   return c;
 }
 
-net_config net_config_gesture_cnn() {
+NetConfig net_config_gesture_cnn() {
   // Paper 6.2; strides ours: conv 11x11 stride 4, pools 3x3 stride 2, so
   // 256 -> 62 -> 30 -> 30 -> 14 -> 14 -> 6 and FC-256 reads 16 x 6 x 6.
-  net_config c;
+  NetConfig c;
   c.kind = "gesture_cnn";
   c.input_size = 256;
   c.convs = {{32, 11, 4, 0, 1, true, true}, {64, 5, 1, 2, 1, true, true}, {16, 3, 1, 1, 1, true, true}};
@@ -111,7 +111,7 @@ net_config net_config_gesture_cnn() {
   return c;
 }
 
-bool net_config_preset(const std::string& kind, bool full, net_config& out) {
+bool net_config_preset(const std::string& kind, bool full, NetConfig& out) {
   if (kind == "pixel_shape_cnn") out = net_config_pixel_shape_cnn(full);
   else if (kind == "pixel_cnn") out = net_config_pixel_cnn(full);
   else if (kind == "pixel_cnn_single") out = net_config_pixel_cnn_single(full);
@@ -122,7 +122,7 @@ bool net_config_preset(const std::string& kind, bool full, net_config& out) {
   return true;
 }
 
-bool net_config_validate(const net_config& c, std::string& error) {
+bool net_config_validate(const NetConfig& c, std::string& error) {
   const bool has_image = !c.convs.empty();
   if ((c.input_size == 0) != c.convs.empty())
     return fail(error, "input_size " + std::to_string(c.input_size) + " with " +
@@ -134,7 +134,7 @@ bool net_config_validate(const net_config& c, std::string& error) {
     return fail(error, "bad pool size/stride");
   int ch = 1, size = c.input_size;
   for (size_t i = 0; i < c.convs.size(); ++i) {
-    const conv_layer_config& l = c.convs[i];
+    const ConvLayerConfig& l = c.convs[i];
     const std::string n = "conv" + std::to_string(i + 1);
     if (l.channels < 1 || l.channels > kMaxChannels) return fail(error, n + ": bad channel count");
     if (l.kernel < 1 || l.kernel > kMaxKernel) return fail(error, n + ": bad kernel");
@@ -157,7 +157,7 @@ bool net_config_validate(const net_config& c, std::string& error) {
     if (w < 1 || w > kMaxWidth) return fail(error, "bad shared FC width " + std::to_string(w));
   if (c.branches.empty() || c.branches.size() > 8) return fail(error, "needs 1 to 8 branches");
   for (size_t i = 0; i < c.branches.size(); ++i) {
-    const branch_config& b = c.branches[i];
+    const BranchConfig& b = c.branches[i];
     if (b.name.empty() || b.name.size() > 32 || b.name.find_first_of(",. ") != std::string::npos)
       return fail(error, "bad branch name '" + b.name + "'");
     for (size_t j = 0; j < i; ++j)
@@ -187,12 +187,12 @@ bool net_config_validate(const net_config& c, std::string& error) {
   if (k == "pixel_shape_cnn" || k == "pixel_cnn" || k == "pixel_cnn_single") {
     if (!has_image) return fail(error, bad + "needs conv layers");
     if (names != "u,v") return fail(error, bad + "needs branches u,v (has " + names + ")");
-    if (!all([](const branch_config& b) { return !b.softmax; })) return fail(error, bad + "regression outputs only");
-    if (k == "pixel_shape_cnn" && !all([](const branch_config& b) { return b.shape_fc > 0; }))
+    if (!all([](const BranchConfig& b) { return !b.softmax; })) return fail(error, bad + "regression outputs only");
+    if (k == "pixel_shape_cnn" && !all([](const BranchConfig& b) { return b.shape_fc > 0; }))
       return fail(error, bad + "each branch needs a shape FC");
-    if (k != "pixel_shape_cnn" && (c.shape_dim || !all([](const branch_config& b) { return b.shape_fc == 0; })))
+    if (k != "pixel_shape_cnn" && (c.shape_dim || !all([](const BranchConfig& b) { return b.shape_fc == 0; })))
       return fail(error, bad + "takes no shape code");
-    if (k == "pixel_cnn_single" && (c.fc.empty() || !all([](const branch_config& b) { return b.fc.empty(); })))
+    if (k == "pixel_cnn_single" && (c.fc.empty() || !all([](const BranchConfig& b) { return b.fc.empty(); })))
       return fail(error, bad + "both outputs must read the last shared FC");
   } else if (k == "shape_nn") {
     if (has_image) return fail(error, bad + "takes no image");
@@ -200,7 +200,7 @@ bool net_config_validate(const net_config& c, std::string& error) {
   } else if (k == "classifier") {
     if (!has_image) return fail(error, bad + "needs conv layers");
     if (names != "id,expr") return fail(error, bad + "needs branches id,expr (has " + names + ")");
-    if (!all([](const branch_config& b) { return b.softmax; })) return fail(error, bad + "softmax outputs only");
+    if (!all([](const BranchConfig& b) { return b.softmax; })) return fail(error, bad + "softmax outputs only");
   } else if (k == "gesture_cnn") {
     if (!has_image || c.shape_dim) return fail(error, bad + "takes an image only");
     if (names != "class" || !c.branches[0].softmax) return fail(error, bad + "needs one softmax branch 'class'");
@@ -210,7 +210,7 @@ bool net_config_validate(const net_config& c, std::string& error) {
   return true;
 }
 
-void net_config_to_metadata(const net_config& c, weights_builder& b) {
+void net_config_to_metadata(const NetConfig& c, WeightsBuilder& b) {
   weights_builder_set_str(b, "net.kind", c.kind);
   weights_builder_set_i64(b, "net.input_size", c.input_size);
   weights_builder_set_i64(b, "net.shape_dim", c.shape_dim);
@@ -243,8 +243,8 @@ void net_config_to_metadata(const net_config& c, weights_builder& b) {
   weights_builder_set_str(b, "data.version", c.data_version);
 }
 
-bool net_config_from_metadata(const weights_file& f, net_config& c, std::string& error) {
-  c = net_config{};
+bool net_config_from_metadata(const WeightsFile& f, NetConfig& c, std::string& error) {
+  c = NetConfig{};
   auto i32 = [&](const std::string& key, int& out) {
     int64_t v;
     if (!weights_get_i64(f, key, v, error)) return false;
@@ -297,7 +297,7 @@ bool net_config_from_metadata(const weights_file& f, net_config& c, std::string&
       error = "weights metadata: too many branches";
       return false;
     }
-    branch_config b;
+    BranchConfig b;
     b.name = name;
     const std::string pre = "net.branch." + name + ".";
     int softmax;
@@ -315,11 +315,11 @@ std::string shape_fc_name(const std::string& branch, int d) {
   return branch + ".shape" + (d ? std::to_string(d + 1) : std::string());
 }
 
-std::vector<param_spec> net_config_params(const net_config& c) {
-  std::vector<param_spec> v;
+std::vector<ParamSpec> net_config_params(const NetConfig& c) {
+  std::vector<ParamSpec> v;
   int ch = 1, size = c.input_size;
   for (size_t i = 0; i < c.convs.size(); ++i) {
-    const conv_layer_config& l = c.convs[i];
+    const ConvLayerConfig& l = c.convs[i];
     const std::string n = "conv" + std::to_string(i + 1);
     v.push_back({n + ".weight", {l.channels, ch / l.groups, l.kernel, l.kernel}, false});
     v.push_back({n + ".bias", {l.channels}, false});
@@ -336,7 +336,7 @@ std::vector<param_spec> net_config_params(const net_config& c) {
     fc("fc" + std::to_string(i + 1), width, c.fc[i]);
     width = c.fc[i];
   }
-  for (const branch_config& b : c.branches) {
+  for (const BranchConfig& b : c.branches) {
     int64_t w = width;
     for (size_t i = 0; i < b.fc.size(); ++i) {
       fc(b.name + ".fc" + std::to_string(i + 1), w, b.fc[i]);
@@ -349,11 +349,11 @@ std::vector<param_spec> net_config_params(const net_config& c) {
   return v;
 }
 
-void net_config_random_weights(const net_config& c, uint64_t seed, dtype fc_type,
-                               weights_builder& b) {
+void net_config_random_weights(const NetConfig& c, uint64_t seed, DType fc_type,
+                               WeightsBuilder& b) {
   net_config_to_metadata(c, b);
   std::mt19937_64 rng(seed);
-  for (const param_spec& p : net_config_params(c)) {
+  for (const ParamSpec& p : net_config_params(c)) {
     int64_t n = 1;
     for (int64_t d : p.dims) n *= d;
     const bool bias = p.dims.size() == 1;
@@ -363,7 +363,7 @@ void net_config_random_weights(const net_config& c, uint64_t seed, dtype fc_type
     std::vector<float> vals(static_cast<size_t>(n));
     // Own uniform mapping (53 random bits): the same values with every stdlib.
     for (float& x : vals) x = lim * float(2.0 * double(rng() >> 11) * 0x1.0p-53 - 1.0);
-    weights_builder_add_f32(b, p.name, p.fc_weight ? fc_type : dtype::f32, p.dims, vals.data());
+    weights_builder_add_f32(b, p.name, p.fc_weight ? fc_type : DType::f32, p.dims, vals.data());
   }
 }
 

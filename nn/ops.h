@@ -13,13 +13,13 @@
 
 namespace s2f::nn {
 
-enum class isa { scalar = 0, avx2 = 1, avx512 = 2 };
-const char* isa_name(isa i);
+enum class Isa { scalar = 0, avx2 = 1, avx512 = 2 };
+const char* isa_name(Isa i);
 
 // Convolution over a zero-padded input: the input buffer is
 // [ceil(ic/in_cb)][ih + 2*pad][iw + 2*pad][in_cb], the output
 // [ceil(oc/cb)][oh][ow][cb]. The first layer (ic == 1) reads in_cb = 1.
-struct conv_desc {
+struct ConvDesc {
   int ic, ih, iw;     // input channels and unpadded size
   int oc, oh, ow;     // output channels and size
   int kh, kw, stride, pad;
@@ -28,67 +28,67 @@ struct conv_desc {
   bool relu;          // fused ReLU on the output
 };
 
-struct fc_desc {
+struct FcDesc {
   int in, out;
-  nn::dtype wtype;    // weights [out][in] of this type
+  nn::DType wtype;    // weights [out][in] of this type
   bool relu;
 };
 
-struct pool_desc {
+struct PoolDesc {
   int c, ih, iw, oh, ow, k, stride;  // max pool, no padding, floor rounding
 };
 
 // Output rows [y0, y1) / output units [o0, o1) so two threads can split a call.
-using conv_fn = void (*)(const conv_desc& d, const float* in, const float* w, const float* bias,
+using ConvFn = void (*)(const ConvDesc& d, const float* in, const float* w, const float* bias,
                          float* out, int y0, int y1);
-using fc_fn = void (*)(const fc_desc& d, const float* x, const void* w, const float* bias,
+using FcFn = void (*)(const FcDesc& d, const float* x, const void* w, const float* bias,
                        float* y, int o0, int o1);
-using pool_fn = void (*)(const pool_desc& d, const float* in, float* out, int y0, int y1);
-using relu_fn = void (*)(float* x, size_t n);
+using PoolFn = void (*)(const PoolDesc& d, const float* in, float* out, int y0, int y1);
+using ReluFn = void (*)(float* x, size_t n);
 
-struct kernels {
-  nn::isa isa;
+struct Kernels {
+  nn::Isa isa;
   int cb;  // activation channel block
-  conv_fn conv;
-  fc_fn fc;
-  pool_fn maxpool;
-  relu_fn relu;
+  ConvFn conv;
+  FcFn fc;
+  PoolFn maxpool;
+  ReluFn relu;
 };
 
 // The kernel set for this CPU, chosen once: the best the CPU supports, or the
 // one named by S2F_ISA=scalar|avx2|avx512 (clamped to what the CPU supports).
-const kernels& kernels_best();
+const Kernels& kernels_best();
 // A specific set; null when this CPU (or this build) lacks it.
-const kernels* kernels_for(nn::isa i);
+const Kernels* kernels_for(nn::Isa i);
 
 // Vector ops shared by every ISA (sizes of 10 to 600: not worth SIMD).
 void softmax(const float* x, float* y, int n);
 void concat(const float* a, int na, const float* b, int nb, float* y);
 
 namespace ref {
-void conv(const conv_desc& d, const float* in, const float* w, const float* bias, float* out,
+void conv(const ConvDesc& d, const float* in, const float* w, const float* bias, float* out,
           int y0, int y1);
-void fc(const fc_desc& d, const float* x, const void* w, const float* bias, float* y, int o0,
+void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float* y, int o0,
         int o1);
-void maxpool(const pool_desc& d, const float* in, float* out, int y0, int y1);
+void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
 }  // namespace ref
 
 namespace avx2 {
-void conv(const conv_desc& d, const float* in, const float* w, const float* bias, float* out,
+void conv(const ConvDesc& d, const float* in, const float* w, const float* bias, float* out,
           int y0, int y1);
-void fc(const fc_desc& d, const float* x, const void* w, const float* bias, float* y, int o0,
+void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float* y, int o0,
         int o1);
-void maxpool(const pool_desc& d, const float* in, float* out, int y0, int y1);
+void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
 }  // namespace avx2
 
 namespace avx512 {
-void conv(const conv_desc& d, const float* in, const float* w, const float* bias, float* out,
+void conv(const ConvDesc& d, const float* in, const float* w, const float* bias, float* out,
           int y0, int y1);
-void fc(const fc_desc& d, const float* x, const void* w, const float* bias, float* y, int o0,
+void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float* y, int o0,
         int o1);
-void maxpool(const pool_desc& d, const float* in, float* out, int y0, int y1);
+void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
 }  // namespace avx512
 

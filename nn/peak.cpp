@@ -1,5 +1,7 @@
 #include "nn/peak.h"
 
+#include "base/thread_pool.h"
+
 #include <algorithm>
 #include <ctime>
 #include <thread>
@@ -16,23 +18,20 @@ static double thread_cpu_s() {
   return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
 }
 
-double fma_peak_gflops(isa i, int threads) {
-  if (i == isa::scalar || !kernels_for(i)) return 0;
-  auto loop = i == isa::avx512 ? avx512::fma_loop : avx2::fma_loop;
+double fma_peak_gflops(Isa i, int threads) {
+  if (i == Isa::scalar || !kernels_for(i)) return 0;
+  auto loop = i == Isa::avx512 ? avx512::fma_loop : avx2::fma_loop;
   const long iters = 10'000'000;  // ~0.05 s per thread at ~4 GHz
   std::vector<double> rate(static_cast<size_t>(threads), 0.0);
-  std::vector<std::thread> ts;
-  for (int t = 0; t < threads; ++t)
-    ts.emplace_back([&, t] {
-      for (int rep = 0; rep < 3; ++rep) {  // best of 3
-        double t0 = thread_cpu_s();
-        volatile double sink = loop(iters);
-        (void)sink;
-        double s = thread_cpu_s() - t0;
-        rate[size_t(t)] = std::max(rate[size_t(t)], double(iters) * kFmaLoopFlops(i) / s * 1e-9);
-      }
-    });
-  for (auto& t : ts) t.join();
+  run_threads(threads, [&](int t) {
+    for (int rep = 0; rep < 3; ++rep) {  // best of 3
+      double t0 = thread_cpu_s();
+      volatile double sink = loop(iters);
+      (void)sink;
+      double s = thread_cpu_s() - t0;
+      rate[size_t(t)] = std::max(rate[size_t(t)], double(iters) * kFmaLoopFlops(i) / s * 1e-9);
+    }
+  });
   double sum = 0;
   for (double r : rate) sum += r;
   return sum;

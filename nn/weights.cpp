@@ -1,5 +1,7 @@
 #include "nn/weights.h"
 
+#include "base/file.h"
+
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -11,7 +13,7 @@
 #include <cstring>
 #include <set>
 
-#include "nn/checksum.h"
+#include "base/hash.h"
 
 namespace s2f::nn {
 
@@ -22,14 +24,14 @@ static const uint32_t kMaxString = 1 << 20;
 static const uint32_t kMaxArray = 4096;
 static const uint32_t kMaxDims = 4;
 
-int64_t weights_tensor::numel() const {
+int64_t WeightsTensor::numel() const {
   int64_t n = 1;
   for (int64_t d : dims) n *= d;
   return n;
 }
 
-weights_file::weights_file(weights_file&& o) noexcept { *this = std::move(o); }
-weights_file& weights_file::operator=(weights_file&& o) noexcept {
+WeightsFile::WeightsFile(WeightsFile&& o) noexcept { *this = std::move(o); }
+WeightsFile& WeightsFile::operator=(WeightsFile&& o) noexcept {
   if (this != &o) {
     if (map_addr) munmap(map_addr, map_size);
     path = std::move(o.path);
@@ -43,14 +45,14 @@ weights_file& weights_file::operator=(weights_file&& o) noexcept {
   }
   return *this;
 }
-weights_file::~weights_file() {
+WeightsFile::~WeightsFile() {
   if (map_addr) munmap(map_addr, map_size);
 }
 
 namespace {
 
 // Bounds-checked little-endian reader over the file image.
-struct cursor {
+struct Cursor {
   const uint8_t* p;
   size_t size;
   size_t pos;
@@ -90,8 +92,8 @@ bool mul_overflows(uint64_t a, uint64_t b, uint64_t& out) {
 
 }  // namespace
 
-bool weights_parse(const uint8_t* data, size_t size, const weights_parse_options& opt,
-                   weights_file& out, std::string& error) {
+bool weights_parse(const uint8_t* data, size_t size, const WeightsParseOptions& opt,
+                   WeightsFile& out, std::string& error) {
   const std::string fn = "weights_parse";
   const std::string at = out.path.empty() ? fn : fn + ": " + out.path;
   out.kv.clear();
@@ -100,7 +102,7 @@ bool weights_parse(const uint8_t* data, size_t size, const weights_parse_options
     return fail(error, at, "file is " + std::to_string(size) + " bytes, shorter than the " +
                                std::to_string(kWeightsHeaderSize) + "-byte header");
   if (std::memcmp(data, "S2FW", 4) != 0) return fail(error, at, "bad magic (not a weights file)");
-  cursor c{data, size, 4};
+  Cursor c{data, size, 4};
   uint32_t version;
   uint64_t file_size, n_kv, n_tensors, data_offset, checksum;
   c.u32(version);
@@ -124,7 +126,7 @@ bool weights_parse(const uint8_t* data, size_t size, const weights_parse_options
     return fail(error, at, "data offset " + std::to_string(data_offset) +
                                " is not a 64-aligned offset inside the file");
   if (opt.verify_checksum) {
-    hash64_state h;
+    Hash64State h;
     hash64_init(h);
     const uint8_t zeros[8] = {0};
     hash64_update(h, data, kWeightsChecksumOffset);
@@ -134,10 +136,10 @@ bool weights_parse(const uint8_t* data, size_t size, const weights_parse_options
   }
 
   // Metadata and the tensor table must end before the data blob.
-  cursor m{data, size_t(data_offset), kWeightsHeaderSize};
+  Cursor m{data, size_t(data_offset), kWeightsHeaderSize};
   std::set<std::string> seen;
   for (uint64_t k = 0; k < n_kv; ++k) {
-    weights_kv e;
+    WeightsKv e;
     uint32_t len, type;
     std::string where = "metadata entry " + std::to_string(k);
     if (!m.u32(len) || len == 0 || len > kMaxName || !m.bytes(e.key, len))
@@ -146,25 +148,25 @@ bool weights_parse(const uint8_t* data, size_t size, const weights_parse_options
     if (!m.u32(type)) return fail(error, at, "metadata '" + e.key + "': truncated type");
     uint64_t v;
     switch (type) {
-      case uint32_t(kv_type::i64):
+      case uint32_t(KvType::i64):
         if (!m.u64(v)) return fail(error, at, "metadata '" + e.key + "': truncated value");
-        e.type = kv_type::i64;
+        e.type = KvType::i64;
         e.i = int64_t(v);
         break;
-      case uint32_t(kv_type::f64):
+      case uint32_t(KvType::f64):
         if (!m.u64(v)) return fail(error, at, "metadata '" + e.key + "': truncated value");
-        e.type = kv_type::f64;
+        e.type = KvType::f64;
         std::memcpy(&e.f, &v, 8);
         break;
-      case uint32_t(kv_type::str):
+      case uint32_t(KvType::str):
         if (!m.u32(len) || len > kMaxString || !m.bytes(e.s, len))
           return fail(error, at, "metadata '" + e.key + "': string runs past the table");
-        e.type = kv_type::str;
+        e.type = KvType::str;
         break;
-      case uint32_t(kv_type::i64_array):
+      case uint32_t(KvType::i64_array):
         if (!m.u32(len) || len > kMaxArray || !m.need(size_t(len) * 8))
           return fail(error, at, "metadata '" + e.key + "': array runs past the table");
-        e.type = kv_type::i64_array;
+        e.type = KvType::i64_array;
         e.a.resize(len);
         for (uint32_t j = 0; j < len; ++j) {
           m.u64(v);
@@ -182,7 +184,7 @@ bool weights_parse(const uint8_t* data, size_t size, const weights_parse_options
   // Tensors may not overlap: keep the claimed ranges and check them sorted.
   std::vector<std::pair<uint64_t, uint64_t>> ranges;
   for (uint64_t k = 0; k < n_tensors; ++k) {
-    weights_tensor t;
+    WeightsTensor t;
     uint32_t len, type, ndim;
     std::string where = "tensor entry " + std::to_string(k);
     if (!m.u32(len) || len == 0 || len > kMaxName || !m.bytes(t.name, len))
@@ -191,7 +193,7 @@ bool weights_parse(const uint8_t* data, size_t size, const weights_parse_options
     if (!seen.insert(t.name).second) return fail(error, at, "duplicate tensor name '" + t.name + "'");
     if (!m.u32(type) || !m.u32(ndim)) return fail(error, at, where + ": truncated entry");
     if (!dtype_valid(type)) return fail(error, at, where + ": unknown dtype " + std::to_string(type));
-    t.dtype = nn::dtype(type);
+    t.dtype = nn::DType(type);
     if (ndim == 0 || ndim > kMaxDims)
       return fail(error, at, where + ": " + std::to_string(ndim) + " dimensions (1 to 4 allowed)");
     uint64_t count = 1;
@@ -224,7 +226,7 @@ bool weights_parse(const uint8_t* data, size_t size, const weights_parse_options
   return true;
 }
 
-bool weights_open(const std::string& path, weights_file& out, std::string& error) {
+bool weights_open(const std::string& path, WeightsFile& out, std::string& error) {
   const std::string fn = "weights_open";
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return fail(error, fn, path + ": cannot open (" + std::strerror(errno) + ")");
@@ -243,31 +245,31 @@ bool weights_open(const std::string& path, weights_file& out, std::string& error
     }
   }
   ::close(fd);
-  weights_file f;
+  WeightsFile f;
   f.path = path;
   f.map_addr = addr;
   f.map_size = size;
-  if (!weights_parse(static_cast<const uint8_t*>(addr), size, weights_parse_options{}, f, error))
+  if (!weights_parse(static_cast<const uint8_t*>(addr), size, WeightsParseOptions{}, f, error))
     return false;  // f unmaps
   out = std::move(f);
   return true;
 }
 
-const weights_kv* weights_find_kv(const weights_file& f, const std::string& key) {
-  for (const weights_kv& e : f.kv)
+const WeightsKv* weights_find_kv(const WeightsFile& f, const std::string& key) {
+  for (const WeightsKv& e : f.kv)
     if (e.key == key) return &e;
   return nullptr;
 }
 
-const weights_tensor* weights_find_tensor(const weights_file& f, const std::string& name) {
-  for (const weights_tensor& t : f.tensors)
+const WeightsTensor* weights_find_tensor(const WeightsFile& f, const std::string& name) {
+  for (const WeightsTensor& t : f.tensors)
     if (t.name == name) return &t;
   return nullptr;
 }
 
-static const weights_kv* get_typed(const weights_file& f, const std::string& key, kv_type type,
+static const WeightsKv* get_typed(const WeightsFile& f, const std::string& key, KvType type,
                                    const char* type_name, std::string& error) {
-  const weights_kv* e = weights_find_kv(f, key);
+  const WeightsKv* e = weights_find_kv(f, key);
   if (!e) {
     error = "weights metadata: missing key '" + key + "'";
     return nullptr;
@@ -279,66 +281,66 @@ static const weights_kv* get_typed(const weights_file& f, const std::string& key
   return e;
 }
 
-bool weights_get_i64(const weights_file& f, const std::string& key, int64_t& out,
+bool weights_get_i64(const WeightsFile& f, const std::string& key, int64_t& out,
                      std::string& error) {
-  const weights_kv* e = get_typed(f, key, kv_type::i64, "an integer", error);
+  const WeightsKv* e = get_typed(f, key, KvType::i64, "an integer", error);
   if (e) out = e->i;
   return e != nullptr;
 }
-bool weights_get_str(const weights_file& f, const std::string& key, std::string& out,
+bool weights_get_str(const WeightsFile& f, const std::string& key, std::string& out,
                      std::string& error) {
-  const weights_kv* e = get_typed(f, key, kv_type::str, "a string", error);
+  const WeightsKv* e = get_typed(f, key, KvType::str, "a string", error);
   if (e) out = e->s;
   return e != nullptr;
 }
-bool weights_get_i64_array(const weights_file& f, const std::string& key,
+bool weights_get_i64_array(const WeightsFile& f, const std::string& key,
                            std::vector<int64_t>& out, std::string& error) {
-  const weights_kv* e = get_typed(f, key, kv_type::i64_array, "an integer array", error);
+  const WeightsKv* e = get_typed(f, key, KvType::i64_array, "an integer array", error);
   if (e) out = e->a;
   return e != nullptr;
 }
 
-static weights_kv& builder_slot(weights_builder& b, const std::string& key) {
+static WeightsKv& builder_slot(WeightsBuilder& b, const std::string& key) {
   size_t i = 0;
   while (i < b.kv.size() && b.kv[i].key != key) ++i;
   if (i == b.kv.size()) b.kv.emplace_back();
-  b.kv[i] = weights_kv();
+  b.kv[i] = WeightsKv();
   b.kv[i].key = key;
   return b.kv[i];
 }
-void weights_builder_set_i64(weights_builder& b, const std::string& key, int64_t v) {
-  weights_kv& e = builder_slot(b, key);
-  e.type = kv_type::i64;
+void weights_builder_set_i64(WeightsBuilder& b, const std::string& key, int64_t v) {
+  WeightsKv& e = builder_slot(b, key);
+  e.type = KvType::i64;
   e.i = v;
 }
-void weights_builder_set_f64(weights_builder& b, const std::string& key, double v) {
-  weights_kv& e = builder_slot(b, key);
-  e.type = kv_type::f64;
+void weights_builder_set_f64(WeightsBuilder& b, const std::string& key, double v) {
+  WeightsKv& e = builder_slot(b, key);
+  e.type = KvType::f64;
   e.f = v;
 }
-void weights_builder_set_str(weights_builder& b, const std::string& key, const std::string& v) {
-  weights_kv& e = builder_slot(b, key);
-  e.type = kv_type::str;
+void weights_builder_set_str(WeightsBuilder& b, const std::string& key, const std::string& v) {
+  WeightsKv& e = builder_slot(b, key);
+  e.type = KvType::str;
   e.s = v;
 }
-void weights_builder_set_i64_array(weights_builder& b, const std::string& key,
+void weights_builder_set_i64_array(WeightsBuilder& b, const std::string& key,
                                    const std::vector<int64_t>& v) {
-  weights_kv& e = builder_slot(b, key);
-  e.type = kv_type::i64_array;
+  WeightsKv& e = builder_slot(b, key);
+  e.type = KvType::i64_array;
   e.a = v;
 }
 
-void weights_builder_add_f32(weights_builder& b, const std::string& name, nn::dtype type,
+void weights_builder_add_f32(WeightsBuilder& b, const std::string& name, nn::DType type,
                              const std::vector<int64_t>& dims, const float* values) {
-  weights_builder::tensor t{name, type, dims, {}};
+  WeightsBuilder::tensor t{name, type, dims, {}};
   int64_t n = 1;
   for (int64_t d : dims) n *= d;
   t.bytes.resize(size_t(n) * dtype_size(type));
   for (int64_t i = 0; i < n; ++i) {
-    if (type == dtype::f32) {
+    if (type == DType::f32) {
       std::memcpy(&t.bytes[size_t(i) * 4], &values[i], 4);
     } else {
-      uint16_t h = type == dtype::f16 ? f16_from_f32(values[i]) : bf16_from_f32(values[i]);
+      uint16_t h = type == DType::f16 ? f16_from_f32(values[i]) : bf16_from_f32(values[i]);
       std::memcpy(&t.bytes[size_t(i) * 2], &h, 2);
     }
   }
@@ -351,7 +353,7 @@ void weights_builder_add_f32(weights_builder& b, const std::string& name, nn::dt
 }
 
 namespace {
-struct sink {
+struct Sink {
   std::vector<uint8_t>& v;
   void u32(uint32_t x) {
     for (int i = 0; i < 4; ++i) v.push_back(uint8_t(x >> (8 * i)));
@@ -372,26 +374,26 @@ void put_u64_at(std::vector<uint8_t>& v, size_t at, uint64_t x) {
 }
 }  // namespace
 
-std::vector<uint8_t> weights_serialize(const weights_builder& b) {
+std::vector<uint8_t> weights_serialize(const WeightsBuilder& b) {
   std::vector<uint8_t> v;
-  sink s{v};
+  Sink s{v};
   v.reserve(kWeightsHeaderSize);
   for (char ch : {'S', '2', 'F', 'W'}) v.push_back(uint8_t(ch));
   s.u32(kWeightsVersion);
   for (int i = 0; i < 7; ++i) s.u64(0);  // sizes, offsets, checksum, reserved: patched below
-  for (const weights_kv& e : b.kv) {
+  for (const WeightsKv& e : b.kv) {
     s.str(e.key);
     s.u32(uint32_t(e.type));
     switch (e.type) {
-      case kv_type::i64: s.u64(uint64_t(e.i)); break;
-      case kv_type::f64: {
+      case KvType::i64: s.u64(uint64_t(e.i)); break;
+      case KvType::f64: {
         uint64_t bits;
         std::memcpy(&bits, &e.f, 8);
         s.u64(bits);
         break;
       }
-      case kv_type::str: s.str(e.s); break;
-      case kv_type::i64_array:
+      case KvType::str: s.str(e.s); break;
+      case KvType::i64_array:
         s.u32(uint32_t(e.a.size()));
         for (int64_t x : e.a) s.u64(uint64_t(x));
         break;
@@ -421,30 +423,24 @@ std::vector<uint8_t> weights_serialize(const weights_builder& b) {
   return v;
 }
 
-bool weights_write(const weights_builder& b, const std::string& path, std::string& error) {
+bool weights_write(const WeightsBuilder& b, const std::string& path, std::string& error) {
   std::vector<uint8_t> v = weights_serialize(b);
-  std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return fail(error, "weights_write", path + ": cannot create (" + std::strerror(errno) + ")");
-  bool ok = std::fwrite(v.data(), 1, v.size(), f) == v.size();
-  ok = (std::fclose(f) == 0) && ok;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return fail(error, "weights_write", path + ": write failed");
-  }
+  std::string why;
+  if (!write_file_atomically(path, [&](FILE* f) { return std::fwrite(v.data(), 1, v.size(), f) == v.size(); }, why))
+    return fail(error, "weights_write", why);
   return true;
 }
 
-float weights_tensor_get(const weights_tensor& t, int64_t i) {
+float weights_tensor_get(const WeightsTensor& t, int64_t i) {
   const uint8_t* p = static_cast<const uint8_t*>(t.data);
-  if (t.dtype == dtype::f32) {
+  if (t.dtype == DType::f32) {
     float f;
     std::memcpy(&f, p + 4 * i, 4);
     return f;
   }
   uint16_t h;
   std::memcpy(&h, p + 2 * i, 2);
-  return t.dtype == dtype::f16 ? f16_to_f32(h) : bf16_to_f32(h);
+  return t.dtype == DType::f16 ? f16_to_f32(h) : bf16_to_f32(h);
 }
 
 }  // namespace s2f::nn

@@ -8,7 +8,7 @@
 //   16      8     u64 n_kv           metadata entries
 //   24      8     u64 n_tensors      tensor table entries
 //   32      8     u64 data_offset    start of the data blob, multiple of 64
-//   40      8     u64 checksum       s2f_hash64 of the file with this field zeroed
+//   40      8     u64 checksum       hash64 (base/hash.h) of the file with this field zeroed
 //   48      16    reserved, zero
 //   64      ...   n_kv      x { u32 key_len, key, u32 type, value }
 //           ...   n_tensors x { u32 name_len, name, u32 dtype, u32 ndim,
@@ -33,11 +33,11 @@ constexpr size_t kWeightsHeaderSize = 64;
 constexpr size_t kWeightsChecksumOffset = 40;
 
 // Metadata value types (file format values: never renumber).
-enum class kv_type : uint32_t { i64 = 1, f64 = 2, str = 3, i64_array = 4 };
+enum class KvType : uint32_t { i64 = 1, f64 = 2, str = 3, i64_array = 4 };
 
-struct weights_kv {
+struct WeightsKv {
   std::string key;
-  kv_type type = kv_type::i64;
+  KvType type = KvType::i64;
   int64_t i = 0;
   double f = 0;
   std::string s;
@@ -46,9 +46,9 @@ struct weights_kv {
 
 // A tensor as found in the file: `data` points into the mapping (or the
 // builder's memory), dims are outermost first (row-major, C order).
-struct weights_tensor {
+struct WeightsTensor {
   std::string name;
-  nn::dtype dtype = nn::dtype::f32;
+  nn::DType dtype = nn::DType::f32;
   std::vector<int64_t> dims;
   uint64_t offset = 0;  // relative to data_offset
   uint64_t nbytes = 0;
@@ -58,72 +58,72 @@ struct weights_tensor {
 };
 
 // An opened weights file. Owns its memory mapping (move-only).
-struct weights_file {
+struct WeightsFile {
   std::string path;
   uint32_t version = 0;
-  std::vector<weights_kv> kv;
-  std::vector<weights_tensor> tensors;
+  std::vector<WeightsKv> kv;
+  std::vector<WeightsTensor> tensors;
 
-  weights_file() = default;
-  weights_file(const weights_file&) = delete;
-  weights_file& operator=(const weights_file&) = delete;
-  weights_file(weights_file&& o) noexcept;
-  weights_file& operator=(weights_file&& o) noexcept;
-  ~weights_file();
+  WeightsFile() = default;
+  WeightsFile(const WeightsFile&) = delete;
+  WeightsFile& operator=(const WeightsFile&) = delete;
+  WeightsFile(WeightsFile&& o) noexcept;
+  WeightsFile& operator=(WeightsFile&& o) noexcept;
+  ~WeightsFile();
 
   void* map_addr = nullptr;  // mmap region, unmapped on destruction
   size_t map_size = 0;
 };
 
-struct weights_parse_options {
+struct WeightsParseOptions {
   bool verify_checksum = true;  // the fuzzer turns it off to reach deeper checks
 };
 
 // Memory-maps `path` and parses it. False with `error` on any problem.
-bool weights_open(const std::string& path, weights_file& out, std::string& error);
+bool weights_open(const std::string& path, WeightsFile& out, std::string& error);
 // Parses an in-memory image (not copied: `data` must outlive `out`).
-bool weights_parse(const uint8_t* data, size_t size, const weights_parse_options& opt,
-                   weights_file& out, std::string& error);
+bool weights_parse(const uint8_t* data, size_t size, const WeightsParseOptions& opt,
+                   WeightsFile& out, std::string& error);
 
-const weights_kv* weights_find_kv(const weights_file& f, const std::string& key);
-const weights_tensor* weights_find_tensor(const weights_file& f, const std::string& name);
+const WeightsKv* weights_find_kv(const WeightsFile& f, const std::string& key);
+const WeightsTensor* weights_find_tensor(const WeightsFile& f, const std::string& name);
 
 // Typed metadata getters: false with `error` naming the key when it is missing
 // or of another type.
-bool weights_get_i64(const weights_file& f, const std::string& key, int64_t& out,
+bool weights_get_i64(const WeightsFile& f, const std::string& key, int64_t& out,
                      std::string& error);
-bool weights_get_str(const weights_file& f, const std::string& key, std::string& out,
+bool weights_get_str(const WeightsFile& f, const std::string& key, std::string& out,
                      std::string& error);
-bool weights_get_i64_array(const weights_file& f, const std::string& key,
+bool weights_get_i64_array(const WeightsFile& f, const std::string& key,
                            std::vector<int64_t>& out, std::string& error);
 
 // Writer: collect metadata and tensors, then write one file. Used by the
 // training code and by tests/bench (random weights).
-struct weights_builder {
-  std::vector<weights_kv> kv;
+struct WeightsBuilder {
+  std::vector<WeightsKv> kv;
   struct tensor {
     std::string name;
-    nn::dtype dtype;
+    nn::DType dtype;
     std::vector<int64_t> dims;
     std::vector<uint8_t> bytes;
   };
   std::vector<tensor> tensors;
 };
 
-void weights_builder_set_i64(weights_builder& b, const std::string& key, int64_t v);
-void weights_builder_set_f64(weights_builder& b, const std::string& key, double v);
-void weights_builder_set_str(weights_builder& b, const std::string& key, const std::string& v);
-void weights_builder_set_i64_array(weights_builder& b, const std::string& key,
+void weights_builder_set_i64(WeightsBuilder& b, const std::string& key, int64_t v);
+void weights_builder_set_f64(WeightsBuilder& b, const std::string& key, double v);
+void weights_builder_set_str(WeightsBuilder& b, const std::string& key, const std::string& v);
+void weights_builder_set_i64_array(WeightsBuilder& b, const std::string& key,
                                    const std::vector<int64_t>& v);
 // Adds a tensor from fp32 values, converted to `type` (f32, f16 or bf16).
 // `values` has prod(dims) entries. Replaces a tensor of the same name.
-void weights_builder_add_f32(weights_builder& b, const std::string& name, nn::dtype type,
+void weights_builder_add_f32(WeightsBuilder& b, const std::string& name, nn::DType type,
                              const std::vector<int64_t>& dims, const float* values);
 // The serialised file image (what weights_write writes).
-std::vector<uint8_t> weights_serialize(const weights_builder& b);
-bool weights_write(const weights_builder& b, const std::string& path, std::string& error);
+std::vector<uint8_t> weights_serialize(const WeightsBuilder& b);
+bool weights_write(const WeightsBuilder& b, const std::string& path, std::string& error);
 
 // Reads element `i` of a tensor as fp32 whatever its dtype.
-float weights_tensor_get(const weights_tensor& t, int64_t i);
+float weights_tensor_get(const WeightsTensor& t, int64_t i);
 
 }  // namespace s2f::nn

@@ -1,4 +1,4 @@
-# One Catch2 executable per source directory (tests/<dir>/*.cpp mirror <dir>/).
+# One Catch2 executable per library: tests/<dir>/**/<concept>.cpp mirror <dir>/.
 find_package(Catch2 REQUIRED)
 include(Catch)
 
@@ -7,7 +7,7 @@ target_link_libraries(s2f_test_main PUBLIC Catch2::Catch2 s2f_geom)
 target_include_directories(s2f_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(s2f_add_test_dir dir)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(S2F_EXCLUDE_SOURCES)
     list(FILTER srcs EXCLUDE REGEX "${S2F_EXCLUDE_SOURCES}")
   endif()
@@ -18,13 +18,17 @@ function(s2f_add_test_dir dir)
   target_link_libraries(test_${dir} PRIVATE s2f_test_main ${ARGN})
   target_include_directories(test_${dir} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_precompile_headers(test_${dir} PRIVATE <catch2/catch.hpp> <Eigen/Core> <Eigen/Dense> <vector> <string>)
-  catch_discover_tests(test_${dir} TEST_PREFIX "${dir}/"
-    PROPERTIES ENVIRONMENT "S2F_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data")
+  catch_discover_tests(test_${dir} TEST_PREFIX "${dir}/")
 endfunction()
 
+s2f_add_test_dir(base s2f_base)
 s2f_add_test_dir(geom s2f_geom)
 s2f_add_test_dir(nn s2f_nn s2f_nn_train)
-s2f_add_test_dir(engine s2f_engine)
+s2f_add_test_dir(engine s2f_offline)
+
+# The layout rules (docs/system.md, "Layout"): who may include and link whom.
+add_test(NAME layout/rules
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/layout)
 
 # The CLI's infer on a hand-drawn sketch (docs/freehand), and its refusals.
 add_test(NAME cli/infer_freehand

@@ -1,6 +1,6 @@
 #include "test_util.h"
 
-#include "geom/rasterize_sketch.h"
+#include "geom/sketch/rasterize_sketch.h"
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -10,24 +10,24 @@ namespace s2f {
 
 std::string test_ict_dir() {
   std::string dir, error;
-  if (!ict_locate("", dir, error)) FAIL(error);
+  if (!geom::ict_locate("", dir, error)) FAIL(error);
   return dir;
 }
 
-const IctModel& test_ict_model() {
-  static std::unique_ptr<IctModel> model;
+const geom::IctModel& test_ict_model() {
+  static std::unique_ptr<geom::IctModel> model;
   if (!model) {
-    auto m = std::make_unique<IctModel>();
+    auto m = std::make_unique<geom::IctModel>();
     std::string error;
-    if (!ict_load(test_ict_dir(), *m, error)) FAIL(error);
+    if (!geom::ict_load(test_ict_dir(), *m, error)) FAIL(error);
     model = std::move(m);
   }
   return *model;
 }
 
-long test_ink_pixels(const Image& image) {
+long test_ink_pixels(const geom::Image& image) {
   long n = 0;
-  for (uint8_t p : image.pixels) n += p == kInk;
+  for (uint8_t p : image.pixels) n += p == geom::kInk;
   return n;
 }
 

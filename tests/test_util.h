@@ -2,17 +2,17 @@
 #pragma once
 #include <string>
 
-#include "geom/ict_model.h"
-#include "geom/image.h"
+#include "geom/face/ict_model.h"
+#include "geom/mesh/image.h"
 
 namespace s2f {
 
 // The ICT folder (via ict_locate), failing the test with the reason when missing.
 std::string test_ict_dir();
 // The ICT model, loaded once per test process.
-const IctModel& test_ict_model();
-// Pixels of a grey sketch that are ink (geom/rasterize_sketch.h's kInk).
-long test_ink_pixels(const Image& image);
+const geom::IctModel& test_ict_model();
+// Pixels of a grey sketch that are ink (geom/sketch/rasterize_sketch.h's kInk).
+long test_ink_pixels(const geom::Image& image);
 // A fresh, empty temporary folder whose name starts with `tag`.
 std::string test_temp_dir(const std::string& tag);
 

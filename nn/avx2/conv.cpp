@@ -5,9 +5,9 @@
 
 namespace s2f::nn::avx2 {
 
-void conv(const conv_desc& d, const float* in, const float* w, const float* bias, float* out,
+void conv(const ConvDesc& d, const float* in, const float* w, const float* bias, float* out,
           int y0, int y1) {
-  simd::conv_blocked<simd::v8, 6>(d, in, w, bias, out, y0, y1);
+  simd::conv_blocked<simd::V8, 6>(d, in, w, bias, out, y0, y1);
 }
 
 }  // namespace s2f::nn::avx2

@@ -11,26 +11,26 @@ namespace s2f::nn::avx2 {
 
 namespace {
 
-template <dtype T>
-using wt = std::conditional_t<T == dtype::f32, float, uint16_t>;
+template <DType T>
+using wt = std::conditional_t<T == DType::f32, float, uint16_t>;
 constexpr size_t kPrefetch = 4096;
 
-template <dtype T>
+template <DType T>
 inline __m256 load_w(const void* w, size_t at) {
-  if constexpr (T == dtype::f32) {
+  if constexpr (T == DType::f32) {
     return _mm256_loadu_ps(static_cast<const float*>(w) + at);
   } else {
     __m128i h = _mm_loadu_si128(reinterpret_cast<const __m128i*>(static_cast<const uint16_t*>(w) + at));
-    if constexpr (T == dtype::f16) return _mm256_cvtph_ps(h);
+    if constexpr (T == DType::f16) return _mm256_cvtph_ps(h);
     return _mm256_castsi256_ps(_mm256_slli_epi32(_mm256_cvtepu16_epi32(h), 16));
   }
 }
 
-template <dtype T>
+template <DType T>
 inline float w_scalar(const void* w, size_t at) {
-  if constexpr (T == dtype::f32) return static_cast<const float*>(w)[at];
+  if constexpr (T == DType::f32) return static_cast<const float*>(w)[at];
   uint16_t h = static_cast<const uint16_t*>(w)[at];
-  if constexpr (T == dtype::f16) return f16_to_f32(h);
+  if constexpr (T == DType::f16) return f16_to_f32(h);
   return bf16_to_f32(h);
 }
 
@@ -41,8 +41,8 @@ inline float hsum(__m256 v) {
   return _mm_cvtss_f32(s);
 }
 
-template <dtype T>
-void fc_rows(const fc_desc& d, const float* x, const void* w, const float* bias, float* y, int o0,
+template <DType T>
+void fc_rows(const FcDesc& d, const float* x, const void* w, const float* bias, float* y, int o0,
              int o1) {
   const int n = d.in;
   const int nmain = n & ~7;
@@ -93,12 +93,12 @@ void fc_rows(const fc_desc& d, const float* x, const void* w, const float* bias,
 
 }  // namespace
 
-void fc(const fc_desc& d, const float* x, const void* w, const float* bias, float* y, int o0,
+void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float* y, int o0,
         int o1) {
   switch (d.wtype) {
-    case dtype::f32: fc_rows<dtype::f32>(d, x, w, bias, y, o0, o1); break;
-    case dtype::f16: fc_rows<dtype::f16>(d, x, w, bias, y, o0, o1); break;
-    case dtype::bf16: fc_rows<dtype::bf16>(d, x, w, bias, y, o0, o1); break;
+    case DType::f32: fc_rows<DType::f32>(d, x, w, bias, y, o0, o1); break;
+    case DType::f16: fc_rows<DType::f16>(d, x, w, bias, y, o0, o1); break;
+    case DType::bf16: fc_rows<DType::bf16>(d, x, w, bias, y, o0, o1); break;
   }
 }
 

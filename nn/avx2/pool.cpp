@@ -4,10 +4,10 @@
 
 namespace s2f::nn::avx2 {
 
-void maxpool(const pool_desc& d, const float* in, float* out, int y0, int y1) {
-  simd::maxpool_blocked<simd::v8>(d, in, out, y0, y1);
+void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1) {
+  simd::maxpool_blocked<simd::V8>(d, in, out, y0, y1);
 }
 
-void relu(float* x, size_t n) { simd::relu_vec<simd::v8>(x, n); }
+void relu(float* x, size_t n) { simd::relu_vec<simd::V8>(x, n); }
 
 }  // namespace s2f::nn::avx2

@@ -6,9 +6,9 @@
 
 namespace s2f::nn::avx512 {
 
-void conv(const conv_desc& d, const float* in, const float* w, const float* bias, float* out,
+void conv(const ConvDesc& d, const float* in, const float* w, const float* bias, float* out,
           int y0, int y1) {
-  simd::conv_blocked<simd::v16, 14>(d, in, w, bias, out, y0, y1);
+  simd::conv_blocked<simd::V16, 14>(d, in, w, bias, out, y0, y1);
 }
 
 }  // namespace s2f::nn::avx512

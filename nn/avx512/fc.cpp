@@ -11,24 +11,24 @@ namespace s2f::nn::avx512 {
 
 namespace {
 
-template <dtype T>
-using wt = std::conditional_t<T == dtype::f32, float, uint16_t>;
+template <DType T>
+using wt = std::conditional_t<T == DType::f32, float, uint16_t>;
 constexpr size_t kPrefetch = 4096;
 
 // 16 weights of row r starting at column i, widened to fp32; `m` masks the tail.
-template <dtype T>
+template <DType T>
 inline __m512 load_w(const void* w, size_t at, __mmask16 m) {
-  if constexpr (T == dtype::f32) {
+  if constexpr (T == DType::f32) {
     return _mm512_maskz_loadu_ps(m, static_cast<const float*>(w) + at);
   } else {
     __m256i h = _mm256_maskz_loadu_epi16(m, static_cast<const uint16_t*>(w) + at);
-    if constexpr (T == dtype::f16) return _mm512_cvtph_ps(h);
+    if constexpr (T == DType::f16) return _mm512_cvtph_ps(h);
     return _mm512_castsi512_ps(_mm512_slli_epi32(_mm512_cvtepu16_epi32(h), 16));
   }
 }
 
-template <dtype T>
-void fc_rows(const fc_desc& d, const float* x, const void* w, const float* bias, float* y, int o0,
+template <DType T>
+void fc_rows(const FcDesc& d, const float* x, const void* w, const float* bias, float* y, int o0,
              int o1) {
   const int n = d.in;
   const int nmain = n & ~15;
@@ -83,12 +83,12 @@ void fc_rows(const fc_desc& d, const float* x, const void* w, const float* bias,
 
 }  // namespace
 
-void fc(const fc_desc& d, const float* x, const void* w, const float* bias, float* y, int o0,
+void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float* y, int o0,
         int o1) {
   switch (d.wtype) {
-    case dtype::f32: fc_rows<dtype::f32>(d, x, w, bias, y, o0, o1); break;
-    case dtype::f16: fc_rows<dtype::f16>(d, x, w, bias, y, o0, o1); break;
-    case dtype::bf16: fc_rows<dtype::bf16>(d, x, w, bias, y, o0, o1); break;
+    case DType::f32: fc_rows<DType::f32>(d, x, w, bias, y, o0, o1); break;
+    case DType::f16: fc_rows<DType::f16>(d, x, w, bias, y, o0, o1); break;
+    case DType::bf16: fc_rows<DType::bf16>(d, x, w, bias, y, o0, o1); break;
   }
 }
 

@@ -16,19 +16,19 @@ using namespace s2f::nn;
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const char* dir = std::getenv("S2F_FUZZ_SEED_DIR");
   if (!dir) return 0;
-  net_config tiny;
+  NetConfig tiny;
   tiny.kind = "gesture_cnn";
   tiny.input_size = 12;
   tiny.convs = {{3, 3, 2, 1, 1, true, true}};
   tiny.fc = {4};
   tiny.branches = {{"class", {}, 0, 2, true}};
-  net_config shape = net_config_shape_nn(false);
+  NetConfig shape = net_config_shape_nn(false);
   shape.fc = {4};
   shape.branches = {{"u", {3}, 0, 2, false}, {"v", {}, 0, 2, false}};
   int i = 0;
-  for (const net_config* c : {&tiny, &shape})
-    for (dtype t : {dtype::f32, dtype::bf16}) {
-      weights_builder b;
+  for (const NetConfig* c : {&tiny, &shape})
+    for (DType t : {DType::f32, DType::bf16}) {
+      WeightsBuilder b;
       net_config_random_weights(*c, 1, t, b);
       std::string error;
       weights_write(b, std::string(dir) + "/seed" + std::to_string(i++) + ".s2fw", error);
@@ -37,16 +37,16 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  weights_file f;
+  WeightsFile f;
   std::string error;
-  weights_parse_options opt;
+  WeightsParseOptions opt;
   opt.verify_checksum = size > 0 && (data[size - 1] & 7) == 0;  // 1 in 8 inputs
   if (!weights_parse(data, size, opt, f, error)) {
     if (error.empty()) std::abort();  // refusals must say why
     return 0;
   }
-  net n;
-  if (!net_build(f, *kernels_for(isa::scalar), {}, n, error)) {
+  Net n;
+  if (!net_build(f, *kernels_for(Isa::scalar), {}, n, error)) {
     if (error.empty()) std::abort();
     return 0;
   }
@@ -54,8 +54,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::vector<float> image(size_t(n.config.input_size) * n.config.input_size, 1.0f);
     std::vector<float> shape(size_t(n.config.shape_dim) + 1, 0.5f);
     net_forward(n, image.data(), shape.data(), nullptr);
-    const kernels& k = kernels_best();
-    net m;
+    const Kernels& k = kernels_best();
+    Net m;
     if (!net_build(f, k, {}, m, error)) std::abort();  // same file, other ISA: must also build
     net_forward(m, image.data(), shape.data(), nullptr);
   }

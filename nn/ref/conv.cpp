@@ -3,7 +3,7 @@
 
 namespace s2f::nn::ref {
 
-void conv(const conv_desc& d, const float* in, const float* w, const float* bias, float* out,
+void conv(const ConvDesc& d, const float* in, const float* w, const float* bias, float* out,
           int y0, int y1) {
   const int ihp = d.ih + 2 * d.pad, iwp = d.iw + 2 * d.pad;
   const int icg = d.ic / d.groups, ocg = d.oc / d.groups;

@@ -5,13 +5,13 @@
 
 namespace s2f::nn::ref {
 
-static inline float weight_at(const void* w, dtype t, size_t i) {
-  if (t == dtype::f32) return static_cast<const float*>(w)[i];
+static inline float weight_at(const void* w, DType t, size_t i) {
+  if (t == DType::f32) return static_cast<const float*>(w)[i];
   uint16_t h = static_cast<const uint16_t*>(w)[i];
-  return t == dtype::f16 ? f16_to_f32(h) : bf16_to_f32(h);
+  return t == DType::f16 ? f16_to_f32(h) : bf16_to_f32(h);
 }
 
-void fc(const fc_desc& d, const float* x, const void* w, const float* bias, float* y, int o0,
+void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float* y, int o0,
         int o1) {
   for (int o = o0; o < o1; ++o) {
     double acc = bias[o];

@@ -3,7 +3,7 @@
 
 namespace s2f::nn::ref {
 
-void maxpool(const pool_desc& d, const float* in, float* out, int y0, int y1) {
+void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1) {
   for (int c = 0; c < d.c; ++c) {
     const float* ic = in + size_t(c) * d.ih * d.iw;  // [ih][iw]
     for (int y = y0; y < y1; ++y)

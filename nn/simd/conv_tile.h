@@ -20,7 +20,7 @@ namespace s2f::nn::simd {
 // One K chunk of the reduction: input block k, kernel rows [ky0, ky1). The
 // caller walks chunks outermost so a chunk's weights (<= ~24 KB) stay in L1
 // over every tile of the rows; partial sums go through the output buffer.
-struct k_chunk {
+struct KChunk {
   int k, ky0, ky1;
   bool first, last;  // first: start from the bias; last: apply the fused ReLU
 };
@@ -28,7 +28,7 @@ struct k_chunk {
 // S: stride and ICB: input channel block as compile-time constants (0: read
 // them from the desc), so broadcast offsets become immediate displacements.
 template <class V, int NOB, int NX, int S, int ICB>
-void conv_tile(const conv_desc& d, const k_chunk& ch, const float* in_g, const float* w_ob,
+void conv_tile(const ConvDesc& d, const KChunk& ch, const float* in_g, const float* w_ob,
                size_t w_ob_stride, const float* bias, float* out_ob, size_t out_ob_stride, int y,
                int x0) {
   constexpr int W = V::W;
@@ -74,18 +74,18 @@ void conv_tile(const conv_desc& d, const k_chunk& ch, const float* in_g, const f
     }
 }
 
-using tile_fn = void (*)(const conv_desc&, const k_chunk&, const float*, const float*, size_t,
+using TileFn = void (*)(const ConvDesc&, const KChunk&, const float*, const float*, size_t,
                          const float*, float*, size_t, int, int);
 
 template <class V, int NOB, int S, int ICB, int... NX>
-constexpr std::array<tile_fn, sizeof...(NX) + 1> tile_table(std::integer_sequence<int, NX...>) {
+constexpr std::array<TileFn, sizeof...(NX) + 1> tile_table(std::integer_sequence<int, NX...>) {
   return {nullptr, &conv_tile<V, NOB, NX + 1, S, ICB>...};
 }
 
 // Full conv over output rows [y0, y1). NXMAX: widest tile for NOB = 2
 // (register budget); NOB = 1 tiles (odd block count in a group) use the same width.
 template <class V, int NXMAX>
-void conv_blocked(const conv_desc& d, const float* in, const float* w, const float* bias,
+void conv_blocked(const ConvDesc& d, const float* in, const float* w, const float* bias,
                   float* out, int y0, int y1) {
   constexpr int W = V::W;
   using seq = std::make_integer_sequence<int, NXMAX>;
@@ -98,8 +98,8 @@ void conv_blocked(const conv_desc& d, const float* in, const float* w, const flo
   static constexpr auto t2_f = tile_table<V, 2, 4, 1>(seq{});
   static constexpr auto t1_g = tile_table<V, 1, 0, 0>(seq{});
   static constexpr auto t2_g = tile_table<V, 2, 0, 0>(seq{});
-  const tile_fn* t1 = t1_g.data();
-  const tile_fn* t2 = t2_g.data();
+  const TileFn* t1 = t1_g.data();
+  const TileFn* t2 = t2_g.data();
   if (d.in_cb == W && d.stride == 1) t1 = t1_s1.data(), t2 = t2_s1.data();
   else if (d.in_cb == W && d.stride == 2) t1 = t1_s2.data(), t2 = t2_s2.data();
   else if (d.in_cb == 1 && d.stride == 4) t1 = t1_f.data(), t2 = t2_f.data();
@@ -118,13 +118,13 @@ void conv_blocked(const conv_desc& d, const float* in, const float* w, const flo
     const float* in_g = in + size_t(g) * (icg / d.in_cb) * in_block;
     for (int ob = g * nob_g; ob < (g + 1) * nob_g; ob += 2) {
       const bool pair = ob + 1 < (g + 1) * nob_g;
-      const tile_fn* t = pair ? t2 : t1;
+      const TileFn* t = pair ? t2 : t1;
       // Balanced tiles (14 -> 7 + 7, not 12 + 2) keep every tile's reuse high.
       const int ntiles = (d.ow + NXMAX - 1) / NXMAX;
       const int tw = (d.ow + ntiles - 1) / ntiles;
       for (int k = 0; k < nicb; ++k)
         for (int ky0 = 0; ky0 < d.kh; ky0 += rows) {
-          const k_chunk ch{k, ky0, std::min(d.kh, ky0 + rows), k == 0 && ky0 == 0,
+          const KChunk ch{k, ky0, std::min(d.kh, ky0 + rows), k == 0 && ky0 == 0,
                            k == nicb - 1 && ky0 + rows >= d.kh};
           for (int y = y0; y < y1; ++y)
             for (int x0 = 0; x0 < d.ow; x0 += tw) {

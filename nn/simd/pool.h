@@ -6,7 +6,7 @@ namespace s2f::nn::simd {
 
 // in [ceil(c/W)][ih][iw][W] -> out [ceil(c/W)][oh][ow][W], rows [y0, y1).
 template <class V>
-void maxpool_blocked(const pool_desc& d, const float* in, float* out, int y0, int y1) {
+void maxpool_blocked(const PoolDesc& d, const float* in, float* out, int y0, int y1) {
   constexpr int W = V::W;
   const int nb = (d.c + W - 1) / W;
   for (int b = 0; b < nb; ++b) {

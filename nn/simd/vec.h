@@ -6,7 +6,7 @@
 namespace s2f::nn::simd {
 
 #if defined(__AVX2__) && defined(__FMA__)
-struct v8 {
+struct V8 {
   using T = __m256;
   static constexpr int W = 8;
   static T load(const float* p) { return _mm256_loadu_ps(p); }
@@ -19,7 +19,7 @@ struct v8 {
 #endif
 
 #if defined(__AVX512F__)
-struct v16 {
+struct V16 {
   using T = __m512;
   static constexpr int W = 16;
   static T load(const float* p) { return _mm512_loadu_ps(p); }

@@ -2,17 +2,17 @@
 
 namespace s2f::nn::train {
 
-bool checkpoint_save(const train_net& t, const train_state& s, const std::string& path,
+bool checkpoint_save(const TrainNet& t, const TrainState& s, const std::string& path,
                      std::string& error) {
-  weights_builder b;
+  WeightsBuilder b;
   train_net_to_builder(t, b);
   weights_builder_set_str(b, "ckpt.kind", "training checkpoint");
   weights_builder_set_i64(b, "ckpt.step", s.step);
   weights_builder_set_i64_array(b, "ckpt.rng", {int64_t(s.rng.s[0]), int64_t(s.rng.s[1]),
                                                 int64_t(s.rng.s[2]), int64_t(s.rng.s[3])});
   for (const auto& kv : s.counters) weights_builder_set_i64(b, "ckpt.i." + kv.first, kv.second);
-  for (const train_param& p : t.params)
-    weights_builder_add_f32(b, "momentum." + p.name, dtype::f32, p.dims, p.momentum.data());
+  for (const TrainParam& p : t.params)
+    weights_builder_add_f32(b, "momentum." + p.name, DType::f32, p.dims, p.momentum.data());
   if (!weights_write(b, path, error)) {
     error = "checkpoint_save: " + error;
     return false;
@@ -20,8 +20,8 @@ bool checkpoint_save(const train_net& t, const train_state& s, const std::string
   return true;
 }
 
-bool checkpoint_load(const std::string& path, train_net& t, train_state& s, std::string& error) {
-  weights_file f;
+bool checkpoint_load(const std::string& path, TrainNet& t, TrainState& s, std::string& error) {
+  WeightsFile f;
   if (!weights_open(path, f, error)) return false;
   auto fail = [&](const std::string& what) {
     error = "checkpoint_load: " + path + ": " + what;
@@ -29,28 +29,28 @@ bool checkpoint_load(const std::string& path, train_net& t, train_state& s, std:
   };
   std::string kind;
   if (!weights_get_str(f, "ckpt.kind", kind, error)) return fail("not a training checkpoint");
-  net_config c;
+  NetConfig c;
   if (!net_config_from_metadata(f, c, error)) return fail(error);
   if (c.kind != t.config.kind) return fail("checkpoint of a " + c.kind + ", training a " + t.config.kind);
-  train_state ns;
+  TrainState ns;
   std::vector<int64_t> rng;
   if (!weights_get_i64(f, "ckpt.step", ns.step, error) || !weights_get_i64_array(f, "ckpt.rng", rng, error))
     return fail(error);
   if (rng.size() != 4) return fail("ckpt.rng must have 4 words");
   for (int i = 0; i < 4; ++i) ns.rng.s[i] = uint64_t(rng[i]);
-  for (const weights_kv& kv : f.kv)
-    if (kv.key.compare(0, 7, "ckpt.i.") == 0 && kv.type == kv_type::i64) ns.counters[kv.key.substr(7)] = kv.i;
+  for (const WeightsKv& kv : f.kv)
+    if (kv.key.compare(0, 7, "ckpt.i.") == 0 && kv.type == KvType::i64) ns.counters[kv.key.substr(7)] = kv.i;
   // Check everything before touching t.
-  for (const train_param& p : t.params)
+  for (const TrainParam& p : t.params)
     for (const std::string& name : {p.name, "momentum." + p.name}) {
-      const weights_tensor* w = weights_find_tensor(f, name);
+      const WeightsTensor* w = weights_find_tensor(f, name);
       if (!w) return fail("missing tensor '" + name + "'");
-      if (w->dims != p.dims || w->dtype != dtype::f32) return fail("tensor '" + name + "' does not match the network");
+      if (w->dims != p.dims || w->dtype != DType::f32) return fail("tensor '" + name + "' does not match the network");
     }
   if (f.tensors.size() != 2 * t.params.size()) return fail("holds tensors this network does not have");
-  for (train_param& p : t.params) {
-    const weights_tensor* w = weights_find_tensor(f, p.name);
-    const weights_tensor* m = weights_find_tensor(f, "momentum." + p.name);
+  for (TrainParam& p : t.params) {
+    const WeightsTensor* w = weights_find_tensor(f, p.name);
+    const WeightsTensor* m = weights_find_tensor(f, "momentum." + p.name);
     const float* wv = static_cast<const float*>(w->data);
     const float* mv = static_cast<const float*>(m->data);
     p.value.assign(wv, wv + p.value.size());

@@ -13,16 +13,16 @@
 
 namespace s2f::nn::train {
 
-struct train_state {
+struct TrainState {
   int64_t step = 0;
-  train_rng rng;
+  TrainRng rng;
   std::map<std::string, int64_t> counters;  // caller's (epoch, data seed, ...)
 };
 
-bool checkpoint_save(const train_net& t, const train_state& s, const std::string& path,
+bool checkpoint_save(const TrainNet& t, const TrainState& s, const std::string& path,
                      std::string& error);
 // Loads into `t`, which must already be built for the same network (same
 // parameter names and shapes): false with error otherwise, `t` unchanged.
-bool checkpoint_load(const std::string& path, train_net& t, train_state& s, std::string& error);
+bool checkpoint_load(const std::string& path, TrainNet& t, TrainState& s, std::string& error);
 
 }  // namespace s2f::nn::train

@@ -1,5 +1,7 @@
 #include "nn/train/gemm.h"
 
+#include "base/cpu_features.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -22,7 +24,7 @@ void gemm_micro_scalar(int K, const float* a, const float* b, float* acc) {
 namespace {
 
 using namespace detail;
-using micro_fn = void (*)(int, const float*, const float*, float*);
+using MicroFn = void (*)(int, const float*, const float*, float*);
 
 // Block sizes: an A block (MC x KC, 96 KiB) stays in L2, a B panel strip
 // (KC x NR, 16 KiB) in L1.
@@ -60,28 +62,26 @@ void pack_b(bool tb, const float* B, int ldb, int k0, int kc, int j0, int nc, fl
   }
 }
 
-gemm_isa detect() {
-  const char* env = std::getenv("S2F_ISA");
-  if (env && !std::strcmp(env, "scalar")) return gemm_isa::scalar;
-  return gemm_isa_available(gemm_isa::avx2) ? gemm_isa::avx2 : gemm_isa::scalar;
+GemmIsa detect() {
+  if (simd_level() == SimdLevel::scalar) return GemmIsa::scalar;  // S2F_ISA=scalar
+  return gemm_isa_available(GemmIsa::avx2) ? GemmIsa::avx2 : GemmIsa::scalar;
 }
 
 }  // namespace
 
-bool gemm_isa_available(gemm_isa i) {
-  if (i == gemm_isa::scalar) return true;
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+bool gemm_isa_available(GemmIsa i) {
+  if (i == GemmIsa::scalar) return true;
+  return cpu_supports(SimdLevel::avx2);
 }
 
-gemm_isa gemm_isa_best() {
-  static const gemm_isa best = detect();
+GemmIsa gemm_isa_best() {
+  static const GemmIsa best = detect();
   return best;
 }
 
-const char* gemm_isa_name(gemm_isa i) { return i == gemm_isa::avx2 ? "avx2" : "scalar"; }
+const char* gemm_isa_name(GemmIsa i) { return i == GemmIsa::avx2 ? "avx2" : "scalar"; }
 
-void sgemm_isa(gemm_isa isa, bool ta, bool tb, int M, int N, int K, float alpha, const float* A,
+void sgemm_isa(GemmIsa isa, bool ta, bool tb, int M, int N, int K, float alpha, const float* A,
                int lda, const float* B, int ldb, float beta, float* C, int ldc) {
   if (M <= 0 || N <= 0) return;
   for (int i = 0; i < M; ++i) {
@@ -91,7 +91,7 @@ void sgemm_isa(gemm_isa isa, bool ta, bool tb, int M, int N, int K, float alpha,
       for (int j = 0; j < N; ++j) c[j] *= beta;
   }
   if (K <= 0 || alpha == 0) return;
-  const micro_fn micro = isa == gemm_isa::avx2 ? gemm_micro_avx2 : gemm_micro_scalar;
+  const MicroFn micro = isa == GemmIsa::avx2 ? gemm_micro_avx2 : gemm_micro_scalar;
   // Per-thread packing buffers, grown once.
   thread_local std::vector<float> pa, pb;
   const int nc_max = std::min(kNC, (N + kNR - 1) / kNR * kNR);

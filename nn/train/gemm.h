@@ -7,17 +7,17 @@
 
 namespace s2f::nn::train {
 
-enum class gemm_isa { scalar = 0, avx2 = 1 };
+enum class GemmIsa { scalar = 0, avx2 = 1 };
 
 // Best available, or forced by S2F_ISA=scalar at start-up.
-gemm_isa gemm_isa_best();
-bool gemm_isa_available(gemm_isa i);
-const char* gemm_isa_name(gemm_isa i);
+GemmIsa gemm_isa_best();
+bool gemm_isa_available(GemmIsa i);
+const char* gemm_isa_name(GemmIsa i);
 
 void sgemm(bool ta, bool tb, int M, int N, int K, float alpha, const float* A, int lda,
            const float* B, int ldb, float beta, float* C, int ldc);
 // The same with a chosen micro-kernel (tests compare them).
-void sgemm_isa(gemm_isa isa, bool ta, bool tb, int M, int N, int K, float alpha, const float* A,
+void sgemm_isa(GemmIsa isa, bool ta, bool tb, int M, int N, int K, float alpha, const float* A,
                int lda, const float* B, int ldb, float beta, float* C, int ldc);
 
 namespace detail {

@@ -1,5 +1,5 @@
 // Losses: value (mean over the batch) and gradient with respect to the
-// network's output values, ready for train_net::d_outputs.
+// network's output values, ready for TrainNet::d_outputs.
 #pragma once
 
 namespace s2f::nn::train {

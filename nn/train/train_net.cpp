@@ -10,29 +10,7 @@ namespace s2f::nn::train {
 
 // ---------------------------------------------------------------- rng
 
-namespace {
-uint64_t splitmix64(uint64_t& x) {
-  uint64_t z = (x += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-}  // namespace
-
-train_rng::train_rng(uint64_t seed) {
-  for (uint64_t& v : s) v = splitmix64(seed);
-}
-
-uint64_t train_rng::next() {
-  const uint64_t r = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
-  s[2] ^= s[0], s[3] ^= s[1], s[1] ^= s[2], s[0] ^= s[3], s[2] ^= t, s[3] = rotl(s[3], 45);
-  return r;
-}
-
-double train_rng::uniform() { return double(next() >> 11) * 0x1.0p-53; }
-
-double train_rng::normal() {
+double TrainRng::normal() {
   const double u1 = 1.0 - uniform(), u2 = uniform();
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
 }
@@ -47,21 +25,21 @@ int64_t numel(const std::vector<int64_t>& d) {
   return n;
 }
 
-struct net_builder {
-  train_net& t;
-  std::vector<param_spec> specs;
+struct NetBuilder {
+  TrainNet& t;
+  std::vector<ParamSpec> specs;
   int find(const std::string& name) {
     for (size_t i = 0; i < t.params.size(); ++i)
       if (t.params[i].name == name) return int(i);
     return -1;
   }
-  int add(train_layer&& l) {
+  int add(TrainLayer&& l) {
     t.layers.push_back(std::move(l));
     return int(t.layers.size()) - 1;
   }
   int fc(const std::string& name, int in, int width, int out, bool relu) {
-    train_layer l;
-    l.op = layer_op::fc, l.name = name, l.in0 = in, l.in = width, l.c = out, l.relu = relu;
+    TrainLayer l;
+    l.op = LayerOp::fc, l.name = name, l.in0 = in, l.in = width, l.c = out, l.relu = relu;
     l.weight = find(name + ".weight"), l.bias = find(name + ".bias");
     return add(std::move(l));
   }
@@ -69,17 +47,17 @@ struct net_builder {
 
 }  // namespace
 
-bool train_net_init(const net_config& config, const train_options& opt, uint64_t seed,
-                    train_net& out, std::string& error) {
+bool train_net_init(const NetConfig& config, const TrainOptions& opt, uint64_t seed,
+                    TrainNet& out, std::string& error) {
   if (!net_config_validate(config, error)) return false;
   if (opt.shards < 1 || opt.shards > 64) {
     error = "train_net_init: shards must be 1..64";
     return false;
   }
-  train_net t;
+  TrainNet t;
   t.config = config, t.options = opt;
-  for (const param_spec& p : net_config_params(config)) {
-    train_param q;
+  for (const ParamSpec& p : net_config_params(config)) {
+    TrainParam q;
     q.name = p.name, q.dims = p.dims;
     const size_t n = size_t(numel(p.dims));
     q.value.assign(n, 0.0f), q.grad.assign(n, 0.0f), q.momentum.assign(n, 0.0f);
@@ -87,21 +65,21 @@ bool train_net_init(const net_config& config, const train_options& opt, uint64_t
     t.params.push_back(std::move(q));
   }
   // He-normal for ReLU layers, drawn in parameter order.
-  train_rng rng(seed);
-  for (train_param& q : t.params) {
+  TrainRng rng(seed);
+  for (TrainParam& q : t.params) {
     if (q.dims.size() == 1) continue;
     const double sd = std::sqrt(2.0 / double(numel(q.dims) / q.dims[0]));
     for (float& v : q.value) v = float(sd * rng.normal());
   }
-  net_builder b{t, {}};
-  const net_config& c = config;
+  NetBuilder b{t, {}};
+  const NetConfig& c = config;
   int in = c.convs.empty() ? kTrainShape : kTrainImage;
   int ch = 1, h = c.input_size;
   for (size_t i = 0; i < c.convs.size(); ++i) {
-    const conv_layer_config& cl = c.convs[i];
+    const ConvLayerConfig& cl = c.convs[i];
     const std::string name = "conv" + std::to_string(i + 1);
-    train_layer l;
-    l.op = layer_op::conv, l.name = name, l.in0 = in;
+    TrainLayer l;
+    l.op = LayerOp::conv, l.name = name, l.in0 = in;
     l.ic = ch, l.ih = l.iw = h, l.k = cl.kernel, l.stride = cl.stride, l.pad = cl.pad;
     l.groups = cl.groups, l.relu = cl.relu;
     l.c = cl.channels, l.h = l.w = (h + 2 * cl.pad - cl.kernel) / cl.stride + 1;
@@ -109,8 +87,8 @@ bool train_net_init(const net_config& config, const train_options& opt, uint64_t
     ch = l.c, h = l.h;
     in = b.add(std::move(l));
     if (cl.pool) {
-      train_layer p;
-      p.op = layer_op::maxpool, p.name = name + ".pool", p.in0 = in;
+      TrainLayer p;
+      p.op = LayerOp::maxpool, p.name = name + ".pool", p.in0 = in;
       p.ic = ch, p.ih = p.iw = h, p.pool_k = c.pool_size, p.pool_stride = c.pool_stride;
       p.c = ch, p.h = p.w = (h - c.pool_size) / c.pool_stride + 1;
       h = p.h;
@@ -123,7 +101,7 @@ bool train_net_init(const net_config& config, const train_options& opt, uint64_t
     width = c.fc[i];
   }
   const int trunk = in, trunk_width = width;
-  for (const branch_config& br : c.branches) {
+  for (const BranchConfig& br : c.branches) {
     int x = trunk, w = trunk_width;
     for (size_t i = 0; i < br.fc.size(); ++i) {
       x = b.fc(br.name + ".fc" + std::to_string(i + 1), x, w, br.fc[i], true);
@@ -132,8 +110,8 @@ bool train_net_init(const net_config& config, const train_options& opt, uint64_t
     if (br.shape_fc) {
       int s = kTrainShape;
       for (int d = 0; d < br.shape_depth; ++d) s = b.fc(shape_fc_name(br.name, d), s, d ? br.shape_fc : c.shape_dim, br.shape_fc, true);
-      train_layer cat;
-      cat.op = layer_op::concat, cat.name = br.name + ".concat", cat.in0 = x, cat.in1 = s;
+      TrainLayer cat;
+      cat.op = LayerOp::concat, cat.name = br.name + ".concat", cat.in0 = x, cat.in1 = s;
       cat.c = w + br.shape_fc;
       x = b.add(std::move(cat));
       w += br.shape_fc;
@@ -141,8 +119,8 @@ bool train_net_init(const net_config& config, const train_options& opt, uint64_t
     x = b.fc(br.name + ".out", x, w, br.out, false);
     t.branch_out.push_back(x);
   }
-  for (const train_layer& l : t.layers)
-    if ((l.op == layer_op::conv || l.op == layer_op::fc) && (l.weight < 0 || l.bias < 0)) {
+  for (const TrainLayer& l : t.layers)
+    if ((l.op == LayerOp::conv || l.op == LayerOp::fc) && (l.weight < 0 || l.bias < 0)) {
       error = "train_net_init: no parameters for layer " + l.name;
       return false;
     }
@@ -152,9 +130,9 @@ bool train_net_init(const net_config& config, const train_options& opt, uint64_t
   return true;
 }
 
-bool train_net_load_params(const weights_file& f, bool required, train_net& t, std::string& error) {
-  for (train_param& p : t.params) {
-    const weights_tensor* w = weights_find_tensor(f, p.name);
+bool train_net_load_params(const WeightsFile& f, bool required, TrainNet& t, std::string& error) {
+  for (TrainParam& p : t.params) {
+    const WeightsTensor* w = weights_find_tensor(f, p.name);
     if (!w) {
       if (!required) continue;
       error = "train_net_load_params: " + f.path + ": missing tensor '" + p.name + "'";
@@ -169,14 +147,14 @@ bool train_net_load_params(const weights_file& f, bool required, train_net& t, s
   return true;
 }
 
-train_param* train_net_find(train_net& t, const std::string& name) {
-  for (train_param& p : t.params)
+TrainParam* train_net_find(TrainNet& t, const std::string& name) {
+  for (TrainParam& p : t.params)
     if (p.name == name) return &p;
   return nullptr;
 }
 
-void train_net_freeze(train_net& t, const std::string& prefix, bool frozen) {
-  for (train_param& p : t.params)
+void train_net_freeze(TrainNet& t, const std::string& prefix, bool frozen) {
+  for (TrainParam& p : t.params)
     if (p.name.compare(0, prefix.size(), prefix) == 0) p.frozen = frozen;
 }
 
@@ -228,28 +206,28 @@ void col2im(const float* dcol, int ic, int ih, int iw, int k, int s, int p, int 
 }
 
 // Input block of layer input `idx` for a shard: count rows of `width`.
-const float* shard_input(const train_net& t, const train_shard& sh, int idx) {
+const float* shard_input(const TrainNet& t, const TrainShard& sh, int idx) {
   if (idx == kTrainImage) return t.images + size_t(sh.begin) * t.config.input_size * t.config.input_size;
   if (idx == kTrainShape) return t.shapes + size_t(sh.begin) * t.config.shape_dim;
   return sh.act[idx].data();
 }
 
-int64_t input_width(const train_net& t, int idx) {
+int64_t input_width(const TrainNet& t, int idx) {
   if (idx == kTrainImage) return int64_t(t.config.input_size) * t.config.input_size;
   if (idx == kTrainShape) return t.config.shape_dim;
   return t.layers[idx].size();
 }
 
 // Runs layers [first, end) of the shard.
-void forward_shard(train_net& t, train_shard& sh, size_t first, size_t end) {
+void forward_shard(TrainNet& t, TrainShard& sh, size_t first, size_t end) {
   const int n = sh.count;
   for (size_t li = first; li < end; ++li) {
-    const train_layer& l = t.layers[li];
+    const TrainLayer& l = t.layers[li];
     float* y = sh.act[li].data();
     const float* x = shard_input(t, sh, l.in0);
     const int64_t xw = input_width(t, l.in0), yw = l.size();
     switch (l.op) {
-      case layer_op::conv: {
+      case LayerOp::conv: {
         const int icg = l.ic / l.groups, ocg = l.c / l.groups, K = icg * l.k * l.k, N = l.h * l.w;
         const float* W = t.params[l.weight].value.data();
         const float* B = t.params[l.bias].value.data();
@@ -271,7 +249,7 @@ void forward_shard(train_net& t, train_shard& sh, size_t first, size_t end) {
         }
         break;
       }
-      case layer_op::maxpool: {
+      case LayerOp::maxpool: {
         int32_t* arg = sh.arg[li].data();
         for (int j = 0; j < n; ++j)
           for (int c = 0; c < l.c; ++c) {
@@ -291,7 +269,7 @@ void forward_shard(train_net& t, train_shard& sh, size_t first, size_t end) {
           }
         break;
       }
-      case layer_op::fc: {
+      case LayerOp::fc: {
         const float* W = t.params[l.weight].value.data();
         const float* B = t.params[l.bias].value.data();
         if (n > 0) sgemm(false, true, n, l.c, l.in, 1.0f, x, l.in, W, l.in, 0.0f, y, l.c);
@@ -301,7 +279,7 @@ void forward_shard(train_net& t, train_shard& sh, size_t first, size_t end) {
         }
         break;
       }
-      case layer_op::concat: {
+      case LayerOp::concat: {
         const float* x1 = shard_input(t, sh, l.in1);
         const int64_t w1 = input_width(t, l.in1);
         for (int j = 0; j < n; ++j) {
@@ -315,19 +293,19 @@ void forward_shard(train_net& t, train_shard& sh, size_t first, size_t end) {
 }
 
 // Which layers have a trainable parameter at or upstream of them.
-std::vector<char> live_layers(const train_net& t) {
+std::vector<char> live_layers(const TrainNet& t) {
   std::vector<char> live(t.layers.size(), 0);
   for (size_t i = 0; i < t.layers.size(); ++i) {
-    const train_layer& l = t.layers[i];
+    const TrainLayer& l = t.layers[i];
     bool v = (l.weight >= 0 && !t.params[l.weight].frozen) || (l.bias >= 0 && !t.params[l.bias].frozen);
     if (l.in0 >= 0) v = v || live[l.in0];
-    if (l.op == layer_op::concat && l.in1 >= 0) v = v || live[l.in1];
+    if (l.op == LayerOp::concat && l.in1 >= 0) v = v || live[l.in1];
     live[i] = v;
   }
   return live;
 }
 
-void backward_shard(train_net& t, train_shard& sh, const std::vector<char>& live) {
+void backward_shard(TrainNet& t, TrainShard& sh, const std::vector<char>& live) {
   const int n = sh.count;
   for (size_t p = 0; p < t.params.size(); ++p)
     if (!t.params[p].frozen) std::fill(sh.grad[p].begin(), sh.grad[p].end(), 0.0f);
@@ -340,7 +318,7 @@ void backward_shard(train_net& t, train_shard& sh, const std::vector<char>& live
   }
   for (int li = int(t.layers.size()) - 1; li >= 0; --li) {
     if (!live[li]) continue;
-    const train_layer& l = t.layers[li];
+    const TrainLayer& l = t.layers[li];
     float* dy = sh.dact[li].data();
     const float* y = sh.act[li].data();
     const int64_t yw = l.size();
@@ -349,11 +327,11 @@ void backward_shard(train_net& t, train_shard& sh, const std::vector<char>& live
       for (int64_t i = 0; i < n * yw; ++i)
         if (y[i] <= 0) dy[i] = 0;
     switch (l.op) {
-      case layer_op::conv: {
+      case LayerOp::conv: {
         const float* x = shard_input(t, sh, l.in0);
         const int64_t xw = input_width(t, l.in0);
         const int icg = l.ic / l.groups, ocg = l.c / l.groups, K = icg * l.k * l.k, N = l.h * l.w;
-        const train_param& Wp = t.params[l.weight];
+        const TrainParam& Wp = t.params[l.weight];
         const bool gw = !Wp.frozen, gb = !t.params[l.bias].frozen;
         float* dW = sh.grad[l.weight].data();
         float* dB = sh.grad[l.bias].data();
@@ -383,7 +361,7 @@ void backward_shard(train_net& t, train_shard& sh, const std::vector<char>& live
         }
         break;
       }
-      case layer_op::maxpool: {
+      case LayerOp::maxpool: {
         if (!dx_needed) break;
         float* dx = sh.dact[l.in0].data();
         const int64_t xw = input_width(t, l.in0);
@@ -392,9 +370,9 @@ void backward_shard(train_net& t, train_shard& sh, const std::vector<char>& live
           for (int64_t o = 0; o < yw; ++o) dx[j * xw + arg[j * yw + o]] += dy[j * yw + o];
         break;
       }
-      case layer_op::fc: {
+      case LayerOp::fc: {
         const float* x = shard_input(t, sh, l.in0);
-        const train_param& Wp = t.params[l.weight];
+        const TrainParam& Wp = t.params[l.weight];
         if (!Wp.frozen) sgemm(true, false, l.c, l.in, n, 1.0f, dy, l.c, x, l.in, 1.0f, sh.grad[l.weight].data(), l.in);
         if (!t.params[l.bias].frozen) {
           float* dB = sh.grad[l.bias].data();
@@ -406,7 +384,7 @@ void backward_shard(train_net& t, train_shard& sh, const std::vector<char>& live
                 sh.dact[l.in0].data(), l.in);
         break;
       }
-      case layer_op::concat: {
+      case LayerOp::concat: {
         const int64_t w0 = input_width(t, l.in0), w1 = input_width(t, l.in1);
         for (int j = 0; j < n; ++j) {
           if (dx_needed) {
@@ -425,42 +403,42 @@ void backward_shard(train_net& t, train_shard& sh, const std::vector<char>& live
 }
 
 // The output FCs of every shard into t.outputs.
-void copy_outputs(train_net& t) {
+void copy_outputs(TrainNet& t) {
   for (size_t b = 0; b < t.branch_out.size(); ++b) {
     const int out = t.config.branches[b].out;
-    for (const train_shard& sh : t.shards)
+    for (const TrainShard& sh : t.shards)
       std::memcpy(t.outputs[b].data() + size_t(sh.begin) * out, sh.act[t.branch_out[b]].data(),
                   size_t(sh.count) * out * 4);
   }
 }
 
-void run_shards(train_net& t, thread_pool* pool, const std::function<void(train_shard&)>& fn) {
+void run_shards(TrainNet& t, ThreadPool* pool, const std::function<void(TrainShard&)>& fn) {
   const int s = int(t.shards.size());
   if (pool) pool->run(s, [&](int i) { fn(t.shards[i]); });
   else
     for (int i = 0; i < s; ++i) fn(t.shards[i]);
 }
 
-void prepare(train_net& t, int batch) {
+void prepare(TrainNet& t, int batch) {
   if (t.batch == batch && !t.shards.empty()) return;
   t.batch = batch;
   const int S = t.options.shards;
-  t.shards.assign(S, train_shard{});
+  t.shards.assign(S, TrainShard{});
   size_t col = 1;
-  for (const train_layer& l : t.layers)
-    if (l.op == layer_op::conv)
+  for (const TrainLayer& l : t.layers)
+    if (l.op == LayerOp::conv)
       col = std::max(col, size_t(l.ic / l.groups) * l.k * l.k * l.h * l.w);
   for (int s = 0; s < S; ++s) {
-    train_shard& sh = t.shards[s];
+    TrainShard& sh = t.shards[s];
     sh.begin = int(int64_t(batch) * s / S);
     sh.count = int(int64_t(batch) * (s + 1) / S) - sh.begin;
     for (size_t li = 0; li < t.layers.size(); ++li) {
       const size_t n = size_t(sh.count) * t.layers[li].size();
       sh.act.emplace_back(n, 0.0f);
       sh.dact.emplace_back(n, 0.0f);
-      sh.arg.emplace_back(t.layers[li].op == layer_op::maxpool ? n : 0, 0);
+      sh.arg.emplace_back(t.layers[li].op == LayerOp::maxpool ? n : 0, 0);
     }
-    for (const train_param& p : t.params) sh.grad.emplace_back(p.value.size(), 0.0f);
+    for (const TrainParam& p : t.params) sh.grad.emplace_back(p.value.size(), 0.0f);
     sh.col.assign(col, 0.0f);
     sh.dcol.assign(col, 0.0f);
   }
@@ -472,51 +450,51 @@ void prepare(train_net& t, int batch) {
 
 }  // namespace
 
-void train_forward(train_net& t, int batch, const float* images, const float* shapes, thread_pool* pool) {
+void train_forward(TrainNet& t, int batch, const float* images, const float* shapes, ThreadPool* pool) {
   prepare(t, batch);
   t.images = images, t.shapes = shapes;
-  run_shards(t, pool, [&](train_shard& sh) { forward_shard(t, sh, 0, t.layers.size()); });
+  run_shards(t, pool, [&](TrainShard& sh) { forward_shard(t, sh, 0, t.layers.size()); });
   copy_outputs(t);
 }
 
-int train_net_feature_layer(const train_net& t) {
+int train_net_feature_layer(const TrainNet& t) {
   int f = -1;
   for (size_t i = 0; i < t.layers.size(); ++i)
-    if (t.layers[i].op == layer_op::conv || t.layers[i].op == layer_op::maxpool) f = int(i);
+    if (t.layers[i].op == LayerOp::conv || t.layers[i].op == LayerOp::maxpool) f = int(i);
   return f;
 }
 
-void train_features(train_net& t, int batch, const float* images, float* features, thread_pool* pool) {
+void train_features(TrainNet& t, int batch, const float* images, float* features, ThreadPool* pool) {
   const int f = train_net_feature_layer(t);
   if (f < 0) return;
   prepare(t, batch);
   t.images = images, t.shapes = nullptr;
   const int64_t w = t.layers[size_t(f)].size();
-  run_shards(t, pool, [&](train_shard& sh) {
+  run_shards(t, pool, [&](TrainShard& sh) {
     forward_shard(t, sh, 0, size_t(f) + 1);
     std::memcpy(features + size_t(sh.begin) * w, sh.act[size_t(f)].data(), size_t(sh.count) * w * 4);
   });
 }
 
-void train_forward_features(train_net& t, int batch, const float* features, const float* shapes, thread_pool* pool) {
+void train_forward_features(TrainNet& t, int batch, const float* features, const float* shapes, ThreadPool* pool) {
   const int f = train_net_feature_layer(t);
   prepare(t, batch);
   t.images = nullptr, t.shapes = shapes;
   const int64_t w = f < 0 ? 0 : t.layers[size_t(f)].size();
-  run_shards(t, pool, [&](train_shard& sh) {
+  run_shards(t, pool, [&](TrainShard& sh) {
     if (f >= 0) std::memcpy(sh.act[size_t(f)].data(), features + size_t(sh.begin) * w, size_t(sh.count) * w * 4);
     forward_shard(t, sh, size_t(f + 1), t.layers.size());
   });
   copy_outputs(t);
 }
 
-void train_backward(train_net& t, thread_pool* pool) {
+void train_backward(TrainNet& t, ThreadPool* pool) {
   const std::vector<char> live = live_layers(t);
-  run_shards(t, pool, [&](train_shard& sh) { backward_shard(t, sh, live); });
+  run_shards(t, pool, [&](TrainShard& sh) { backward_shard(t, sh, live); });
   // Shard sums in shard order: the same bits for any thread count.
   auto reduce = [&](int p0, int p1) {
     for (int p = p0; p < p1; ++p) {
-      train_param& q = t.params[p];
+      TrainParam& q = t.params[p];
       if (q.frozen) {
         std::fill(q.grad.begin(), q.grad.end(), 0.0f);
         continue;
@@ -531,8 +509,8 @@ void train_backward(train_net& t, thread_pool* pool) {
   parallel_for(pool, int(t.params.size()), reduce);
 }
 
-void train_net_output(const train_net& t, int branch, int sample, float* out) {
-  const branch_config& b = t.config.branches[branch];
+void train_net_output(const TrainNet& t, int branch, int sample, float* out) {
+  const BranchConfig& b = t.config.branches[branch];
   const float* z = t.outputs[branch].data() + size_t(sample) * b.out;
   if (!b.softmax) {
     std::copy(z, z + b.out, out);
@@ -545,13 +523,13 @@ void train_net_output(const train_net& t, int branch, int sample, float* out) {
   for (int i = 0; i < b.out; ++i) out[i] = float(std::exp(double(z[i] - m)) / s);
 }
 
-void train_net_to_builder(const train_net& t, weights_builder& b) {
+void train_net_to_builder(const TrainNet& t, WeightsBuilder& b) {
   net_config_to_metadata(t.config, b);
-  for (const train_param& p : t.params) weights_builder_add_f32(b, p.name, dtype::f32, p.dims, p.value.data());
+  for (const TrainParam& p : t.params) weights_builder_add_f32(b, p.name, DType::f32, p.dims, p.value.data());
 }
 
-bool train_net_save_weights(const train_net& t, const std::string& path, std::string& error) {
-  weights_builder b;
+bool train_net_save_weights(const TrainNet& t, const std::string& path, std::string& error) {
+  WeightsBuilder b;
   train_net_to_builder(t, b);
   return weights_write(b, path, error);
 }

@@ -3,7 +3,15 @@
 #include <catch2/catch.hpp>
 #include <limits>
 
+#include "geom/deform/bulge.h"
+#include "geom/deform/handle_targets.h"
+#include "geom/deform/laplacian_deform.h"
+#include "geom/deform/region.h"
+#include "geom/deform/silhouette_edit.h"
+#include "geom/face/ict_model.h"
+
 using namespace s2f;
+using namespace s2f::geom;
 using namespace s2f::engine;
 
 TEST_CASE("edit history: undo and redo restore meshes exactly", "[history]") {
@@ -70,12 +78,12 @@ TEST_CASE("edit history: refuses foreign meshes and NaN, leaving the mesh alone"
   CHECK(h.done.size() == 2);
 }
 
-#include "geom/bulge.h"
-#include "geom/handle_targets.h"
-#include "geom/laplacian_deform.h"
-#include "geom/ortho_view.h"
-#include "geom/region.h"
-#include "geom/silhouette_edit.h"
+#include "geom/deform/bulge.h"
+#include "geom/deform/handle_targets.h"
+#include "geom/deform/laplacian_deform.h"
+#include "geom/mesh/ortho_view.h"
+#include "geom/deform/region.h"
+#include "geom/deform/silhouette_edit.h"
 #include "test_util.h"
 
 TEST_CASE("edit history: refinement edits on the template undo and redo exactly", "[history]") {

@@ -5,10 +5,11 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "engine/face_data.h"
+#include "engine/offline/face_data.h"
 #include "engine/model_folder.h"
 
 namespace s2f::face_test {
+using namespace s2f::geom;
 
 inline const engine::FaceData& face_data() {
   static engine::FaceData* d = nullptr;

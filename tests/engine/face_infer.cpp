@@ -1,16 +1,18 @@
-// Inference on sketches that are not the renderer's (issue: training,
-// `infer` on freehand sketches): the committed networks through face_infer.
+// Inference on sketches that are not the renderer's (freehand ones, and
+// held-out faces redrawn in another hand): the committed networks through face_infer.
 #include "engine/face_infer.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
 
 #include "engine/model_folder.h"
-#include "face_fixture.h"
-#include "geom/rasterize_sketch.h"
-#include "geom/rng.h"
+#include "engine/face_fixture.h"
+#include "engine/offline/face_eval.h"
+#include "geom/sketch/rasterize_sketch.h"
+#include "base/rng.h"
 
 using namespace s2f;
+using namespace s2f::geom;
 using s2f::face_test::committed;
 using s2f::face_test::face_data;
 

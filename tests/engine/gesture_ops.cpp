@@ -4,14 +4,15 @@
 
 #include <catch2/catch.hpp>
 
-#include "geom/bulge.h"
-#include "geom/ict_model.h"
-#include "geom/per_vertex_normals.h"
-#include "geom/region.h"
-#include "geom/silhouette_edit.h"
+#include "geom/deform/bulge.h"
+#include "geom/face/ict_model.h"
+#include "geom/mesh/per_vertex_normals.h"
+#include "geom/deform/region.h"
+#include "geom/deform/silhouette_edit.h"
 #include "test_util.h"
 
 using namespace s2f;
+using namespace s2f::geom;
 using namespace s2f::engine;
 
 namespace {

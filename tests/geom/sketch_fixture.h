@@ -5,13 +5,14 @@
 #include <memory>
 #include <string>
 
-#include "geom/curve_handles.h"
-#include "geom/expressions.h"
-#include "geom/ict_model.h"
-#include "geom/render_sketch.h"
+#include "geom/sketch/curve_handles.h"
+#include "geom/face/expressions.h"
+#include "geom/face/ict_model.h"
+#include "geom/sketch/render_sketch.h"
 #include "test_util.h"
 
 namespace s2f::sketch_test {
+using namespace s2f::geom;
 
 struct Fixture {
   Eigen::MatrixXd V0;  // neutral template

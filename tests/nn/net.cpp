@@ -4,22 +4,23 @@
 #include <cmath>
 
 #include "nn/bench_cases.h"
-#include "nn/checksum.h"
+#include "base/hash.h"
 #include "nn/net.h"
 #include "nn_test_util.h"
 
+using namespace s2f;
 using namespace s2f::nn;
 using s2f::nn::test::nmse;
 using s2f::nn::test::random_vec;
 
 namespace {
 
-bool build(const net_config& c, const kernels& k, net& n, dtype fc = dtype::f32, uint64_t seed = 7) {
-  weights_builder b;
+bool build(const NetConfig& c, const Kernels& k, Net& n, DType fc = DType::f32, uint64_t seed = 7) {
+  WeightsBuilder b;
   net_config_random_weights(c, seed, fc, b);
   static std::vector<std::vector<uint8_t>> keep;  // images must outlive the parsed views
   keep.push_back(weights_serialize(b));
-  weights_file f;
+  WeightsFile f;
   std::string error;
   if (!weights_parse(keep.back().data(), keep.back().size(), {}, f, error) ||
       !net_build(f, k, {}, n, error)) {
@@ -40,7 +41,7 @@ std::vector<float> sketch(int s) {
   return img;
 }
 
-std::vector<float> run(net& n, thread_pool* pool = nullptr) {
+std::vector<float> run(Net& n, ThreadPool* pool = nullptr) {
   auto img = sketch(n.config.input_size > 0 ? n.config.input_size : 1);
   auto shape = random_vec(size_t(std::max(n.config.shape_dim, 1)), 99);
   net_forward(n, img.data(), shape.data(), pool);
@@ -57,7 +58,7 @@ std::vector<float> run(net& n, thread_pool* pool = nullptr) {
 
 TEST_CASE("every network kind builds with the right outputs", "[net]") {
   struct expect {
-    net_config c;
+    NetConfig c;
     std::vector<std::pair<const char*, int>> outs;
   };
   std::vector<expect> cases = {
@@ -72,7 +73,7 @@ TEST_CASE("every network kind builds with the right outputs", "[net]") {
     INFO(e.c.kind);
     std::string error;
     REQUIRE(net_config_validate(e.c, error));
-    net n;
+    Net n;
     REQUIRE(build(e.c, kernels_best(), n));
     auto out = run(n);
     for (auto& [name, count] : e.outs) {
@@ -92,7 +93,7 @@ TEST_CASE("every network kind builds with the right outputs", "[net]") {
 }
 
 TEST_CASE("the shipped-size PixelShapeCNN reads the shape code", "[net]") {
-  net n;
+  Net n;
   REQUIRE(build(net_config_pixel_shape_cnn(false), kernels_best(), n));
   auto img = sketch(256);
   auto s1 = random_vec(66, 1), s2 = random_vec(66, 2);
@@ -104,26 +105,26 @@ TEST_CASE("the shipped-size PixelShapeCNN reads the shape code", "[net]") {
 }
 
 TEST_CASE("whole networks agree across ISAs and thread counts", "[net]") {
-  const kernels& ref = *kernels_for(isa::scalar);
+  const Kernels& ref = *kernels_for(Isa::scalar);
   // Grouped convs as in AlexNet: block-aligned groups (run as groups, sliced
   // per group for threads) and unaligned ones (packed densely).
-  net_config grouped = net_config_pixel_cnn(false), unaligned = net_config_pixel_cnn(false);
+  NetConfig grouped = net_config_pixel_cnn(false), unaligned = net_config_pixel_cnn(false);
   const int widths[5] = {32, 64, 64, 64, 32}, groups[5] = {1, 2, 1, 2, 2};
   for (int i = 0; i < 5; ++i) {
     grouped.convs[size_t(i)].channels = widths[i];
     grouped.convs[size_t(i)].groups = groups[i];
     unaligned.convs[size_t(i)].groups = groups[i];  // 24-48-64-64-48: 12 channels per group in conv2
   }
-  for (net_config c : {net_config_pixel_shape_cnn(false), net_config_gesture_cnn(), net_config_shape_nn(false),
+  for (NetConfig c : {net_config_pixel_shape_cnn(false), net_config_gesture_cnn(), net_config_shape_nn(false),
                        grouped, unaligned}) {
-    net nr;
+    Net nr;
     REQUIRE(build(c, ref, nr));
     auto want = run(nr);
-    for (const kernels* k : s2f::nn::test::simd_kernels()) {
-      net n;
+    for (const Kernels* k : s2f::nn::test::simd_kernels()) {
+      Net n;
       REQUIRE(build(c, *k, n));
       auto one = run(n);
-      thread_pool pool(2);
+      ThreadPool pool(2);
       auto two = run(n, &pool);
       INFO(c.kind << " on " << isa_name(k->isa));
       CHECK(nmse(one.data(), want.data(), want.size()) < 1e-9);
@@ -133,11 +134,11 @@ TEST_CASE("whole networks agree across ISAs and thread counts", "[net]") {
 }
 
 TEST_CASE("bf16 and f16 FC weights: whole-network error vs f32", "[net]") {
-  net_config c = net_config_pixel_shape_cnn(false);
-  net n32, n16, nb;
-  REQUIRE(build(c, kernels_best(), n32, dtype::f32));
-  REQUIRE(build(c, kernels_best(), n16, dtype::f16));
-  REQUIRE(build(c, kernels_best(), nb, dtype::bf16));
+  NetConfig c = net_config_pixel_shape_cnn(false);
+  Net n32, n16, nb;
+  REQUIRE(build(c, kernels_best(), n32, DType::f32));
+  REQUIRE(build(c, kernels_best(), n16, DType::f16));
+  REQUIRE(build(c, kernels_best(), nb, DType::bf16));
   auto y = run(n32), y16 = run(n16), yb = run(nb);
   const double e16 = nmse(y16.data(), y.data(), y.size()), eb = nmse(yb.data(), y.data(), y.size());
   WARN("shipped PixelShapeCNN output nMSE vs f32 FC weights: f16 " << e16 << ", bf16 " << eb);
@@ -146,14 +147,14 @@ TEST_CASE("bf16 and f16 FC weights: whole-network error vs f32", "[net]") {
 }
 
 TEST_CASE("the full AlexNet-width PixelShapeCNN builds and runs", "[net][full]") {
-  net_config c = net_config_pixel_shape_cnn(true);
-  net n;
-  REQUIRE(build(c, kernels_best(), n, dtype::bf16));
+  NetConfig c = net_config_pixel_shape_cnn(true);
+  Net n;
+  REQUIRE(build(c, kernels_best(), n, DType::bf16));
   CHECK(n.config.convs[1].channels == 256);
   CHECK(n.config.fc[0] == 4096);
   // 2 x multiply-adds: convs (grouped as in AlexNet) + FCs.
   CHECK(n.flops > 1.3e9);
-  thread_pool pool(2);
+  ThreadPool pool(2);
   auto out = run(n, &pool);
   REQUIRE(out.size() == 66);
   for (float v : out) CHECK(std::isfinite(v));
@@ -162,30 +163,30 @@ TEST_CASE("the full AlexNet-width PixelShapeCNN builds and runs", "[net][full]")
 TEST_CASE("a hand-checkable network gives the computed answer", "[net]") {
   // One 1x1 conv (weight 2, bias 1), global 2x2 max pool, FC summing the 1x1
   // map, softmax over two classes: input max m gives logits (2m+1, -(2m+1)).
-  net_config c;
+  NetConfig c;
   c.kind = "gesture_cnn";
   c.input_size = 2;
   c.pool_size = 2;
   c.convs = {{1, 1, 1, 0, 1, true, true}};
   c.fc = {1};
   c.branches = {{"class", {}, 0, 2, true}};
-  weights_builder b;
+  WeightsBuilder b;
   net_config_to_metadata(c, b);
   float w = 2, bias = 1, one = 1, zero = 0, out_w[2] = {1, -1}, out_b[2] = {0, 0};
-  weights_builder_add_f32(b, "conv1.weight", dtype::f32, {1, 1, 1, 1}, &w);
-  weights_builder_add_f32(b, "conv1.bias", dtype::f32, {1}, &bias);
-  weights_builder_add_f32(b, "fc1.weight", dtype::f32, {1, 1}, &one);
-  weights_builder_add_f32(b, "fc1.bias", dtype::f32, {1}, &zero);
-  weights_builder_add_f32(b, "class.out.weight", dtype::f32, {2, 1}, out_w);
-  weights_builder_add_f32(b, "class.out.bias", dtype::f32, {2}, out_b);
+  weights_builder_add_f32(b, "conv1.weight", DType::f32, {1, 1, 1, 1}, &w);
+  weights_builder_add_f32(b, "conv1.bias", DType::f32, {1}, &bias);
+  weights_builder_add_f32(b, "fc1.weight", DType::f32, {1, 1}, &one);
+  weights_builder_add_f32(b, "fc1.bias", DType::f32, {1}, &zero);
+  weights_builder_add_f32(b, "class.out.weight", DType::f32, {2, 1}, out_w);
+  weights_builder_add_f32(b, "class.out.bias", DType::f32, {2}, out_b);
   auto img = weights_serialize(b);
-  for (isa i : {isa::scalar, isa::avx2, isa::avx512}) {
-    const kernels* k = kernels_for(i);
+  for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512}) {
+    const Kernels* k = kernels_for(i);
     if (!k) continue;
-    weights_file f;
+    WeightsFile f;
     std::string error;
     REQUIRE(weights_parse(img.data(), img.size(), {}, f, error));
-    net n;
+    Net n;
     REQUIRE(net_build(f, *k, {}, n, error));
     float input[4] = {0, 1, 0.5f, 0};
     net_forward(n, input, nullptr, nullptr);
@@ -201,23 +202,23 @@ TEST_CASE("golden: the shipped PixelShapeCNN on the bench input gives the record
   // means the weights format, the seeded generator, the bench input or the
   // forward pass changed: check which before re-recording.
   // The network as first shipped: one shape FC of 128 per branch.
-  net_config c = net_config_pixel_shape_cnn(false);
+  NetConfig c = net_config_pixel_shape_cnn(false);
   for (auto& br : c.branches) br.shape_fc = 128, br.shape_depth = 1;
-  weights_builder b;
-  net_config_random_weights(c, kBenchSeed, dtype::f32, b);
+  WeightsBuilder b;
+  net_config_random_weights(c, kBenchSeed, DType::f32, b);
   auto image = weights_serialize(b);
   CHECK(hash64(image.data(), image.size()) == 0x0dfa2910ad1a0e3cull);
   const float u_want[6] = {1.083952f, 1.664223f, -1.53442f, 0.69841f, -0.8967502f, -1.309284f};
   const float v_want[4] = {-0.667604f, -1.238474f, -0.380706f, 0.5110683f};
   auto img = bench_image(256);
   auto shape = bench_shape_code(66);
-  for (isa i : {isa::scalar, isa::avx2, isa::avx512}) {
-    const kernels* k = kernels_for(i);
+  for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512}) {
+    const Kernels* k = kernels_for(i);
     if (!k) continue;
-    weights_file f;
+    WeightsFile f;
     std::string error;
     REQUIRE(weights_parse(image.data(), image.size(), {}, f, error));
-    net n;
+    Net n;
     REQUIRE(net_build(f, *k, {}, n, error));
     net_forward(n, img.data(), shape.data(), nullptr);
     const float* u = net_output(n, "u");
@@ -237,21 +238,21 @@ TEST_CASE("shape_depth: in the file only when not 1, read back, absent reads as 
   std::string error;
   for (int depth : {1, 3}) {
     INFO("depth " << depth);
-    net_config c = net_config_pixel_shape_cnn(false);
+    NetConfig c = net_config_pixel_shape_cnn(false);
     for (auto& br : c.branches) br.shape_depth = depth;
-    weights_builder b;
-    net_config_random_weights(c, 1, dtype::f32, b);
+    WeightsBuilder b;
+    net_config_random_weights(c, 1, DType::f32, b);
     auto image = weights_serialize(b);
-    weights_file f;
+    WeightsFile f;
     REQUIRE(weights_parse(image.data(), image.size(), {}, f, error));
     CHECK((weights_find_kv(f, "net.branch.u.shape_depth") != nullptr) == (depth != 1));
     CHECK((weights_find_tensor(f, "v.shape3.weight") != nullptr) == (depth == 3));
-    net_config back;
+    NetConfig back;
     REQUIRE(net_config_from_metadata(f, back, error));
     CHECK(back.branches[0].shape_depth == depth);
     CHECK(back.branches[1].shape_depth == depth);
   }
-  net_config c = net_config_pixel_shape_cnn(false);
+  NetConfig c = net_config_pixel_shape_cnn(false);
   c.branches[0].shape_depth = 0;
   CHECK_FALSE(net_config_validate(c, error));
   c.branches[0].shape_depth = 9;

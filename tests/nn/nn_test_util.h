@@ -27,10 +27,10 @@ inline double nmse(const float* a, const float* ref, size_t n) {
 }
 
 // Every SIMD kernel set this CPU can run (the scalar reference excluded).
-inline std::vector<const kernels*> simd_kernels() {
-  std::vector<const kernels*> v;
-  for (isa i : {isa::avx2, isa::avx512})
-    if (const kernels* k = kernels_for(i)) v.push_back(k);
+inline std::vector<const Kernels*> simd_kernels() {
+  std::vector<const Kernels*> v;
+  for (Isa i : {Isa::avx2, Isa::avx512})
+    if (const Kernels* k = kernels_for(i)) v.push_back(k);
   return v;
 }
 

@@ -7,6 +7,7 @@
 #include "nn/ops.h"
 #include "nn_test_util.h"
 
+using namespace s2f;
 using namespace s2f::nn;
 using s2f::nn::test::nmse;
 using s2f::nn::test::random_vec;
@@ -23,9 +24,9 @@ struct conv_case {
 
 // Runs conv through kernel set `ks` (or the reference for cb = 1): pack,
 // block, pad, two calls splitting the rows, unblock. Output CHW.
-std::vector<float> run_conv(const kernels& ks, const conv_case& t, const std::vector<float>& in,
+std::vector<float> run_conv(const Kernels& ks, const conv_case& t, const std::vector<float>& in,
                             const std::vector<float>& w, const std::vector<float>& b, bool relu) {
-  conv_desc d{};
+  ConvDesc d{};
   d.ic = t.ic, d.ih = d.iw = t.ih, d.oc = t.oc, d.kh = d.kw = t.k, d.stride = t.stride, d.pad = t.pad;
   d.oh = d.ow = (t.ih + 2 * t.pad - t.k) / t.stride + 1;
   d.in_cb = t.ic == 1 ? 1 : ks.cb;
@@ -85,7 +86,7 @@ const conv_case kConvCases[] = {
 }  // namespace
 
 TEST_CASE("reference conv matches the naive definition", "[ops]") {
-  const kernels& ref = *kernels_for(isa::scalar);
+  const Kernels& ref = *kernels_for(Isa::scalar);
   for (const conv_case& t : kConvCases) {
     auto in = random_vec(size_t(t.ic) * t.ih * t.ih, 1);
     auto w = random_vec(size_t(t.oc) * (t.ic / t.groups) * t.k * t.k, 2);
@@ -98,10 +99,10 @@ TEST_CASE("reference conv matches the naive definition", "[ops]") {
 }
 
 TEST_CASE("SIMD conv matches the reference on every ISA", "[ops]") {
-  const kernels& ref = *kernels_for(isa::scalar);
+  const Kernels& ref = *kernels_for(Isa::scalar);
   auto sets = s2f::nn::test::simd_kernels();
   WARN("SIMD kernel sets on this CPU: " << sets.size());
-  for (const kernels* ks : sets)
+  for (const Kernels* ks : sets)
     for (const conv_case& t : kConvCases)
       for (bool relu : {false, true}) {
         auto in = random_vec(size_t(t.ic) * t.ih * t.ih, 4);
@@ -117,19 +118,19 @@ TEST_CASE("SIMD conv matches the reference on every ISA", "[ops]") {
 }
 
 TEST_CASE("SIMD fc matches the reference for f32, f16 and bf16 weights", "[ops]") {
-  const kernels& ref = *kernels_for(isa::scalar);
-  for (const kernels* ks : s2f::nn::test::simd_kernels())
+  const Kernels& ref = *kernels_for(Isa::scalar);
+  for (const Kernels* ks : s2f::nn::test::simd_kernels())
     for (int in : {1, 3, 17, 100, 1027})
       for (int out : {1, 5, 13, 64})
-        for (dtype t : {dtype::f32, dtype::f16, dtype::bf16}) {
+        for (DType t : {DType::f32, DType::f16, DType::bf16}) {
           auto x = random_vec(size_t(in), 7);
           auto wf = random_vec(size_t(in) * out, 8);
           auto b = random_vec(size_t(out), 9);
           std::vector<uint16_t> wh(wf.size());
           for (size_t i = 0; i < wf.size(); ++i)
-            wh[i] = t == dtype::f16 ? f16_from_f32(wf[i]) : bf16_from_f32(wf[i]);
-          const void* w = t == dtype::f32 ? static_cast<const void*>(wf.data()) : wh.data();
-          fc_desc d{in, out, t, true};
+            wh[i] = t == DType::f16 ? f16_from_f32(wf[i]) : bf16_from_f32(wf[i]);
+          const void* w = t == DType::f32 ? static_cast<const void*>(wf.data()) : wh.data();
+          FcDesc d{in, out, t, true};
           std::vector<float> want(static_cast<size_t>(out)), got(static_cast<size_t>(out), -3.0f);
           ref.fc(d, x.data(), w, b.data(), want.data(), 0, out);
           ks->fc(d, x.data(), w, b.data(), got.data(), 0, out / 2);  // split like two threads
@@ -141,7 +142,7 @@ TEST_CASE("SIMD fc matches the reference for f32, f16 and bf16 weights", "[ops]"
 
 TEST_CASE("half-precision FC weights cost bounded accuracy", "[ops]") {
   // The loss that storing FC weights in 16 bits causes, against f32 weights.
-  const kernels& ref = *kernels_for(isa::scalar);
+  const Kernels& ref = *kernels_for(Isa::scalar);
   const int in = 4096, out = 256;
   auto x = random_vec(size_t(in), 10, 0, 1);  // post-ReLU-like input
   auto wf = random_vec(size_t(in) * out, 11);
@@ -149,9 +150,9 @@ TEST_CASE("half-precision FC weights cost bounded accuracy", "[ops]") {
   std::vector<float> y32(out), y16(out), yb(out);
   std::vector<uint16_t> h(wf.size()), bh(wf.size());
   for (size_t i = 0; i < wf.size(); ++i) h[i] = f16_from_f32(wf[i]), bh[i] = bf16_from_f32(wf[i]);
-  ref.fc({in, out, dtype::f32, false}, x.data(), wf.data(), b.data(), y32.data(), 0, out);
-  ref.fc({in, out, dtype::f16, false}, x.data(), h.data(), b.data(), y16.data(), 0, out);
-  ref.fc({in, out, dtype::bf16, false}, x.data(), bh.data(), b.data(), yb.data(), 0, out);
+  ref.fc({in, out, DType::f32, false}, x.data(), wf.data(), b.data(), y32.data(), 0, out);
+  ref.fc({in, out, DType::f16, false}, x.data(), h.data(), b.data(), y16.data(), 0, out);
+  ref.fc({in, out, DType::bf16, false}, x.data(), bh.data(), b.data(), yb.data(), 0, out);
   const double e16 = nmse(y16.data(), y32.data(), out), eb = nmse(yb.data(), y32.data(), out);
   WARN("FC nMSE vs f32 weights: f16 " << e16 << ", bf16 " << eb);
   CHECK(e16 < 1e-6);
@@ -160,11 +161,11 @@ TEST_CASE("half-precision FC weights cost bounded accuracy", "[ops]") {
 }
 
 TEST_CASE("SIMD maxpool and relu match the reference", "[ops]") {
-  const kernels& ref = *kernels_for(isa::scalar);
-  for (const kernels* ks : s2f::nn::test::simd_kernels())
+  const Kernels& ref = *kernels_for(Isa::scalar);
+  for (const Kernels* ks : s2f::nn::test::simd_kernels())
     for (int c : {1, 7, 16, 19, 40})
       for (int h : {3, 13, 30}) {
-        pool_desc d{c, h, h, (h - 3) / 2 + 1, (h - 3) / 2 + 1, 3, 2};
+        PoolDesc d{c, h, h, (h - 3) / 2 + 1, (h - 3) / 2 + 1, 3, 2};
         auto in = random_vec(size_t(c) * h * h, 13);
         std::vector<float> want(size_t(c) * d.oh * d.ow);
         ref.maxpool(d, in.data(), want.data(), 0, d.oh);
@@ -177,7 +178,7 @@ TEST_CASE("SIMD maxpool and relu match the reference", "[ops]") {
         INFO(isa_name(ks->isa) << " c " << c << " h " << h);
         CHECK(got == want);  // max is exact
       }
-  for (const kernels* ks : s2f::nn::test::simd_kernels())
+  for (const Kernels* ks : s2f::nn::test::simd_kernels())
     for (size_t n : {size_t(1), size_t(15), size_t(16), size_t(37), size_t(1000)}) {
       auto a = random_vec(n, 14), b = a;
       ref.relu(a.data(), n);

@@ -11,12 +11,13 @@
 #include "nn/train/sgd.h"
 #include "nn/train/train_net.h"
 
+using namespace s2f;
 using namespace s2f::nn;
 
 namespace {
 
-net_config tiny() {
-  net_config c;
+NetConfig tiny() {
+  NetConfig c;
   c.kind = "gesture_cnn";
   c.input_size = 11;
   c.convs = {{3, 3, 2, 1, 1, true, true}, {5, 3, 1, 1, 1, true, false}};
@@ -26,7 +27,7 @@ net_config tiny() {
 }
 
 // One training step whose data comes from the state's RNG (as a real run's shuffle does).
-void step(train::train_net& t, train::train_state& s, thread_pool* pool) {
+void step(train::TrainNet& t, train::TrainState& s, ThreadPool* pool) {
   const int batch = 7, S = 11;
   std::vector<float> img(size_t(batch) * S * S), q(size_t(batch) * 4, 0.0f);
   for (float& x : img) x = s.rng.uniform() < 0.2 ? 1.0f : 0.0f;
@@ -42,11 +43,11 @@ void step(train::train_net& t, train::train_state& s, thread_pool* pool) {
 
 TEST_CASE("checkpoint resume continues bit-identically", "[train]") {
   std::string error;
-  thread_pool pool(2);
-  train::train_net a;
+  ThreadPool pool(2);
+  train::TrainNet a;
   REQUIRE(train::train_net_init(tiny(), {}, 9, a, error));
-  train::train_state sa;
-  sa.rng = train::train_rng(42);
+  train::TrainState sa;
+  sa.rng = train::TrainRng(42);
   for (int i = 0; i < 5; ++i) step(a, sa, &pool);
   const std::string path = std::string(S2F_BINARY_DIR) + "/train_ckpt_test.s2fw";
   sa.counters["epoch"] = 3;
@@ -54,9 +55,9 @@ TEST_CASE("checkpoint resume continues bit-identically", "[train]") {
   for (int i = 0; i < 5; ++i) step(a, sa, &pool);
 
   // A fresh process: a net initialised from another seed, resumed from the file.
-  train::train_net b;
+  train::TrainNet b;
   REQUIRE(train::train_net_init(tiny(), {}, 1234, b, error));
-  train::train_state sb;
+  train::TrainState sb;
   REQUIRE(train::checkpoint_load(path, b, sb, error));
   CHECK(sb.step == 5);
   CHECK(sb.counters.at("epoch") == 3);
@@ -72,9 +73,9 @@ TEST_CASE("checkpoint resume continues bit-identically", "[train]") {
 
 TEST_CASE("checkpoint_load refuses a truncated file, another network and plain weights", "[train]") {
   std::string error;
-  train::train_net a;
+  train::TrainNet a;
   REQUIRE(train::train_net_init(tiny(), {}, 9, a, error));
-  train::train_state s;
+  train::TrainState s;
   const std::string path = std::string(S2F_BINARY_DIR) + "/train_ckpt_bad.s2fw";
   REQUIRE(train::checkpoint_save(a, s, path, error));
   {
@@ -86,9 +87,9 @@ TEST_CASE("checkpoint_load refuses a truncated file, another network and plain w
   const std::vector<float> before = a.params[0].value;
   CHECK_FALSE(train::checkpoint_load(path + ".cut", a, s, error));
   CHECK(!error.empty());
-  net_config other = tiny();
+  NetConfig other = tiny();
   other.fc = {7};
-  train::train_net b;
+  train::TrainNet b;
   REQUIRE(train::train_net_init(other, {}, 9, b, error));
   CHECK_FALSE(train::checkpoint_load(path, b, s, error));
   CHECK(error.find("does not match") != std::string::npos);

@@ -1,4 +1,4 @@
-// nn/train/train_net: every backward pass against central finite differences,
+// nn/train/TrainNet: every backward pass against central finite differences,
 // on small networks with odd sizes covering conv (strides, padding, groups),
 // ReLU, max pool, FC, concat, softmax cross-entropy and the L2 loss.
 //
@@ -14,12 +14,13 @@
 #include "nn/train/train_net.h"
 #include "nn_test_util.h"
 
+using namespace s2f;
 using namespace s2f::nn;
 
 namespace {
 
-net_config small_gesture_like() {
-  net_config c;
+NetConfig small_gesture_like() {
+  NetConfig c;
   c.kind = "gesture_cnn";
   c.input_size = 17;
   c.pool_size = 3, c.pool_stride = 2;
@@ -30,8 +31,8 @@ net_config small_gesture_like() {
   return c;
 }
 
-net_config small_pixel_shape() {
-  net_config c;
+NetConfig small_pixel_shape() {
+  NetConfig c;
   c.kind = "pixel_shape_cnn";
   c.input_size = 15;
   c.shape_dim = 4;
@@ -49,13 +50,13 @@ struct problem {
   std::vector<std::vector<float>> targets;  // per branch
 };
 
-problem make_problem(const train::train_net& t, uint64_t seed) {
+problem make_problem(const train::TrainNet& t, uint64_t seed) {
   problem p;
   const int S = t.config.input_size;
   p.images = test::random_vec(size_t(p.batch) * S * S, seed, 0, 1);
   p.shapes = test::random_vec(size_t(p.batch) * std::max(1, t.config.shape_dim), seed + 1);
   for (size_t b = 0; b < t.config.branches.size(); ++b) {
-    const branch_config& br = t.config.branches[b];
+    const BranchConfig& br = t.config.branches[b];
     std::vector<float> q(size_t(p.batch) * br.out, 0.0f);
     if (br.softmax) {  // a soft target distribution per row
       auto r = test::random_vec(q.size(), seed + 10 + b, 0.1f, 1);
@@ -73,11 +74,11 @@ problem make_problem(const train::train_net& t, uint64_t seed) {
 }
 
 // Loss of the whole batch; fills t.d_outputs.
-double loss(train::train_net& t, const problem& p, thread_pool* pool) {
+double loss(train::TrainNet& t, const problem& p, ThreadPool* pool) {
   train::train_forward(t, p.batch, p.images.data(), t.config.shape_dim ? p.shapes.data() : nullptr, pool);
   double L = 0;
   for (size_t b = 0; b < t.config.branches.size(); ++b) {
-    const branch_config& br = t.config.branches[b];
+    const BranchConfig& br = t.config.branches[b];
     if (br.softmax)
       L += train::softmax_xent(t.outputs[b].data(), p.targets[b].data(), p.batch, br.out, t.d_outputs[b].data());
     else
@@ -86,20 +87,20 @@ double loss(train::train_net& t, const problem& p, thread_pool* pool) {
   return L;
 }
 
-void check_gradients(const net_config& c, int shards, bool frozen_convs) {
-  train::train_net t;
+void check_gradients(const NetConfig& c, int shards, bool frozen_convs) {
+  train::TrainNet t;
   std::string error;
-  train::train_options opt;
+  train::TrainOptions opt;
   opt.shards = shards;
   REQUIRE(train::train_net_init(c, opt, 7, t, error));
   // Non-zero biases so ReLUs are not all balanced at 0.
-  train::train_rng rng(3);
+  train::TrainRng rng(3);
   for (auto& q : t.params)
     if (q.dims.size() == 1)
       for (float& v : q.value) v = float(0.1 * rng.normal());
   if (frozen_convs) train::train_net_freeze(t, "conv", true);
   const problem p = make_problem(t, 11);
-  thread_pool pool(2);
+  ThreadPool pool(2);
   loss(t, p, &pool);
   train::train_backward(t, &pool);
   for (auto& q : t.params) {
@@ -131,23 +132,23 @@ void check_gradients(const net_config& c, int shards, bool frozen_convs) {
 
 }  // namespace
 
-TEST_CASE("train_net gradients match finite differences: conv stride/pad/groups, pool, fc, softmax",
+TEST_CASE("TrainNet gradients match finite differences: conv stride/pad/groups, pool, fc, softmax",
           "[train]") {
   check_gradients(small_gesture_like(), 2, false);
 }
 
-TEST_CASE("train_net gradients match finite differences: branches, shape FC, concat, L2", "[train]") {
+TEST_CASE("TrainNet gradients match finite differences: branches, shape FC, concat, L2", "[train]") {
   check_gradients(small_pixel_shape(), 3, false);
 }
 
-TEST_CASE("train_net frozen convolutions get no gradient, the rest still checks", "[train]") {
+TEST_CASE("TrainNet frozen convolutions get no gradient, the rest still checks", "[train]") {
   check_gradients(small_pixel_shape(), 2, true);
 }
 
-TEST_CASE("train_net gradients do not depend on the shard count beyond rounding", "[train]") {
+TEST_CASE("TrainNet gradients do not depend on the shard count beyond rounding", "[train]") {
   std::string error;
-  train::train_net a, b;
-  train::train_options o1, o4;
+  train::TrainNet a, b;
+  train::TrainOptions o1, o4;
   o1.shards = 1, o4.shards = 4;
   REQUIRE(train::train_net_init(small_gesture_like(), o1, 5, a, error));
   REQUIRE(train::train_net_init(small_gesture_like(), o4, 5, b, error));
@@ -176,18 +177,18 @@ TEST_CASE("losses: softmax cross-entropy and L2 values and gradients", "[train]"
   CHECK(dy[1] == Approx(2));
 }
 
-TEST_CASE("train_net from cached conv features gives the same outputs and gradients as from images", "[train]") {
+TEST_CASE("TrainNet from cached conv features gives the same outputs and gradients as from images", "[train]") {
   std::string error;
-  train::train_net a, b;
+  train::TrainNet a, b;
   REQUIRE(train::train_net_init(small_pixel_shape(), {}, 9, a, error));
   REQUIRE(train::train_net_init(small_pixel_shape(), {}, 9, b, error));
   train::train_net_freeze(a, "conv", true);
   train::train_net_freeze(b, "conv", true);
   const problem p = make_problem(a, 31);
-  thread_pool pool(2);
+  ThreadPool pool(2);
   const int f = train::train_net_feature_layer(a);
   REQUIRE(f >= 0);
-  REQUIRE(a.layers[size_t(f)].op == train::layer_op::maxpool);
+  REQUIRE(a.layers[size_t(f)].op == train::LayerOp::maxpool);
   std::vector<float> feat(size_t(p.batch) * size_t(a.layers[size_t(f)].size()), -1.0f);
   train::train_features(b, p.batch, p.images.data(), feat.data(), &pool);
   loss(a, p, &pool);

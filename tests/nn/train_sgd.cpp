@@ -10,13 +10,14 @@
 #include "nn/train/train_net.h"
 #include "nn_test_util.h"
 
+using namespace s2f;
 using namespace s2f::nn;
 
 namespace {
 
 // Two 9x9 patterns (a bar and a cross) with noise, to classify.
 void toy_batch(int batch, uint64_t seed, std::vector<float>& img, std::vector<float>& q) {
-  train::train_rng r(seed);
+  train::TrainRng r(seed);
   img.assign(size_t(batch) * 81, 0.0f);
   q.assign(size_t(batch) * 2, 0.0f);
   for (int b = 0; b < batch; ++b) {
@@ -30,8 +31,8 @@ void toy_batch(int batch, uint64_t seed, std::vector<float>& img, std::vector<fl
   }
 }
 
-net_config toy_config() {
-  net_config c;
+NetConfig toy_config() {
+  NetConfig c;
   c.kind = "gesture_cnn";
   c.input_size = 9;
   c.convs = {{4, 3, 1, 1, 1, true, true}};  // 9 -> 9 -> pool 3/2 -> 4
@@ -43,10 +44,10 @@ net_config toy_config() {
 }  // namespace
 
 TEST_CASE("sgd with momentum lowers the loss of a toy classifier", "[train]") {
-  train::train_net t;
+  train::TrainNet t;
   std::string error;
   REQUIRE(train::train_net_init(toy_config(), {}, 1, t, error));
-  thread_pool pool(2);
+  ThreadPool pool(2);
   std::vector<float> img, q;
   auto mean_loss = [&](uint64_t seed) {
     toy_batch(50, seed, img, q);
@@ -65,7 +66,7 @@ TEST_CASE("sgd with momentum lowers the loss of a toy classifier", "[train]") {
 }
 
 TEST_CASE("sgd step applies momentum and weight decay to weights, not to biases or frozen", "[train]") {
-  train::train_net t;
+  train::TrainNet t;
   std::string error;
   REQUIRE(train::train_net_init(toy_config(), {}, 1, t, error));
   for (auto& p : t.params) std::fill(p.grad.begin(), p.grad.end(), 1.0f);
@@ -80,12 +81,12 @@ TEST_CASE("sgd step applies momentum and weight decay to weights, not to biases 
 }
 
 TEST_CASE("a trained and saved network loads in net_build and matches the trainer", "[train]") {
-  for (net_config c : {net_config_gesture_cnn(), net_config_pixel_shape_cnn(false)}) {
+  for (NetConfig c : {net_config_gesture_cnn(), net_config_pixel_shape_cnn(false)}) {
     INFO(c.kind);
-    train::train_net t;
+    train::TrainNet t;
     std::string error;
     REQUIRE(train::train_net_init(c, {}, 3, t, error));
-    thread_pool pool(2);
+    ThreadPool pool(2);
     const int S = c.input_size, batch = 2;
     // Sparse line-like images.
     std::vector<float> img(size_t(batch) * S * S, 0.0f);
@@ -101,12 +102,12 @@ TEST_CASE("a trained and saved network loads in net_build and matches the traine
 
     const std::string path = std::string(S2F_BINARY_DIR) + "/train_roundtrip_" + c.kind + ".s2fw";
     REQUIRE(train::train_net_save_weights(t, path, error));
-    weights_file f;
+    WeightsFile f;
     REQUIRE(weights_open(path, f, error));
-    for (isa i : {isa::scalar, isa::avx2, isa::avx512}) {
-      const kernels* k = kernels_for(i);
+    for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512}) {
+      const Kernels* k = kernels_for(i);
       if (!k) continue;
-      net n;
+      Net n;
       REQUIRE(net_build(f, *k, {}, n, error));
       for (int s = 0; s < batch; ++s) {
         net_forward(n, img.data() + size_t(s) * S * S, c.shape_dim ? shape.data() + size_t(s) * c.shape_dim : nullptr,

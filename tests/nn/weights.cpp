@@ -3,17 +3,18 @@
 #include <cstdio>
 #include <cstring>
 
-#include "nn/checksum.h"
+#include "base/hash.h"
 #include "nn/net.h"
 #include "nn/weights.h"
 
+using namespace s2f;
 using namespace s2f::nn;
 
 namespace {
 
 // A tiny but complete network so sweeps over every byte stay fast.
-net_config tiny_config() {
-  net_config c;
+NetConfig tiny_config() {
+  NetConfig c;
   c.kind = "gesture_cnn";
   c.input_size = 16;
   c.convs = {{4, 3, 2, 1, 1, true, true}};
@@ -26,8 +27,8 @@ net_config tiny_config() {
 }
 
 std::vector<uint8_t> tiny_file() {
-  weights_builder b;
-  net_config_random_weights(tiny_config(), 1, dtype::bf16, b);
+  WeightsBuilder b;
+  net_config_random_weights(tiny_config(), 1, DType::bf16, b);
   return weights_serialize(b);
 }
 
@@ -45,17 +46,17 @@ void reseal(std::vector<uint8_t>& v) {
   put_u64(v, kWeightsChecksumOffset, hash64(v.data(), v.size()));
 }
 
-bool parse(const std::vector<uint8_t>& v, weights_file& f, std::string& error) {
-  return weights_parse(v.data(), v.size(), weights_parse_options{}, f, error);
+bool parse(const std::vector<uint8_t>& v, WeightsFile& f, std::string& error) {
+  return weights_parse(v.data(), v.size(), WeightsParseOptions{}, f, error);
 }
 
 // Parses and builds; returns the error ("" if accepted).
 std::string load_error(const std::vector<uint8_t>& v) {
-  weights_file f;
+  WeightsFile f;
   std::string error;
   if (!parse(v, f, error)) return error;
-  net n;
-  if (!net_build(f, *kernels_for(isa::scalar), {}, n, error)) return error;
+  Net n;
+  if (!net_build(f, *kernels_for(Isa::scalar), {}, n, error)) return error;
   return "";
 }
 
@@ -80,20 +81,20 @@ size_t tensor_offset_field(const std::vector<uint8_t>& v, const std::string& nam
 }  // namespace
 
 TEST_CASE("weights round trip: metadata and tensors", "[weights]") {
-  weights_builder b;
+  WeightsBuilder b;
   weights_builder_set_i64(b, "a.int", -42);
   weights_builder_set_f64(b, "a.float", 0.25);
   weights_builder_set_str(b, "a.str", "hello");
   weights_builder_set_i64_array(b, "a.arr", {1, 2, 3});
   weights_builder_set_i64_array(b, "a.empty", {});
   std::vector<float> t1 = {1.5f, -2.0f, 3.25f, 0.0f, 7.0f, 8.0f};
-  weights_builder_add_f32(b, "t.f32", dtype::f32, {2, 3}, t1.data());
-  weights_builder_add_f32(b, "t.f16", dtype::f16, {6}, t1.data());
-  weights_builder_add_f32(b, "t.bf16", dtype::bf16, {3, 2}, t1.data());
+  weights_builder_add_f32(b, "t.f32", DType::f32, {2, 3}, t1.data());
+  weights_builder_add_f32(b, "t.f16", DType::f16, {6}, t1.data());
+  weights_builder_add_f32(b, "t.bf16", DType::bf16, {3, 2}, t1.data());
   const std::string path = std::string(S2F_BINARY_DIR) + "/test_nn_roundtrip.s2fw";
   std::string error;
   REQUIRE(weights_write(b, path, error));
-  weights_file f;
+  WeightsFile f;
   REQUIRE(weights_open(path, f, error));
   CHECK(f.version == kWeightsVersion);
   int64_t i;
@@ -112,7 +113,7 @@ TEST_CASE("weights round trip: metadata and tensors", "[weights]") {
   CHECK(error.find("a.str") != std::string::npos);
   CHECK_FALSE(weights_get_i64(f, "missing", i, error));
   for (const char* name : {"t.f32", "t.f16", "t.bf16"}) {
-    const weights_tensor* t = weights_find_tensor(f, name);
+    const WeightsTensor* t = weights_find_tensor(f, name);
     REQUIRE(t);
     CHECK(reinterpret_cast<uintptr_t>(t->data) % kWeightsAlign == 0);  // mmap is page aligned
     for (int k = 0; k < 6; ++k) CHECK(weights_tensor_get(*t, k) == t1[k]);  // exact in all three
@@ -122,14 +123,14 @@ TEST_CASE("weights round trip: metadata and tensors", "[weights]") {
 }
 
 TEST_CASE("weights: a network round-trips through a file", "[weights]") {
-  weights_builder b;
-  net_config c = tiny_config();
-  net_config_random_weights(c, 3, dtype::f16, b);
-  weights_file f;
+  WeightsBuilder b;
+  NetConfig c = tiny_config();
+  net_config_random_weights(c, 3, DType::f16, b);
+  WeightsFile f;
   std::string error;
   auto v = weights_serialize(b);
   REQUIRE(parse(v, f, error));
-  net_config back;
+  NetConfig back;
   REQUIRE(net_config_from_metadata(f, back, error));
   CHECK(back.kind == c.kind);
   CHECK(back.train_command == "test");
@@ -138,8 +139,8 @@ TEST_CASE("weights: a network round-trips through a file", "[weights]") {
   CHECK(back.convs.size() == 1);
   CHECK(back.convs[0].channels == 4);
   CHECK(back.branches[0].softmax);
-  CHECK(weights_find_tensor(f, "fc1.weight")->dtype == dtype::f16);
-  CHECK(weights_find_tensor(f, "conv1.weight")->dtype == dtype::f32);
+  CHECK(weights_find_tensor(f, "fc1.weight")->dtype == DType::f16);
+  CHECK(weights_find_tensor(f, "conv1.weight")->dtype == DType::f32);
 }
 
 TEST_CASE("weights: corrupt files are refused with a message", "[weights]") {
@@ -147,7 +148,7 @@ TEST_CASE("weights: corrupt files are refused with a message", "[weights]") {
   REQUIRE(load_error(good) == "");
 
   SECTION("missing file") {
-    weights_file f;
+    WeightsFile f;
     std::string error;
     CHECK_FALSE(weights_open("/nonexistent/x.s2fw", f, error));
     CHECK(error.find("weights_open") == 0);
@@ -158,7 +159,7 @@ TEST_CASE("weights: corrupt files are refused with a message", "[weights]") {
     REQUIRE(fp);
     std::fwrite(good.data(), 1, good.size() - 100, fp);
     std::fclose(fp);
-    weights_file f;
+    WeightsFile f;
     std::string error;
     CHECK_FALSE(weights_open(path, f, error));
     CHECK(error.find("truncated") != std::string::npos);
@@ -234,59 +235,59 @@ TEST_CASE("weights: corrupt files are refused with a message", "[weights]") {
 }
 
 TEST_CASE("weights: a file that is not the network it claims is refused", "[weights]") {
-  net_config c = tiny_config();
-  auto build_error = [](weights_builder& b) {
+  NetConfig c = tiny_config();
+  auto build_error = [](WeightsBuilder& b) {
     return load_error(weights_serialize(b));
   };
   SECTION("shape mismatch") {
-    weights_builder b;
-    net_config_random_weights(c, 1, dtype::f32, b);
+    WeightsBuilder b;
+    net_config_random_weights(c, 1, DType::f32, b);
     std::vector<float> z(4 * 1 * 5 * 5, 0.0f);
-    weights_builder_add_f32(b, "conv1.weight", dtype::f32, {4, 1, 5, 5}, z.data());
+    weights_builder_add_f32(b, "conv1.weight", DType::f32, {4, 1, 5, 5}, z.data());
     CHECK(build_error(b).find("'conv1.weight' has shape [4,1,5,5], the network needs [4,1,3,3]") !=
           std::string::npos);
   }
   SECTION("missing tensor") {
-    weights_builder b;
-    net_config_random_weights(c, 1, dtype::f32, b);
+    WeightsBuilder b;
+    net_config_random_weights(c, 1, DType::f32, b);
     b.tensors.pop_back();
     CHECK(build_error(b).find("missing tensor") != std::string::npos);
   }
   SECTION("extra tensor") {
-    weights_builder b;
-    net_config_random_weights(c, 1, dtype::f32, b);
+    WeightsBuilder b;
+    net_config_random_weights(c, 1, DType::f32, b);
     float x = 1;
-    weights_builder_add_f32(b, "stray", dtype::f32, {1}, &x);
+    weights_builder_add_f32(b, "stray", DType::f32, {1}, &x);
     CHECK(build_error(b).find("'stray' is not part of") != std::string::npos);
   }
   SECTION("conv weights must be f32") {
-    weights_builder b;
-    net_config_random_weights(c, 1, dtype::f32, b);
+    WeightsBuilder b;
+    net_config_random_weights(c, 1, DType::f32, b);
     std::vector<float> z(4 * 9, 0.0f);
-    weights_builder_add_f32(b, "conv1.weight", dtype::bf16, {4, 1, 3, 3}, z.data());
+    weights_builder_add_f32(b, "conv1.weight", DType::bf16, {4, 1, 3, 3}, z.data());
     CHECK(build_error(b).find("must be f32") != std::string::npos);
   }
   SECTION("missing metadata") {
-    weights_builder b;
-    net_config_random_weights(c, 1, dtype::f32, b);
+    WeightsBuilder b;
+    net_config_random_weights(c, 1, DType::f32, b);
     b.kv.erase(b.kv.begin());
     CHECK(build_error(b).find("missing key 'net.kind'") != std::string::npos);
   }
   SECTION("kind does not match the layers") {
-    weights_builder b;
-    net_config_random_weights(c, 1, dtype::f32, b);
+    WeightsBuilder b;
+    net_config_random_weights(c, 1, DType::f32, b);
     weights_builder_set_str(b, "net.kind", "pixel_shape_cnn");
     CHECK(build_error(b).find("kind pixel_shape_cnn") != std::string::npos);
   }
   SECTION("layers that do not fit the input") {
-    weights_builder b;
-    net_config_random_weights(c, 1, dtype::f32, b);
+    WeightsBuilder b;
+    net_config_random_weights(c, 1, DType::f32, b);
     weights_builder_set_i64(b, "net.input_size", 1);
     CHECK(build_error(b).find("smaller than") != std::string::npos);
   }
   SECTION("absurd sizes are refused before allocating") {
-    weights_builder b;
-    net_config_random_weights(c, 1, dtype::f32, b);
+    WeightsBuilder b;
+    net_config_random_weights(c, 1, DType::f32, b);
     weights_builder_set_i64(b, "net.input_size", 4000);
     weights_builder_set_i64_array(b, "net.conv.channels", {8000});
     weights_builder_set_i64_array(b, "net.conv.stride", {1});

@@ -5,13 +5,9 @@
 #include <string>
 
 #include "engine/face_model.h"
+#include "engine/offline/db_build.h"
+#include "engine/offline/db_views.h"
 #include "engine/model_folder.h"
-#include "geom/expressions.h"
-#include "geom/face_database.h"
-#include "geom/ict_model.h"
-#include "geom/image.h"
-#include "geom/render_shaded.h"
-#include "geom/write_mesh.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
 
@@ -71,7 +67,7 @@ int db_build(int argc, char** argv) {
     last_stage = stage;
     last_pct = pct;
   };
-  if (!engine::face_model_build(o, r, error, progress)) {
+  if (!engine::db_build(o, r, error, progress)) {
     if (tty) std::fprintf(stderr, "\n");
     return fail("db build", error);
   }
@@ -97,33 +93,16 @@ int db_build(int argc, char** argv) {
   return 0;
 }
 
-int expression_from(const std::string& text, std::string& error) {
-  const auto& rec = expression_recipes();
-  for (size_t e = 0; e < rec.size(); ++e)
-    if (rec[e].name == text) return int(e);
-  long e = -1;
-  if (!parse_int("--expression", text, e, error)) {
-    error = "unknown expression '" + text + "' (see db sample --list)";
-    return -1;
-  }
-  return int(e);
-}
-
 int db_sample_interpolated(const Args& a) {
   std::string error;
   long k = 0;
   if (!parse_int("--interpolated", a.get("--interpolated"), k, error)) return fail("db sample", error, 2);
   if (!a.values.count("-o")) return fail("db sample", "missing -o (see --help)", 2);
-  const std::string dir = engine::model_folder(a.get("--model"));
-  engine::FaceModel model;
-  Eigen::MatrixXf U, W;
-  if (!engine::face_model_load(dir, model, error) || !engine::read_interpolated(dir + "/interpolated.bin", U, W, error))
-    return fail("db sample", error);
-  if (k < 0 || k >= U.rows())
-    return fail("db sample", "--interpolated must be 0.." + std::to_string(U.rows() - 1), 2);
-  const Eigen::VectorXf x = bilinear_eval(model.bilinear, U.row(k).transpose(), W.row(k).transpose());
-  const Eigen::MatrixXd V = engine::vertices_from_coords(x.data(), x.size() / 3);
-  if (!write_mesh(a.get("-o"), V, model.F, error)) return fail("db sample", error);
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  if (!engine::db_interpolated_face(engine::model_folder(a.get("--model")), k, V, F, error))
+    return fail("db sample", error, error.rfind("--interpolated", 0) == 0 ? 2 : 1);
+  if (!engine::write_face_mesh(a.get("-o"), V, F, error)) return fail("db sample", error);
   if (a.has("--json"))
     std::printf("{\"output\": \"%s\", \"interpolated\": %ld, \"vertices\": %ld}\n", a.get("-o").c_str(), k, long(V.rows()));
   return 0;
@@ -137,7 +116,7 @@ int db_sample(int argc, char** argv) {
     return fail("db sample", error, 2);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kSampleHelp), 0;
   if (a.has("--list")) {
-    const auto& rec = expression_recipes();
+    const auto rec = engine::db_expressions();
     for (size_t e = 0; e < rec.size(); ++e)
       std::printf("%2zu %-18s %s\n", e, rec[e].name.c_str(), rec[e].caricature ? "caricature" : "everyday");
     return 0;
@@ -149,19 +128,19 @@ int db_sample(int argc, char** argv) {
   if (!parse_int("--identity", a.get("--identity"), identity, error) ||
       !parse_int("--level", a.get("--level"), level, error))
     return fail("db sample", error, 2);
-  const int expression = expression_from(a.get("--expression"), error);
+  const int expression = engine::db_expression_index(a.get("--expression"), error);
   if (expression < 0) return fail("db sample", error, 2);
   const std::string dir = engine::model_folder(a.get("--model"));
   engine::FaceModel model;
   Eigen::MatrixXd V;
-  if (!engine::read_pack_mesh(dir, int(identity), expression, int(level), V, error))
+  if (!engine::db_read_mesh(dir, int(identity), expression, int(level), V, error))
     return fail("db sample", error);
   if (!engine::face_model_load(dir, model, error)) return fail("db sample", error);
   const std::string out = a.get("-o");
-  if (!write_mesh(out, V, model.F, error)) return fail("db sample", error);
+  if (!engine::write_face_mesh(out, V, model.F, error)) return fail("db sample", error);
   if (a.has("--json"))
     std::printf("{\"output\": \"%s\", \"identity\": %ld, \"expression\": \"%s\", \"level\": %ld, \"vertices\": %ld}\n",
-                out.c_str(), identity, expression_recipes()[size_t(expression)].name.c_str(), level, long(V.rows()));
+                out.c_str(), identity, engine::db_expressions()[size_t(expression)].name.c_str(), level, long(V.rows()));
   return 0;
 }
 
@@ -181,42 +160,11 @@ int db_gallery(int argc, char** argv) {
   long identity = 7;
   if (a.values.count("--identity") && !parse_int("--identity", a.get("--identity"), identity, error))
     return fail("db gallery", error, 2);
-  const std::string dir = engine::model_folder(a.get("--model"));
-  Eigen::MatrixXi F;
-  FaceDatabase preview;
-  if (a.has("--preview")) {
-    std::string ict_dir;
-    IctModel ict;
-    FaceDatabaseSpec spec;
-    spec.n_identities = int(identity) + 1;
-    if (!ict_locate(a.get("--ict"), ict_dir, error) || !ict_load(ict_dir, ict, error) ||
-        !face_database_build(ict, spec, preview, error))
-      return fail("db gallery", error);
-    F = ict_template_faces(ict);
-  } else {
-    engine::FaceModel model;
-    if (!engine::face_model_load(dir, model, error)) return fail("db gallery", error);
-    F = model.F;
-  }
-  const int columns[] = {0, 1, 2, 3, 5, 9, 11, 13, 14, 16, 19, 24};
-  const int n_cols = int(sizeof columns / sizeof columns[0]), levels = 4, tile = 160;
-  Image out(n_cols * tile, levels * tile, 3, 255);
-  for (int l = 1; l <= levels; ++l)
-    for (int c = 0; c < n_cols; ++c) {
-      Eigen::MatrixXd V;
-      if (a.has("--preview")) {
-        const float* m = preview.mesh(preview.row(int(identity), l - 1), columns[c]);
-        V = engine::vertices_from_coords(m, kTemplateVertices);
-      } else if (!engine::read_pack_mesh(dir, int(identity), columns[c], l, V, error)) {
-        return fail("db gallery", error);
-      }
-      ShadedView view;
-      view.yaw_degrees = 25;
-      view.center_y = 1;
-      view.pixels_per_cm = 7.5;
-      image_paste(render_shaded(V, F, tile, tile, view), c * tile, (l - 1) * tile, out);
-    }
-  if (!write_png(a.get("-o"), out, error)) return fail("db gallery", error);
+  engine::Image out;
+  if (!engine::db_gallery_render(engine::model_folder(a.get("--model")), a.get("--ict"), int(identity), a.has("--preview"),
+                                 out, error))
+    return fail("db gallery", error);
+  if (!engine::write_image(a.get("-o"), out, error)) return fail("db gallery", error);
   return 0;
 }
 

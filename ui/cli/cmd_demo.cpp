@@ -5,9 +5,7 @@
 
 #include "engine/face_model.h"
 #include "engine/model_folder.h"
-#include "geom/image.h"
-#include "geom/render_shaded.h"
-#include "geom/write_mesh.h"
+#include "engine/pictures.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
 
@@ -39,22 +37,16 @@ int cmd_demo(int argc, char** argv) {
     return fail("demo", error, 2);
   engine::FaceModel model;
   if (!engine::face_model_load(dir, model, error)) return fail("demo", error);
-  const BilinearModel& b = model.bilinear;
+  const auto& b = model.bilinear;
   if (row < 0 || row >= b.mode_id.rows() || expr < 0 || expr >= b.mode_ex.rows())
     return fail("demo", "identity row must be 0.." + std::to_string(b.mode_id.rows() - 1) +
                             ", expression 0.." + std::to_string(b.mode_ex.rows() - 1), 2);
   const Eigen::VectorXf u = b.mode_id.row(row).transpose().cast<float>();
   const Eigen::VectorXf v = b.mode_ex.row(expr).transpose().cast<float>();
-  const Eigen::VectorXf x = bilinear_eval(b, u, v);
-  const Eigen::MatrixXd V = engine::vertices_from_coords(x.data(), x.size() / 3);
+  const Eigen::MatrixXd V = engine::face_model_vertices(model, u, v);
   const std::string mesh_path = out + "/demo_face.obj", png_path = out + "/demo_face.png";
-  if (!write_obj(mesh_path, V, model.F, error)) return fail("demo", error);
-  Image pic(512, 256, 3, 255);
-  ShadedView side;
-  side.yaw_degrees = 60;
-  image_paste(render_shaded(V, model.F, 256, 256), 0, 0, pic);
-  image_paste(render_shaded(V, model.F, 256, 256, side), 256, 0, pic);
-  if (!write_png(png_path, pic, error)) return fail("demo", error);
+  if (!engine::write_face_mesh(mesh_path, V, model.F, error)) return fail("demo", error);
+  if (!engine::write_image(png_path, engine::face_picture(V, model.F, 256), error)) return fail("demo", error);
   if (a.has("--json"))
     std::printf("{\"mesh\": \"%s\", \"picture\": \"%s\", \"vertices\": %ld, \"triangles\": %ld}\n",
                 mesh_path.c_str(), png_path.c_str(), long(V.rows()), long(model.F.rows()));

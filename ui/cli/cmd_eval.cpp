@@ -4,12 +4,13 @@
 #include <string>
 #include <sys/stat.h>
 
-#include "engine/face_eval.h"
-#include "engine/face_train.h"
+#include "engine/offline/face_eval.h"
+#include "engine/offline/face_train.h"
 #include "engine/model_folder.h"
+#include "engine/pictures.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
-#include "ui/cli/plot_curves.h"
+#include "engine/offline/plot_curves.h"
 
 namespace s2f::cli {
 
@@ -114,10 +115,10 @@ int cmd_eval(int argc, char** argv) {
   if (!maps.empty())
     for (const auto& r : results)
     {
-      Image img = engine::face_error_map(d, r.vertex_mm, 8.0);
+      engine::Image img = engine::face_error_map(d, r.vertex_mm, 8.0);
       for (int mm = 0; mm <= 8; mm += 2)  // colour bar ticks (mm), bar spans x 10 .. width - 11
-        draw_text(img, 10 + (img.width - 21) * mm / 8 - (mm == 8 ? 6 : 0), img.height - 12, std::to_string(mm), 2);
-      if (!write_png(maps + "/error_" + r.name + ".png", img, error)) return fail("eval", error);
+        engine::draw_text(img, 10 + (img.width - 21) * mm / 8 - (mm == 8 ? 6 : 0), img.height - 12, std::to_string(mm), 2);
+      if (!engine::write_image(maps + "/error_" + r.name + ".png", img, error)) return fail("eval", error);
     }
   if (a.has("--json")) {
     std::printf("{\"test_models\": %zu, \"augmented\": %s, \"face_height_cm\": %.3f, \"mm_per_cm\": %.4f, "

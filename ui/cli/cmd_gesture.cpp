@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <string>
 
-#include "engine/gesture.h"
-#include "engine/gesture_train.h"
-#include "geom/image.h"
+#include "engine/gesture_classifier.h"
+#include "engine/pictures.h"
+#include "engine/offline/gesture_train.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
 
@@ -87,11 +87,11 @@ int run_train(int argc, char** argv) {
   return 0;
 }
 
-void print_matrix(const int (*m)[kGestureClasses]) {
+void print_matrix(const int (*m)[engine::kGestureClasses]) {
   std::printf("[");
-  for (int i = 0; i < kGestureClasses; ++i) {
+  for (int i = 0; i < engine::kGestureClasses; ++i) {
     std::printf("%s[", i ? ", " : "");
-    for (int j = 0; j < kGestureClasses; ++j) std::printf("%s%d", j ? ", " : "", m[i][j]);
+    for (int j = 0; j < engine::kGestureClasses; ++j) std::printf("%s%d", j ? ", " : "", m[i][j]);
     std::printf("]");
   }
   std::printf("]");
@@ -117,7 +117,7 @@ int run_eval(int argc, char** argv) {
                 w.c_str(), ev.held_out_accuracy, ev.held_out, ev.unseen_accuracy, ev.unseen, ev.threshold,
                 ev.false_trigger, ev.non_gesture, ev.false_trigger_wander, ev.wander, ev.held_out_rejected, ev.unseen_rejected, ev.ms_mean, ev.ms_median,
                 ev.ms_max);
-    for (int i = 0; i < kGestureClasses; ++i) std::printf("%s\"%s\"", i ? ", " : "", gesture_name(Gesture(i)));
+    for (int i = 0; i < engine::kGestureClasses; ++i) std::printf("%s\"%s\"", i ? ", " : "", engine::gesture_name(engine::Gesture(i)));
     std::printf("], \"confusion_held_out\": ");
     print_matrix(ev.confusion);
     std::printf(", \"confusion_unseen\": ");
@@ -132,9 +132,9 @@ int run_eval(int argc, char** argv) {
   std::printf("wandering scribbles: false triggers %.2f%% of %d\n", 100 * ev.false_trigger_wander, ev.wander);
   std::printf("classification %.3f ms mean, %.3f median, %.3f max\n", ev.ms_mean, ev.ms_median, ev.ms_max);
   std::printf("confusion (held out; rows true, columns predicted):\n");
-  for (int i = 0; i < kGestureClasses; ++i) {
-    std::printf("  %-12s", gesture_name(Gesture(i)));
-    for (int j = 0; j < kGestureClasses; ++j) std::printf(" %4d", ev.confusion[i][j]);
+  for (int i = 0; i < engine::kGestureClasses; ++i) {
+    std::printf("  %-12s", engine::gesture_name(engine::Gesture(i)));
+    for (int j = 0; j < engine::kGestureClasses; ++j) std::printf(" %4d", ev.confusion[i][j]);
     std::printf("\n");
   }
   return 0;
@@ -159,14 +159,14 @@ int cmd_gesture(int argc, char** argv) {
     if (!engine::gesture_read_stroke_json(in, stroke, error) || !engine::gesture_classify_stroke(c, stroke, r, error))
       return fail("gesture", error);
   } else {
-    Image img;
-    if (!read_png(in, 1, img, error) || !engine::gesture_classify_image(c, img, r, error)) return fail("gesture", error);
+    engine::Image img;
+    if (!engine::read_image(in, 1, img, error) || !engine::gesture_classify_image(c, img, r, error)) return fail("gesture", error);
   }
-  const char* name = r.cls >= 0 ? gesture_name(Gesture(r.cls)) : "none";
+  const char* name = r.cls >= 0 ? engine::gesture_name(engine::Gesture(r.cls)) : "none";
   if (a.has("--json")) {
     std::printf("{\"class\": \"%s\", \"best\": \"%s\", \"confidence\": %.4f, \"threshold\": %.4f, \"ms\": %.3f, \"probabilities\": {",
-                name, gesture_name(Gesture(r.best)), r.confidence, c.threshold, r.ms);
-    for (int i = 0; i < kGestureClasses; ++i) std::printf("%s\"%s\": %.4f", i ? ", " : "", gesture_name(Gesture(i)), r.probs[i]);
+                name, engine::gesture_name(engine::Gesture(r.best)), r.confidence, c.threshold, r.ms);
+    for (int i = 0; i < engine::kGestureClasses; ++i) std::printf("%s\"%s\": %.4f", i ? ", " : "", engine::gesture_name(engine::Gesture(i)), r.probs[i]);
     std::printf("}}\n");
   } else {
     std::printf("%s (confidence %.3f, threshold %.3f, %.2f ms)\n", name, r.confidence, c.threshold, r.ms);

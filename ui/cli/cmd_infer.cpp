@@ -5,10 +5,6 @@
 
 #include "engine/face_infer.h"
 #include "engine/model_folder.h"
-#include "geom/rasterize_sketch.h"
-#include "geom/render_shaded.h"
-#include "geom/render_sketch.h"
-#include "geom/write_mesh.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
 
@@ -47,8 +43,8 @@ int cmd_infer(int argc, char** argv) {
   if (a.positional.size() != 1) return fail("infer", "give one sketch PNG (see --help)", 2);
   const std::string out = a.get("-o", a.get("--out"));
   if (out.empty()) return fail("infer", "give the output mesh with -o FACE.obj", 2);
-  Image sketch;
-  if (!read_png(a.positional[0], 1, sketch, error)) return fail("infer", error, 2);
+  engine::Image sketch;
+  if (!engine::read_image(a.positional[0], 1, sketch, error)) return fail("infer", error, 2);
   const bool two_pass = !a.has("--pixel-only");
   engine::FaceInfer fi;
   const std::string rounds = a.get("--snap-rounds", "3");
@@ -63,26 +59,12 @@ int cmd_infer(int argc, char** argv) {
   if (!engine::face_infer(fi, sketch, r, error)) return fail("infer", a.positional[0] + ": " + error, 2);
   const Eigen::MatrixXd& V = r.V;
   const engine::FaceModel& model = fi.model;
-  if (!write_mesh(out, V, model.F, error)) return fail("infer", error);
+  if (!engine::write_face_mesh(out, V, model.F, error)) return fail("infer", error);
   const std::string pic = a.get("--picture");
-  if (!pic.empty()) {
-    // The sketch, the face's projected curve handles (red) over it, the face from the front and from the side.
-    Image img(1024, 256, 3, 255);
-    image_paste(sketch, 0, 0, img);
-    Image over(256, 256, 3, 255);
-    image_paste(sketch, 0, 0, over);
-    for (uint8_t& p : over.pixels) p = p < 128 ? 150 : 255;
-    SketchLines lines;
-    if (!sketch_handle_lines(fi.handles, V, lines, error)) return fail("infer", error);
-    const uint8_t red[3] = {220, 30, 30};
-    for (const SketchCurve& c : lines) rasterize_polyline(c.points, c.closed, 1.5, over, red);
-    image_paste(over, 256, 0, img);
-    ShadedView view;
-    image_paste(render_shaded(V, model.F, 256, 256, view), 512, 0, img);
-    view.yaw_degrees = 60;
-    image_paste(render_shaded(V, model.F, 256, 256, view), 768, 0, img);
-    if (!write_png(pic, img, error)) return fail("infer", error);
-  }
+  engine::Image picture;
+  if (!pic.empty() && (!engine::face_infer_picture(fi, sketch, r, picture, error) ||
+                       !engine::write_image(pic, picture, error)))
+    return fail("infer", error);
   if (a.has("--json"))
     std::printf("{\"out\": \"%s\", \"networks\": \"%s\", \"shape_fit_rms_px\": %.3f, "
                 "\"sketch_distance_px\": {\"face\": %.3f, \"template\": %.3f}}\n",

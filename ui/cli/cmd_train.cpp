@@ -4,11 +4,12 @@
 #include <sstream>
 #include <string>
 
-#include "engine/face_train.h"
+#include "engine/offline/face_train.h"
 #include "engine/model_folder.h"
+#include "engine/pictures.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
-#include "ui/cli/plot_curves.h"
+#include "engine/offline/plot_curves.h"
 
 namespace s2f::cli {
 
@@ -61,10 +62,10 @@ int run_plot(int argc, char** argv) {
   if (!parse_args(argc, argv, 2, {"-o"}, {"--help"}, a, error)) return fail("train plot", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (a.positional.empty() || a.get("-o").empty()) return fail("train plot", "give logs and -o CURVES.png", 2);
-  std::vector<CurveLog> logs(a.positional.size());
+  std::vector<engine::CurveLog> logs(a.positional.size());
   for (size_t i = 0; i < logs.size(); ++i)
-    if (!read_curve_log(a.positional[i], logs[i], error)) return fail("train plot", error, 2);
-  if (!write_png(a.get("-o"), plot_curves(logs), error)) return fail("train plot", error);
+    if (!engine::read_curve_log(a.positional[i], logs[i], error)) return fail("train plot", error, 2);
+  if (!engine::write_image(a.get("-o"), engine::plot_curves(logs), error)) return fail("train plot", error);
   return 0;
 }
 

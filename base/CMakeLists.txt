@@ -1,0 +1,6 @@
+# base: what every library shares (random numbers, files, hashes, threads,
+# timing, CPU features). Depends on the C++ library and threads only.
+file(GLOB S2F_BASE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(s2f_base STATIC ${S2F_BASE_SOURCES})
+target_include_directories(s2f_base PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(s2f_base PUBLIC Threads::Threads)

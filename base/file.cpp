@@ -1,0 +1,58 @@
+#include "base/file.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace s2f {
+
+bool file_exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+bool read_whole_file(const std::string& path, std::string& bytes, std::string& error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = path + ": cannot open";
+    return false;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  bytes = ss.str();
+  return true;
+}
+
+bool write_file_atomically(const std::string& path, const std::function<bool(FILE*)>& body,
+                           std::string& error, bool binary) {
+  const std::string tmp = path + ".tmp";
+  FILE* f = std::fopen(tmp.c_str(), binary ? "wb" : "w");
+  if (!f) {
+    error = path + ": cannot open for writing (" + std::strerror(errno) + ")";
+    return false;
+  }
+  bool ok = body(f) && !std::ferror(f) && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
+  ok = std::fclose(f) == 0 && ok;
+  if (!ok) {
+    std::remove(tmp.c_str());
+    error = path + ": write failed";
+    return false;
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    error = path + ": cannot rename the temporary file into place";
+    return false;
+  }
+  return true;
+}
+
+bool write_file_atomically(const std::string& path, const std::string& bytes, std::string& error) {
+  return write_file_atomically(
+      path, [&](FILE* f) { return std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size(); }, error);
+}
+
+}  // namespace s2f

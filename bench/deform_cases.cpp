@@ -1,0 +1,214 @@
+#include "bench/deform_cases.h"
+
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+#include "geom/mesh/cotmatrix.h"
+#include "geom/face/ict_model.h"
+#include "geom/deform/laplacian_deform.h"
+#include "geom/deform/region.h"
+
+namespace s2f::bench {
+
+namespace {
+
+double now_ms() {
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+double cpu_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+std::vector<Eigen::MatrixXd> make_edits(const Eigen::MatrixXd& V, const std::vector<int>& h, int n,
+                                        unsigned seed) {
+  std::vector<Eigen::MatrixXd> edits;
+  // A cheap LCG keeps the edits reproducible without depending on geom/rng's API.
+  unsigned state = seed;
+  auto uniform = [&]() {
+    state = state * 1664525u + 1013904223u;
+    return double(state >> 8) / double(1u << 24) * 2 - 1;
+  };
+  for (int e = 0; e < n; ++e) {
+    Eigen::MatrixXd T(Eigen::Index(h.size()), 3);
+    for (size_t k = 0; k < h.size(); ++k) {
+      T.row(Eigen::Index(k)) = V.row(h[k]);
+      T(Eigen::Index(k), 0) += 0.3 * uniform();
+      T(Eigen::Index(k), 1) += 0.3 * uniform();
+    }
+    edits.push_back(std::move(T));
+  }
+  return edits;
+}
+
+}  // namespace
+
+bool deform_bench_case(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                       const std::vector<int>& landmarks, int n_edits, DeformBenchCase& c,
+                       std::string& error) {
+  if (landmarks.size() < 31) {
+    error = "deform_bench_case: need the 68 landmarks";
+    return false;
+  }
+  c.V = V;
+  c.F = F;
+  c.handles = landmarks;
+  if (!geom::region_around(V, F, {landmarks[30]}, 4.0, c.region, error)) return false;
+  if (!geom::region_around(V, F, {landmarks[30]}, 0.6, c.region_handles, error)) return false;
+  c.edits = make_edits(V, c.handles, n_edits, 1);
+  c.region_edits = make_edits(V, c.region_handles, n_edits, 2);
+  return true;
+}
+
+bool deform_bench_run(const DeformBenchCase& c, int repeats, DeformBenchResult& r, std::string& error) {
+  if (c.edits.empty() || c.region_edits.empty() || repeats < 1) {
+    error = "deform_bench_run: no edits to time";
+    return false;
+  }
+  const Eigen::SparseMatrix<double> L = geom::cotmatrix(c.V, c.F);
+  geom::LaplacianDeformData full, region;
+  std::vector<double> t;
+  for (int k = 0; k < std::max(1, repeats / 4); ++k) {
+    if (!geom::laplacian_deform_precompute(L, c.handles, {}, full, error)) return false;
+    t.push_back(full.factor_ms);
+  }
+  r = DeformBenchResult{};
+  r.factor_ms = median(t);
+  r.n_vertices = int(c.V.rows());
+  r.n_handles = int(c.handles.size());
+  r.n_free = int(full.free_vertices.size());
+  r.factor_nonzeros = full.factor_nonzeros;
+
+  Eigen::MatrixXd U;
+  auto time_edits = [&](const geom::LaplacianDeformData& d, const std::vector<Eigen::MatrixXd>& edits,
+                        int iters, double& out) {
+    std::vector<double> ts;
+    for (int k = 0; k < repeats; ++k) {
+      const Eigen::MatrixXd& T = edits[size_t(k) % edits.size()];
+      const double t0 = now_ms();
+      if (!geom::laplacian_deform_solve(d, c.V, T, iters, U, error)) return false;
+      ts.push_back(now_ms() - t0);
+      for (size_t h = 0; h < d.handles.size(); ++h)
+        r.max_handle_error = std::max(r.max_handle_error, (U.row(d.handles[h]) - T.row(Eigen::Index(h))).norm());
+    }
+    out = median(ts);
+    return true;
+  };
+  if (!time_edits(full, c.edits, 0, r.edit_ms)) return false;
+  if (!time_edits(full, c.edits, 1, r.edit_rot1_ms)) return false;
+  if (!time_edits(full, c.edits, 3, r.edit_rot3_ms)) return false;
+  {
+    const double t0 = now_ms(), c0 = cpu_ms();
+    for (const Eigen::MatrixXd& T : c.edits)
+      if (!geom::laplacian_deform_solve(full, c.V, T, 0, U, error)) return false;
+    r.edits_total_ms = now_ms() - t0;
+    r.edits_total_cpu_ms = cpu_ms() - c0;
+    r.n_edits = int(c.edits.size());
+  }
+  {
+    // The triangular solves alone, ours against Eigen's on the same factor.
+    const int nu = r.n_free;
+    Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> b =
+        Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>::Random(nu, 3);
+    std::vector<double> ts;
+    for (int k = 0; k < repeats; ++k) {
+      auto x = b;
+      const double t0 = now_ms();
+      geom::laplacian_deform_factor_solve(full, x.data());
+      ts.push_back(now_ms() - t0);
+    }
+    r.factor_solve_ms = median(ts);
+    const Eigen::SparseMatrix<double> AtA = full.A.transpose() * full.A;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(AtA);
+    const Eigen::MatrixXd B = b;
+    Eigen::MatrixXd X;
+    ts.clear();
+    for (int k = 0; k < repeats; ++k) {
+      const double t0 = now_ms();
+      X = ldlt.solve(B);
+      ts.push_back(now_ms() - t0);
+    }
+    r.eigen_solve_ms = median(ts);
+  }
+  t.clear();
+  for (int k = 0; k < 5; ++k) {
+    if (!geom::laplacian_deform_precompute(L, c.region_handles, c.region, region, error)) return false;
+    t.push_back(region.factor_ms);
+  }
+  r.region_factor_ms = median(t);
+  r.region_vertices = int(c.region.size());
+  r.region_handles = int(c.region_handles.size());
+  if (!time_edits(region, c.region_edits, 0, r.region_edit_ms)) return false;
+  if (!time_edits(region, c.region_edits, 1, r.region_edit_rot1_ms)) return false;
+  return true;
+}
+
+std::string bench_deform_json(const DeformBenchResult& r) {
+  char buf[2048];
+  std::snprintf(
+      buf, sizeof buf,
+      "{\"kernel\": \"%s\", \"vertices\": %d, \"handles\": %d, \"free\": %d, \"factor_nonzeros\": %zu, "
+      "\"factor_ms\": %.3f, \"edit_ms\": %.4f, \"edit_rot1_ms\": %.4f, \"edit_rot3_ms\": %.4f, "
+      "\"factor_solve_ms\": %.4f, \"eigen_solve_ms\": %.4f, \"edits\": %d, \"edits_total_ms\": %.3f, "
+      "\"edits_total_cpu_ms\": %.3f, \"region_vertices\": %d, \"region_handles\": %d, \"region_factor_ms\": %.3f, "
+      "\"region_edit_ms\": %.4f, \"region_edit_rot1_ms\": %.4f, \"max_handle_error_cm\": %.3g, "
+      "\"target_edit_ms\": 2, \"target_region_factor_ms\": 30, \"edit_ok\": %s, \"region_factor_ok\": %s}",
+      geom::laplacian_deform_kernel(), r.n_vertices, r.n_handles, r.n_free, r.factor_nonzeros,
+      r.factor_ms, r.edit_ms, r.edit_rot1_ms, r.edit_rot3_ms, r.factor_solve_ms, r.eigen_solve_ms, r.n_edits, r.edits_total_ms,
+      r.edits_total_cpu_ms, r.region_vertices, r.region_handles, r.region_factor_ms, r.region_edit_ms,
+      r.region_edit_rot1_ms, r.max_handle_error, r.edit_ms < 2 ? "true" : "false",
+      r.region_factor_ms < 30 ? "true" : "false");
+  return buf;
+}
+
+std::string bench_deform_text(const DeformBenchResult& r) {
+  std::string out;
+  char line[256];
+  auto add = [&](const char* fmt, auto... v) {
+    std::snprintf(line, sizeof line, fmt, v...);
+    out += line;
+  };
+  add("deform (solve kernel %s): full mesh %d vertices, %d handles, factor %zu nonzeros\n",
+      geom::laplacian_deform_kernel(), r.n_vertices, r.n_handles, r.factor_nonzeros);
+  add("  factorisation              %8.2f ms\n", r.factor_ms);
+  add("  edit (rhs + solve)         %8.3f ms   target < 2 ms\n", r.edit_ms);
+  add("  edit + 1 ARAP iteration    %8.3f ms\n", r.edit_rot1_ms);
+  add("  edit + 3 ARAP iterations   %8.3f ms\n", r.edit_rot3_ms);
+  add("  3-column solve, ours       %8.3f ms\n", r.factor_solve_ms);
+  add("  3-column solve, Eigen      %8.3f ms   (same factor, SimplicialLDLT::solve)\n",
+      r.eigen_solve_ms);
+  add("  %d edits in a row         %8.2f ms   (%.2f ms CPU time)\n", r.n_edits, r.edits_total_ms,
+      r.edits_total_cpu_ms);
+  add("  region %d vertices, %d handles:\n", r.region_vertices, r.region_handles);
+  add("  factorisation              %8.2f ms   target < 30 ms\n", r.region_factor_ms);
+  add("  edit                       %8.3f ms\n", r.region_edit_ms);
+  add("  edit + 1 ARAP iteration    %8.3f ms\n", r.region_edit_rot1_ms);
+  add("  max handle error %.2g cm; peers: bench/deform_peers\n", r.max_handle_error);
+  return out;
+}
+
+bool bench_deform(const std::string& ict_dir, int repeats, DeformBenchResult& r, std::string& error) {
+  std::string dir;
+  if (!geom::ict_locate(ict_dir, dir, error)) return false;
+  geom::IctModel m;
+  if (!geom::ict_load(dir, m, error)) return false;
+  const Eigen::MatrixXd V =
+      geom::ict_synthesize(m, Eigen::VectorXd::Zero(m.n_identity), Eigen::VectorXd::Zero(m.n_expression));
+  DeformBenchCase c;
+  if (!deform_bench_case(V, geom::ict_template_faces(m), m.landmarks68, 100, c, error)) return false;
+  return deform_bench_run(c, repeats, r, error);
+}
+
+}  // namespace s2f::bench

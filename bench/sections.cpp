@@ -1,0 +1,173 @@
+#include "bench/sections.h"
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <sstream>
+
+#include "bench/deform_cases.h"
+#include "nn/bench_cases.h"
+#include "nn/net.h"
+#include "nn/peak.h"
+
+namespace s2f::bench {
+
+namespace {
+
+struct Latency {
+  double median_ms, p99_ms, min_ms;
+  double cpu_median_ms;  // calling thread's CPU time: the Latency without other processes
+};                       // (meaningful for 1-thread cases only)
+
+double thread_cpu_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+Latency measure(const std::function<void()>& fn, long runs) {
+  for (int i = 0; i < 5; ++i) fn();  // warm caches, pages and the pool's threads
+  std::vector<double> ms, cpu;
+  ms.reserve(size_t(runs));
+  cpu.reserve(size_t(runs));
+  for (long i = 0; i < runs; ++i) {
+    const double c0 = thread_cpu_ms();
+    auto t0 = std::chrono::steady_clock::now();
+    fn();
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    cpu.push_back(thread_cpu_ms() - c0);
+  }
+  std::sort(ms.begin(), ms.end());
+  std::sort(cpu.begin(), cpu.end());
+  const size_t n = ms.size();
+  return {ms[n / 2], ms[std::min(n - 1, size_t(double(n) * 0.99))], ms[0], cpu[n / 2]};
+}
+
+// 1-minute load average before the section ran: on the shared 2-core machine
+// a figure taken at load >= 1 is not a clean one.
+double load_average() {
+  double l = -1;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = -1;
+    std::fclose(f);
+  }
+  return l;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// nn: batch-1 Latency of the benchmark networks on random seeded weights.
+bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
+  using namespace s2f::nn;
+  const Kernels* k = &kernels_best();
+  if (!opt.isa.empty()) {
+    Isa want = opt.isa == "scalar" ? Isa::scalar : opt.isa == "avx2" ? Isa::avx2 : Isa::avx512;
+    if (opt.isa != "scalar" && opt.isa != "avx2" && opt.isa != "avx512") {
+      error = "--isa must be scalar, avx2 or avx512";
+      return false;
+    }
+    k = kernels_for(want);
+    if (!k) {
+      error = "this CPU cannot run --isa " + opt.isa;
+      return false;
+    }
+  }
+  const Isa peak_isa = k->isa == Isa::scalar ? kernels_best().isa : k->isa;
+  const double load = load_average();
+  const double peak1 = fma_peak_gflops(peak_isa, 1), peak2 = fma_peak_gflops(peak_isa, 2);
+  std::ostringstream js, tx;
+  js << "{\"isa\":\"" << isa_name(k->isa) << "\",\"runs\":" << opt.runs << ",\"load_average\":" << fmt("%.2f", load)
+     << ",\"fma_peak_gflops\":{\"1\":" << fmt("%.1f", peak1) << ",\"2\":" << fmt("%.1f", peak2) << "},\"cases\":[";
+  tx << "nn (" << isa_name(k->isa) << ", " << opt.runs << " runs, FMA peak " << fmt("%.1f", peak1)
+     << " GFLOP/s on 1 thread, " << fmt("%.1f", peak2) << " on 2; load average " << fmt("%.2f", load) << ")\n";
+  tx << "  network                     threads  fc     median ms   p99 ms   GFLOP/s  % peak   cpu ms\n";
+  auto img = bench_image(256);
+  auto shape = bench_shape_code(66);
+  std::vector<float> ref_out;  // f32 full-width outputs, to measure the bf16 loss
+  std::unique_ptr<Net> n;
+  std::string built;
+  bool first = true;
+  for (const BenchCase& c : bench_cases()) {
+    const std::string key = c.name + dtype_name(c.fc_type);
+    if (key != built) {
+      n.reset();
+      WeightsBuilder b;
+      net_config_random_weights(c.config, kBenchSeed, c.fc_type, b);
+      std::vector<uint8_t> image = weights_serialize(b);
+      b = WeightsBuilder();
+      WeightsFile f;
+      n = std::make_unique<Net>();
+      if (!weights_parse(image.data(), image.size(), {}, f, error) || !net_build(f, *k, {}, *n, error))
+        return false;
+      built = key;
+    }
+    std::unique_ptr<ThreadPool> pool;
+    if (c.threads > 1) pool = std::make_unique<ThreadPool>(c.threads);
+    Latency l = measure([&] { net_forward(*n, img.data(), shape.data(), pool.get()); }, opt.runs);
+    std::vector<float> outv;
+    for (auto& br : n->config.branches) {
+      int cnt = 0;
+      const float* o = net_output(*n, br.name, &cnt);
+      outv.insert(outv.end(), o, o + cnt);
+    }
+    double err = -1;
+    if (c.name == "pixel_shape_cnn_full" && c.fc_type == DType::f32) ref_out = outv;
+    if (c.name == "pixel_shape_cnn_full_bf16" && ref_out.size() == outv.size()) {
+      double num = 0, den = 0;
+      for (size_t i = 0; i < outv.size(); ++i)
+        num += (outv[i] - ref_out[i]) * double(outv[i] - ref_out[i]), den += double(ref_out[i]) * ref_out[i];
+      err = num / den;
+    }
+    const double gflops = n->flops / (l.median_ms * 1e6);
+    const double peak = c.threads > 1 ? peak2 : peak1;
+    js << (first ? "" : ",") << "{\"name\":\"" << c.name << "\",\"threads\":" << c.threads
+       << ",\"fc_dtype\":\"" << dtype_name(c.fc_type) << "\",\"gflop\":" << fmt("%.4f", n->flops * 1e-9)
+       << ",\"median_ms\":" << fmt("%.3f", l.median_ms) << ",\"p99_ms\":" << fmt("%.3f", l.p99_ms)
+       << ",\"min_ms\":" << fmt("%.3f", l.min_ms) << ",\"cpu_median_ms\":" << fmt("%.3f", l.cpu_median_ms)
+       << ",\"gflops\":" << fmt("%.2f", gflops)
+       << ",\"peak_share\":" << fmt("%.3f", peak > 0 ? gflops / peak : 0);
+    if (err >= 0) js << ",\"output_nmse_vs_f32\":" << fmt("%.3g", err);
+    js << "}";
+    first = false;
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-27s %7d  %-5s %10.3f %8.3f %9.1f %6.1f%% %8s\n", c.name.c_str(),
+                  c.threads, dtype_name(c.fc_type), l.median_ms, l.p99_ms, gflops,
+                  peak > 0 ? 100 * gflops / peak : 0.0,
+                  c.threads == 1 ? fmt("%.3f", l.cpu_median_ms).c_str() : "-");
+    tx << line;
+    if (err >= 0) tx << "    bf16 FC weights: output nMSE vs f32 " << fmt("%.3g", err) << "\n";
+  }
+  js << "]}";
+  out.json = js.str();
+  out.text = tx.str();
+  return true;
+}
+
+// deform: prefactored Laplacian handle deformation on the ICT template
+// (bench/deform_cases.h; CHOLMOD and CGAL peers run in bench/deform_peers).
+bool bench_deform_section(const BenchOptions& opt, SectionResult& out, std::string& error) {
+  DeformBenchResult r;
+  if (!bench_deform("", int(std::min(opt.runs, 50L)), r, error)) return false;
+  out.json = bench_deform_json(r);
+  out.text = bench_deform_text(r);
+  return true;
+}
+
+}  // namespace
+
+const std::vector<Section>& bench_sections() {
+  static const std::vector<Section> sections = {
+      {"nn", bench_nn},
+      {"deform", bench_deform_section},
+  };
+  return sections;
+}
+
+}  // namespace s2f::bench

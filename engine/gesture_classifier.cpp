@@ -1,0 +1,169 @@
+#include "engine/gesture_classifier.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "base/file.h"
+#include "geom/sketch/gesture_image.h"
+#include "nn/weights.h"
+#include "base/timer.h"
+
+namespace s2f::engine {
+
+bool gesture_classifier_load(const std::string& path, GestureClassifier& c, std::string& error) {
+  nn::WeightsFile f;
+  if (!nn::weights_open(path, f, error)) return false;
+  nn::Net n;
+  if (!nn::net_build(f, nn::kernels_best(), {}, n, error)) return false;
+  if (n.config.kind != "gesture_cnn") {
+    error = "gesture_classifier_load: " + path + ": a " + n.config.kind + ", not a gesture_cnn";
+    return false;
+  }
+  const nn::WeightsKv* kv = nn::weights_find_kv(f, "gesture.threshold");
+  if (!kv || kv->type != nn::KvType::f64 || !(kv->f >= 0 && kv->f <= 1)) {
+    error = "gesture_classifier_load: " + path + ": no valid gesture.threshold in the metadata";
+    return false;
+  }
+  c.net = std::move(n);
+  c.threshold = kv->f;
+  c.path = path;
+  // One thread: a 10 ms-scale network is not worth waking a second core per layer.
+  c.pool.reset();
+  return true;
+}
+
+bool gesture_classify_image(GestureClassifier& c, const geom::Image& image, GestureResult& r, std::string& error) {
+  if (image.width != kGestureImage || image.height != kGestureImage || image.channels < 1 ||
+      image.pixels.size() != size_t(image.width) * image.height * image.channels) {
+    error = "gesture_classify_image: need a 256 x 256 image, got " + std::to_string(image.width) + " x " +
+            std::to_string(image.height);
+    return false;
+  }
+  if (c.net.nodes.empty()) {
+    error = "gesture_classify_image: classifier not loaded";
+    return false;
+  }
+  std::vector<float> x(size_t(kGestureImage) * kGestureImage);
+  for (size_t p = 0; p < x.size(); ++p) x[p] = image.pixels[p * image.channels] < 128 ? 1.0f : 0.0f;
+  const Timer t0;
+  nn::net_forward(c.net, x.data(), nullptr, c.pool.get());
+  r.ms = t0.ms();
+  int count = 0;
+  const float* p = nn::net_output(c.net, "class", &count);
+  if (!p || count != kGestureClasses) {
+    error = "gesture_classify_image: network has no 10-way 'class' output";
+    return false;
+  }
+  r.best = 0;
+  for (int i = 0; i < kGestureClasses; ++i) {
+    r.probs[i] = p[i];
+    if (p[i] > p[r.best]) r.best = i;
+  }
+  r.confidence = p[r.best];
+  r.cls = r.confidence >= c.threshold ? r.best : -1;
+  return true;
+}
+
+bool gesture_classify_stroke(GestureClassifier& c, const Eigen::MatrixX2d& stroke, GestureResult& r,
+                             std::string& error) {
+  geom::Image img;
+  if (!geom::gesture_image(stroke, img, error)) return false;
+  return gesture_classify_image(c, img, r, error);
+}
+
+namespace {
+
+// A minimal reader for nested arrays of numbers.
+struct JsonReader {
+  const std::string& s;
+  size_t i = 0;
+  void ws() {
+    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+  }
+  // value: number or array of values; flattened into pts when depth matches.
+  bool array_of_points(std::vector<Eigen::Vector2d>& pts, std::string& err) {
+    ws();
+    if (i >= s.size() || s[i] != '[') return err = "expected '['", false;
+    ++i;
+    ws();
+    if (i < s.size() && s[i] == ']') return ++i, true;
+    for (;;) {
+      ws();
+      if (i >= s.size() || s[i] != '[') return err = "expected a point [x, y]", false;
+      ++i;
+      double xy[2];
+      for (int k = 0; k < 2; ++k) {
+        ws();
+        const char* b = s.c_str() + i;
+        char* e = nullptr;
+        xy[k] = std::strtod(b, &e);
+        if (e == b) return err = "expected a number", false;
+        i += size_t(e - b);
+        ws();
+        if (k == 0) {
+          if (i >= s.size() || s[i] != ',') return err = "expected ',' in a point", false;
+          ++i;
+        }
+      }
+      if (i >= s.size() || s[i] != ']') return err = "a point has exactly two numbers", false;
+      ++i;
+      if (!std::isfinite(xy[0]) || !std::isfinite(xy[1])) return err = "non-finite coordinate", false;
+      pts.emplace_back(xy[0], xy[1]);
+      ws();
+      if (i < s.size() && s[i] == ',') {
+        ++i;
+        continue;
+      }
+      if (i < s.size() && s[i] == ']') return ++i, true;
+      return err = "expected ',' or ']'", false;
+    }
+  }
+};
+
+}  // namespace
+
+bool gesture_read_stroke_json(const std::string& path, Eigen::MatrixX2d& stroke, std::string& error) {
+  std::string s;
+  if (!read_whole_file(path, s, error)) return false;
+  JsonReader r{s};
+  std::vector<Eigen::Vector2d> pts;
+  std::string err;
+  size_t at = s.find("\"points\"");
+  bool ok = false;
+  if (at != std::string::npos) {
+    r.i = s.find(':', at);
+    if (r.i != std::string::npos) ++r.i, ok = r.array_of_points(pts, err);
+  } else if ((at = s.find("\"strokes\"")) != std::string::npos) {
+    r.i = s.find(':', at);
+    if (r.i != std::string::npos) {
+      ++r.i;
+      r.ws();
+      if (r.i < s.size() && s[r.i] == '[') {
+        ++r.i;
+        ok = r.array_of_points(pts, err);
+        r.ws();
+        if (ok && (r.i >= s.size() || s[r.i] != ']')) ok = false, err = "a gesture is exactly one stroke";
+      } else {
+        err = "expected '[' after \"strokes\"";
+      }
+    }
+  } else {
+    err = "no \"points\" or \"strokes\" key";
+  }
+  if (!ok) {
+    error = path + ": " + (err.empty() ? "malformed JSON" : err);
+    return false;
+  }
+  if (pts.empty()) {
+    error = path + ": the stroke has no points";
+    return false;
+  }
+  stroke.resize(long(pts.size()), 2);
+  for (size_t k = 0; k < pts.size(); ++k) stroke.row(long(k)) = pts[k].transpose();
+  return true;
+}
+
+
+}  // namespace s2f::engine

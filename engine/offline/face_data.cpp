@@ -1,0 +1,343 @@
+#include "engine/offline/face_data.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include "engine/offline/db_build.h"
+#include "engine/offline/run_util.h"
+#include "geom/deform/region.h"
+#include "base/rng.h"
+#include "nn/train/gemm.h"
+
+namespace s2f::engine {
+
+namespace {
+
+uint64_t mix(uint64_t a, uint64_t b) {
+  uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// Column-major X (rows x cols) = op(A) * op(B) through the trainer's SIMD
+// sgemm, the output's rows split across threads (row-major: the columns).
+// A: rows x inner (ta: stored inner x rows), B: inner x cols (tb: stored cols x inner).
+void gemm_colmajor(bool ta, bool tb, int rows, int cols, int inner, const float* A, int lda, const float* B,
+                   int ldb, float* X, int threads) {
+  // Column-major X = op(A) op(B)  <=>  row-major X' (cols x rows) = op(B)' op(A)'.
+  const int parts = std::max(1, threads);
+  run_threads(parts, [=](int p) {
+    const int r0 = int(int64_t(rows) * p / parts), r1 = int(int64_t(rows) * (p + 1) / parts);
+    if (r1 <= r0) return;
+    const float* a = ta ? A + size_t(r0) * lda : A + r0;
+    nn::train::sgemm(tb, ta, cols, r1 - r0, inner, 1.0f, B, ldb, a, lda, 0.0f, X + r0, rows);
+  });
+}
+
+}  // namespace
+
+FaceMetric face_metric(const Eigen::MatrixXd& V, const geom::CurveHandles& handles) {
+  FaceMetric m;
+  const int s = handles.find("silhouette");
+  m.face_region.assign(size_t(V.rows()), 0);
+  if (s < 0) return m;
+  const std::vector<int>& sv = handles.curves[size_t(s)].vertices;
+  Eigen::MatrixXd P(long(sv.size()), 2);
+  double ymin = 1e30, ymax = -1e30, zmean = 0;
+  for (size_t i = 0; i < sv.size(); ++i) {
+    P.row(long(i)) << V(sv[i], 0), V(sv[i], 1);
+    ymin = std::min(ymin, V(sv[i], 1)), ymax = std::max(ymax, V(sv[i], 1));
+    zmean += V(sv[i], 2) / double(sv.size());
+  }
+  m.face_height_cm = ymax - ymin;
+  m.mm_per_unit = m.face_height_cm > 0 ? 200.0 / m.face_height_cm : 10;
+  for (long v = 0; v < V.rows(); ++v)
+    if (V(v, 2) >= zmean && geom::point_in_polygon(P, V(v, 0), V(v, 1))) m.face_region[size_t(v)] = 1, ++m.region_count;
+  return m;
+}
+
+void FaceData::coords(int m, float* out) const {
+  const long n = model.bilinear.n();
+  if (is_pack(m)) {
+    std::copy(pack.mesh(row(m), expression(m)), pack.mesh(row(m), expression(m)) + n, out);
+    return;
+  }
+  if (interpolated.empty()) {  // not cached: one product
+    const Eigen::VectorXf g = geom::bilinear_eval(model.bilinear, U.row(m).transpose(), W.row(m).transpose());
+    std::copy(g.data(), g.data() + n, out);
+    return;
+  }
+  const float* g = interpolated.data() + size_t(m - n_pack) * size_t(n);
+  std::copy(g, g + n, out);
+}
+
+bool face_data_load(const FaceDataOptions& o, FaceData& d, std::string& error) {
+  auto say = [&](const std::string& s) {
+    if (o.progress) o.progress(s, true);
+  };
+  if (!(o.test_fraction > 0 && o.test_fraction < 1)) {
+    error = "face_data_load: test fraction must be in (0, 1)";
+    return false;
+  }
+  if (!face_model_load(o.model_dir, d.model, error)) return false;
+  const std::string hp = o.handles_path.empty() ? default_handles_path() : o.handles_path;
+  if (!geom::read_curve_handles(hp, d.model.F, d.handles, error)) return false;
+  if (!geom::read_shape_model(o.model_dir + "/shape_model.bin", d.handles, d.shape, error)) return false;
+  if (!geom::render_sketch_precompute(d.model.V_template, d.model.F, d.handles, d.render, error)) return false;
+  say("reading " + o.model_dir + "/meshes.pack");
+  if (!geom::read_mesh_pack(o.model_dir + "/meshes.pack", d.pack, error)) return false;
+  const geom::BilinearModel& bm = d.model.bilinear;
+  if (d.pack.n_coords != bm.n() || d.pack.n_rows != bm.mode_id.rows() ||
+      d.pack.n_expressions != bm.mode_ex.rows()) {
+    error = "face_data_load: " + o.model_dir + ": meshes.pack does not match face_model.bin (rebuild with `db build`)";
+    return false;
+  }
+  Eigen::MatrixXf Ui, Wi;
+  if (!read_interpolated(o.model_dir + "/interpolated.bin", Ui, Wi, error)) return false;
+  if (Ui.cols() != bm.r_id() || Wi.cols() != bm.r_ex() || Ui.rows() != Wi.rows()) {
+    error = "face_data_load: interpolated.bin does not match face_model.bin";
+    return false;
+  }
+  d.n_pack = int(d.pack.n_meshes());
+  d.n_models = d.n_pack + int(Ui.rows());
+  d.U.resize(d.n_models, bm.r_id());
+  d.W.resize(d.n_models, bm.r_ex());
+  for (int m = 0; m < d.n_pack; ++m) {
+    d.U.row(m) = bm.mode_id.row(d.row(m)).cast<float>();
+    d.W.row(m) = bm.mode_ex.row(d.expression(m)).cast<float>();
+  }
+  d.U.bottomRows(Ui.rows()) = Ui;
+  d.W.bottomRows(Wi.rows()) = Wi;
+  if (o.cache_interpolated) {
+    say("evaluating the " + std::to_string(Ui.rows()) + " interpolated faces");  // all at once: C Z is one product (Z: k by n_interp Kronecker codes)
+    const long k = bm.core.cols();
+    const int n_int = int(Ui.rows());
+    d.interpolated.resize(size_t(n_int) * size_t(bm.n()));
+    const int block = 512;
+    Eigen::MatrixXf Z(k, block);
+    for (int i0 = 0; i0 < n_int; i0 += block) {
+      const int cnt = std::min(block, n_int - i0);
+      for (int j = 0; j < cnt; ++j)
+        for (int b = 0; b < bm.r_ex(); ++b)
+          for (int a = 0; a < bm.r_id(); ++a) Z(a + bm.r_id() * b, j) = Ui(i0 + j, a) * Wi(i0 + j, b);
+      gemm_colmajor(false, false, int(bm.n()), cnt, int(k), bm.core.data(), int(bm.n()), Z.data(), int(k),
+                    d.interpolated.data() + size_t(i0) * size_t(bm.n()), o.threads);
+    }
+  }
+  // Split by model: a seeded permutation, the first test_fraction held out.
+  std::vector<int> perm(size_t(d.n_models));
+  for (int i = 0; i < d.n_models; ++i) perm[size_t(i)] = i;
+  Rng rng(mix(o.seed, 0x5117));
+  for (int i = d.n_models - 1; i > 0; --i) std::swap(perm[size_t(i)], perm[size_t(rng.uniform_int(i + 1))]);
+  const int n_test = int(std::lround(o.test_fraction * d.n_models));
+  d.test.assign(perm.begin(), perm.begin() + n_test);
+  d.train.assign(perm.begin() + n_test, perm.end());
+  std::sort(d.test.begin(), d.test.end());
+  std::sort(d.train.begin(), d.train.end());
+  d.seed = o.seed;
+  d.metric = face_metric(d.model.V_template, d.handles);
+  d.vertex_weight = Eigen::VectorXf::Ones(d.model.V_template.rows());
+  for (const geom::CurveHandle& c : d.handles.curves)
+    for (int v : c.vertices) d.vertex_weight[v] = float(o.handle_weight);
+  return true;
+}
+
+bool vertex_loss_build(const FaceData& d, const std::vector<int>& models, int threads, VertexLoss& out,
+                       std::string& error) {
+  const Eigen::MatrixXf& C = d.model.bilinear.core;  // n by k
+  const long n = C.rows(), k = C.cols();
+  if (n != 3 * d.vertex_weight.size()) {
+    error = "vertex_loss_build: core and template disagree on the vertex count";
+    return false;
+  }
+  Eigen::VectorXf w3(n);
+  for (long i = 0; i < n; ++i) w3[i] = d.vertex_weight[i / 3];
+  out.weight_sum = double(d.vertex_weight.sum());
+  const Eigen::MatrixXf WC = w3.asDiagonal() * C;
+  out.M.resize(k, k);
+  gemm_colmajor(true, false, int(k), int(k), int(n), WC.data(), int(n), C.data(), int(n), out.M.data(), threads);
+  out.B = Eigen::MatrixXf::Zero(k, d.n_models);
+  out.c = Eigen::VectorXf::Zero(d.n_models);
+  out.ready.assign(size_t(d.n_models), 0);
+  std::vector<int> pack;
+  for (int m : models) {
+    if (m < 0 || m >= d.n_models) return error = "vertex_loss_build: model index out of range", false;
+    if (out.ready[size_t(m)]) continue;
+    out.ready[size_t(m)] = 1;
+    if (d.is_pack(m)) {
+      pack.push_back(m);
+      continue;
+    }
+    // Interpolated: g = Cz exactly, so b = Mz and c = z'Mz.
+    Eigen::VectorXf z(k);
+    for (int b = 0; b < d.W.cols(); ++b)
+      for (int a = 0; a < d.U.cols(); ++a) z[a + d.U.cols() * b] = d.U(m, a) * d.W(m, b);
+    out.B.col(m) = out.M * z;
+    out.c[m] = z.dot(out.B.col(m));
+  }
+  // Pack meshes in blocks: b = C'Wg (one product per block).
+  const int block = 256;
+  Eigen::MatrixXf G(n, block), Bb(k, block);
+  for (size_t i0 = 0; i0 < pack.size(); i0 += block) {
+    const int cnt = int(std::min<size_t>(block, pack.size() - i0));
+    for (int j = 0; j < cnt; ++j) {
+      const int m = pack[i0 + size_t(j)];
+      G.col(j) = Eigen::Map<const Eigen::VectorXf>(d.pack.mesh(d.row(m), d.expression(m)), n);
+    }
+    gemm_colmajor(true, false, int(k), cnt, int(n), WC.data(), int(n), G.data(), int(n), Bb.data(), threads);
+    for (int j = 0; j < cnt; ++j) {
+      const int m = pack[i0 + size_t(j)];
+      out.B.col(m) = Bb.col(j);
+      out.c[m] = float(double((G.col(j).array().square() * w3.array()).sum()));
+    }
+  }
+  return true;
+}
+
+CodeMap code_map_build(const VertexLoss& vl, const Eigen::VectorXf& u_mean, const Eigen::VectorXf& v_mean) {
+  const int ru = int(u_mean.size()), rv = int(v_mean.size()), k = ru * rv;
+  const double norm = 100.0 / vl.weight_sum;
+  // dz/du = I (x) v_mean, dz/dv = u_mean (x) I: the linearised vertex loss at the mean.
+  Eigen::MatrixXd Ju = Eigen::MatrixXd::Zero(k, ru), Jv = Eigen::MatrixXd::Zero(k, rv);
+  for (int b = 0; b < rv; ++b)
+    for (int a = 0; a < ru; ++a) Ju(a + ru * b, a) = v_mean[b], Jv(a + ru * b, b) = u_mean[a];
+  const Eigen::MatrixXd M = vl.M.cast<double>();
+  CodeMap c;
+  c.u_mean = u_mean, c.v_mean = v_mean;
+  auto factor = [&](const Eigen::MatrixXd& J, Eigen::MatrixXf& R, Eigen::MatrixXf& R_inv) {
+    Eigen::MatrixXd G = norm * (J.transpose() * M * J);
+    G.diagonal().array() += 1e-9 * G.diagonal().mean();  // keeps the factor defined
+    const Eigen::MatrixXd U = G.llt().matrixU();          // G = U'U
+    R = U.cast<float>();
+    R_inv = U.inverse().cast<float>();
+  };
+  factor(Ju, c.R_u, c.R_u_inv);
+  factor(Jv, c.R_v, c.R_v_inv);
+  return c;
+}
+
+void code_map_outputs(const CodeMap& c, const Eigen::VectorXf& u, const Eigen::VectorXf& v, float* yu, float* yv) {
+  Eigen::Map<Eigen::VectorXf>(yu, c.R_u.rows()) = c.R_u * (u - c.u_mean);
+  Eigen::Map<Eigen::VectorXf>(yv, c.R_v.rows()) = c.R_v * (v - c.v_mean);
+}
+
+void code_map_codes(const CodeMap& c, const float* yu, const float* yv, Eigen::VectorXf& u, Eigen::VectorXf& v) {
+  u = c.u_mean + c.R_u_inv * Eigen::Map<const Eigen::VectorXf>(yu, c.R_u.rows());
+  v = c.v_mean + c.R_v_inv * Eigen::Map<const Eigen::VectorXf>(yv, c.R_v.rows());
+}
+
+double vertex_loss_batch(const VertexLoss& vl, const CodeMap& cm, const float* yu, const float* yv,
+                         const std::vector<int>& models, float* dyu, float* dyv) {
+  const int B = int(models.size()), ru = int(cm.u_mean.size()), rv = int(cm.v_mean.size()), k = ru * rv;
+  Eigen::MatrixXf Z(k, B), Uc(ru, B), Vc(rv, B);
+  for (int i = 0; i < B; ++i) {
+    Eigen::VectorXf u, v;
+    code_map_codes(cm, yu + size_t(i) * ru, yv + size_t(i) * rv, u, v);
+    Uc.col(i) = u, Vc.col(i) = v;
+    for (int b = 0; b < rv; ++b)
+      for (int a = 0; a < ru; ++a) Z(a + ru * b, i) = u[a] * v[b];
+  }
+  const Eigen::MatrixXf MZ = vl.M * Z;
+  const double norm = 100.0 / vl.weight_sum;  // cm^2 -> mm^2, mean over the weights
+  double L = 0;
+  Eigen::VectorXf du(ru), dv(rv);
+  for (int i = 0; i < B; ++i) {
+    const int m = models[size_t(i)];
+    if (m < 0 || m >= int(vl.ready.size()) || !vl.ready[size_t(m)])
+      return std::numeric_limits<double>::quiet_NaN();  // not built for this model
+    const double li = double(Z.col(i).dot(MZ.col(i))) - 2.0 * double(Z.col(i).dot(vl.B.col(m))) + double(vl.c[m]);
+    L += std::max(0.0, li) * norm / B;
+    const Eigen::VectorXf g = (MZ.col(i) - vl.B.col(m)) * float(2.0 * norm / B);  // dL/dz
+    const Eigen::Map<const Eigen::MatrixXf> G(g.data(), ru, rv);                   // g(a + ru b) = G(a, b)
+    du = G * Vc.col(i);
+    dv = G.transpose() * Uc.col(i);
+    // y = R (code - mean): dL/dy = R^-T dL/dcode.
+    Eigen::Map<Eigen::VectorXf>(dyu + size_t(i) * ru, ru) = cm.R_u_inv.transpose() * du;
+    Eigen::Map<Eigen::VectorXf>(dyv + size_t(i) * rv, rv) = cm.R_v_inv.transpose() * dv;
+  }
+  return L;
+}
+
+void SketchSet::image(int e, float* out) const {
+  const uint64_t* b = bits.data() + size_t(e) * kSketchWords;
+  for (int w = 0; w < kSketchWords; ++w)
+    for (int j = 0; j < 64; ++j) out[w * 64 + j] = float((b[w] >> j) & 1);
+}
+
+void sketch_bits_from_image(const geom::Image& s, uint64_t* bits) {
+  std::fill(bits, bits + kSketchWords, 0ull);
+  for (size_t p = 0; p < size_t(geom::kSketchSize) * geom::kSketchSize; ++p)
+    if (s.pixels[p * size_t(s.channels)] < 128) bits[p / 64] |= 1ull << (p % 64);
+}
+
+bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const SketchSetOptions& o,
+                     SketchSet& out, std::string& error, const std::function<void(double)>& progress) {
+  if (o.variants < 1) {
+    error = "sketch_set_make: variants must be >= 1";
+    return false;
+  }
+  out = SketchSet{};
+  out.models = models;
+  out.variants = o.variants;
+  out.bits.assign(size_t(out.count()) * kSketchWords, 0);
+  out.codes.assign(size_t(out.count()) * geom::kShapeCodeSize, 0.0f);
+  const long n = d.model.bilinear.n(), nv = n / 3;
+  Eigen::VectorXf mean_code(geom::kShapeCodeSize);
+  mean_code << d.shape.u_mean, d.shape.v_mean;
+  std::mutex mu;
+  std::string first_error;
+  std::atomic<long> failures{0};
+  std::atomic<int> done{0};
+  const int slots = int(models.size());
+  parallel_for_each(slots, o.threads, [&](int s) {
+    const int m = models[size_t(s)];
+    std::vector<float> g(static_cast<size_t>(n));
+    d.coords(m, g.data());
+    const Eigen::MatrixXd V = vertices_from_coords(g.data(), nv);
+    for (int v = 0; v < o.variants; ++v) {
+      const size_t e = size_t(s) * o.variants + v;
+      geom::SketchOptions so;
+      so.wrinkles = o.wrinkles;
+      so.augment = o.augment;
+      so.seed = mix(mix(o.seed, uint64_t(m)), uint64_t(v));
+      geom::SketchLines lines;
+      std::string err;
+      if (!geom::sketch_lines(d.render, V, so, lines, err)) {
+        std::lock_guard<std::mutex> l(mu);
+        if (first_error.empty()) first_error = "model " + std::to_string(m) + ": " + err;
+        continue;
+      }
+      geom::Image img = geom::sketch_canvas();
+      geom::rasterize_sketch_lines(lines, img);
+      sketch_bits_from_image(img, out.bits.data() + e * kSketchWords);
+      // A sketch whose labelled curves were all dropped gets the mean code.
+      geom::ShapeFitResult fit;
+      const bool ok = geom::shape_code_fit(d.shape, lines, fit, err) && fit.code.size() == geom::kShapeCodeSize &&
+                      fit.code.allFinite();
+      if (!ok) ++failures;
+      const Eigen::VectorXf& c = ok ? fit.code : mean_code;
+      std::copy(c.data(), c.data() + geom::kShapeCodeSize, out.codes.data() + e * geom::kShapeCodeSize);
+    }
+    const int k = ++done;
+    if (progress && (k % 256 == 0 || k == slots)) {
+      std::lock_guard<std::mutex> l(mu);
+      progress(double(k) / slots);
+    }
+  });
+  if (!first_error.empty()) {
+    error = "sketch_set_make: " + first_error;
+    return false;
+  }
+  out.fit_failures = failures;
+  return true;
+}
+
+}  // namespace s2f::engine

@@ -1,0 +1,135 @@
+// Training and test data of the face networks (paper 4.4): the 25,000 models
+// of the database (15,000 meshes of the pack, 10,000 interpolated codes), a
+// seeded 90/10 split by model, regression targets, the vertex-loss terms and
+// rendered sketches with their shape codes.
+//
+// Model m: 0..14,999 are pack meshes (row = m / 25, expression = m % 25; the
+// ground-truth mesh is the pack mesh, the targets its mode rows); 15,000 and
+// up are interpolated faces (ground truth C x2 u x3 v, no class labels).
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/face_model.h"
+#include "geom/sketch/rasterize_sketch.h"
+#include "geom/sketch/render_sketch.h"
+#include "geom/sketch/shape_code.h"
+
+namespace s2f::engine {
+
+// Bumped whenever what a seed produces changes (recorded in weights files).
+constexpr int kFaceDataVersion = 1;
+
+// The face region of the template and the eval scale: face height is the
+// vertical (y) extent of the template's silhouette handle, the paper's
+// meshes are scaled so it is 200 mm; the region is the template vertices that
+// project inside the silhouette (front view) and lie in front of its mean depth.
+struct FaceMetric {
+  double mm_per_unit = 10;          // ICT centimetres to eval millimetres (200 / face height in cm)
+  double face_height_cm = 0;
+  std::vector<uint8_t> face_region;  // per vertex, 1 inside
+  long region_count = 0;
+};
+FaceMetric face_metric(const Eigen::MatrixXd& V_template, const geom::CurveHandles& handles);
+
+struct FaceDataOptions {
+  std::string model_dir;
+  std::string handles_path;  // empty: default_handles_path()
+  uint64_t seed = 1;         // split and augmentation
+  double test_fraction = 0.1;
+  int threads = 2;
+  double handle_weight = 5;  // vertex-loss weight of curve-handle vertices (others 1)
+  bool cache_interpolated = true;  // evaluate all interpolated meshes at load (else per use)
+  std::function<void(const std::string&, bool)> progress;
+};
+
+struct FaceData {
+  FaceModel model;
+  geom::CurveHandles handles;
+  geom::ShapeModel shape;
+  geom::SketchRenderData render;
+  FaceMetric metric;
+  geom::FaceDatabase pack;           // the pack meshes (read whole)
+  std::vector<float> interpolated;  // the interpolated faces' coordinates, n_coords each
+  Eigen::MatrixXf U, W;        // per model: identity (50) and expression (16) targets
+  std::vector<int> train, test;  // model indices
+  int n_pack = 0, n_models = 0;
+  uint64_t seed = 1;
+  Eigen::VectorXf vertex_weight;  // per vertex (handle_weight on handles, else 1)
+
+  bool is_pack(int m) const { return m < n_pack; }
+  int row(int m) const { return m / pack.n_expressions; }
+  int expression(int m) const { return m % pack.n_expressions; }
+  // Ground-truth coordinates of model m (xyz interleaved, n_coords).
+  void coords(int m, float* out) const;
+};
+
+bool face_data_load(const FaceDataOptions& options, FaceData& data, std::string& error);
+
+// Vertex loss in the Kronecker space z = u (x) v (r_id * r_ex, index a + r_id b
+// like the core's columns): per model L(z) = (z'Mz - 2 z'b + c) / sum(w), the
+// mean weighted squared vertex distance in cm^2, with M = C'WC, b = C'Wg.
+struct VertexLoss {
+  Eigen::MatrixXf M;           // k by k
+  Eigen::MatrixXf B;           // k by n_models (b per model)
+  Eigen::VectorXf c;           // g'Wg per model
+  std::vector<uint8_t> ready;  // per model: b and c built
+  double weight_sum = 0;
+};
+// Builds M, and b, c for `models` only (a batch with any other model gets a NaN loss).
+bool vertex_loss_build(const FaceData& d, const std::vector<int>& models, int threads, VertexLoss& out,
+                       std::string& error);
+// The networks' output space (y): codes whitened by the vertex loss
+// linearised at the mean code, y = R (code - mean) per branch with R'R the
+// loss's Gauss-Newton matrix there, so |dy|^2 is about the change in mean
+// squared vertex distance (mm^2) and every direction trains at one rate (the
+// raw codes differ by 100x in how much they move the mesh). Folded into the
+// output layer when the weights are written: the files output the codes.
+struct CodeMap {
+  Eigen::VectorXf u_mean, v_mean;
+  Eigen::MatrixXf R_u, R_v, R_u_inv, R_v_inv;  // upper triangular
+};
+CodeMap code_map_build(const VertexLoss& vl, const Eigen::VectorXf& u_mean, const Eigen::VectorXf& v_mean);
+void code_map_outputs(const CodeMap& c, const Eigen::VectorXf& u, const Eigen::VectorXf& v, float* yu, float* yv);
+void code_map_codes(const CodeMap& c, const float* yu, const float* yv, Eigen::VectorXf& u, Eigen::VectorXf& v);
+
+// Mean vertex loss (mm^2: ICT cm x 10) of a batch of network outputs in the
+// y space of `cm` (yu: batch x r_id, yv: batch x r_ex) against `models`, and
+// its gradient with respect to them (dyu, dyv; same shapes). NaN when a
+// model's terms were not built.
+double vertex_loss_batch(const VertexLoss& vl, const CodeMap& cm, const float* yu, const float* yv,
+                         const std::vector<int>& models, float* dyu, float* dyv);
+
+// Rendered training or test sketches: `variants` augmented sketches per
+// listed model, packed 1 bit per pixel (1 = ink), and their shape codes.
+struct SketchSet {
+  std::vector<int> models;       // model index per slot
+  int variants = 1;
+  std::vector<uint64_t> bits;    // per entry (slot * variants + variant): 1024 words
+  std::vector<float> codes;      // per entry: kShapeCodeSize
+  long fit_failures = 0;         // sketches whose shape code fit failed (code = mean)
+  int count() const { return int(models.size()) * variants; }
+  // Entry e as the network input (256 x 256 floats, 1 = line).
+  void image(int e, float* out) const;
+  const float* code(int e) const { return codes.data() + size_t(e) * geom::kShapeCodeSize; }
+  int model(int e) const { return models[size_t(e / variants)]; }
+};
+constexpr int kSketchWords = geom::kSketchSize * geom::kSketchSize / 64;
+
+struct SketchSetOptions {
+  int variants = 1;
+  bool wrinkles = true;
+  bool augment = true;
+  uint64_t seed = 1;  // entry seeds derive from (seed, model, variant)
+  int threads = 2;
+};
+bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const SketchSetOptions& o,
+                     SketchSet& out, std::string& error,
+                     const std::function<void(double)>& progress = {});
+
+void sketch_bits_from_image(const geom::Image& sketch, uint64_t* bits);
+
+}  // namespace s2f::engine

@@ -1,0 +1,40 @@
+// Synthetic pen gestures for training and testing the gesture classifier:
+// the ten classes in distinct drawing styles, and strokes that are not
+// gestures. Deterministic for a seed.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "base/rng.h"
+#include "engine/gesture_classes.h"
+
+namespace s2f::engine {
+
+
+// Strokes that are not gestures and must not trigger an edit.
+enum class NonGesture : int { scribble = 0, dot = 1, huge_loop = 2 };
+constexpr int kNonGestureKinds = 3;
+
+// How a person draws: each field is the range a stroke's value is drawn from.
+struct GestureStyle {
+  std::string name;
+  double size_lo, size_hi;        // overall extent (canvas pixels)
+  double aspect_lo, aspect_hi;    // height / width stretch
+  double slant_lo, slant_hi;      // shear, x += slant * y
+  double rotate_deg;              // +- rotation of the whole stroke
+  double jitter;                  // per-point noise (pixels)
+  double wobble;                  // low-frequency sloppiness (fraction of size)
+  double spacing_lo, spacing_hi;  // pixels between samples (pen speed)
+};
+
+// Five training styles and one held back for the unseen-style test.
+const std::vector<GestureStyle>& gesture_training_styles();
+const GestureStyle& gesture_unseen_style();
+
+// One stroke (#P by 2 canvas points, column then row, in drawing order) of
+// class `g` in `style`, centred near the canvas middle.
+Eigen::MatrixX2d gesture_stroke(Gesture g, const GestureStyle& style, Rng& rng);
+Eigen::MatrixX2d non_gesture_stroke(NonGesture kind, Rng& rng);
+
+}  // namespace s2f::engine

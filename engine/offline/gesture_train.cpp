@@ -1,0 +1,282 @@
+#include "engine/offline/gesture_train.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/offline/run_util.h"
+#include "nn/train/checkpoint.h"
+#include "nn/train/loss.h"
+#include "nn/train/sgd.h"
+#include "nn/train/train_net.h"
+
+namespace s2f::engine {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+
+float lr_at(const GestureTrainOptions& o, int64_t step, int64_t total) {
+  const double f = double(step) / double(std::max<int64_t>(1, total));
+  return o.lr * (f < 0.6 ? 1.0f : f < 0.85 ? 0.1f : 0.01f);
+}
+
+// The epoch's order of the training examples (gestures then outliers).
+std::vector<int> epoch_order(uint64_t seed, int64_t epoch, int n) {
+  std::vector<int> v(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) v[size_t(i)] = i;
+  nn::train::TrainRng r(seed * 1000003ull + uint64_t(epoch) + 17);
+  for (int i = n - 1; i > 0; --i) std::swap(v[size_t(i)], v[size_t(r.next() % uint64_t(i + 1))]);
+  return v;
+}
+
+// Top-1 accuracy of the trainer's network on a set (batched forward).
+double trainer_accuracy(nn::train::TrainNet& t, const GestureSet& s, ThreadPool* pool) {
+  const int B = 50, S = kGestureImage * kGestureImage;
+  std::vector<float> img(size_t(B) * S);
+  int correct = 0;
+  for (int b0 = 0; b0 < s.count(); b0 += B) {
+    const int n = std::min(B, s.count() - b0);
+    for (int i = 0; i < n; ++i) s.image(b0 + i, img.data() + size_t(i) * S);
+    nn::train::train_forward(t, n, img.data(), nullptr, pool);
+    for (int i = 0; i < n; ++i) {
+      const float* z = t.outputs[0].data() + size_t(i) * kGestureClasses;
+      if (int(std::max_element(z, z + kGestureClasses) - z) == s.labels[size_t(b0 + i)]) ++correct;
+    }
+  }
+  return s.count() ? double(correct) / s.count() : 0;
+}
+
+// Top probabilities of a set through the trainer (for the threshold).
+std::vector<double> trainer_confidence(nn::train::TrainNet& t, const GestureSet& s, bool gestures,
+                                       ThreadPool* pool) {
+  const int B = 50, S = kGestureImage * kGestureImage;
+  std::vector<float> img(size_t(B) * S);
+  std::vector<double> v;
+  float p[kGestureClasses];
+  for (int b0 = 0; b0 < s.count(); b0 += B) {
+    const int n = std::min(B, s.count() - b0);
+    for (int i = 0; i < n; ++i) s.image(b0 + i, img.data() + size_t(i) * S);
+    nn::train::train_forward(t, n, img.data(), nullptr, pool);
+    for (int i = 0; i < n; ++i) {
+      if ((s.labels[size_t(b0 + i)] >= 0) != gestures) continue;
+      nn::train::train_net_output(t, 0, i, p);
+      v.push_back(*std::max_element(p, p + kGestureClasses));
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+double gesture_choose_threshold(const std::vector<double>& g, const std::vector<double>& o) {
+  // Minimise refused gestures + triggering non-gestures (equal weight per
+  // set, i.e. balanced error) over candidate cuts; ties go to the lower cut.
+  std::vector<double> cand = {0.0};
+  for (double x : o) cand.push_back(std::min(1.0, x + 1e-6));
+  double best_t = 0, best_err = 1e30;
+  std::sort(cand.begin(), cand.end());
+  for (double t : cand) {
+    const double rg = double(std::count_if(g.begin(), g.end(), [&](double x) { return x < t; })) / std::max<size_t>(1, g.size());
+    const double ro = double(std::count_if(o.begin(), o.end(), [&](double x) { return x >= t; })) / std::max<size_t>(1, o.size());
+    const double err = rg + ro;
+    if (err < best_err - 1e-12) best_err = err, best_t = t;
+  }
+  return best_t;
+}
+
+bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std::string& error) {
+  namespace tr = nn::train;
+  if (o.epochs < 1 || o.batch < 1 || !(o.lr > 0) || o.threads < 1) {
+    error = "gesture_train: epochs, batch, threads must be >= 1 and lr > 0";
+    return false;
+  }
+  const std::string ckpt = o.checkpoint.empty() ? o.out + ".ckpt" : o.checkpoint;
+  auto say = [&](const std::string& s, bool final) {
+    if (o.progress) o.progress(s, final);
+  };
+  const auto t_data = Clock::now();
+  GestureDataOptions dopt;
+  dopt.seed = o.data_seed;
+  dopt.threads = o.threads;
+  GestureData d;
+  say("generating gesture data (seed " + std::to_string(o.data_seed) + ")", true);
+  if (!gesture_data_make(dopt, d, error)) return false;
+  say("data: " + std::to_string(d.train.count()) + " train, " + std::to_string(d.held_out.count()) +
+          " held out, " + std::to_string(d.unseen.count()) + " unseen style, " + std::to_string(d.outliers.count()) +
+          " non-gesture outliers (" + std::to_string(int(std::chrono::duration<double>(Clock::now() - t_data).count())) +
+          " s)", true);
+
+  nn::NetConfig cfg = nn::net_config_gesture_cnn();
+  cfg.train_command = o.command;
+  cfg.seed = int64_t(o.seed);
+  cfg.data_version = "gesture_strokes v" + std::to_string(kGestureDataVersion) + ", data seed " + std::to_string(o.data_seed);
+  tr::TrainNet t;
+  if (!tr::train_net_init(cfg, {}, o.seed, t, error)) return false;
+  tr::TrainState st;
+  st.rng = tr::TrainRng(o.seed);
+  if (file_exists(ckpt)) {
+    if (!tr::checkpoint_load(ckpt, t, st, error)) return false;
+    if (st.counters["seed"] != int64_t(o.seed) || st.counters["data_seed"] != int64_t(o.data_seed) ||
+        st.counters["epochs"] != o.epochs || st.counters["batch"] != o.batch ||
+        st.counters["data_version"] != kGestureDataVersion) {
+      error = "gesture_train: " + ckpt + " is from a run with other settings (seed/data seed/epochs/batch); "
+              "remove it to start afresh";
+      return false;
+    }
+    say("resuming from " + ckpt + " at step " + std::to_string(st.step), true);
+  }
+  st.counters["seed"] = int64_t(o.seed), st.counters["data_seed"] = int64_t(o.data_seed);
+  st.counters["epochs"] = o.epochs, st.counters["batch"] = o.batch;
+  st.counters["data_version"] = kGestureDataVersion;
+
+  ThreadPool pool(o.threads);
+  const int n_train = d.train.count() + d.outliers.count();
+  const int64_t steps_per_epoch = n_train / o.batch;  // the last partial batch is dropped
+  const int64_t total = steps_per_epoch * o.epochs;
+  const int S = kGestureImage * kGestureImage;
+  std::vector<float> img(size_t(o.batch) * S), q(size_t(o.batch) * kGestureClasses);
+  const auto t0 = Clock::now();
+  const int64_t step0 = st.step;
+  double loss_avg = 0;
+  int64_t epoch_cached = -1;
+  std::vector<int> order;
+  auto save_ckpt = [&]() { return tr::checkpoint_save(t, st, ckpt, error); };
+  while (st.step < total) {
+    if (o.max_steps >= 0 && st.step - step0 >= o.max_steps) {
+      if (!save_ckpt()) return false;
+      report.finished = false;
+      report.steps = st.step;
+      report.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      report.last_loss = loss_avg;
+      say("stopped at step " + std::to_string(st.step) + " of " + std::to_string(total) + "; checkpoint " + ckpt, true);
+      return true;
+    }
+    const int64_t epoch = st.step / steps_per_epoch, in_epoch = st.step % steps_per_epoch;
+    if (epoch != epoch_cached) order = epoch_order(o.seed, epoch, n_train), epoch_cached = epoch;
+    std::fill(q.begin(), q.end(), 0.0f);
+    for (int i = 0; i < o.batch; ++i) {
+      const int k = order[size_t(in_epoch * o.batch + i)];
+      float* row = q.data() + size_t(i) * kGestureClasses;
+      if (k < d.train.count()) {
+        d.train.image(k, img.data() + size_t(i) * S);
+        row[d.train.labels[size_t(k)]] = 1;
+      } else {
+        d.outliers.image(k - d.train.count(), img.data() + size_t(i) * S);
+        for (int c = 0; c < kGestureClasses; ++c) row[c] = 1.0f / kGestureClasses;
+      }
+    }
+    tr::train_forward(t, o.batch, img.data(), nullptr, &pool);
+    const double L = tr::softmax_xent(t.outputs[0].data(), q.data(), o.batch, kGestureClasses, t.d_outputs[0].data());
+    if (!std::isfinite(L)) {
+      error = "gesture_train: loss is not finite at step " + std::to_string(st.step) + " (lower --lr)";
+      return false;
+    }
+    tr::train_backward(t, &pool);
+    tr::sgd_step(t, {}, lr_at(o, st.step, total), &pool);
+    ++st.step;
+    loss_avg = st.step - step0 == 1 ? L : 0.95 * loss_avg + 0.05 * L;
+    const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double rate = double(st.step - step0) * o.batch / std::max(1e-9, el);
+    char line[256];
+    std::snprintf(line, sizeof line, "epoch %lld/%d step %lld/%lld loss %.4f lr %.4g | %.1f img/s | %s elapsed, %s left",
+                  (long long)(epoch + 1), o.epochs, (long long)st.step, (long long)total, loss_avg,
+                  lr_at(o, st.step - 1, total), rate, format_hms(el).c_str(),
+                  format_hms(double(total - st.step) * o.batch / std::max(1e-9, rate)).c_str());
+    say(line, false);
+    if (st.step % steps_per_epoch == 0) {
+      const double acc = trainer_accuracy(t, d.held_out, &pool);
+      char e[160];
+      std::snprintf(e, sizeof e, "epoch %lld done: loss %.4f, held-out accuracy %.2f%%", (long long)(epoch + 1),
+                    loss_avg, 100 * acc);
+      say(e, true);
+      if (!save_ckpt()) return false;
+    } else if (o.checkpoint_every > 0 && st.step % o.checkpoint_every == 0) {
+      if (!save_ckpt()) return false;
+    }
+  }
+  // Threshold from the calibration set, then the weights file.
+  const double thr = gesture_choose_threshold(trainer_confidence(t, d.calibration, true, &pool),
+                                              trainer_confidence(t, d.calibration, false, &pool));
+  nn::WeightsBuilder b;
+  tr::train_net_to_builder(t, b);
+  nn::weights_builder_set_f64(b, "gesture.threshold", thr);
+  nn::weights_builder_set_i64(b, "gesture.data_seed", int64_t(o.data_seed));
+  nn::weights_builder_set_i64(b, "gesture.epochs", o.epochs);
+  if (!nn::weights_write(b, o.out, error)) return false;
+  report.finished = true;
+  report.steps = st.step;
+  report.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  report.last_loss = loss_avg;
+  char e[200];
+  std::snprintf(e, sizeof e, "wrote %s (threshold %.3f); checkpoint %s kept", o.out.c_str(), thr, ckpt.c_str());
+  say(e, true);
+  return true;
+}
+
+bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, std::string& error) {
+  GestureClassifier c;
+  if (!gesture_classifier_load(weights, c, error)) return false;
+  nn::WeightsFile f;
+  if (!nn::weights_open(weights, f, error)) return false;
+  int64_t data_seed = 1;
+  if (!nn::weights_get_i64(f, "gesture.data_seed", data_seed, error)) return false;
+  GestureDataOptions dopt;
+  dopt.seed = uint64_t(data_seed);
+  dopt.threads = threads;
+  GestureData d;
+  if (!gesture_data_make(dopt, d, error)) return false;
+  ev = GestureEval{};
+  ev.threshold = c.threshold;
+  std::vector<float> x(size_t(kGestureImage) * kGestureImage);
+  std::vector<double> ms;
+  auto classify = [&](const GestureSet& s, int i, GestureResult& r) {
+    s.image(i, x.data());
+    const auto t0 = Clock::now();
+    nn::net_forward(c.net, x.data(), nullptr, c.pool.get());
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    const float* p = nn::net_output(c.net, "class");
+    r.best = int(std::max_element(p, p + kGestureClasses) - p);
+    r.confidence = p[r.best];
+    r.cls = r.confidence >= c.threshold ? r.best : -1;
+  };
+  auto run = [&](const GestureSet& s, int (*conf)[kGestureClasses], double& acc, double& rej) {
+    int ok = 0, refused = 0;
+    for (int i = 0; i < s.count(); ++i) {
+      GestureResult r;
+      classify(s, i, r);
+      conf[s.labels[size_t(i)]][r.best]++;
+      ok += r.best == s.labels[size_t(i)];
+      refused += r.cls < 0;
+    }
+    acc = s.count() ? double(ok) / s.count() : 0;
+    rej = s.count() ? double(refused) / s.count() : 0;
+  };
+  run(d.held_out, ev.confusion, ev.held_out_accuracy, ev.held_out_rejected);
+  run(d.unseen, ev.confusion_unseen, ev.unseen_accuracy, ev.unseen_rejected);
+  ev.held_out = d.held_out.count(), ev.unseen = d.unseen.count();
+  // Share of a non-gesture set that would trigger an edit.
+  auto trigger_rate = [&](const auto& set, int& count) {
+    int trig = 0;
+    for (int i = 0; i < set.count(); ++i) {
+      GestureResult r;
+      classify(set, i, r);
+      trig += r.cls >= 0;
+    }
+    count = set.count();
+    return count ? double(trig) / count : 0.0;
+  };
+  ev.false_trigger = trigger_rate(d.non_gesture_test, ev.non_gesture);
+  ev.false_trigger_wander = trigger_rate(d.wander_test, ev.wander);
+  std::sort(ms.begin(), ms.end());
+  double sum = 0;
+  for (double m : ms) sum += m;
+  ev.ms_mean = ms.empty() ? 0 : sum / ms.size();
+  ev.ms_max = ms.empty() ? 0 : ms.back();
+  ev.ms_median = ms.empty() ? 0 : ms[ms.size() / 2];
+  return true;
+}
+
+}  // namespace s2f::engine

@@ -1,0 +1,28 @@
+// Local step of as-rigid-as-possible deformation (Sorkine & Alexa 2007): the
+// rotation of each vertex's one-ring from rest to deformed positions.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+#include <vector>
+
+namespace s2f::geom {
+
+// For each vertex i in `vertices`, R[i] = the rotation maximising
+// tr(R S_i) with S_i = sum_j |w_ij| (p_j - p_i)(x_j - x_i)^T over the
+// neighbours j of i in L (#V by #V, weights w_ij off the diagonal), P the rest
+// and X the deformed positions (#V by 3 each). R must hold #V matrices;
+// entries of other vertices are left as they are.
+void arap_rotations(const Eigen::SparseMatrix<double>& L, const Eigen::MatrixXd& P,
+                    const Eigen::MatrixXd& X, const std::vector<int>& vertices,
+                    std::vector<Eigen::Matrix3d>& R);
+
+// The rotation nearest to a 3 by 3 matrix M (polar factor, det +1): the R that
+// maximises tr(R^T M). Used by arap_rotations with M = S_i^T.
+Eigen::Matrix3d closest_rotation(const Eigen::Matrix3d& M);
+
+// The same from the closed-form 3 by 3 eigen-decomposition of M^T M (a few
+// hundred flops instead of a Jacobi SVD); agrees with closest_rotation to
+// ~1e-9 for the covariances ARAP meets, falls back to it for rank < 2.
+Eigen::Matrix3d closest_rotation_fast(const Eigen::Matrix3d& M);
+
+}  // namespace s2f::geom

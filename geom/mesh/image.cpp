@@ -1,0 +1,91 @@
+#include "geom/mesh/image.h"
+
+#include <algorithm>
+#include <cstdio>
+
+// The only translation unit with stb's implementations.
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#endif
+#include <stb_image.h>
+#include <stb_image_write.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+#include "base/file.h"
+
+namespace s2f::geom {
+
+namespace {
+
+void append_bytes(void* context, void* data, int size) {
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
+}
+
+}  // namespace
+
+bool write_png(const std::string& path, const Image& image, std::string& error) {
+  if (image.width <= 0 || image.height <= 0 || (image.channels != 1 && image.channels != 3) ||
+      image.pixels.size() != size_t(image.width) * image.height * image.channels) {
+    error = path + ": malformed image (" + std::to_string(image.width) + "x" +
+            std::to_string(image.height) + "x" + std::to_string(image.channels) + ")";
+    return false;
+  }
+  std::string bytes;
+  if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, image.channels,
+                              image.pixels.data(), image.width * image.channels)) {
+    error = path + ": PNG encoding failed";
+    return false;
+  }
+  return write_file_atomically(path, bytes, error);
+}
+
+bool read_png(const std::string& path, int channels, Image& image, std::string& error) {
+  if (channels != 1 && channels != 3) {
+    error = path + ": can only read into 1 or 3 channels";
+    return false;
+  }
+  std::string bytes;
+  if (!read_whole_file(path, bytes, error)) return false;
+  int w = 0, h = 0, c = 0;
+  if (bytes.size() > size_t(1) << 30) {
+    error = path + ": file too large for an image";
+    return false;
+  }
+  unsigned char* data = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
+                                              int(bytes.size()), &w, &h, &c, channels);
+  if (!data) {
+    error = path + ": not a readable PNG (" + stbi_failure_reason() + ")";
+    return false;
+  }
+  image.width = w;
+  image.height = h;
+  image.channels = channels;
+  image.pixels.assign(data, data + size_t(w) * h * channels);
+  stbi_image_free(data);
+  return true;
+}
+
+void image_paste(const Image& src, int x0, int y0, Image& dst) {
+  for (int y = 0; y < src.height; ++y) {
+    const int ty = y0 + y;
+    if (ty < 0 || ty >= dst.height) continue;
+    for (int x = 0; x < src.width; ++x) {
+      const int tx = x0 + x;
+      if (tx < 0 || tx >= dst.width) continue;
+      const uint8_t* s = src.at(x, y);
+      uint8_t* d = dst.at(tx, ty);
+      for (int c = 0; c < dst.channels; ++c)
+        d[c] = s[src.channels == 1 ? 0 : std::min(c, src.channels - 1)];
+    }
+  }
+}
+
+}  // namespace s2f::geom

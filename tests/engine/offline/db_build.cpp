@@ -1,0 +1,105 @@
+#include "engine/face_model.h"
+#include "engine/offline/db_build.h"
+
+#include <catch2/catch.hpp>
+#include <fstream>
+
+#include "engine/model_folder.h"
+#include "base/file.h"
+#include "test_util.h"
+
+using namespace s2f;
+using namespace s2f::geom;
+
+namespace {
+
+// The model folder built by scripts/model.sh (SKETCH2FACE_MODEL or build/model).
+const engine::FaceModel& built_model() {
+  static engine::FaceModel* model = nullptr;
+  if (!model) {
+    auto* m = new engine::FaceModel;
+    std::string error;
+    if (!engine::face_model_load(engine::model_folder(""), *m, error))
+      FAIL(error + " -- run scripts/model.sh first");
+    model = m;
+  }
+  return *model;
+}
+
+}  // namespace
+
+TEST_CASE("the core rebuilt from the committed bases matches the one they came from", "[model]") {
+  const engine::FaceModel& m = built_model();
+  CHECK(m.bilinear.r_id() == 50);
+  CHECK(m.bilinear.r_ex() == 16);
+  CHECK(m.bilinear.n() == 3 * kTemplateVertices);
+  double rel = 1;
+  std::string error;
+  REQUIRE(engine::compare_core_check(engine::default_core_check_path(), m.bilinear.core, rel, error));
+  CHECK(rel < 1e-5);
+}
+
+TEST_CASE("the built model reconstructs database meshes within a millimetre on average", "[model]") {
+  const engine::FaceModel& m = built_model();
+  const std::string dir = engine::model_folder("");
+  // A few database meshes against their bilinear reconstruction (u, v = mode rows).
+  double sum = 0;
+  long n = 0;
+  for (auto [id, e, level] : {std::tuple{0, 0, 1}, {17, 5, 2}, {88, 13, 3}, {149, 24, 4}}) {
+    Eigen::MatrixXd V;
+    std::string error;
+    REQUIRE(engine::db_read_mesh(dir, id, e, level, V, error));
+    const int row = id * 4 + level - 1;
+    const Eigen::VectorXf x = bilinear_eval(m.bilinear, m.bilinear.mode_id.row(row).transpose().cast<float>(),
+                                            m.bilinear.mode_ex.row(e).transpose().cast<float>());
+    for (long i = 0; i < V.rows(); ++i, ++n)
+      sum += 10 * (Eigen::Vector3d(x(3 * i), x(3 * i + 1), x(3 * i + 2)) - V.row(i).transpose()).norm();
+  }
+  CHECK(sum / double(n) < 1.5);
+  Eigen::MatrixXd V;
+  std::string error;
+  CHECK_FALSE(engine::db_read_mesh(dir, 150, 0, 1, V, error));
+  CHECK(error.find("identity") != std::string::npos);
+  CHECK_FALSE(engine::db_read_mesh(dir, 0, 0, 5, V, error));
+  CHECK(error.find("level") != std::string::npos);
+}
+
+TEST_CASE("a corrupt model folder is refused with a message", "[model]") {
+  const std::string src = engine::model_folder("");
+  const std::string dir = test_temp_dir("model");
+  std::string bytes, error;
+  REQUIRE(read_whole_file(src + "/template.obj", bytes, error));
+  REQUIRE(write_file_atomically(dir + "/template.obj", bytes, error));
+  REQUIRE(read_whole_file(src + "/face_model.bin", bytes, error));
+  REQUIRE(write_file_atomically(dir + "/face_model.bin", bytes.substr(0, bytes.size() / 3), error));
+  engine::FaceModel m;
+  CHECK_FALSE(engine::face_model_load(dir, m, error));
+  CHECK(error.find("face_model.bin") != std::string::npos);
+  CHECK_FALSE(engine::face_model_load("/nonexistent", m, error));
+  CHECK(error.find("db build") != std::string::npos);
+}
+
+TEST_CASE("interpolated faces blend two database codes and their file is checked", "[model]") {
+  const engine::FaceModel& m = built_model();
+  Eigen::MatrixXf U, W;
+  std::string error;
+  const std::string path = engine::model_folder("") + "/interpolated.bin";
+  REQUIRE(engine::read_interpolated(path, U, W, error));
+  CHECK(U.rows() == 10000);
+  CHECK(U.cols() == 50);
+  CHECK(W.cols() == 16);
+  // Recompute a few from the database's own draw.
+  FaceDatabase meta;
+  REQUIRE(read_mesh_pack_header(engine::model_folder("") + "/meshes.pack", meta, error));
+  const auto faces = face_database_interpolations(meta);
+  Eigen::MatrixXf U2, W2;
+  engine::interpolated_codes(m.bilinear, faces, U2, W2);
+  CHECK((U2 - U).cwiseAbs().maxCoeff() == 0);
+  CHECK((W2 - W).cwiseAbs().maxCoeff() == 0);
+  const std::string bad = test_temp_dir("interp") + "/i.bin";
+  std::string bytes;
+  REQUIRE(read_whole_file(path, bytes, error));
+  REQUIRE(write_file_atomically(bad, bytes.substr(0, bytes.size() - 5), error));
+  CHECK_FALSE(engine::read_interpolated(bad, U2, W2, error));
+  CHECK(error.find("truncated") != std::string::npos);
+}

@@ -1,0 +1,73 @@
+#include "geom/sketch/ink_distance.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+
+#include "geom/sketch/rasterize_sketch.h"
+#include "base/rng.h"
+
+using namespace s2f;
+using namespace s2f::geom;
+
+namespace {
+
+// Nearest ink by looking at every ink pixel.
+float brute_distance(const Image& img, int x, int y) {
+  float best = std::numeric_limits<float>::infinity();
+  for (int j = 0; j < img.height; ++j)
+    for (int i = 0; i < img.width; ++i)
+      if (img.at(i, j)[0] < 128) best = std::min(best, std::hypot(float(i - x), float(j - y)));
+  return best;
+}
+
+Image vertical_line(int column) {
+  Image img = sketch_canvas();
+  Eigen::MatrixX2d P(2, 2);
+  P << column, 20, column, 236;
+  rasterize_stroke(P, false, img);
+  return img;
+}
+
+}  // namespace
+
+TEST_CASE("distance_to_ink matches a brute-force search", "[ink_distance]") {
+  Image img(61, 47, 1, kPaper);
+  Rng rng(7);
+  for (int n = 0; n < 25; ++n) img.at(rng.uniform_int(61), rng.uniform_int(47))[0] = kInk;
+  img.at(60, 46)[0] = kInk;  // a corner, so the far side is reached too
+  const Eigen::MatrixXf d = distance_to_ink(img);
+  REQUIRE(d.rows() == 47);
+  REQUIRE(d.cols() == 61);
+  float worst = 0;
+  for (int y = 0; y < 47; ++y)
+    for (int x = 0; x < 61; ++x) worst = std::max(worst, std::abs(d(y, x) - brute_distance(img, x, y)));
+  CHECK(worst < 1e-4f);
+}
+
+TEST_CASE("distance_to_ink of a single dot is the Euclidean distance", "[ink_distance]") {
+  Image img(40, 30, 1, kPaper);
+  img.at(3, 25)[0] = kInk;
+  const Eigen::MatrixXf d = distance_to_ink(img);
+  CHECK(d(25, 3) == 0.0f);
+  CHECK(d(0, 39) == Approx(std::hypot(36.0, 25.0)).epsilon(1e-6));
+  CHECK(d(25, 10) == Approx(7.0));
+}
+
+TEST_CASE("distance_to_ink without ink is infinite", "[ink_distance]") {
+  const Eigen::MatrixXf d = distance_to_ink(sketch_canvas());
+  CHECK(std::isinf(d(0, 0)));
+  CHECK(std::isinf(d(255, 255)));
+  CHECK(std::isinf(ink_distance(sketch_canvas(), vertical_line(100))));
+}
+
+TEST_CASE("ink_distance is zero for the same lines and grows with a shift", "[ink_distance]") {
+  const Image a = vertical_line(100);
+  CHECK(ink_distance(a, a) == 0.0);
+  const double d3 = ink_distance(a, vertical_line(103)), d10 = ink_distance(a, vertical_line(110));
+  // Lines are 3 pixels wide: their ink pixels lie shift - 2, - 1 and - 0 away.
+  CHECK(d3 == Approx(2.0).margin(0.05));
+  CHECK(d10 == Approx(9.0).margin(0.05));
+  CHECK(ink_distance(vertical_line(110), a) == d10);  // symmetric
+  CHECK(std::isinf(ink_distance(a, Image(10, 10, 1, kPaper))));  // sizes differ
+}
