@@ -332,7 +332,7 @@ void weights_builder_set_i64_array(WeightsBuilder& b, const std::string& key,
 
 void weights_builder_add_f32(WeightsBuilder& b, const std::string& name, nn::DType type,
                              const std::vector<int64_t>& dims, const float* values) {
-  WeightsBuilder::tensor t{name, type, dims, {}};
+  WeightsBuilder::Tensor t{name, type, dims, {}};
   int64_t n = 1;
   for (int64_t d : dims) n *= d;
   t.bytes.resize(size_t(n) * dtype_size(type));

@@ -101,13 +101,13 @@ bool weights_get_i64_array(const WeightsFile& f, const std::string& key,
 // training code and by tests/bench (random weights).
 struct WeightsBuilder {
   std::vector<WeightsKv> kv;
-  struct tensor {
+  struct Tensor {
     std::string name;
     nn::DType dtype;
     std::vector<int64_t> dims;
     std::vector<uint8_t> bytes;
   };
-  std::vector<tensor> tensors;
+  std::vector<Tensor> tensors;
 };
 
 void weights_builder_set_i64(WeightsBuilder& b, const std::string& key, int64_t v);

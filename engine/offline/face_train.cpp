@@ -13,16 +13,13 @@
 #include "nn/train/loss.h"
 #include "nn/train/sgd.h"
 #include "nn/train/train_net.h"
+#include "base/timer.h"
 
 namespace s2f::engine {
 
 namespace {
 
 namespace tr = nn::train;
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
 
 std::vector<int> shuffled(uint64_t seed, int n) {
   std::vector<int> v(static_cast<size_t>(n));
@@ -137,7 +134,7 @@ bool cache_features(tr::TrainNet& t, const SketchSet& set, int batch, ThreadPool
     return false;
   }
   std::vector<float> img(size_t(batch) * S);
-  const auto t0 = Clock::now();
+  const Timer t0;
   for (int e0 = 0; e0 < N; e0 += batch) {
     const int n = std::min(batch, N - e0);
     for (int i = 0; i < n; ++i) set.image(e0 + i, img.data() + size_t(i) * S);
@@ -150,7 +147,7 @@ bool cache_features(tr::TrainNet& t, const SketchSet& set, int batch, ThreadPool
   }
   char b[128];
   std::snprintf(b, sizeof b, "conv features of %d sketches (%.0f MB) in %.0f s", N,
-                double(out.size()) * 4 / 1e6, since(t0));
+                double(out.size()) * 4 / 1e6, t0.seconds());
   say(b, true);
   return true;
 }
@@ -233,7 +230,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   auto say = [&](const std::string& s, bool final) {
     if (o.progress) o.progress(s, final);
   };
-  const auto t_start = Clock::now();
+  const Timer t_start;
   FaceDataOptions dopt;
   dopt.model_dir = o.model_dir;
   dopt.seed = o.data_seed;
@@ -267,7 +264,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   std::vector<int> loss_models = d.train;
   loss_models.insert(loss_models.end(), val_models.begin(), val_models.end());
   if (!vertex_loss_build(d, loss_models, o.threads, vl, error)) return false;
-  report.seconds_data = since(t_start);
+  report.seconds_data = t_start.seconds();
   char info[256];
   std::snprintf(info, sizeof info, "data: %d train models x %d sketches, %zu test models (%zu for the curve); "
                 "%ld shape-fit failures; %.0f s", int(d.train.size()), so.variants, d.test.size(), val_models.size(),
@@ -351,7 +348,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   std::vector<float> features;  // frozen conv features per training sketch (steps 2, 3h)
   int64_t feature_size = 0;
   bool have_prev = false;
-  const auto t0 = Clock::now();
+  const Timer t0;
 
   // Validation: weighted RMS vertex error (ICT mm) of the current regressor.
   auto validate = [&](tr::TrainNet& t) {
@@ -413,7 +410,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
     if (resumed && st.step < sg.total) say("resuming " + sg.tag + " from " + ckpt + " at " + std::to_string(st.step), true);
     auto save = [&]() { return tr::checkpoint_save(t, st, ckpt, error); };
     const int64_t stage_step0 = st.step;
-    const auto ts = Clock::now();
+    const Timer ts;
     double loss_avg = 0;
     int64_t clipped = 0;  // steps of this run whose gradient was clipped
     int64_t epoch_cached = -1;
@@ -422,7 +419,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       if (step_budget >= 0 && steps_this_run >= step_budget) {
         if (!save()) return false;
         report.steps = steps_this_run;
-        report.seconds = since(t_start);
+        report.seconds = t_start.seconds();
         say("stopped in " + sg.tag + " at " + std::to_string(st.step) + " of " +
                 std::to_string(sg.total) + "; checkpoint " + ckpt + " (rerun the command to resume)", true);
         return true;
@@ -478,7 +475,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       tr::sgd_step(t, {}, lr, &pool);
       ++st.step, ++steps_this_run;
       loss_avg = st.step - stage_step0 == 1 ? L : 0.98 * loss_avg + 0.02 * L;
-      const double el = since(ts);
+      const double el = ts.seconds();
       const double rate = double(st.step - stage_step0) * o.batch / std::max(1e-9, el);
       const int64_t left_all = all_total - all_done - st.step;
       char line[300];
@@ -495,7 +492,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
         double val = -1;
         if (epoch_end && sg.index >= 2) val = validate(t), report.val_rms_mm = val;
         std::fprintf(log, "%d,%lld,%.4f,%.6g,%.6g,%.4g,%.1f\n", sg.index, (long long)(sg.log_offset + st.step),
-                     double(sg.log_offset + st.step) / sg.steps_per_epoch, loss_avg, val, lr, since(t0));
+                     double(sg.log_offset + st.step) / sg.steps_per_epoch, loss_avg, val, lr, t0.seconds());
         std::fflush(log);
         if (epoch_end) {
           char e[200];
@@ -544,7 +541,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   say(msg, true);
   report.finished = true;
   report.steps = steps_this_run;
-  report.seconds = since(t_start);
+  report.seconds = t_start.seconds();
   say("wrote " + o.out, true);
   return true;
 }

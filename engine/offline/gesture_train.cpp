@@ -10,12 +10,12 @@
 #include "nn/train/loss.h"
 #include "nn/train/sgd.h"
 #include "nn/train/train_net.h"
+#include "base/timer.h"
 
 namespace s2f::engine {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
 
 float lr_at(const GestureTrainOptions& o, int64_t step, int64_t total) {
@@ -97,7 +97,7 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   auto say = [&](const std::string& s, bool final) {
     if (o.progress) o.progress(s, final);
   };
-  const auto t_data = Clock::now();
+  const Timer t_data;
   GestureDataOptions dopt;
   dopt.seed = o.data_seed;
   dopt.threads = o.threads;
@@ -106,7 +106,7 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   if (!gesture_data_make(dopt, d, error)) return false;
   say("data: " + std::to_string(d.train.count()) + " train, " + std::to_string(d.held_out.count()) +
           " held out, " + std::to_string(d.unseen.count()) + " unseen style, " + std::to_string(d.outliers.count()) +
-          " non-gesture outliers (" + std::to_string(int(std::chrono::duration<double>(Clock::now() - t_data).count())) +
+          " non-gesture outliers (" + std::to_string(int(t_data.seconds())) +
           " s)", true);
 
   nn::NetConfig cfg = nn::net_config_gesture_cnn();
@@ -138,7 +138,7 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   const int64_t total = steps_per_epoch * o.epochs;
   const int S = kGestureImage * kGestureImage;
   std::vector<float> img(size_t(o.batch) * S), q(size_t(o.batch) * kGestureClasses);
-  const auto t0 = Clock::now();
+  const Timer t0;
   const int64_t step0 = st.step;
   double loss_avg = 0;
   int64_t epoch_cached = -1;
@@ -149,7 +149,7 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
       if (!save_ckpt()) return false;
       report.finished = false;
       report.steps = st.step;
-      report.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      report.seconds = t0.seconds();
       report.last_loss = loss_avg;
       say("stopped at step " + std::to_string(st.step) + " of " + std::to_string(total) + "; checkpoint " + ckpt, true);
       return true;
@@ -178,7 +178,7 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
     tr::sgd_step(t, {}, lr_at(o, st.step, total), &pool);
     ++st.step;
     loss_avg = st.step - step0 == 1 ? L : 0.95 * loss_avg + 0.05 * L;
-    const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double el = t0.seconds();
     const double rate = double(st.step - step0) * o.batch / std::max(1e-9, el);
     char line[256];
     std::snprintf(line, sizeof line, "epoch %lld/%d step %lld/%lld loss %.4f lr %.4g | %.1f img/s | %s elapsed, %s left",
@@ -208,7 +208,7 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   if (!nn::weights_write(b, o.out, error)) return false;
   report.finished = true;
   report.steps = st.step;
-  report.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  report.seconds = t0.seconds();
   report.last_loss = loss_avg;
   char e[200];
   std::snprintf(e, sizeof e, "wrote %s (threshold %.3f); checkpoint %s kept", o.out.c_str(), thr, ckpt.c_str());
@@ -234,9 +234,9 @@ bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, 
   std::vector<double> ms;
   auto classify = [&](const GestureSet& s, int i, GestureResult& r) {
     s.image(i, x.data());
-    const auto t0 = Clock::now();
+    const Timer t0;
     nn::net_forward(c.net, x.data(), nullptr, c.pool.get());
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    ms.push_back(t0.ms());
     const float* p = nn::net_output(c.net, "class");
     r.best = int(std::max_element(p, p + kGestureClasses) - p);
     r.confidence = p[r.best];

@@ -12,7 +12,7 @@ namespace s2f::nn::avx2 {
 namespace {
 
 template <DType T>
-using wt = std::conditional_t<T == DType::f32, float, uint16_t>;
+using Weight = std::conditional_t<T == DType::f32, float, uint16_t>;
 constexpr size_t kPrefetch = 4096;
 
 template <DType T>
@@ -55,12 +55,12 @@ void fc_rows(const FcDesc& d, const float* x, const void* w, const float* bias, 
       // Prefetch each row kPrefetch bytes ahead: hardware prefetch alone
       // leaves a single core well short of the memory bandwidth.
       // Past the row's end, fetch the same column of the next 4-row group.
-      const size_t col = size_t(i) * sizeof(wt<T>) + kPrefetch, row_bytes = size_t(n) * sizeof(wt<T>);
-      const size_t ahead = r0 * sizeof(wt<T>) + col + (col >= row_bytes ? 3 * row_bytes : 0);
+      const size_t col = size_t(i) * sizeof(Weight<T>) + kPrefetch, row_bytes = size_t(n) * sizeof(Weight<T>);
+      const size_t ahead = r0 * sizeof(Weight<T>) + col + (col >= row_bytes ? 3 * row_bytes : 0);
       _mm_prefetch(wb + ahead, _MM_HINT_T0);
-      _mm_prefetch(wb + ahead + size_t(n) * sizeof(wt<T>), _MM_HINT_T0);
-      _mm_prefetch(wb + ahead + 2 * size_t(n) * sizeof(wt<T>), _MM_HINT_T0);
-      _mm_prefetch(wb + ahead + 3 * size_t(n) * sizeof(wt<T>), _MM_HINT_T0);
+      _mm_prefetch(wb + ahead + size_t(n) * sizeof(Weight<T>), _MM_HINT_T0);
+      _mm_prefetch(wb + ahead + 2 * size_t(n) * sizeof(Weight<T>), _MM_HINT_T0);
+      _mm_prefetch(wb + ahead + 3 * size_t(n) * sizeof(Weight<T>), _MM_HINT_T0);
       __m256 xv = _mm256_loadu_ps(x + i);
       a0 = _mm256_fmadd_ps(load_w<T>(w, r0 + i), xv, a0);
       a1 = _mm256_fmadd_ps(load_w<T>(w, r1 + i), xv, a1);

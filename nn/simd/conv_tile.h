@@ -88,16 +88,16 @@ template <class V, int NXMAX>
 void conv_blocked(const ConvDesc& d, const float* in, const float* w, const float* bias,
                   float* out, int y0, int y1) {
   constexpr int W = V::W;
-  using seq = std::make_integer_sequence<int, NXMAX>;
+  using Seq = std::make_integer_sequence<int, NXMAX>;
   // Pick the specialisation for (stride, input block); others read the desc.
-  static constexpr auto t1_s1 = tile_table<V, 1, 1, W>(seq{});
-  static constexpr auto t2_s1 = tile_table<V, 2, 1, W>(seq{});
-  static constexpr auto t1_s2 = tile_table<V, 1, 2, W>(seq{});
-  static constexpr auto t2_s2 = tile_table<V, 2, 2, W>(seq{});
-  static constexpr auto t1_f = tile_table<V, 1, 4, 1>(seq{});
-  static constexpr auto t2_f = tile_table<V, 2, 4, 1>(seq{});
-  static constexpr auto t1_g = tile_table<V, 1, 0, 0>(seq{});
-  static constexpr auto t2_g = tile_table<V, 2, 0, 0>(seq{});
+  static constexpr auto t1_s1 = tile_table<V, 1, 1, W>(Seq{});
+  static constexpr auto t2_s1 = tile_table<V, 2, 1, W>(Seq{});
+  static constexpr auto t1_s2 = tile_table<V, 1, 2, W>(Seq{});
+  static constexpr auto t2_s2 = tile_table<V, 2, 2, W>(Seq{});
+  static constexpr auto t1_f = tile_table<V, 1, 4, 1>(Seq{});
+  static constexpr auto t2_f = tile_table<V, 2, 4, 1>(Seq{});
+  static constexpr auto t1_g = tile_table<V, 1, 0, 0>(Seq{});
+  static constexpr auto t2_g = tile_table<V, 2, 0, 0>(Seq{});
   const TileFn* t1 = t1_g.data();
   const TileFn* t2 = t2_g.data();
   if (d.in_cb == W && d.stride == 1) t1 = t1_s1.data(), t2 = t2_s1.data();

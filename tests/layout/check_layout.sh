@@ -12,10 +12,12 @@ broken() { echo "layout: $*"; bad=1; }
 includes() { grep -rEn --include='*.cpp' --include='*.h' "^[[:space:]]*#[[:space:]]*include[[:space:]]*\"($2)/" "$src/$1" 2>/dev/null; }
 
 # Front ends reach the libraries through engine/.
-while read -r hit; do [ -n "$hit" ] && broken "ui/ includes geom/ or nn/ directly: ${hit#$src/}"; done < <(includes ui 'geom|nn|base')
+while read -r hit; do [ -n "$hit" ] && broken "ui/ includes geom/, nn/ or base/ directly (front ends go through engine/): ${hit#$src/}"; done < <(includes ui 'geom|nn|base')
 # nn/ and geom/ know nothing of each other, of engine/ or of ui/.
 while read -r hit; do [ -n "$hit" ] && broken "geom/ includes nn/, engine/, bench/ or ui/: ${hit#$src/}"; done < <(includes geom 'nn|engine|bench|ui')
 while read -r hit; do [ -n "$hit" ] && broken "nn/ includes geom/, engine/, bench/ or ui/: ${hit#$src/}"; done < <(includes nn 'geom|engine|bench|ui')
+# bench/ measures the libraries; nothing of ui/ belongs there.
+while read -r hit; do [ -n "$hit" ] && broken "bench/ includes ui/: ${hit#$src/}"; done < <(includes bench 'ui')
 # base/ is the bottom: it includes none of ours.
 while read -r hit; do [ -n "$hit" ] && broken "base/ includes a project library: ${hit#$src/}"; done < <(includes base 'geom|nn|engine|bench|ui')
 # The engine's run time (engine/*.{h,cpp}) never reaches the offline pipeline or the trainer.

@@ -2,9 +2,9 @@
 //
 //   sketch2face bench [--json] [--only nn] [--runs N] [--isa scalar|avx2|avx512]
 //
-// A section is a function filling one JSON object and a human table; add one
-// by writing bench_<name>() and a row in kSections (the deform section goes
-// beside nn). Peers (libtorch, OpenCV dnn) run in bench/nn_peers, never here.
+// The sections live in bench/sections.h (bench_sections()); this file parses,
+// runs the chosen ones and prints. Peers (libtorch, OpenCV dnn, CHOLMOD, CGAL)
+// run in the bench programs, never here.
 #include <cstdio>
 #include <string>
 
@@ -13,7 +13,6 @@
 #include "ui/cli/commands.h"
 
 namespace s2f::cli {
-
 
 namespace {
 

@@ -12,7 +12,7 @@
 
 #include "nn/train/loss.h"
 #include "nn/train/train_net.h"
-#include "nn_test_util.h"
+#include "nn/nn_test_util.h"
 
 using namespace s2f;
 using namespace s2f::nn;

@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "nn/train/gemm.h"
-#include "nn_test_util.h"
+#include "nn/nn_test_util.h"
 
 using namespace s2f;
 using namespace s2f::nn;
