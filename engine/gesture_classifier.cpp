@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "base/file.h"
+#include "engine/gesture_reading.h"
 #include "geom/sketch/gesture_image.h"
 #include "nn/weights.h"
 #include "base/timer.h"
@@ -28,19 +29,18 @@ bool gesture_classifier_load(const std::string& path, GestureClassifier& c, std:
   }
   c.net = std::move(n);
   c.threshold = kv->f;
+  const nn::WeightsKv* kk = nn::weights_find_kv(f, "gesture.kind_threshold");
+  c.kind_threshold = kk && kk->type == nn::KvType::f64 && kk->f >= 0 && kk->f <= 1 ? kk->f : kv->f;
   c.path = path;
   // One thread: a 10 ms-scale network is not worth waking a second core per layer.
   c.pool.reset();
   return true;
 }
 
-bool gesture_classify_image(GestureClassifier& c, const geom::Image& image, GestureResult& r, std::string& error) {
-  if (image.width != kGestureImage || image.height != kGestureImage || image.channels < 1 ||
-      image.pixels.size() != size_t(image.width) * image.height * image.channels) {
-    error = "gesture_classify_image: need a 256 x 256 image, got " + std::to_string(image.width) + " x " +
-            std::to_string(image.height);
-    return false;
-  }
+namespace {
+
+// The CNN on a normalised picture: fills probs, cnn_best and ms.
+bool classify_normalized(GestureClassifier& c, const geom::Image& image, GestureResult& r, std::string& error) {
   if (c.net.nodes.empty()) {
     error = "gesture_classify_image: classifier not loaded";
     return false;
@@ -56,13 +56,31 @@ bool gesture_classify_image(GestureClassifier& c, const geom::Image& image, Gest
     error = "gesture_classify_image: network has no 10-way 'class' output";
     return false;
   }
-  r.best = 0;
+  r.cnn_best = 0;
   for (int i = 0; i < kGestureClasses; ++i) {
     r.probs[i] = p[i];
-    if (p[i] > p[r.best]) r.best = i;
+    if (p[i] > p[r.cnn_best]) r.cnn_best = i;
   }
-  r.confidence = p[r.best];
-  r.cls = r.confidence >= c.threshold ? r.best : -1;
+  return true;
+}
+
+}  // namespace
+
+bool gesture_classify_image(GestureClassifier& c, const geom::Image& image, GestureResult& r, std::string& error) {
+  if (image.width != kGestureImage || image.height != kGestureImage || image.channels < 1 ||
+      image.pixels.size() != size_t(image.width) * image.height * image.channels) {
+    error = "gesture_classify_image: need a 256 x 256 image, got " + std::to_string(image.width) + " x " +
+            std::to_string(image.height);
+    return false;
+  }
+  geom::Image norm;
+  if (!geom::gesture_image_normalize(image, norm, error)) {
+    error = "gesture_classify_image: the picture has no ink";
+    return false;
+  }
+  if (!classify_normalized(c, norm, r, error)) return false;
+  gesture_reading_combine(GestureReading{}, c.kind_threshold, r);
+  if (geom::gesture_ink_components(norm, 15) > 2) r.cls = -1;  // several strokes: a drawing, not a gesture
   return true;
 }
 
@@ -70,7 +88,9 @@ bool gesture_classify_stroke(GestureClassifier& c, const Eigen::MatrixX2d& strok
                              std::string& error) {
   geom::Image img;
   if (!geom::gesture_image(stroke, img, error)) return false;
-  return gesture_classify_image(c, img, r, error);
+  if (!classify_normalized(c, img, r, error)) return false;
+  gesture_reading_combine(gesture_read(stroke), c.kind_threshold, r);
+  return true;
 }
 
 namespace {

@@ -1,0 +1,246 @@
+// engine/gesture_reading: the geometric reading of a stroke and its
+// combination with the CNN; the one input path of strokes and pictures; the
+// independent gesture set with the shipped weights.
+#include "engine/gesture_reading.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+
+#include "engine/gesture_classifier.h"
+#include "engine/offline/gesture_independent.h"
+#include "engine/offline/gesture_strokes.h"
+#include "engine/pictures.h"
+#include "geom/sketch/gesture_image.h"
+#include "geom/sketch/rasterize_sketch.h"
+#include "test_util.h"
+
+using namespace s2f;
+using namespace s2f::engine;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Rolls of a family the training generator does not draw: square loops
+// (four straight sides each, the pen going up the left side of each
+// square, over and down, then crossing back along the baseline), joined by
+// straight connectors on a flat baseline, drawn left to right; `down`
+// mirrors them below the baseline, `rtl` reverses the drawing order.
+Eigen::MatrixX2d square_loops(int loops, bool down, bool rtl, double size = 30) {
+  std::vector<Eigen::Vector2d> p;
+  const double s = size;
+  double x = 40;
+  auto line_to = [&](Eigen::Vector2d q) {
+    const Eigen::Vector2d a = p.empty() ? q : p.back();
+    for (int i = 1; i <= 10; ++i) p.push_back(a + (q - a) * (i / 10.0));
+  };
+  p.emplace_back(x - 20, 0);
+  for (int k = 0; k < loops; ++k) {
+    // Along the baseline past the square's right side, up, left along the top,
+    // down the left side, then out along the baseline (crossing nothing but
+    // turning a full counter-clockwise turn).
+    line_to({x + s, 0});
+    line_to({x + s, s});
+    line_to({x, s});
+    line_to({x, -0.2 * s});
+    line_to({x + s + 0.3 * s, -0.2 * s});
+    x += 1.8 * s;
+  }
+  line_to({x, -0.2 * s});
+  Eigen::MatrixX2d m(long(p.size()), 2);
+  for (size_t i = 0; i < p.size(); ++i) {
+    const size_t j = rtl ? p.size() - 1 - i : i;
+    m(long(i), 0) = p[j].x();
+    m(long(i), 1) = 150 - (down ? -p[j].y() : p[j].y());  // canvas rows grow downwards
+  }
+  return m;
+}
+
+Eigen::MatrixX2d curve(int n, const std::function<Eigen::Vector2d(double)>& f) {
+  Eigen::MatrixX2d m(n, 2);
+  for (int i = 0; i < n; ++i) m.row(i) = f(double(i) / (n - 1)).transpose();
+  return m;
+}
+
+GestureResult with_probs(int cls, double p) {
+  GestureResult r;
+  for (float& v : r.probs) v = float((1 - p) / (kGestureClasses - 1));
+  r.probs[cls] = float(p);
+  return r;
+}
+
+std::string shipped_weights() { return std::string(S2F_SOURCE_DIR) + "/weights/gesture_cnn.s2fw"; }
+
+}  // namespace
+
+TEST_CASE("gesture reading: loops by turning and their side, whatever the curve family", "[gesture]") {
+  for (int k = 1; k <= 3; ++k)
+    for (int rtl = 0; rtl < 2; ++rtl) {
+      INFO("loops " << k << (rtl ? " right to left" : " left to right"));
+      const GestureReading up = gesture_read(square_loops(k, false, rtl));
+      CHECK(up.valid);
+      CHECK(up.loops == k);
+      CHECK(up.side == 1);
+      const GestureReading dn = gesture_read(square_loops(k, true, rtl));
+      CHECK(dn.loops == k);
+      CHECK(dn.side == -1);
+    }
+  // A straight line and a chevron do not loop; a lasso is one closed loop.
+  const GestureReading line = gesture_read(curve(30, [](double t) { return Eigen::Vector2d(50 + 120 * t, 80 + 40 * t); }));
+  CHECK(line.loops == 0);
+  CHECK(line.straightness > 0.99);
+  const GestureReading lasso = gesture_read(curve(100, [](double t) {
+    return Eigen::Vector2d(128 + 40 * std::cos(2.05 * kPi * t), 128 + 30 * std::sin(2.05 * kPi * t));
+  }));
+  CHECK(lasso.loops == 1);
+  CHECK(lasso.closure < 0.2);
+  const GestureReading lt = gesture_read(curve(41, [](double t) { return Eigen::Vector2d(100 + 60 * std::abs(2 * t - 1), 100 + 80 * t); }));
+  CHECK(lt.loops == 0);
+  CHECK(lt.apex_side == -1);
+  const GestureReading gt = gesture_read(curve(41, [](double t) { return Eigen::Vector2d(160 - 60 * std::abs(2 * t - 1), 100 + 80 * t); }));
+  CHECK(gt.apex_side == 1);
+  // Pen speed does not matter: the same square loops sampled 3 times as densely.
+  const Eigen::MatrixX2d sq = square_loops(2, false, false);
+  Eigen::MatrixX2d dense(3 * (sq.rows() - 1) + 1, 2);
+  for (long i = 0; i + 1 < sq.rows(); ++i)
+    for (int j = 0; j < 3; ++j) dense.row(3 * i + j) = sq.row(i) + (sq.row(i + 1) - sq.row(i)) * (j / 3.0);
+  dense.row(dense.rows() - 1) = sq.row(sq.rows() - 1);
+  CHECK(gesture_read(dense).loops == 2);
+  CHECK_FALSE(gesture_read(Eigen::MatrixX2d::Constant(3, 2, 5.0)).valid);
+}
+
+TEST_CASE("gesture reading decides the roll: k loops are up_roll_k whatever the CNN's k", "[gesture]") {
+  // The CNN is sure it is a roll but says one loop below; the stroke has two loops above.
+  const GestureReading two_up = gesture_read(square_loops(2, false, false));
+  GestureResult r = with_probs(int(Gesture::down_roll_1), 0.9);
+  gesture_reading_combine(two_up, 0.5, r);
+  CHECK(r.cls == int(Gesture::up_roll_2));
+  // The CNN splits the roll kind over three classes: the kind's probability counts.
+  GestureResult split;
+  for (float& v : split.probs) v = 0.02f;
+  split.probs[int(Gesture::up_roll_1)] = 0.3f, split.probs[int(Gesture::up_roll_2)] = 0.3f;
+  split.probs[int(Gesture::up_roll_3)] = 0.24f;
+  gesture_reading_combine(gesture_read(square_loops(3, true, true)), 0.7, split);
+  CHECK(split.cls == int(Gesture::down_roll_3));
+  CHECK(split.confidence == Approx(0.84 + 3 * 0.02).epsilon(1e-5));
+  // An open stroke with loops is a roll even when the picture looked like a lasso.
+  GestureResult reg = with_probs(int(Gesture::region), 0.95);
+  gesture_reading_combine(gesture_read(square_loops(1, false, false)), 0.5, reg);
+  CHECK(reg.cls == int(Gesture::up_roll_1));
+  // A chevron's apex side names the arrow.
+  GestureResult ar = with_probs(int(Gesture::right_arrow), 0.9);
+  gesture_reading_combine(gesture_read(curve(41, [](double t) { return Eigen::Vector2d(100 + 60 * std::abs(2 * t - 1), 100 + 80 * t); })), 0.5, ar);
+  CHECK(ar.cls == int(Gesture::left_arrow));
+  // Below the kind threshold, and marks smaller than a gesture: not gestures.
+  GestureResult low = with_probs(int(Gesture::line), 0.45);
+  gesture_reading_combine(gesture_read(curve(20, [](double t) { return Eigen::Vector2d(50 + 90 * t, 50); })), 0.5, low);
+  CHECK(low.cls == -1);
+  CHECK(low.best == int(Gesture::line));
+  GestureResult tiny = with_probs(int(Gesture::line), 0.99);
+  gesture_reading_combine(gesture_read(curve(20, [](double t) { return Eigen::Vector2d(50 + 12 * t, 50); })), 0.5, tiny);
+  CHECK(tiny.cls == -1);
+}
+
+TEST_CASE("one input path: a stroke and its rasterised PNG give the same picture and class", "[gesture]") {
+  GestureClassifier c;
+  std::string error;
+  if (!std::ifstream(shipped_weights())) {
+    WARN("weights/gesture_cnn.s2fw not present: run `sketch2face gesture train`");
+    return;
+  }
+  REQUIRE(gesture_classifier_load(shipped_weights(), c, error));
+  Rng rng(4242);
+  int same = 0, n = 0;
+  for (int rep = 0; rep < 3; ++rep)
+    for (int g = 0; g < kGestureClasses; ++g) {
+      const Eigen::MatrixX2d s = gesture_stroke(Gesture(g), gesture_training_styles()[size_t(rep)], rng);
+      // The PNG a front end would save: the stroke drawn where it was, not centred.
+      geom::Image drawn = geom::sketch_canvas();
+      geom::rasterize_stroke(s, false, drawn);
+      const std::string png = test_temp_dir("gesture_png") + "/g" + std::to_string(n) + ".png";
+      REQUIRE(write_image(png, drawn, error));
+      geom::Image back;
+      REQUIRE(read_image(png, 1, back, error));
+      geom::Image a, b;
+      REQUIRE(geom::gesture_image(s, a, error));
+      REQUIRE(geom::gesture_image_normalize(back, b, error));
+      CHECK(a.pixels == b.pixels);
+      GestureResult rs, ri;
+      REQUIRE(gesture_classify_stroke(c, s, rs, error));
+      REQUIRE(gesture_classify_image(c, back, ri, error));
+      for (int k = 0; k < kGestureClasses; ++k) CHECK(rs.probs[k] == ri.probs[k]);
+      same += rs.cls == ri.cls, ++n;
+    }
+  // The stroke adds its reading (loops, apex side); on the generator's own
+  // strokes the picture alone agrees.
+  CHECK(same >= n - 2);
+}
+
+TEST_CASE("a whole face sketch through the gesture path is not a gesture", "[gesture]") {
+  GestureClassifier c;
+  std::string error;
+  if (!std::ifstream(shipped_weights())) return;
+  REQUIRE(gesture_classifier_load(shipped_weights(), c, error));
+  geom::Image face;
+  REQUIRE(read_image(std::string(S2F_SOURCE_DIR) + "/docs/freehand/smile.png", 1, face, error));
+  CHECK(geom::gesture_ink_components(face, 15) > 2);
+  GestureResult r;
+  REQUIRE(gesture_classify_image(c, face, r, error));
+  CHECK(r.cls == -1);
+}
+
+TEST_CASE("independent gesture set: the shipped classifier reaches the targets", "[gesture]") {
+  GestureStrokeSet set;
+  std::string error;
+  REQUIRE(gesture_stroke_set_read(gesture_independent_default_path(), set, error));
+  REQUIRE(set.strokes.size() == 520);
+  GestureClassifier c;
+  if (!std::ifstream(shipped_weights())) {
+    WARN("weights/gesture_cnn.s2fw not present");
+    return;
+  }
+  REQUIRE(gesture_classifier_load(shipped_weights(), c, error));
+  int right[kGestureClasses] = {}, count[kGestureClasses] = {}, none = 0, none_trig = 0;
+  for (size_t i = 0; i < set.strokes.size(); ++i) {
+    GestureResult r;
+    REQUIRE(gesture_classify_stroke(c, set.strokes[i], r, error));
+    const int l = set.labels[i];
+    if (l < 0) {
+      ++none, none_trig += r.cls >= 0;
+      continue;
+    }
+    ++count[l], right[l] += r.cls == l;
+  }
+  int total = 0, ok = 0;
+  for (int g = 0; g < kGestureClasses; ++g) {
+    INFO(gesture_name(Gesture(g)) << ": " << right[g] << " of " << count[g]);
+    CHECK(count[g] == 40);
+    CHECK(right[g] >= 0.9 * count[g]);
+    total += count[g], ok += right[g];
+  }
+  INFO("non-gestures triggering: " << none_trig << " of " << none);
+  CHECK(double(ok) / total >= 0.95);
+  WARN("independent set: " << ok << " of " << total << " right; " << none_trig << " of " << none << " non-gestures trigger");
+}
+
+TEST_CASE("independent set reader refuses malformed files", "[gesture]") {
+  GestureStrokeSet s;
+  std::string error;
+  const std::string dir = test_temp_dir("gesture_set");
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name) << text;
+    return dir + "/" + name;
+  };
+  REQUIRE(gesture_stroke_set_read(write("ok.json", R"({"strokes": [{"class": "up_roll_2", "style": "x", "points": [[1, 2], [3, 4]]},
+                                                                   {"class": "none", "points": [[0, 0]]}]})"), s, error));
+  CHECK(s.labels == std::vector<int>{int(Gesture::up_roll_2), -1});
+  CHECK(s.strokes[0](1, 1) == 4);
+  CHECK_FALSE(gesture_stroke_set_read(write("a.json", R"({"strokes": [{"class": "spiral", "points": [[1, 2]]}]})"), s, error));
+  CHECK(error.find("unknown class") != std::string::npos);
+  CHECK_FALSE(gesture_stroke_set_read(write("b.json", R"({"strokes": [{"class": "line", "points": [[1]]}]})"), s, error));
+  CHECK_FALSE(gesture_stroke_set_read(write("c.json", R"({"strokes": [{"class": "line", "points": []}]})"), s, error));
+  CHECK_FALSE(gesture_stroke_set_read(write("d.json", "not json"), s, error));
+}
