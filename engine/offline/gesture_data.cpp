@@ -36,11 +36,13 @@ struct Item {
 // the result does not depend on the thread count.
 bool render(const std::vector<Item>& items, uint64_t seed, int threads, GestureSet& out, std::string& error) {
   std::vector<geom::Image> images(items.size());
+  std::vector<Eigen::MatrixX2d> strokes(items.size());
   std::vector<std::string> errors(items.size());
   auto work = [&](int t) {
     for (size_t i = size_t(t); i < items.size(); i += size_t(threads)) {
       Rng rng(seed * 0x9E3779B97F4A7C15ull + i * 0xD1B54A32D192ED03ull + 1);
-      const Eigen::MatrixX2d s = items[i].style  ? gesture_stroke(Gesture(items[i].label), *items[i].style, rng)
+      Eigen::MatrixX2d& s = strokes[i];
+      s = items[i].style  ? gesture_stroke(Gesture(items[i].label), *items[i].style, rng)
                                  : items[i].wander ? gesture_wander_scribble(rng)
                                                    : non_gesture_stroke(items[i].kind, rng);
       if (!geom::gesture_image(s, images[i], errors[i])) continue;
@@ -54,6 +56,7 @@ bool render(const std::vector<Item>& items, uint64_t seed, int threads, GestureS
       return false;
     }
     gesture_set_add(images[i], items[i].label, out);
+    out.strokes.push_back(std::move(strokes[i]));
   }
   return true;
 }
@@ -106,6 +109,7 @@ bool gesture_data_make(const GestureDataOptions& o, GestureData& d, std::string&
     dst.bits.insert(dst.bits.end(), all.bits.begin() + size_t(i) * kGestureWords,
                     all.bits.begin() + size_t(i + 1) * kGestureWords);
     dst.labels.push_back(all.labels[size_t(i)]);
+    dst.strokes.push_back(all.strokes[size_t(i)]);
   }
   std::vector<GestureStyle> unseen = {gesture_unseen_style()};
   std::vector<Item> cal = gestures(gesture_training_styles(), std::max(1, o.calibration_per_class / 5));

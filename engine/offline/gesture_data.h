@@ -15,6 +15,7 @@ namespace s2f::engine {
 struct GestureSet {
   std::vector<uint64_t> bits;  // count x kGestureWords
   std::vector<int> labels;     // 0..9 (engine::Gesture); -1 for a non-gesture stroke
+  std::vector<Eigen::MatrixX2d> strokes;  // the pen points of each image (for the full classifier)
   int count() const { return int(labels.size()); }
   // Image i as the network's input: 256 x 256 floats, 1 = line, 0 = background.
   void image(int i, float* out) const;
@@ -41,7 +42,7 @@ struct GestureData {
   GestureSet train, held_out, unseen, calibration, outliers, non_gesture_test, wander_test;
 };
 // Data version: bump when the sets change (checkpoints of other data are refused).
-constexpr int kGestureDataVersion = 2;
+constexpr int kGestureDataVersion = 3;
 // A wandering one-stroke scribble (random-walk heading, 40..200 samples):
 // the non-gestures geom's generator does not draw.
 Eigen::MatrixX2d gesture_wander_scribble(Rng& rng);

@@ -13,8 +13,11 @@ namespace s2f::engine {
 
 
 // Strokes that are not gestures and must not trigger an edit.
-enum class NonGesture : int { scribble = 0, dot = 1, huge_loop = 2 };
-constexpr int kNonGestureKinds = 3;
+enum class NonGesture : int {
+  scribble = 0, dot = 1, huge_loop = 2,  // hatching, dots, loops mostly off the canvas
+  wave = 3, zigzag = 4, spiral = 5, s_curve = 6, short_mark = 7,  // waves, letters, spirals, ticks
+};
+constexpr int kNonGestureKinds = 8;
 
 // How a person draws: each field is the range a stroke's value is drawn from.
 struct GestureStyle {
@@ -33,7 +36,8 @@ const std::vector<GestureStyle>& gesture_training_styles();
 const GestureStyle& gesture_unseen_style();
 
 // One stroke (#P by 2 canvas points, column then row, in drawing order) of
-// class `g` in `style`, centred near the canvas middle.
+// class `g` in `style`, from one of the class's curve families, placed anywhere
+// on the canvas.
 Eigen::MatrixX2d gesture_stroke(Gesture g, const GestureStyle& style, Rng& rng);
 Eigen::MatrixX2d non_gesture_stroke(NonGesture kind, Rng& rng);
 
