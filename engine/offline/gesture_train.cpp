@@ -5,7 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/gesture_reading.h"
+#include "engine/offline/gesture_independent.h"
 #include "engine/offline/run_util.h"
+#include "base/timer.h"
 #include "nn/train/checkpoint.h"
 #include "nn/train/loss.h"
 #include "nn/train/sgd.h"
@@ -64,6 +67,30 @@ std::vector<double> trainer_confidence(nn::train::TrainNet& t, const GestureSet&
       if ((s.labels[size_t(b0 + i)] >= 0) != gestures) continue;
       nn::train::train_net_output(t, 0, i, p);
       v.push_back(*std::max_element(p, p + kGestureClasses));
+    }
+  }
+  return v;
+}
+
+// Kind probabilities of a set through the trainer, combined with each
+// stroke's reading (gesture_reading_combine): what the product path
+// compares with the kind threshold. A stroke the reading refuses counts 0.
+std::vector<double> trainer_kind_confidence(nn::train::TrainNet& t, const GestureSet& s, bool gestures,
+                                            ThreadPool* pool) {
+  const int B = 50, S = kGestureImage * kGestureImage;
+  std::vector<float> img(size_t(B) * S);
+  std::vector<double> v;
+  for (int b0 = 0; b0 < s.count(); b0 += B) {
+    const int n = std::min(B, s.count() - b0);
+    for (int i = 0; i < n; ++i) s.image(b0 + i, img.data() + size_t(i) * S);
+    nn::train::train_forward(t, n, img.data(), nullptr, pool);
+    for (int i = 0; i < n; ++i) {
+      if ((s.labels[size_t(b0 + i)] >= 0) != gestures) continue;
+      GestureResult r;
+      nn::train::train_net_output(t, 0, i, r.probs);
+      const GestureReading g = size_t(b0 + i) < s.strokes.size() ? gesture_read(s.strokes[size_t(b0 + i)]) : GestureReading{};
+      gesture_reading_combine(g, 0.0, r);
+      v.push_back(r.cls >= 0 ? r.confidence : 0.0);
     }
   }
   return v;
@@ -200,9 +227,12 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   // Threshold from the calibration set, then the weights file.
   const double thr = gesture_choose_threshold(trainer_confidence(t, d.calibration, true, &pool),
                                               trainer_confidence(t, d.calibration, false, &pool));
+  const double kind_thr = gesture_choose_threshold(trainer_kind_confidence(t, d.calibration, true, &pool),
+                                                   trainer_kind_confidence(t, d.calibration, false, &pool));
   nn::WeightsBuilder b;
   tr::train_net_to_builder(t, b);
   nn::weights_builder_set_f64(b, "gesture.threshold", thr);
+  nn::weights_builder_set_f64(b, "gesture.kind_threshold", kind_thr);
   nn::weights_builder_set_i64(b, "gesture.data_seed", int64_t(o.data_seed));
   nn::weights_builder_set_i64(b, "gesture.epochs", o.epochs);
   if (!nn::weights_write(b, o.out, error)) return false;
@@ -211,18 +241,22 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   report.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   report.last_loss = loss_avg;
   char e[200];
-  std::snprintf(e, sizeof e, "wrote %s (threshold %.3f); checkpoint %s kept", o.out.c_str(), thr, ckpt.c_str());
+  std::snprintf(e, sizeof e, "wrote %s (threshold %.3f, kind threshold %.3f); checkpoint %s kept", o.out.c_str(), thr,
+                kind_thr, ckpt.c_str());
   say(e, true);
   return true;
 }
 
-bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, std::string& error) {
+bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, std::string& error,
+                      const std::string& independent) {
   GestureClassifier c;
   if (!gesture_classifier_load(weights, c, error)) return false;
   nn::WeightsFile f;
   if (!nn::weights_open(weights, f, error)) return false;
   int64_t data_seed = 1;
   if (!nn::weights_get_i64(f, "gesture.data_seed", data_seed, error)) return false;
+  GestureStrokeSet ind;
+  if (!independent.empty() && !gesture_stroke_set_read(independent, ind, error)) return false;
   GestureDataOptions dopt;
   dopt.seed = uint64_t(data_seed);
   dopt.threads = threads;
@@ -230,46 +264,60 @@ bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, 
   if (!gesture_data_make(dopt, d, error)) return false;
   ev = GestureEval{};
   ev.threshold = c.threshold;
-  std::vector<float> x(size_t(kGestureImage) * kGestureImage);
+  ev.kind_threshold = c.kind_threshold;
   std::vector<double> ms;
-  auto classify = [&](const GestureSet& s, int i, GestureResult& r) {
-    s.image(i, x.data());
-    const auto t0 = Clock::now();
-    nn::net_forward(c.net, x.data(), nullptr, c.pool.get());
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    const float* p = nn::net_output(c.net, "class");
-    r.best = int(std::max_element(p, p + kGestureClasses) - p);
-    r.confidence = p[r.best];
-    r.cls = r.confidence >= c.threshold ? r.best : -1;
+  // The product path: gesture_classify_stroke (picture, CNN, reading), timed whole.
+  auto classify = [&](const Eigen::MatrixX2d& stroke, GestureResult& r) {
+    const Timer t0;
+    if (!gesture_classify_stroke(c, stroke, r, error)) return false;
+    ms.push_back(t0.ms());
+    return true;
   };
   auto run = [&](const GestureSet& s, int (*conf)[kGestureClasses], double& acc, double& rej) {
     int ok = 0, refused = 0;
     for (int i = 0; i < s.count(); ++i) {
       GestureResult r;
-      classify(s, i, r);
+      if (!classify(s.strokes[size_t(i)], r)) return false;
       conf[s.labels[size_t(i)]][r.best]++;
       ok += r.best == s.labels[size_t(i)];
       refused += r.cls < 0;
     }
     acc = s.count() ? double(ok) / s.count() : 0;
     rej = s.count() ? double(refused) / s.count() : 0;
+    return true;
   };
-  run(d.held_out, ev.confusion, ev.held_out_accuracy, ev.held_out_rejected);
-  run(d.unseen, ev.confusion_unseen, ev.unseen_accuracy, ev.unseen_rejected);
+  if (!run(d.held_out, ev.confusion, ev.held_out_accuracy, ev.held_out_rejected) ||
+      !run(d.unseen, ev.confusion_unseen, ev.unseen_accuracy, ev.unseen_rejected))
+    return false;
   ev.held_out = d.held_out.count(), ev.unseen = d.unseen.count();
   // Share of a non-gesture set that would trigger an edit.
-  auto trigger_rate = [&](const auto& set, int& count) {
+  auto trigger_rate = [&](const GestureSet& set, int& count, double& rate) {
     int trig = 0;
     for (int i = 0; i < set.count(); ++i) {
       GestureResult r;
-      classify(set, i, r);
+      if (!classify(set.strokes[size_t(i)], r)) return false;
       trig += r.cls >= 0;
     }
     count = set.count();
-    return count ? double(trig) / count : 0.0;
+    rate = count ? double(trig) / count : 0.0;
+    return true;
   };
-  ev.false_trigger = trigger_rate(d.non_gesture_test, ev.non_gesture);
-  ev.false_trigger_wander = trigger_rate(d.wander_test, ev.wander);
+  if (!trigger_rate(d.non_gesture_test, ev.non_gesture, ev.false_trigger) ||
+      !trigger_rate(d.wander_test, ev.wander, ev.false_trigger_wander))
+    return false;
+  // The independent set: right means accepted and right; row/column 10 is "none".
+  int ok = 0, none_trig = 0;
+  for (size_t i = 0; i < ind.strokes.size(); ++i) {
+    GestureResult r;
+    if (!classify(ind.strokes[i], r)) return false;
+    const int truth = ind.labels[i] < 0 ? kGestureClasses : ind.labels[i];
+    const int got = r.cls < 0 ? kGestureClasses : r.cls;
+    ev.confusion_independent[truth][got]++;
+    if (ind.labels[i] >= 0) ev.independent++, ok += got == truth;
+    else ev.independent_none++, none_trig += r.cls >= 0;
+  }
+  ev.independent_accuracy = ev.independent ? double(ok) / ev.independent : 0;
+  ev.independent_false_trigger = ev.independent_none ? double(none_trig) / ev.independent_none : 0;
   std::sort(ms.begin(), ms.end());
   double sum = 0;
   for (double m : ms) sum += m;

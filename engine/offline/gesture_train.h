@@ -34,13 +34,19 @@ struct GestureEval {
   int held_out = 0, unseen = 0;
   int confusion[kGestureClasses][kGestureClasses] = {};  // [true][predicted], held-out set
   int confusion_unseen[kGestureClasses][kGestureClasses] = {};
-  double threshold = 0;
+  double threshold = 0, kind_threshold = 0;
   double false_trigger = 0;    // geom's non-gesture test strokes classified as a gesture
   int non_gesture = 0;
   double false_trigger_wander = 0;  // the same for wandering scribbles
   int wander = 0;
   double held_out_rejected = 0, unseen_rejected = 0;  // gestures refused by the threshold
-  double ms_mean = 0, ms_median = 0, ms_max = 0;  // one classification (net_forward), product path
+  // The independent set (tests/data/gestures_independent.json): rows true,
+  // columns predicted, index kGestureClasses = "none" (refused or not a gesture).
+  int confusion_independent[kGestureClasses + 1][kGestureClasses + 1] = {};
+  int independent = 0, independent_none = 0;  // gestures, non-gestures
+  double independent_accuracy = 0;            // gestures accepted with the right class
+  double independent_false_trigger = 0;       // its non-gestures classified as a gesture
+  double ms_mean = 0, ms_median = 0, ms_max = 0;  // one gesture_classify_stroke (picture, CNN, reading)
 };
 
 struct GestureTrainReport {
@@ -56,8 +62,11 @@ bool gesture_train(const GestureTrainOptions& opt, GestureTrainReport& report, s
 // best separates gestures (accepted) from non-gestures (refused).
 double gesture_choose_threshold(const std::vector<double>& gesture_conf, const std::vector<double>& other_conf);
 
-// Evaluates a weights file on the sets made from its recorded data seed,
-// through the product path (gesture_classifier_*).
-bool gesture_evaluate(const std::string& weights, int threads, GestureEval& out, std::string& error);
+// Evaluates a weights file on the sets made from its recorded data seed and
+// on the strokes of `independent` (a gesture_stroke_set_read file; empty:
+// none), through the product path (gesture_classify_stroke). Accuracy on the
+// generated sets counts the class (r.best) and reports refusals apart.
+bool gesture_evaluate(const std::string& weights, int threads, GestureEval& out, std::string& error,
+                      const std::string& independent = "");
 
 }  // namespace s2f::engine

@@ -5,6 +5,7 @@
 
 #include "engine/gesture_classifier.h"
 #include "engine/pictures.h"
+#include "engine/offline/gesture_independent.h"
 #include "engine/offline/gesture_train.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
@@ -17,7 +18,7 @@ const char kHelp[] =
     "usage: sketch2face gesture GESTURE.png|STROKES.json [--weights FILE] [--json]\n"
     "       sketch2face gesture train [--out FILE] [--seed S] [--data-seed D] [--epochs N]\n"
     "                                 [--lr R] [--threads T] [--max-steps N] [--json]\n"
-    "       sketch2face gesture eval [--weights FILE] [--threads T] [--json]\n"
+    "       sketch2face gesture eval [--weights FILE] [--independent FILE] [--threads T] [--json]\n"
     "  Classifies one pen stroke into the ten gestures (line, region, left/right arrow,\n"
     "  up/down roll 1-3) with the gesture CNN; below the confidence threshold stored in\n"
     "  the weights it prints \"none\" (not a gesture: no edit). GESTURE.png is a 256x256\n"
@@ -26,7 +27,10 @@ const char kHelp[] =
     "  held out) with the project's trainer, checkpointing to FILE.ckpt and resuming from\n"
     "  it; --max-steps stops early (resume later with the same command). `eval` reports\n"
     "  held-out and unseen-style accuracy, the confusion matrix, the threshold and its\n"
-    "  false-trigger rate on non-gesture strokes, and the classification time.\n"
+    "  false-trigger rate on non-gesture strokes, the accuracy and confusion on the\n"
+    "  independent set (--independent, default tests/data/gestures_independent.json;\n"
+    "  \"\" for none), and the classification time (picture, CNN and the stroke's\n"
+    "  geometric reading). A PNG is cropped to its ink and centred as strokes are.\n"
     "  Weights default to weights/gesture_cnn.s2fw of the checkout.\n";
 
 std::string default_weights() { return std::string(S2F_SOURCE_DIR) + "/weights/gesture_cnn.s2fw"; }
@@ -100,7 +104,7 @@ void print_matrix(const int (*m)[engine::kGestureClasses]) {
 int run_eval(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 2, {"--weights", "--threads"}, {"--json", "--help"}, a, error))
+  if (!parse_args(argc, argv, 2, {"--weights", "--threads", "--independent"}, {"--json", "--help"}, a, error))
     return fail("gesture eval", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   long threads = 2;
@@ -108,21 +112,31 @@ int run_eval(int argc, char** argv) {
     return fail("gesture eval", error.empty() ? "--threads must be 1..64" : error, 2);
   const std::string w = a.get("--weights", default_weights());
   engine::GestureEval ev;
-  if (!engine::gesture_evaluate(w, int(threads), ev, error)) return fail("gesture eval", error);
+  const std::string ind = a.values.count("--independent") ? a.get("--independent") : engine::gesture_independent_default_path();
+  if (!engine::gesture_evaluate(w, int(threads), ev, error, ind)) return fail("gesture eval", error);
+  const int K = engine::kGestureClasses;
   if (a.has("--json")) {
     std::printf("{\"weights\": \"%s\", \"held_out_accuracy\": %.4f, \"held_out\": %d, \"unseen_style_accuracy\": %.4f, "
                 "\"unseen\": %d, \"threshold\": %.4f, \"false_trigger_rate\": %.4f, \"non_gesture\": %d, "
                 "\"false_trigger_rate_wander\": %.4f, \"wander\": %d, \"held_out_rejected\": %.4f, \"unseen_rejected\": %.4f, \"ms_mean\": %.3f, \"ms_median\": %.3f, "
-                "\"ms_max\": %.3f, \"classes\": [",
+                "\"ms_max\": %.3f, \"kind_threshold\": %.4f, \"independent\": %d, \"independent_accuracy\": %.4f, "
+                "\"independent_none\": %d, \"independent_false_trigger_rate\": %.4f, \"classes\": [",
                 w.c_str(), ev.held_out_accuracy, ev.held_out, ev.unseen_accuracy, ev.unseen, ev.threshold,
                 ev.false_trigger, ev.non_gesture, ev.false_trigger_wander, ev.wander, ev.held_out_rejected, ev.unseen_rejected, ev.ms_mean, ev.ms_median,
-                ev.ms_max);
+                ev.ms_max, ev.kind_threshold, ev.independent, ev.independent_accuracy, ev.independent_none,
+                ev.independent_false_trigger);
     for (int i = 0; i < engine::kGestureClasses; ++i) std::printf("%s\"%s\"", i ? ", " : "", engine::gesture_name(engine::Gesture(i)));
     std::printf("], \"confusion_held_out\": ");
     print_matrix(ev.confusion);
     std::printf(", \"confusion_unseen\": ");
     print_matrix(ev.confusion_unseen);
-    std::printf("}\n");
+    std::printf(", \"confusion_independent\": [");  // rows true, columns predicted; the last is "none"
+    for (int i = 0; i <= K; ++i) {
+      std::printf("%s[", i ? ", " : "");
+      for (int j = 0; j <= K; ++j) std::printf("%s%d", j ? ", " : "", ev.confusion_independent[i][j]);
+      std::printf("]");
+    }
+    std::printf("]}\n");
     return 0;
   }
   std::printf("held-out accuracy    %.2f%% (%d images)\n", 100 * ev.held_out_accuracy, ev.held_out);
@@ -131,6 +145,17 @@ int run_eval(int argc, char** argv) {
               ev.threshold, 100 * ev.false_trigger, ev.non_gesture, 100 * ev.held_out_rejected, 100 * ev.unseen_rejected);
   std::printf("wandering scribbles: false triggers %.2f%% of %d\n", 100 * ev.false_trigger_wander, ev.wander);
   std::printf("classification %.3f ms mean, %.3f median, %.3f max\n", ev.ms_mean, ev.ms_median, ev.ms_max);
+  if (ev.independent + ev.independent_none > 0) {
+    std::printf("independent set: %.2f%% of %d gestures right (accepted, right class); false triggers %.2f%% of %d non-gestures\n",
+                100 * ev.independent_accuracy, ev.independent, 100 * ev.independent_false_trigger, ev.independent_none);
+    std::printf("confusion (independent; rows true, columns predicted, last none):\n");
+    for (int i = 0; i <= K; ++i) {
+      std::printf("  %-12s", i < K ? engine::gesture_name(engine::Gesture(i)) : "none");
+      for (int j = 0; j <= K; ++j) std::printf(" %4d", ev.confusion_independent[i][j]);
+      std::printf("\n");
+    }
+  }
+  std::printf("kind threshold %.3f (line, region, arrow, roll: the CNN with the stroke's reading)\n", ev.kind_threshold);
   std::printf("confusion (held out; rows true, columns predicted):\n");
   for (int i = 0; i < engine::kGestureClasses; ++i) {
     std::printf("  %-12s", engine::gesture_name(engine::Gesture(i)));

@@ -1,0 +1,26 @@
+// The independent gesture test set (docs/gestures.md): strokes drawn by a
+// process that shares no code with the training generator
+// (scripts/draw_gestures_independent.py, stdlib Python), stored as
+// tests/data/gestures_independent.json and never trained on.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace s2f::engine {
+
+struct GestureStrokeSet {
+  std::vector<Eigen::MatrixX2d> strokes;  // canvas points (column, row)
+  std::vector<int> labels;                // 0..9 (engine::Gesture), -1 for "none"
+  std::vector<std::string> styles;        // the drawing style of each stroke
+};
+
+// The default file: <checkout>/tests/data/gestures_independent.json.
+std::string gesture_independent_default_path();
+
+// Reads {"strokes": [{"class": NAME, "style": S, "points": [[x, y], ...]}, ...]};
+// NAME is a gesture_name or "none". False with `error` naming the file and
+// the stroke for a malformed file, an unknown class or an empty stroke.
+bool gesture_stroke_set_read(const std::string& path, GestureStrokeSet& out, std::string& error);
+
+}  // namespace s2f::engine
