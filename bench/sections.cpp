@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <functional>
@@ -9,6 +10,8 @@
 #include <sstream>
 
 #include "bench/deform_cases.h"
+#include "engine/gesture_classifier.h"
+#include "engine/gesture_reading.h"
 #include "nn/bench_cases.h"
 #include "nn/net.h"
 #include "nn/peak.h"
@@ -160,12 +163,72 @@ bool bench_deform_section(const BenchOptions& opt, SectionResult& out, std::stri
   return true;
 }
 
+// gesture: one stroke's classification on one thread as the engine runs it
+// (engine::gesture_classify_stroke: picture, CNN, geometric reading) and the
+// reading alone, on the shipped weights; target under 2 ms.
+bool bench_gesture(const BenchOptions& opt, SectionResult& out, std::string& error) {
+  engine::GestureClassifier c;
+  if (!engine::gesture_classifier_load(std::string(S2F_SOURCE_DIR) + "/weights/gesture_cnn.s2fw", c, error))
+    return false;
+  const double pi = 3.14159265358979323846;
+  struct Case {
+    const char* name;
+    Eigen::MatrixX2d stroke;
+  };
+  std::vector<Case> cases;
+  auto curve = [&](int n, const std::function<Eigen::Vector2d(double)>& f) {
+    Eigen::MatrixX2d m(n, 2);
+    for (int i = 0; i < n; ++i) m.row(i) = f(double(i) / (n - 1)).transpose();
+    return m;
+  };
+  cases.push_back({"line", curve(40, [](double t) { return Eigen::Vector2d(60 + 100 * t, 90 + 30 * t); })});
+  cases.push_back({"region", curve(120, [&](double t) {
+                     return Eigen::Vector2d(128 + 50 * std::cos(2.1 * pi * t), 100 + 35 * std::sin(2.1 * pi * t));
+                   })});
+  cases.push_back({"left_arrow", curve(60, [](double t) {
+                     return Eigen::Vector2d(100 + 60 * std::abs(2 * t - 1), 150 + 80 * (t - 0.5));
+                   })});
+  cases.push_back({"up_roll_3", curve(300, [&](double t) {
+                     const double u = -pi + t * 6 * pi;
+                     return Eigen::Vector2d(90 + 6 * (u - 2.2 * std::sin(u)), 120 - 6 * (2.2 * std::cos(u) - 1));
+                   })});
+  const double load = load_average();
+  std::ostringstream js, tx;
+  js << "{\"runs\":" << opt.runs << ",\"load_average\":" << fmt("%.2f", load) << ",\"target_ms\":2,\"cases\":[";
+  tx << "gesture (" << opt.runs << " runs, 1 thread, " << c.path << "; load average " << fmt("%.2f", load)
+     << "; target < 2 ms)\n";
+  tx << "  stroke        class         classify median ms   p99 ms   cpu ms   reading median ms\n";
+  bool first = true;
+  for (const Case& k : cases) {
+    engine::GestureResult r;
+    std::string err;
+    const Latency l = measure([&] { engine::gesture_classify_stroke(c, k.stroke, r, err); }, opt.runs);
+    if (!err.empty()) return error = err, false;
+    volatile int sink = 0;
+    const Latency lr = measure([&] { sink = sink + engine::gesture_read(k.stroke).loops; }, opt.runs);
+    const char* cls = r.cls >= 0 ? engine::gesture_name(engine::Gesture(r.cls)) : "none";
+    js << (first ? "" : ",") << "{\"stroke\":\"" << k.name << "\",\"class\":\"" << cls << "\",\"median_ms\":"
+       << fmt("%.3f", l.median_ms) << ",\"p99_ms\":" << fmt("%.3f", l.p99_ms) << ",\"cpu_median_ms\":"
+       << fmt("%.3f", l.cpu_median_ms) << ",\"reading_median_ms\":" << fmt("%.4f", lr.median_ms) << "}";
+    first = false;
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-13s %-13s %18.3f %8.3f %8.3f %19.4f\n", k.name, cls, l.median_ms, l.p99_ms,
+                  l.cpu_median_ms, lr.median_ms);
+    tx << line;
+  }
+  js << "]}";
+  out.json = js.str();
+  out.text = tx.str();
+  return true;
+}
+
 }  // namespace
 
 const std::vector<Section>& bench_sections() {
   static const std::vector<Section> sections = {
       {"nn", bench_nn},
       {"deform", bench_deform_section},
+      {"gesture", bench_gesture},
   };
   return sections;
 }
