@@ -36,7 +36,6 @@ GestureReading gesture_read(const Eigen::MatrixX2d& stroke) {
   g.length = length;
   g.extent = (hi - lo).maxCoeff();
   const Eigen::Vector2d a = p.front(), b = p.back(), chord = b - a;
-  g.straightness = length > 0 ? chord.norm() / length : 0;
   g.closure = g.extent > 0 ? chord.norm() / g.extent : 0;
   if (g.extent < 1e-6) return g;
   // Resample by arc length (pen speed and sampling do not matter), at least
@@ -57,6 +56,10 @@ GestureReading gesture_read(const Eigen::MatrixX2d& stroke) {
     for (size_t i = 1; i + 1 < s.size(); ++i) t[i] = 0.25 * (s[i - 1] + 2 * s[i] + s[i + 1]);
     s.swap(t);
   }
+  // Straightness on the smoothed stroke (pen jitter lengthens the raw one).
+  double smooth_length = 0;
+  for (size_t i = 1; i < s.size(); ++i) smooth_length += (s[i] - s[i - 1]).norm();
+  g.straightness = smooth_length > 0 ? std::min(1.0, (s.back() - s.front()).norm() / smooth_length) : 0;
   // Net turning: the sum of the wrapped angles between successive segments.
   double turning = 0;
   for (size_t i = 1; i + 1 < s.size(); ++i) {
@@ -109,9 +112,9 @@ void gesture_reading_combine(const GestureReading& g, double kind_threshold, Ges
   for (int k = 2; k <= 3; ++k)
     if (p[3 + k] + p[6 + k] > p[3 + cnn_k] + p[6 + cnn_k]) cnn_k = k;
   if (g.valid) {
-    // An open stroke with loops on one side is a roll whatever the picture
-    // looked like; lines and chevrons do not loop.
-    const bool open_loops = g.loops >= 1 && g.side != 0 && g.closure > 0.5;
+    // An open stroke (ends at its extremes) with loops on one side is a roll
+    // whatever the picture looked like; lines and chevrons do not loop.
+    const bool open_loops = g.loops >= 1 && g.loops <= 3 && g.side != 0 && g.closure > 0.8;
     if (kind != 3 && open_loops) kind = 3;
   }
   int cls = 0;
@@ -124,7 +127,7 @@ void gesture_reading_combine(const GestureReading& g, double kind_threshold, Ges
       break;
     }
     default: {
-      const int k = g.valid && g.loops >= 1 ? std::min(g.loops, 3) : cnn_k;
+      const int k = g.valid && g.loops >= 1 && g.loops <= 3 ? g.loops : cnn_k;
       const int side = g.valid && g.side != 0 ? g.side : up >= down ? 1 : -1;
       cls = side > 0 ? 3 + k : 6 + k;
       break;
@@ -133,9 +136,17 @@ void gesture_reading_combine(const GestureReading& g, double kind_threshold, Ges
   r.best = cls;
   r.confidence = conf;
   bool accept = conf >= kind_threshold;
-  // Not gestures: marks smaller than any gesture, rolls of more than 3 loops (spirals, coils).
-  if (g.valid && g.extent < kGestureMinExtent) accept = false;
-  if (kind == 3 && g.valid && g.loops > 3) accept = false;
+  if (g.valid) {
+    // Not gestures whatever the picture: marks smaller than any gesture, and
+    // strokes without their kind's geometry: a line that is not roughly
+    // straight or loops, a lasso that is not one loop, a chevron that loops
+    // or has no apex, a roll without 1-3 loops (waves; spirals and coils).
+    if (g.extent < kGestureMinExtent) accept = false;
+    if (kind == 0 && (g.loops != 0 || g.straightness < 0.8)) accept = false;
+    if (kind == 1 && g.loops != 1) accept = false;
+    if (kind == 2 && (g.loops != 0 || g.apex_depth < 0.15)) accept = false;
+    if (kind == 3 && (g.loops < 1 || g.loops > 3)) accept = false;
+  }
   r.cls = accept ? cls : -1;
 }
 

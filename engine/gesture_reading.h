@@ -41,8 +41,12 @@ constexpr double kGestureMinExtent = 30;
 // probability is the sum of its classes') and whether it is one at all
 // (kind probability >= kind_threshold); the reading names which one: the
 // number of loops and their side for a roll, the apex side for an arrow, and
-// an open stroke with loops is a roll, a closed one-loop stroke a region.
-// Fills r.cls, r.best and r.confidence (the kind's probability).
+// an open stroke (closure > 0.8) with 1-3 loops on one side is a roll. With
+// a valid reading a stroke without its kind's geometry is refused: under
+// kGestureMinExtent, a line that loops or has straightness under 0.8, a
+// region that is not one loop, an arrow that loops or has apex depth under
+// 0.15, a roll without 1-3 loops. `g` invalid (a picture): the CNN's class
+// inside its kind. Fills r.cls, r.best and r.confidence (the kind's probability).
 void gesture_reading_combine(const GestureReading& g, double kind_threshold, GestureResult& r);
 
 // The kind of a class: 0 line, 1 region, 2 arrow, 3 roll.
