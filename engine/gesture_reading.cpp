@@ -141,11 +141,14 @@ void gesture_reading_combine(const GestureReading& g, double kind_threshold, Ges
     // strokes without their kind's geometry: a line that is not roughly
     // straight or loops, a lasso that is not one loop, a chevron that loops
     // or has no apex, a roll without 1-3 loops (waves; spirals and coils).
+    // A loop is a full turn: a roll or lasso whose turning lies more than
+    // 0.35 turns from its loop count is not one.
+    const double turns = std::abs(g.turning) / kTwoPi;
     if (g.extent < kGestureMinExtent) accept = false;
-    if (kind == 0 && (g.loops != 0 || g.straightness < 0.8)) accept = false;
-    if (kind == 1 && g.loops != 1) accept = false;
+    if (kind == 0 && (g.loops != 0 || g.straightness < 0.9)) accept = false;
+    if (kind == 1 && (g.loops != 1 || std::abs(turns - 1) > 0.35)) accept = false;
     if (kind == 2 && (g.loops != 0 || g.apex_depth < 0.15)) accept = false;
-    if (kind == 3 && (g.loops < 1 || g.loops > 3)) accept = false;
+    if (kind == 3 && (g.loops < 1 || g.loops > 3 || std::abs(turns - g.loops) > 0.35)) accept = false;
   }
   r.cls = accept ? cls : -1;
 }

@@ -43,9 +43,10 @@ constexpr double kGestureMinExtent = 30;
 // number of loops and their side for a roll, the apex side for an arrow, and
 // an open stroke (closure > 0.8) with 1-3 loops on one side is a roll. With
 // a valid reading a stroke without its kind's geometry is refused: under
-// kGestureMinExtent, a line that loops or has straightness under 0.8, a
+// kGestureMinExtent, a line that loops or has straightness under 0.9, a
 // region that is not one loop, an arrow that loops or has apex depth under
-// 0.15, a roll without 1-3 loops. `g` invalid (a picture): the CNN's class
+// 0.15, a roll without 1-3 loops, and a roll or region whose net turning
+// lies more than 0.35 turns from its loop count. `g` invalid (a picture): the CNN's class
 // inside its kind. Fills r.cls, r.best and r.confidence (the kind's probability).
 void gesture_reading_combine(const GestureReading& g, double kind_threshold, GestureResult& r);
 
