@@ -1,9 +1,11 @@
 // engine/gesture: the gesture data sets, the stroke JSON reader, the
 // classifier through the inference engine, and the shipped weights.
 #include "engine/gesture_classifier.h"
+#include "engine/gesture_reading.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <numeric>
@@ -106,7 +108,12 @@ TEST_CASE("classifier runs the gesture CNN through net_build and applies its thr
   for (float p : r.probs) sum += p;
   CHECK(sum == Approx(1).epsilon(1e-5));
   CHECK(r.cls == r.best);  // threshold 0 accepts everything
-  CHECK(r.confidence == r.probs[r.best]);
+  // The confidence is the probability of best's kind (line, region, arrow, roll).
+  double kind_p = 0;
+  for (int i = 0; i < kGestureClasses; ++i)
+    if (gesture_kind(i) == gesture_kind(r.best)) kind_p += r.probs[i];
+  CHECK(r.confidence == Approx(kind_p).epsilon(1e-6));
+  CHECK(r.probs[r.cnn_best] == *std::max_element(r.probs, r.probs + kGestureClasses));
   GestureClassifier strict;
   REQUIRE(gesture_classifier_load(random_classifier(1.0, "t1.s2fw"), strict, error));
   REQUIRE(gesture_classify_stroke(strict, stroke, r, error));

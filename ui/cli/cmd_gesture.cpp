@@ -189,12 +189,12 @@ int cmd_gesture(int argc, char** argv) {
   }
   const char* name = r.cls >= 0 ? engine::gesture_name(engine::Gesture(r.cls)) : "none";
   if (a.has("--json")) {
-    std::printf("{\"class\": \"%s\", \"best\": \"%s\", \"confidence\": %.4f, \"threshold\": %.4f, \"ms\": %.3f, \"probabilities\": {",
-                name, engine::gesture_name(engine::Gesture(r.best)), r.confidence, c.threshold, r.ms);
+    std::printf("{\"class\": \"%s\", \"best\": \"%s\", \"confidence\": %.4f, \"threshold\": %.4f, \"kind_threshold\": %.4f, \"ms\": %.3f, \"probabilities\": {",
+                name, engine::gesture_name(engine::Gesture(r.best)), r.confidence, c.threshold, c.kind_threshold, r.ms);
     for (int i = 0; i < engine::kGestureClasses; ++i) std::printf("%s\"%s\": %.4f", i ? ", " : "", engine::gesture_name(engine::Gesture(i)), r.probs[i]);
     std::printf("}}\n");
   } else {
-    std::printf("%s (confidence %.3f, threshold %.3f, %.2f ms)\n", name, r.confidence, c.threshold, r.ms);
+    std::printf("%s (kind confidence %.3f, kind threshold %.3f, %.2f ms)\n", name, r.confidence, c.kind_threshold, r.ms);
   }
   return 0;
 }
