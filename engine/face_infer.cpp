@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "base/timer.h"
 #include "geom/mesh/render_shaded.h"
 #include "geom/sketch/ink_distance.h"
 #include "geom/sketch/rasterize_sketch.h"
@@ -48,35 +49,64 @@ bool face_sketch_distance(const geom::CurveHandles& handles, const Eigen::Matrix
 }
 
 bool face_infer(FaceInfer& fi, const geom::Image& sketch, FaceInferResult& out, std::string& error) {
+  FaceInferStages stages;
+  return face_infer_staged(fi, sketch, true, out, stages, nullptr, error);
+}
+
+bool face_infer_staged(FaceInfer& fi, const geom::Image& sketch, bool distances, FaceInferResult& out,
+                       FaceInferStages& st, geom::SketchLines* snapped, std::string& error) {
+  st = FaceInferStages();
   if (sketch.width != geom::kSketchSize || sketch.height != geom::kSketchSize || sketch.channels != 1) {
     error = "sketch must be " + std::to_string(geom::kSketchSize) + " x " + std::to_string(geom::kSketchSize) + " grey, got " +
             std::to_string(sketch.width) + " x " + std::to_string(sketch.height) + " x " + std::to_string(sketch.channels);
     return false;
   }
+  Timer t;
   std::vector<float> x(size_t(geom::kSketchSize) * geom::kSketchSize);
   sketch_image_input(sketch, x.data());
   long ink = 0;
   for (float f : x) ink += f > 0;
+  st.input = t.ms();
   if (ink < kMinInkPixels) {
     error = "the sketch is (nearly) empty: " + std::to_string(ink) + " ink pixels";
     return false;
   }
+  t.reset();
   if (!face_regress(fi.pixel, x.data(), nullptr, out.u, out.v, error)) return false;
+  st.networks += t.ms();
   out.shape_fit_rms_px = -1;
+  if (snapped) snapped->clear();
   for (int round = 0; fi.two_pass && round < std::max(1, fi.snap_rounds); ++round) {
     geom::SketchLines lines;
     geom::ShapeFitResult fit;
-    if (!geom::sketch_handle_lines(fi.handles, face_model_vertices(fi.model, out.u, out.v), lines, error)) return false;
+    t.reset();
+    const Eigen::MatrixXd Vr = face_model_vertices(fi.model, out.u, out.v);
+    st.bilinear += t.ms();
+    t.reset();
+    if (!geom::sketch_handle_lines(fi.handles, Vr, lines, error)) return false;
     if (fi.snap_rounds > 0)
       for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
+    st.snap += t.ms();
+    t.reset();
     if (!geom::shape_code_fit(fi.shape, lines, fit, error)) return false;
+    st.shape_fit += t.ms();
     out.shape_fit_rms_px = fit.rms_pixels;
+    t.reset();
     if (!face_regress(fi.full, x.data(), fi.full.shape() ? fit.code.data() : nullptr, out.u, out.v, error))
       return false;
+    st.networks += t.ms();
+    if (snapped) *snapped = std::move(lines);
   }
+  t.reset();
   out.V = face_model_vertices(fi.model, out.u, out.v);
-  return face_sketch_distance(fi.handles, out.V, sketch, out.sketch_px, error) &&
-         face_sketch_distance(fi.handles, fi.model.V_template, sketch, out.template_px, error);
+  st.bilinear += t.ms();
+  out.sketch_px = out.template_px = -1;
+  if (!distances) return true;
+  t.reset();
+  const bool ok = face_sketch_distance(fi.handles, out.V, sketch, out.sketch_px, error) &&
+                  face_sketch_distance(fi.handles, fi.model.V_template, sketch, out.template_px, error);
+  st.distance = t.ms();
+  return ok;
 }
 
 bool face_infer_picture(const FaceInfer& fi, const Image& sketch, const FaceInferResult& r, Image& img,

@@ -13,6 +13,7 @@
 #include "geom/sketch/curve_handles.h"
 #include "engine/pictures.h"
 #include "geom/sketch/shape_code.h"
+#include "geom/sketch/augment_sketch.h"
 
 namespace s2f::engine {
 
@@ -46,9 +47,27 @@ struct FaceInferResult {
   double sketch_px = -1, template_px = -1;
 };
 
+// Milliseconds per stage of one face_infer_staged call (the session and the
+// engine bench report them).
+struct FaceInferStages {
+  double input = 0;       // sketch image to network input
+  double networks = 0;    // PixelCNN and PixelShapeCNN forward passes
+  double bilinear = 0;    // C x2 u x3 v (the snap rounds' faces and the final one)
+  double snap = 0;        // projected handles and snap_to_ink
+  double shape_fit = 0;   // shape_code_fit
+  double distance = 0;    // face_sketch_distance (skipped when not asked for)
+};
+
 // `sketch`: kSketchSize square, dark lines on white, the canvas convention.
 // Refuses other sizes and sketches with fewer than 50 ink pixels.
 bool face_infer(FaceInfer& fi, const geom::Image& sketch, FaceInferResult& out, std::string& error);
+
+// face_infer with its stage times, and the last round's snapped curve handles
+// (`snapped`, may be null; empty for pixel-only inference: they label the
+// drawn strokes). `distances` false skips sketch_px / template_px (left -1),
+// which a live session does not need per stroke. Same faces as face_infer.
+bool face_infer_staged(FaceInfer& fi, const geom::Image& sketch, bool distances, FaceInferResult& out,
+                       FaceInferStages& stages, geom::SketchLines* snapped, std::string& error);
 
 // ink_distance between `sketch` and the projected curve handles of V.
 bool face_sketch_distance(const geom::CurveHandles& handles, const Eigen::MatrixXd& V, const geom::Image& sketch, double& px,
