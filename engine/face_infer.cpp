@@ -15,6 +15,19 @@ namespace {
 
 constexpr long kMinInkPixels = 50;
 
+// The face of u, v at the handle vertices only (the other rows: the template),
+// which is all sketch_handle_lines reads.
+Eigen::MatrixXd handle_face(const FaceInfer& fi, const Eigen::VectorXf& u, const Eigen::VectorXf& v) {
+  const int r1 = int(u.size()), r2 = int(v.size());
+  Eigen::VectorXf uv(r1 * r2);
+  for (int b = 0; b < r2; ++b) uv.segment(r1 * b, r1) = u * v(b);
+  const Eigen::VectorXf x = fi.handle_core * uv;
+  Eigen::MatrixXd V = fi.model.V_template;
+  for (size_t k = 0; k < fi.handle_vertices.size(); ++k)
+    for (int c = 0; c < 3; ++c) V(fi.handle_vertices[k], c) = double(x(Eigen::Index(3 * k + c)));
+  return V;
+}
+
 }  // namespace
 
 bool face_infer_load(const std::string& model_dir, const std::string& pixel_path, const std::string& full_path,
@@ -23,6 +36,15 @@ bool face_infer_load(const std::string& model_dir, const std::string& pixel_path
   if (!face_model_load(model_dir, fi.model, error) ||
       !geom::read_curve_handles(default_handles_path(), fi.model.F, fi.handles, error))
     return false;
+  fi.handle_vertices.clear();
+  for (const geom::CurveHandle& c : fi.handles.curves)
+    fi.handle_vertices.insert(fi.handle_vertices.end(), c.vertices.begin(), c.vertices.end());
+  std::sort(fi.handle_vertices.begin(), fi.handle_vertices.end());
+  fi.handle_vertices.erase(std::unique(fi.handle_vertices.begin(), fi.handle_vertices.end()), fi.handle_vertices.end());
+  fi.handle_core.resize(Eigen::Index(3 * fi.handle_vertices.size()), fi.model.bilinear.core.cols());
+  for (size_t k = 0; k < fi.handle_vertices.size(); ++k)
+    for (int c = 0; c < 3; ++c)
+      fi.handle_core.row(Eigen::Index(3 * k + c)) = fi.model.bilinear.core.row(3 * Eigen::Index(fi.handle_vertices[k]) + c);
   if (fi.two_pass && !geom::read_shape_model(model_dir + "/shape_model.bin", fi.handles, fi.shape, error)) return false;
   if (!face_regressor_load(pixel_path, 1, fi.pixel, error)) return false;
   if (fi.pixel.shape() || !fi.pixel.image()) {
@@ -80,7 +102,7 @@ bool face_infer_staged(FaceInfer& fi, const geom::Image& sketch, bool distances,
     geom::SketchLines lines;
     geom::ShapeFitResult fit;
     t.reset();
-    const Eigen::MatrixXd Vr = face_model_vertices(fi.model, out.u, out.v);
+    const Eigen::MatrixXd Vr = handle_face(fi, out.u, out.v);
     st.bilinear += t.ms();
     t.reset();
     if (!geom::sketch_handle_lines(fi.handles, Vr, lines, error)) return false;
