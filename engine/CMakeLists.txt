@@ -6,7 +6,9 @@
 file(GLOB S2F_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(s2f_engine STATIC ${S2F_ENGINE_SOURCES})
 target_include_directories(s2f_engine PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(s2f_engine PUBLIC s2f_geom s2f_nn)
+# tinygltf (Debian libtinygltf-dev): the .glb writer and reader (mesh_glb.cpp).
+find_package(TinyGLTF REQUIRED)
+target_link_libraries(s2f_engine PUBLIC s2f_geom s2f_nn PRIVATE TinyGLTF::TinyGLTF)
 
 file(GLOB S2F_OFFLINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/offline/*.cpp)
 add_library(s2f_offline STATIC ${S2F_OFFLINE_SOURCES})

@@ -1,5 +1,7 @@
 #include "engine/pictures.h"
 
+#include "engine/mesh_glb.h"
+
 #include "geom/mesh/write_mesh.h"
 #include "geom/sketch/rasterize_sketch.h"
 
@@ -15,6 +17,7 @@ bool write_image(const std::string& path, const Image& image, std::string& error
 
 bool write_face_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                      std::string& error) {
+  if (path.size() > 4 && path.compare(path.size() - 4, 4, ".glb") == 0) return write_face_glb(path, V, F, error);
   return geom::write_mesh(path, V, F, error);
 }
 
