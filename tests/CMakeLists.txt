@@ -38,3 +38,17 @@ add_test(NAME cli/infer_refuses_wrong_size
 set_tests_properties(cli/infer_refuses_wrong_size PROPERTIES PASS_REGULAR_EXPRESSION "sketch must be 256 x 256")
 add_test(NAME cli/train_refuses_bad_epochs COMMAND sketch2face train --epochs 1,x,3 --out ${CMAKE_BINARY_DIR}/x.s2fw)
 set_tests_properties(cli/train_refuses_bad_epochs PROPERTIES PASS_REGULAR_EXPRESSION "--epochs")
+
+# Sessions (docs/session_format.md): the recorded ones replay to their checksum
+# headlessly; infer writes a session's face as glTF binary; a malformed file is bad input.
+foreach(mode initial follow_up refine)
+  add_test(NAME cli/session_check_${mode}
+    COMMAND sketch2face session check ${CMAKE_SOURCE_DIR}/tests/data/sessions/${mode}.json --json)
+  set_tests_properties(cli/session_check_${mode} PROPERTIES PASS_REGULAR_EXPRESSION "\"checksum\": \"ok\"")
+endforeach()
+add_test(NAME cli/infer_session_glb
+  COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/tests/data/sessions/follow_up.json -o ${CMAKE_BINARY_DIR}/test_session_face.glb --json)
+set_tests_properties(cli/infer_session_glb PROPERTIES PASS_REGULAR_EXPRESSION "\"mesh_hash\"")
+add_test(NAME cli/session_refuses_malformed
+  COMMAND sketch2face session check ${CMAKE_SOURCE_DIR}/tests/data/session_malformed.json)
+set_tests_properties(cli/session_refuses_malformed PROPERTIES WILL_FAIL TRUE)

@@ -7,6 +7,7 @@
 #include "engine/model_folder.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/session_report.h"
 
 namespace s2f::cli {
 
@@ -27,7 +28,9 @@ const char kHelp[] =
     "  face's projected curve handles over it (red), and the face seen from the\n"
     "  front and from the side. It reports how far the face's projected curve\n"
     "  handles lie from the sketch's lines (symmetric mean distance, pixels),\n"
-    "  beside the same for the template face.\n";
+    "  beside the same for the template face.\n"
+    "  infer SESSION.json -o FACE.obj|.ply|.glb [--json] replays a session file\n"
+    "  (docs/session_format.md) and writes its face; .glb is glTF binary.\n";
 
 std::string weights_path(const char* name) { return std::string(S2F_SOURCE_DIR) + "/weights/" + name; }
 
@@ -41,6 +44,7 @@ int cmd_infer(int argc, char** argv) {
     return fail("infer", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (a.positional.size() != 1) return fail("infer", "give one sketch PNG (see --help)", 2);
+  if (is_session_file(a.positional[0])) return infer_session(argc, argv);
   const std::string out = a.get("-o", a.get("--out"));
   if (out.empty()) return fail("infer", "give the output mesh with -o FACE.obj", 2);
   engine::Image sketch;

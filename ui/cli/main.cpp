@@ -18,6 +18,7 @@ const Command kCommands[] = {
     {"train", "train a face regression network (three steps, resumable)", s2f::cli::cmd_train},
     {"eval", "mean vertex error (mm) of the face networks on the held-out models; --json", s2f::cli::cmd_eval},
     {"infer", "sketch PNG (or labelled strokes) to a face mesh", s2f::cli::cmd_infer},
+    {"session", "replay or check a sketching session file (docs/session_format.md)", s2f::cli::cmd_session},
 };
 
 void print_usage() {
