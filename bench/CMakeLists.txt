@@ -5,7 +5,8 @@
 # bench/setup.sh installs them.
 add_library(s2f_bench STATIC ${CMAKE_CURRENT_SOURCE_DIR}/deform_cases.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sections.cpp)
 target_include_directories(s2f_bench PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(s2f_bench PUBLIC s2f_geom s2f_nn)
+# engine: the `engine` section replays sketching sessions.
+target_link_libraries(s2f_bench PUBLIC s2f_geom s2f_nn s2f_engine)
 if(NOT S2F_BUILD_BENCH)
   return()
 endif()

@@ -5,10 +5,15 @@
 #include <ctime>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "bench/deform_cases.h"
+#include "engine/model_folder.h"
+#include "engine/session_file.h"
+#include "engine/session_live.h"
 #include "nn/bench_cases.h"
 #include "nn/net.h"
 #include "nn/peak.h"
@@ -160,12 +165,117 @@ bool bench_deform_section(const BenchOptions& opt, SectionResult& out, std::stri
   return true;
 }
 
+// engine: stroke to updated mesh in a sketching session, replaying the
+// recorded sessions' strokes (tests/data/sessions/) op by op, split by stage,
+// per mode; and the live worker's face rate while a stroke is drawn at 120 Hz.
+struct StageSamples {
+  std::vector<double> total, rasterise, label_snap, shape_fit, networks, bilinear, deform, normals;
+  void add(const engine::SessionTimings& t) {
+    total.push_back(t.total), rasterise.push_back(t.rasterise), label_snap.push_back(t.label_snap);
+    shape_fit.push_back(t.shape_fit), networks.push_back(t.networks), bilinear.push_back(t.bilinear);
+    deform.push_back(t.deform), normals.push_back(t.normals);
+  }
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(double(v.size()) * q))];
+}
+
+bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& error) {
+  const double load = load_average();
+  engine::SessionEngine e;
+  if (!engine::session_engine_load(engine::model_folder(""), std::string(S2F_SOURCE_DIR) + "/weights", e, error))
+    return false;
+  const std::string dir = std::string(S2F_SOURCE_DIR) + "/tests/data/sessions/";
+  std::map<std::string, StageSamples> by_mode;
+  const long rounds = std::max(2L, std::min(opt.runs / 20, 10L));
+  engine::Stroke live_stroke;
+  engine::Session live_base;
+  for (const char* name : {"initial.json", "follow_up.json", "refine.json"}) {
+    std::vector<engine::SessionOp> ops;
+    uint64_t hash = 0;
+    if (!engine::session_file_read(dir + name, ops, hash, error)) return false;
+    for (long r = 0; r < rounds; ++r) {
+      engine::Session s;
+      engine::session_start(e, s);
+      for (const engine::SessionOp& op : ops) {
+        const engine::SessionMode mode = s.state.mode;
+        const bool timed = op.kind == engine::SessionOpKind::stroke || op.kind == engine::SessionOpKind::gesture ||
+                           op.kind == engine::SessionOpKind::bulge;
+        if (timed && mode == engine::SessionMode::initial && live_stroke.points.rows() == 0 &&
+            std::string(name) == "initial.json" && s.state.strokes.size() == 7) {
+          live_stroke = op.stroke, live_base = s;  // the mouth, drawn on a face of 7 strokes
+        }
+        if (!engine::session_apply(s, op, error)) return false;
+        if (timed && r > 0) by_mode[engine::session_mode_name(mode)].add(s.timings);  // round 0 warms up
+      }
+      if (engine::session_mesh_hash(s.state.V) != hash) {
+        error = std::string(name) + ": the replay does not match its checksum";
+        return false;
+      }
+    }
+  }
+  // Live updates: the stroke so far posted at each of its points, 120 per second.
+  engine::LiveUpdater live;
+  engine::live_start(live);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (Eigen::Index n = 2; n <= live_stroke.points.rows(); ++n) {
+    engine::Stroke part;
+    part.points = live_stroke.points.topRows(n);
+    engine::live_post(live, live_base, part);
+    std::this_thread::sleep_until(t0 + std::chrono::microseconds(long(1e6 * double(n) / 120.0)));
+  }
+  const double drawing_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  engine::live_drain(live);
+  engine::live_stop(live);
+  const double rate = double(live.computed) / drawing_s;
+
+  std::ostringstream js, tx;
+  js << "\"load_average\":" << fmt("%.2f", load) << ",\"rounds\":" << rounds << ",\"modes\":{";
+  tx << "  stroke -> updated mesh, ms (recorded sessions, " << rounds - 1 << " timed replays; load "
+     << fmt("%.2f", load) << ")\n";
+  tx << "  mode        n   median    p99  | rasterise label/snap shape-fit networks bilinear deform normals (medians)\n";
+  bool first = true;
+  for (const auto& [mode, st] : by_mode) {
+    const double med = quantile(st.total, 0.5), p99 = quantile(st.total, 0.99);
+    js << (first ? "" : ",") << "\"" << mode << "\":{\"n\":" << st.total.size() << ",\"median_ms\":" << fmt("%.3f", med)
+       << ",\"p99_ms\":" << fmt("%.3f", p99) << ",\"stages_median_ms\":{";
+    const std::pair<const char*, const std::vector<double>*> stages[] = {
+        {"rasterise", &st.rasterise}, {"label_snap", &st.label_snap}, {"shape_fit", &st.shape_fit},
+        {"networks", &st.networks},   {"bilinear", &st.bilinear},     {"deform", &st.deform},
+        {"normals", &st.normals}};
+    std::string row;
+    for (size_t k = 0; k < 7; ++k) {
+      const double m = quantile(*stages[k].second, 0.5);
+      js << (k ? "," : "") << "\"" << stages[k].first << "\":" << fmt("%.3f", m);
+      row += fmt(k == 1 ? "%11.2f" : "%9.2f", m);
+    }
+    js << "}}";
+    first = false;
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-10s %3zu %8.2f %7.2f  |", mode.c_str(), st.total.size(), med, p99);
+    tx << line << row << "\n";
+  }
+  js << "},\"targets_ms\":{\"initial_median\":8,\"initial_p99\":16,\"follow_up_median\":10}"
+     << ",\"live\":{\"posts\":" << live.posted << ",\"faces\":" << live.computed << ",\"dropped\":" << live.dropped
+     << ",\"drawing_s\":" << fmt("%.3f", drawing_s) << ",\"faces_per_s\":" << fmt("%.1f", rate) << "}";
+  tx << "  targets: initial < 8 ms median, < 16 ms p99; follow-up < 10 ms median\n";
+  tx << "  live: " << live.posted << " posts at 120 Hz over " << fmt("%.2f", drawing_s) << " s -> " << live.computed
+     << " faces (" << fmt("%.1f", rate) << " per second), " << live.dropped << " stale requests dropped\n";
+  out.json = js.str();
+  out.text = tx.str();
+  return true;
+}
+
 }  // namespace
 
 const std::vector<Section>& bench_sections() {
   static const std::vector<Section> sections = {
       {"nn", bench_nn},
       {"deform", bench_deform_section},
+      {"engine", bench_engine},
   };
   return sections;
 }
