@@ -7,6 +7,8 @@ packages=(
   libeigen3-dev                           # dense and sparse linear algebra (geom)
   libglfw3-dev libglm-dev libimgui-dev    # window, maths and UI of the desktop app
   libstb-dev                              # PNG read/write
+  nlohmann-json3-dev                      # session files (engine/session_file.cpp)
+  libtinygltf-dev                         # .glb face meshes (engine/mesh_glb.cpp)
   catch2                                  # unit tests
   clang libclang-rt-14-dev                # libFuzzer target for the weights loader (tests)
 )
