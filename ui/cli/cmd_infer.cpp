@@ -7,6 +7,7 @@
 #include "engine/model_folder.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/infer_report.h"
 #include "ui/cli/session_report.h"
 
 namespace s2f::cli {
@@ -30,7 +31,11 @@ const char kHelp[] =
     "  handles lie from the sketch's lines (symmetric mean distance, pixels),\n"
     "  beside the same for the template face.\n"
     "  infer SESSION.json -o FACE.obj|.ply|.glb [--json] replays a session file\n"
-    "  (docs/session_format.md) and writes its face; .glb is glTF binary.\n";
+    "  (docs/session_format.md) and writes its face; .glb is glTF binary.\n"
+    "  --fit: a picture of any size, dark lines on light or light on dark, is mapped\n"
+    "  onto the canvas (Otsu threshold, the minority class is ink, its bounding box\n"
+    "  scaled onto the template face's box and centred; engine/sketch_fit.h).\n"
+    "  --json adds u, v, the curves found on the drawing and the stage times (ms).\n";
 
 std::string weights_path(const char* name) { return std::string(S2F_SOURCE_DIR) + "/weights/" + name; }
 
@@ -40,7 +45,7 @@ int cmd_infer(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"-o", "--out", "--picture", "--model", "--pixel", "--shape", "--snap-rounds"},
-                  {"--pixel-only", "--json", "--help"}, a, error))
+                  {"--pixel-only", "--fit", "--json", "--help"}, a, error))
     return fail("infer", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (a.positional.size() != 1) return fail("infer", "give one sketch PNG (see --help)", 2);
@@ -59,8 +64,16 @@ int cmd_infer(int argc, char** argv) {
   if (!engine::face_infer_load(engine::model_folder(a.get("--model")), a.get("--pixel", weights_path("pixel_cnn.s2fw")),
                                two_pass ? a.get("--shape", weights_path("pixel_shape_cnn.s2fw")) : "", fi, error))
     return fail("infer", error);
+  std::string fit_json;
+  if (a.has("--fit")) {
+    engine::Image picture = sketch;
+    if (!infer_fit_sketch(fi, picture, sketch, fit_json, error)) return fail("infer", a.positional[0] + ": " + error, 2);
+  }
   engine::FaceInferResult r;
-  if (!engine::face_infer(fi, sketch, r, error)) return fail("infer", a.positional[0] + ": " + error, 2);
+  engine::FaceInferStages stages;
+  geom::SketchLines snapped;
+  if (!engine::face_infer_staged(fi, sketch, true, r, stages, &snapped, error))
+    return fail("infer", a.positional[0] + ": " + error, 2);
   const Eigen::MatrixXd& V = r.V;
   const engine::FaceModel& model = fi.model;
   if (!engine::write_face_mesh(out, V, model.F, error)) return fail("infer", error);
@@ -70,10 +83,10 @@ int cmd_infer(int argc, char** argv) {
                        !engine::write_image(pic, picture, error)))
     return fail("infer", error);
   if (a.has("--json"))
-    std::printf("{\"out\": \"%s\", \"networks\": \"%s\", \"shape_fit_rms_px\": %.3f, "
-                "\"sketch_distance_px\": {\"face\": %.3f, \"template\": %.3f}}\n",
-                out.c_str(), two_pass ? "pixel_cnn -> shape code -> pixel_shape_cnn" : "pixel_cnn", r.shape_fit_rms_px,
-                r.sketch_px, r.template_px);
+    std::printf("{\"out\": \"%s\", %s\"networks\": \"%s\", \"shape_fit_rms_px\": %.3f, "
+                "\"sketch_distance_px\": {\"face\": %.3f, \"template\": %.3f}%s}\n",
+                out.c_str(), fit_json.c_str(), two_pass ? "pixel_cnn -> shape code -> pixel_shape_cnn" : "pixel_cnn",
+                r.shape_fit_rms_px, r.sketch_px, r.template_px, infer_details_json(sketch, r, stages, snapped).c_str());
   else
     std::printf("wrote %s (%s); its curve handles lie %.2f px from the sketch's lines (the template face's: %.2f)\n",
                 out.c_str(), two_pass ? "PixelCNN, then PixelShapeCNN with its shape code" : "PixelCNN", r.sketch_px,

@@ -1,0 +1,52 @@
+#include "ui/cli/infer_report.h"
+
+#include <cstdio>
+
+#include "engine/sketch_fit.h"
+
+namespace s2f::cli {
+
+bool infer_fit_sketch(const engine::FaceInfer& fi, const engine::Image& picture, engine::Image& sketch,
+                      std::string& fit_json, std::string& error) {
+  double box[4];
+  engine::sketch_face_box(fi, box);
+  engine::SketchFit f;
+  if (!engine::sketch_fit_to_canvas(picture, box, sketch, f, error)) return false;
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "\"fit\": {\"picture\": [%d, %d], \"threshold\": %d, \"inverted\": %s, \"ink_box\": [%d, %d, %d, %d], "
+                "\"scale\": %.4f, \"canvas_box\": [%.1f, %.1f, %.1f, %.1f]}, ",
+                picture.width, picture.height, f.threshold, f.inverted ? "true" : "false", f.box[0], f.box[1], f.box[2],
+                f.box[3], f.scale, f.target[0], f.target[1], f.target[2], f.target[3]);
+  fit_json = b;
+  return true;
+}
+
+namespace {
+
+std::string floats(const Eigen::VectorXf& x) {
+  std::string out = "[";
+  char b[32];
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    std::snprintf(b, sizeof b, "%s%.6g", i ? ", " : "", double(x[i]));
+    out += b;
+  }
+  return out + "]";
+}
+
+}  // namespace
+
+std::string infer_details_json(const engine::Image& sketch, const engine::FaceInferResult& r,
+                               const engine::FaceInferStages& st, const geom::SketchLines& snapped) {
+  std::string out = ", \"u\": " + floats(r.u) + ", \"v\": " + floats(r.v) + ", \"labels_found\": [";
+  const std::vector<std::string> labels = engine::sketch_labels_found(sketch, snapped);
+  for (size_t k = 0; k < labels.size(); ++k) out += (k ? ", \"" : "\"") + labels[k] + "\"";
+  char b[300];
+  std::snprintf(b, sizeof b,
+                "], \"ms\": {\"input\": %.3f, \"networks\": %.3f, \"bilinear\": %.3f, \"snap\": %.3f, "
+                "\"shape_fit\": %.3f, \"distance\": %.3f}",
+                st.input, st.networks, st.bilinear, st.snap, st.shape_fit, st.distance);
+  return out + b;
+}
+
+}  // namespace s2f::cli
