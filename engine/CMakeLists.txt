@@ -20,3 +20,26 @@ foreach(t s2f_base s2f_geom s2f_nn s2f_nn_train s2f_engine s2f_offline)
   file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/layout/${t}.links
        CONTENT "$<TARGET_PROPERTY:${t},LINK_LIBRARIES>\n")
 endforeach()
+
+# Session-file fuzz target (libFuzzer needs clang): the JSON reader alone.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (S2F_FUZZ OR S2F_BUILD_TESTS))
+  file(GLOB S2F_FUZZ_SESSION_BASE CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/base/*.cpp)
+  add_executable(fuzz_session_file ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_session_file.cpp
+                 ${CMAKE_CURRENT_SOURCE_DIR}/session_file_json.cpp ${CMAKE_CURRENT_SOURCE_DIR}/session_names.cpp
+                 ${CMAKE_CURRENT_SOURCE_DIR}/gesture_classes.cpp ${S2F_FUZZ_SESSION_BASE})
+  target_include_directories(fuzz_session_file PRIVATE ${CMAKE_SOURCE_DIR})
+  target_compile_options(fuzz_session_file PRIVATE -fsanitize=fuzzer,address,undefined -g)
+  target_link_options(fuzz_session_file PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_session_file PRIVATE Eigen3::Eigen Threads::Threads)
+endif()
+if(S2F_BUILD_TESTS AND NOT S2F_SANITIZE)
+  enable_testing()
+  if(TARGET fuzz_session_file)
+    add_test(NAME engine/fuzz_session_file COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20
+             $<TARGET_FILE:fuzz_session_file>)
+  else()
+    add_test(NAME engine/fuzz_session_file COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20)
+    set_tests_properties(engine/fuzz_session_file PROPERTIES TIMEOUT 900
+                         ENVIRONMENT "S2F_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
+  endif()
+endif()
