@@ -57,7 +57,7 @@ TEST_CASE("session: initial strokes make a face and are labelled by the snapped 
   CHECK(s.timings.total > 0);
 }
 
-TEST_CASE("session: the eraser cuts a stroke in two; erasing everything gives the template back", "[session]") {
+TEST_CASE("session: the eraser cuts a stroke in two, and erasing everything gives the template back", "[session]") {
   Session s = fresh();
   std::string error;
   const std::vector<Stroke> strokes = face_strokes(test_engine().infer.model.V_template);
@@ -176,7 +176,7 @@ TEST_CASE("session: redrawing an eye's upper contour moves the lower one's corne
   CHECK(s.state.wrinkles.empty());
 }
 
-TEST_CASE("session: erasing a feature curve removes all of it; a wrinkle is erased whole", "[session]") {
+TEST_CASE("session: erasing a feature curve removes all of it, and a wrinkle is erased whole", "[session]") {
   Session s = follow_session();
   std::string error;
   REQUIRE(session_draw(s, line_stroke(100, 40, 156, 40, 30), error));
@@ -312,7 +312,7 @@ TEST_CASE("session: every refused command leaves the session byte-identical", "[
   CHECK(session_fingerprint(a) == fa);
 }
 
-TEST_CASE("session: refinement strokes go through the gesture classifier; scribbles are ignored", "[session]") {
+TEST_CASE("session: refinement strokes go through the gesture classifier, scribbles are ignored", "[session]") {
   if (!test_engine().has_gestures) FAIL("no weights/gesture_cnn.s2fw");
   Session s = follow_session();
   std::string error;
