@@ -233,7 +233,7 @@ bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& erro
   const double rate = double(live.computed) / drawing_s;
 
   std::ostringstream js, tx;
-  js << "\"load_average\":" << fmt("%.2f", load) << ",\"rounds\":" << rounds << ",\"modes\":{";
+  js << "{\"load_average\":" << fmt("%.2f", load) << ",\"rounds\":" << rounds << ",\"modes\":{";
   tx << "  stroke -> updated mesh, ms (recorded sessions, " << rounds - 1 << " timed replays; load "
      << fmt("%.2f", load) << ")\n";
   tx << "  mode        n   median    p99  | rasterise label/snap shape-fit networks bilinear deform normals (medians)\n";
@@ -260,7 +260,7 @@ bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& erro
   }
   js << "},\"targets_ms\":{\"initial_median\":8,\"initial_p99\":16,\"follow_up_median\":10}"
      << ",\"live\":{\"posts\":" << live.posted << ",\"faces\":" << live.computed << ",\"dropped\":" << live.dropped
-     << ",\"drawing_s\":" << fmt("%.3f", drawing_s) << ",\"faces_per_s\":" << fmt("%.1f", rate) << "}";
+     << ",\"drawing_s\":" << fmt("%.3f", drawing_s) << ",\"faces_per_s\":" << fmt("%.1f", rate) << "}}";
   tx << "  targets: initial < 8 ms median, < 16 ms p99; follow-up < 10 ms median\n";
   tx << "  live: " << live.posted << " posts at 120 Hz over " << fmt("%.2f", drawing_s) << " s -> " << live.computed
      << " faces (" << fmt("%.1f", rate) << " per second), " << live.dropped << " stale requests dropped\n";
