@@ -179,26 +179,50 @@ bool initial_face(SessionEngine& e, SessionState& st, SessionTimings& tm, std::s
   return true;
 }
 
-// Keeps the points of `s` farther than `radius` from `path`; pieces of at
-// least 2 points stay as strokes. Returns whether anything was cut.
+// Distance between segments ab and cd (0 when they cross).
+double seg_seg_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                        const Eigen::Vector2d& d) {
+  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a), d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return 0;
+  return std::sqrt(std::min({seg_distance2(a, c, d), seg_distance2(b, c, d), seg_distance2(c, a, b), seg_distance2(d, a, b)}));
+}
+
+// Distance from segment ab to the polyline P.
+double seg_poly_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::MatrixX2d& P) {
+  double best = std::sqrt(seg_distance2(P.row(0).transpose(), a, b));
+  for (Eigen::Index i = 0; i + 1 < P.rows(); ++i)
+    best = std::min(best, seg_seg_distance(a, b, P.row(i).transpose(), P.row(i + 1).transpose()));
+  return best;
+}
+
+// Keeps the points of `s` farther than `radius` from `path`, and breaks the
+// stroke between two kept points whose segment passes under the eraser (a
+// quick stroke has points far apart); pieces of at least 2 points stay as
+// strokes. Returns whether anything was cut.
 bool erase_from(const Stroke& s, const Eigen::MatrixX2d& path, double radius, std::vector<Stroke>& pieces) {
-  std::vector<uint8_t> keep(size_t(s.points.rows()));
+  const Eigen::Index n = s.points.rows();
+  std::vector<uint8_t> keep(static_cast<size_t>(n)), joined(static_cast<size_t>(n), 1);  // joined[i]: segment i, i+1 stays
   bool cut = false;
-  for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
+  for (Eigen::Index i = 0; i < n; ++i) {
     keep[size_t(i)] = poly_distance(path, s.points.row(i).transpose()) > radius;
     cut |= !keep[size_t(i)];
   }
+  for (Eigen::Index i = 0; i + 1 < n; ++i)
+    if (keep[size_t(i)] && keep[size_t(i) + 1] &&
+        seg_poly_distance(s.points.row(i).transpose(), s.points.row(i + 1).transpose(), path) <= radius)
+      joined[size_t(i)] = 0, cut = true;
   if (!cut) {
     pieces.push_back(s);
     return false;
   }
-  for (Eigen::Index i = 0; i < s.points.rows();) {
+  for (Eigen::Index i = 0; i < n;) {
     if (!keep[size_t(i)]) {
       ++i;
       continue;
     }
-    Eigen::Index j = i;
-    while (j < s.points.rows() && keep[size_t(j)]) ++j;
+    Eigen::Index j = i + 1;
+    while (j < n && keep[size_t(j)] && joined[size_t(j) - 1]) ++j;
     if (j - i >= 2) pieces.push_back(slice(s, i, j - i));
     i = j;
   }

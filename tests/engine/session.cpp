@@ -69,6 +69,12 @@ TEST_CASE("session: the eraser cuts a stroke in two, and erasing everything give
   CHECK(s.state.strokes[1].points(s.state.strokes[1].points.rows() - 1, 0) < 124.5);
   CHECK(s.state.strokes[2].points(0, 0) > 131.5);
   CHECK(s.state.strokes[1].times.size() == size_t(s.state.strokes[1].points.rows()));
+  // A fast stroke with points 40 px apart is cut where its segment passes under the eraser.
+  REQUIRE(session_draw(s, line_stroke(48, 180, 208, 180, 5), error));
+  REQUIRE(session_erase(s, dab(150, 181), 3.0, error));
+  REQUIRE(s.state.strokes.size() == 5);
+  CHECK(s.state.strokes[3].points.rows() == 3);
+  CHECK(s.state.strokes[4].points.rows() == 2);
   while (!s.state.strokes.empty()) REQUIRE(session_erase_stroke(s, 0, error));
   CHECK_FALSE(s.state.has_face);
   CHECK(s.state.V == test_engine().infer.model.V_template);
