@@ -6,7 +6,8 @@
 # bench/setup.sh installs them.
 add_library(s2f_bench STATIC ${CMAKE_CURRENT_SOURCE_DIR}/deform_cases.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sections.cpp)
 target_include_directories(s2f_bench PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(s2f_bench PUBLIC s2f_engine s2f_geom s2f_nn)
+# engine: the `engine` and `gesture` sections run the engine.
+target_link_libraries(s2f_bench PUBLIC s2f_geom s2f_nn s2f_engine)
 if(NOT S2F_BUILD_BENCH)
   return()
 endif()
