@@ -222,6 +222,11 @@ bool bench_gesture(const BenchOptions& opt, SectionResult& out, std::string& err
     tx << line;
   }
   js << "]}";
+  out.json = js.str();
+  out.text = tx.str();
+  return true;
+}
+
 // engine: stroke to updated mesh in a sketching session, replaying the
 // recorded sessions' strokes (tests/data/sessions/) op by op, split by stage,
 // per mode; and the live worker's face rate while a stroke is drawn at 120 Hz.
