@@ -157,6 +157,8 @@ bool weights_parse(const uint8_t* data, size_t size, const WeightsParseOptions& 
         if (!m.u64(v)) return fail(error, at, "metadata '" + e.key + "': truncated value");
         e.type = KvType::f64;
         std::memcpy(&e.f, &v, 8);
+        if ((v & 0x7ff0000000000000ull) == 0x7ff0000000000000ull)
+          return fail(error, at, "metadata '" + e.key + "': value is not finite (inf or NaN)");
         break;
       case uint32_t(KvType::str):
         if (!m.u32(len) || len > kMaxString || !m.bytes(e.s, len))
@@ -215,6 +217,25 @@ bool weights_parse(const uint8_t* data, size_t size, const WeightsParseOptions& 
       return fail(error, at, where + ": data [" + std::to_string(t.offset) + ", +" +
                                  std::to_string(t.nbytes) + ") runs past the end of the file");
     t.data = data + data_offset + t.offset;
+    // A weight that is inf or NaN makes every output NaN: refuse it here
+    // (by the exponent bits: all ones is inf or NaN in f32, f16 and bf16).
+    const uint8_t* td = static_cast<const uint8_t*>(t.data);
+    int64_t bad = -1;
+    if (t.dtype == DType::f32) {
+      for (uint64_t i = 0; i < count && bad < 0; ++i) {
+        uint32_t u;
+        std::memcpy(&u, td + 4 * i, 4);
+        if ((u & 0x7f800000u) == 0x7f800000u) bad = int64_t(i);
+      }
+    } else {
+      const uint16_t mask = t.dtype == DType::f16 ? 0x7c00u : 0x7f80u;
+      for (uint64_t i = 0; i < count && bad < 0; ++i) {
+        uint16_t h;
+        std::memcpy(&h, td + 2 * i, 2);
+        if ((h & mask) == mask) bad = int64_t(i);
+      }
+    }
+    if (bad >= 0) return fail(error, at, where + ": value " + std::to_string(bad) + " is not finite (inf or NaN)");
     ranges.push_back({t.offset, t.nbytes});
     out.tensors.push_back(std::move(t));
   }

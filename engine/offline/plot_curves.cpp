@@ -51,6 +51,10 @@ void line(geom::Image& img, double x0, double y0, double x1, double y1, const ui
   geom::rasterize_polyline(P, false, w, img, c);
 }
 
+// A value the log-scale axis can show: finite, within 1e-30 .. 1e30 (so the
+// axis spans at most 60 decades and its grid loop is bounded).
+bool plottable(double v) { return std::isfinite(v) && v >= 1e-30 && v <= 1e30; }
+
 }  // namespace
 
 bool read_curve_log(const std::string& path, CurveLog& log, std::string& error) {
@@ -95,23 +99,27 @@ geom::Image plot_curves(const std::vector<CurveLog>& logs) {
       const int x0 = (s - 1) * (pw + ml) + ml, y0 = int(r) * (ph + mb + mt) + mt;
       line(img, x0, y0 + ph, x0 + pw, y0 + ph, axis), line(img, x0, y0, x0, y0 + ph, axis);
       if (idx.size() < 2) continue;
-      double lo = 1e30, hi = -1e30, smax = L.step[idx.back()], smin = L.step[idx.front()];
+      double lo = 1e30, hi = 1e-30, smax = L.step[idx.back()], smin = L.step[idx.front()];
       for (size_t i : idx) {
-        lo = std::min(lo, L.loss[i]), hi = std::max(hi, L.loss[i]);
-        if (L.val[i] > 0) lo = std::min(lo, L.val[i] * L.val[i]), hi = std::max(hi, L.val[i] * L.val[i]);
+        if (plottable(L.loss[i])) lo = std::min(lo, L.loss[i]), hi = std::max(hi, L.loss[i]);
+        const double v2 = L.val[i] * L.val[i];
+        if (L.val[i] > 0 && plottable(v2)) lo = std::min(lo, v2), hi = std::max(hi, v2);
       }
+      if (lo > hi) continue;  // nothing to plot
       const double llo = std::floor(std::log10(lo) * 2) / 2, lhi = std::ceil(std::log10(hi) * 2) / 2 + 1e-9;
       auto X = [&](double st) { return x0 + pw * (st - smin) / std::max(1.0, smax - smin); };
       auto Y = [&](double v) { return y0 + ph - ph * (std::log10(v) - llo) / std::max(1e-9, lhi - llo); };
-      for (double g = llo; g <= lhi; g += 0.5) {
+      for (int k = 0, nk = int((lhi - llo) / 0.5); k <= nk; ++k) {
+        const double g = llo + 0.5 * k;
         line(img, x0 + 1, Y(std::pow(10, g)), x0 + pw, Y(std::pow(10, g)), grid, 1);
         draw_text(img, x0 - 42, int(Y(std::pow(10, g))) - 5, num(std::pow(10, g)));
       }
       for (size_t j = 1; j < idx.size(); ++j)
-        line(img, X(L.step[idx[j - 1]]), Y(L.loss[idx[j - 1]]), X(L.step[idx[j]]), Y(L.loss[idx[j]]), curve);
+        if (plottable(L.loss[idx[j - 1]]) && plottable(L.loss[idx[j]]))
+          line(img, X(L.step[idx[j - 1]]), Y(L.loss[idx[j - 1]]), X(L.step[idx[j]]), Y(L.loss[idx[j]]), curve);
       // Validation RMS (mm) squared so it shares the mm^2 axis of step 3's loss.
       for (size_t i : idx)
-        if (L.val[i] > 0) line(img, X(L.step[i]) - 3, Y(L.val[i] * L.val[i]), X(L.step[i]) + 3, Y(L.val[i] * L.val[i]), val, 5);
+        if (L.val[i] > 0 && plottable(L.val[i] * L.val[i])) line(img, X(L.step[i]) - 3, Y(L.val[i] * L.val[i]), X(L.step[i]) + 3, Y(L.val[i] * L.val[i]), val, 5);
       draw_text(img, x0, y0 + ph + 4, num(smin));
       const std::string e = num(smax);
       draw_text(img, x0 + pw - 8 * int(e.size()), y0 + ph + 4, e);

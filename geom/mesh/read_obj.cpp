@@ -1,5 +1,7 @@
 #include "geom/mesh/read_obj.h"
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -32,6 +34,10 @@ bool read_obj(const std::string& path, Eigen::MatrixXd& V, std::vector<std::vect
           error = path + ":" + std::to_string(line_no) + ": vertex needs 3 coordinates";
           return false;
         }
+        if (!std::isfinite(x)) {
+          error = path + ":" + std::to_string(line_no) + ": vertex coordinate is not a finite number";
+          return false;
+        }
         xyz.push_back(x);
         p = end;
       }
@@ -40,9 +46,13 @@ bool read_obj(const std::string& path, Eigen::MatrixXd& V, std::vector<std::vect
       std::string tok;
       std::vector<int> poly;
       while (ss >> tok) {
-        long idx = std::strtol(tok.c_str(), nullptr, 10);
-        if (idx < 0) idx = long(xyz.size() / 3) + idx + 1;  // relative index
-        if (idx < 1) {
+        // "i", "i/t", "i//n", "i/t/n"; 64-bit parse, then bounded: no wrap to int.
+        errno = 0;
+        char* end = nullptr;
+        long long idx = std::strtoll(tok.c_str(), &end, 10);
+        const bool parsed = end != tok.c_str() && (*end == '\0' || *end == '/') && errno == 0;
+        if (parsed && idx < 0) idx = (long long)(xyz.size() / 3) + idx + 1;  // relative index
+        if (!parsed || idx < 1 || idx > 2147483647LL) {
           error = path + ":" + std::to_string(line_no) + ": bad face index '" + tok + "'";
           return false;
         }

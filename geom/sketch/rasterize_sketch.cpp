@@ -55,8 +55,11 @@ void rasterize_polyline(const Eigen::MatrixX2d& P, bool closed, double width, Im
     Eigen::Vector2d a = P.row(i).transpose(), b = P.row(j).transpose();
     if (!inside(a) || !inside(b)) {
       // Liang-Barsky clip of ab to the margin box.
+      // Points near +-DBL_MAX overflow b - a: then clip a + t (b / 2 - a / 2),
+      // t in [0, 2], the same segment without overflow (else NaN reaches int()).
       double t0 = 0, t1 = 1;
-      const Eigen::Vector2d d = b - a;
+      Eigen::Vector2d d = b - a;
+      if (!d.allFinite()) d = 0.5 * b - 0.5 * a, t1 = 2;
       const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
       const double q[4] = {a.x() - lo, hix - a.x(), a.y() - lo, hiy - a.y()};
       bool keep = true;
@@ -75,6 +78,7 @@ void rasterize_polyline(const Eigen::MatrixX2d& P, bool closed, double width, Im
       if (!keep) continue;
       b = a + t1 * d;
       a = a + t0 * d;
+      if (!a.allFinite() || !b.allFinite()) continue;
     }
     draw_segment(a, b, r, image, color);
   }

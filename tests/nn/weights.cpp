@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "base/hash.h"
 #include "nn/net.h"
@@ -293,4 +294,29 @@ TEST_CASE("weights: a file that is not the network it claims is refused", "[weig
     weights_builder_set_i64_array(b, "net.conv.stride", {1});
     CHECK(build_error(b).find("too large") != std::string::npos);
   }
+}
+
+TEST_CASE("weights that are inf or NaN are refused at load, checksum or not", "[weights]") {
+  for (DType t : {DType::f32, DType::f16, DType::bf16})
+    for (float bad : {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                      std::numeric_limits<float>::quiet_NaN()}) {
+      WeightsBuilder b;
+      const std::vector<float> w = {0.5f, -1.0f, bad, 2.0f};
+      weights_builder_add_f32(b, "w", t, {4}, w.data());
+      const std::vector<uint8_t> v = weights_serialize(b);  // sealed: the checksum holds
+      WeightsFile f;
+      std::string error;
+      CHECK_FALSE(parse(v, f, error));
+      INFO(error);
+      CHECK(error.find("tensor 'w': value 2 is not finite") != std::string::npos);
+    }
+  WeightsBuilder b;
+  weights_builder_set_f64(b, "gesture.threshold", std::numeric_limits<double>::quiet_NaN());
+  const std::vector<uint8_t> v = weights_serialize(b);
+  WeightsFile f;
+  std::string error;
+  CHECK_FALSE(parse(v, f, error));
+  CHECK(error.find("'gesture.threshold': value is not finite") != std::string::npos);
+  // A finite file still loads.
+  CHECK(load_error(tiny_file()).empty());
 }

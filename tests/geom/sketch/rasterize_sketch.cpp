@@ -67,3 +67,23 @@ TEST_CASE("stroke rasteriser clips, skips non-finite points and translates exact
   CHECK(total > 100);
   CHECK(same == total);
 }
+
+TEST_CASE("a segment between points near +-DBL_MAX is clipped, not NaN", "[sketch]") {
+  // b - a overflows to inf: the clip made NaN and converted it to int
+  // (undefined; the sanitizer build aborts on it) and drew nothing. Now the
+  // clip runs on b / 2 - a / 2. Its parameter cannot resolve the canvas on a
+  // segment 3.4e308 long, so what is drawn is where the line meets the canvas
+  // to within the clip's precision: on row 128, inside the canvas.
+  Image im = sketch_canvas();
+  Eigen::MatrixX2d P(2, 2);
+  P << -1.7e308, 128, 1.7e308, 128;
+  rasterize_stroke(P, false, im);
+  CHECK(test_ink_pixels(im) > 0);
+  for (int y = 0; y < kSketchSize; ++y)
+    for (int x = 0; x < kSketchSize; ++x)
+      if (*im.at(x, y) == kInk) CHECK(std::abs(y - 128) <= 1);
+  Image d = sketch_canvas();
+  P << -1.7e308, -1.7e308, 1.7e308, 1.7e308;
+  rasterize_stroke(P, false, d);  // the diagonal: no NaN reaches int()
+  for (uint8_t p : d.pixels) CHECK((p == kInk || p == kPaper));
+}
