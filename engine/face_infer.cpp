@@ -1,6 +1,7 @@
 #include "engine/face_infer.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "geom/mesh/render_shaded.h"
 #include "geom/sketch/ink_distance.h"
@@ -30,10 +31,93 @@ bool face_infer_load(const std::string& model_dir, const std::string& pixel_path
   }
   if (!fi.two_pass) return true;
   if (!face_regressor_load(full_path, 1, fi.full, error)) return false;
-  if (!fi.full.image()) {
-    error = fi.full.path + ": the second pass needs a network that reads the image (PixelShapeCNN)";
+  if (!fi.full.image() || !fi.full.shape()) {
+    error = fi.full.path + ": the second pass needs a network that reads the image and the shape code (PixelShapeCNN)";
     return false;
   }
+  return true;
+}
+
+namespace {
+
+// Share of ink pixels in 8-connected pieces of at least `min_size` pixels.
+double connected_share(const geom::Image& s, int min_size) {
+  const int w = s.width, h = s.height;
+  std::vector<int> seen(size_t(w) * h, 0), stack;
+  long ink = 0, kept = 0;
+  for (int start = 0; start < w * h; ++start) {
+    if (s.pixels[size_t(start)] >= 128 || seen[size_t(start)]) continue;
+    long size = 0;
+    stack.assign(1, start);
+    seen[size_t(start)] = 1;
+    while (!stack.empty()) {
+      const int p = stack.back();
+      stack.pop_back();
+      ++size;
+      const int x = p % w, y = p / w;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+          const int q = ny * w + nx;
+          if (s.pixels[size_t(q)] < 128 && !seen[size_t(q)]) seen[size_t(q)] = 1, stack.push_back(q);
+        }
+    }
+    ink += size;
+    if (size >= min_size) kept += size;
+  }
+  return ink ? double(kept) / double(ink) : 0;
+}
+
+long ink_count(const geom::Image& s) {
+  long ink = 0;
+  for (uint8_t p : s.pixels) ink += p < 128;
+  return ink;
+}
+
+std::string percent(double f) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f%%", 100 * f);
+  return b;
+}
+
+}  // namespace
+
+bool sketch_check_plausible(geom::Image& sketch, std::string& note, std::string& error) {
+  note.clear();
+  if (sketch.width != geom::kSketchSize || sketch.height != geom::kSketchSize || sketch.channels != 1) {
+    error = "sketch must be " + std::to_string(geom::kSketchSize) + " x " + std::to_string(geom::kSketchSize) + " grey, got " +
+            std::to_string(sketch.width) + " x " + std::to_string(sketch.height) + " x " + std::to_string(sketch.channels);
+    return false;
+  }
+  const double total = double(sketch.pixels.size());
+  long ink = ink_count(sketch);
+  geom::Image s = sketch;
+  if (ink > total / 2) {
+    if (total - double(ink) < kMinInkPixels) {
+      error = "not a sketch: the image is all dark (" + percent(ink / total) + " ink); expected dark lines on white";
+      return false;
+    }
+    for (uint8_t& p : s.pixels) p = uint8_t(255 - p);
+    note = "mostly dark (" + percent(ink / total) + "), read as light lines on dark paper: inverted";
+    ink = ink_count(s);
+  }
+  const std::string inv = note.empty() ? "" : " after inverting";
+  if (ink < kMinInkPixels) {
+    error = "the sketch is (nearly) empty" + inv + ": " + std::to_string(ink) + " ink pixels";
+    return false;
+  }
+  if (ink > 0.35 * total) {
+    error = "not a line drawing" + inv + ": " + percent(ink / total) + " of the canvas is ink (at most 35%)";
+    return false;
+  }
+  const double share = connected_share(s, 30);
+  if (share < 0.7) {
+    error = "not a line drawing" + inv + ": only " + percent(share) +
+            " of the ink forms connected lines (pieces of 30+ pixels; at least 70%): noise or specks";
+    return false;
+  }
+  sketch = s;
   return true;
 }
 

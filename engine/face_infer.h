@@ -50,6 +50,15 @@ struct FaceInferResult {
 // Refuses other sizes and sketches with fewer than 50 ink pixels.
 bool face_infer(FaceInfer& fi, const geom::Image& sketch, FaceInferResult& out, std::string& error);
 
+// Whether `sketch` (kSketchSize square, grey) plausibly is a line drawing,
+// before any network sees it. Ink is a pixel darker than 128. More than half
+// the canvas dark: taken as light lines on dark paper, inverted in place and
+// said so in `note`. Refused, with the reason: a wrong size, fewer than 50 ink
+// pixels (empty, or all dark), more than 35% ink (a filled or noise image), or
+// less than 70% of the ink in connected pieces of at least 30 pixels (specks:
+// noise, not lines). `note` is empty when nothing was changed.
+bool sketch_check_plausible(geom::Image& sketch, std::string& note, std::string& error);
+
 // ink_distance between `sketch` and the projected curve handles of V.
 bool face_sketch_distance(const geom::CurveHandles& handles, const Eigen::MatrixXd& V, const geom::Image& sketch, double& px,
                           std::string& error);

@@ -39,3 +39,11 @@ std::string test_temp_dir(const std::string& tag) {
 }
 
 }  // namespace s2f
+
+#include <stb/stb_image_write.h>
+
+namespace s2f {
+bool test_write_rgba_png(const std::string& path, int width, int height, const unsigned char* rgba) {
+  return stbi_write_png(path.c_str(), width, height, 4, rgba, width * 4) != 0;
+}
+}  // namespace s2f

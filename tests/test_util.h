@@ -17,3 +17,8 @@ long test_ink_pixels(const geom::Image& image);
 std::string test_temp_dir(const std::string& tag);
 
 }  // namespace s2f
+
+namespace s2f {
+// Writes an RGBA PNG (stb), which geom's own writer does not make.
+bool test_write_rgba_png(const std::string& path, int width, int height, const unsigned char* rgba);
+}  // namespace s2f

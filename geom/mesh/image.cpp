@@ -59,16 +59,29 @@ bool read_png(const std::string& path, int channels, Image& image, std::string& 
     error = path + ": file too large for an image";
     return false;
   }
+  // Always read RGBA, then composite over white paper: a drawing on a
+  // transparent background reads as its lines, not as all black.
   unsigned char* data = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
-                                              int(bytes.size()), &w, &h, &c, channels);
+                                              int(bytes.size()), &w, &h, &c, 4);
   if (!data) {
-    error = path + ": not a readable PNG (" + stbi_failure_reason() + ")";
+    const char* why = stbi_failure_reason();
+    error = path + ": not a readable PNG (" + (why && *why ? why : "truncated or corrupt image data") + ")";
     return false;
   }
   image.width = w;
   image.height = h;
   image.channels = channels;
-  image.pixels.assign(data, data + size_t(w) * h * channels);
+  image.pixels.resize(size_t(w) * h * channels);
+  for (size_t i = 0, n = size_t(w) * h; i < n; ++i) {
+    const unsigned char* p = data + 4 * i;
+    const unsigned a = p[3];
+    unsigned rgb[3];
+    for (int k = 0; k < 3; ++k) rgb[k] = (p[k] * a + 255u * (255u - a) + 127u) / 255u;
+    if (channels == 1)  // stb_image's own grey formula (exact for grey input)
+      image.pixels[i] = uint8_t((rgb[0] * 77u + rgb[1] * 150u + rgb[2] * 29u) >> 8);
+    else
+      for (int k = 0; k < 3; ++k) image.pixels[3 * i + size_t(k)] = uint8_t(rgb[k]);
+  }
   stbi_image_free(data);
   return true;
 }

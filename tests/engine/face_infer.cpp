@@ -145,3 +145,40 @@ TEST_CASE("infer refuses empty and wrongly sized sketches", "[face_infer]") {
   CHECK_FALSE(engine::face_infer(fi, Image(100, 80, 1, kPaper), r, error));
   CHECK(error.find("256 x 256") != std::string::npos);
 }
+
+TEST_CASE("sketch_check_plausible refuses black, noise and specks, inverts light lines on dark", "[infer]") {
+  std::string note, error;
+  Image black(kSketchSize, kSketchSize, 1, 0);
+  CHECK_FALSE(engine::sketch_check_plausible(black, note, error));
+  CHECK(error.find("all dark") != std::string::npos);
+  Image white = sketch_canvas();
+  CHECK_FALSE(engine::sketch_check_plausible(white, note, error));
+  CHECK(error.find("empty") != std::string::npos);
+  Rng rng(3);
+  Image noise = sketch_canvas(), specks = sketch_canvas();
+  for (size_t i = 0; i < noise.pixels.size(); ++i) {
+    noise.pixels[i] = rng.uniform() < 0.5 ? kInk : kPaper;
+    specks.pixels[i] = rng.uniform() < 0.03 ? kInk : kPaper;
+  }
+  CHECK_FALSE(engine::sketch_check_plausible(noise, note, error));
+  CHECK(error.find("not a line drawing") != std::string::npos);
+  CHECK_FALSE(engine::sketch_check_plausible(specks, note, error));
+  CHECK(error.find("connected lines") != std::string::npos);
+  // A face-like drawing passes untouched; its negative is inverted, and said so.
+  Image lines = sketch_canvas();
+  Eigen::MatrixX2d ring(64, 2);
+  for (int k = 0; k < 64; ++k) ring.row(k) << 128 + 80 * std::cos(k * M_PI / 32), 128 + 100 * std::sin(k * M_PI / 32);
+  rasterize_stroke(ring, true, lines);
+  Image same = lines;
+  REQUIRE(engine::sketch_check_plausible(same, note, error));
+  CHECK(note.empty());
+  CHECK(same.pixels == lines.pixels);
+  Image negative = lines;
+  for (uint8_t& p : negative.pixels) p = uint8_t(255 - p);
+  REQUIRE(engine::sketch_check_plausible(negative, note, error));
+  CHECK(note.find("inverted") != std::string::npos);
+  CHECK(negative.pixels == lines.pixels);
+  Image small(64, 64, 1, 255);
+  CHECK_FALSE(engine::sketch_check_plausible(small, note, error));
+  CHECK(error.find("256 x 256") != std::string::npos);
+}

@@ -42,3 +42,38 @@ TEST_CASE("png reader and writer refuse bad input", "[image]") {
   CHECK_FALSE(write_png(dir + "/bad.png", bad, error));
   CHECK(error.find("malformed") != std::string::npos);
 }
+
+TEST_CASE("png alpha is composited over white paper", "[image]") {
+  // Black lines on a transparent background: RGBA (0, 0, 0, 0) where nothing
+  // is drawn. Without alpha it read as all black.
+  const std::string dir = test_temp_dir("image_alpha");
+  std::string error;
+  const unsigned char rgba[] = {0, 0, 0, 0,   0, 0, 0, 255,  0, 0, 0, 128,
+                                255, 0, 0, 255, 10, 20, 30, 0, 200, 200, 200, 255};
+  // A 3 x 2 RGBA PNG written with stb (geom writes grey and RGB only).
+  REQUIRE(test_write_rgba_png(dir + "/a.png", 3, 2, rgba));
+  Image g, c;
+  REQUIRE(read_png(dir + "/a.png", 1, g, error));
+  REQUIRE(read_png(dir + "/a.png", 3, c, error));
+  CHECK(*g.at(0, 0) == 255);  // transparent: paper
+  CHECK(*g.at(1, 0) == 0);    // opaque black: ink
+  CHECK(std::abs(int(*g.at(2, 0)) - 127) <= 1);
+  CHECK(*g.at(1, 1) == 255);
+  CHECK(*g.at(2, 1) == 200);
+  CHECK(c.at(0, 1)[0] == 255);
+  CHECK(c.at(0, 1)[1] == 0);
+  CHECK(c.at(1, 1)[2] == 255);
+}
+
+TEST_CASE("png with a header and no image data says why", "[image]") {
+  const std::string dir = test_temp_dir("image_ihdr");
+  const unsigned char ihdr_only[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                                     0, 0, 1, 0, 0, 0, 1, 0, 8, 0, 0, 0, 0, 0x5c, 0x6d, 0x72, 0x66};
+  std::ofstream(dir + "/h.png", std::ios::binary).write(reinterpret_cast<const char*>(ihdr_only), sizeof ihdr_only);
+  Image r;
+  std::string error;
+  CHECK_FALSE(read_png(dir + "/h.png", 1, r, error));
+  INFO(error);
+  CHECK(error.find("()") == std::string::npos);
+  CHECK(error.find("not a readable PNG (") != std::string::npos);
+}
