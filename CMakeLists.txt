@@ -22,13 +22,30 @@ option(S2F_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(S2F_EXCLUDE_SOURCES "" CACHE STRING "Regex of source files to leave out (development)")
 
 if(S2F_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
-  add_link_options(-fsanitize=address,undefined)
+  # GCC's "undefined" leaves out float-cast-overflow (a NaN or huge double
+  # converted to int); -fno-sanitize-recover makes any report abort, so it
+  # fails its test instead of scrolling by.
+  set(S2F_SANITIZERS address,undefined,float-cast-overflow)
+  add_compile_options(-fsanitize=${S2F_SANITIZERS} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${S2F_SANITIZERS} -fno-sanitize-recover=all)
+endif()
+if(S2F_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "S2F_FUZZ needs clang (tests/fuzz/run_fuzz.sh configures such a side build)")
+  endif()
+  # Every library instrumented for libFuzzer, ASan and UBSan; a report aborts.
+  # -O1: ASan at -O3 on the Eigen-heavy geometry more than doubles build time.
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -DNDEBUG")
+  set(CMAKE_C_FLAGS_RELEASE "-O1 -DNDEBUG")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # strict JSON reading (geom, engine)
 
 # Where the checkout lives: the ICT data is looked up beside it (../shared).
 add_compile_definitions(S2F_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -40,6 +57,9 @@ add_subdirectory(nn)
 add_subdirectory(engine)
 add_subdirectory(bench)
 add_subdirectory(ui)
+if(S2F_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(S2F_BUILD_TESTS)
   enable_testing()

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "base/file.h"
 #include "geom/sketch/gesture_image.h"
 #include "nn/weights.h"
@@ -75,80 +77,40 @@ bool gesture_classify_stroke(GestureClassifier& c, const Eigen::MatrixX2d& strok
 
 namespace {
 
-// A minimal reader for nested arrays of numbers.
-struct JsonReader {
-  const std::string& s;
-  size_t i = 0;
-  void ws() {
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+// A JSON array of [x, y] points, each two finite numbers.
+bool json_points(const nlohmann::json& a, std::vector<Eigen::Vector2d>& pts, std::string& err) {
+  if (!a.is_array()) return err = "expected an array of points [x, y]", false;
+  for (const auto& p : a) {
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+      return err = "a point has exactly two numbers", false;
+    const double x = p[0].get<double>(), y = p[1].get<double>();
+    if (!std::isfinite(x) || !std::isfinite(y)) return err = "non-finite coordinate", false;
+    pts.emplace_back(x, y);
   }
-  // value: number or array of values; flattened into pts when depth matches.
-  bool array_of_points(std::vector<Eigen::Vector2d>& pts, std::string& err) {
-    ws();
-    if (i >= s.size() || s[i] != '[') return err = "expected '['", false;
-    ++i;
-    ws();
-    if (i < s.size() && s[i] == ']') return ++i, true;
-    for (;;) {
-      ws();
-      if (i >= s.size() || s[i] != '[') return err = "expected a point [x, y]", false;
-      ++i;
-      double xy[2];
-      for (int k = 0; k < 2; ++k) {
-        ws();
-        const char* b = s.c_str() + i;
-        char* e = nullptr;
-        xy[k] = std::strtod(b, &e);
-        if (e == b) return err = "expected a number", false;
-        i += size_t(e - b);
-        ws();
-        if (k == 0) {
-          if (i >= s.size() || s[i] != ',') return err = "expected ',' in a point", false;
-          ++i;
-        }
-      }
-      if (i >= s.size() || s[i] != ']') return err = "a point has exactly two numbers", false;
-      ++i;
-      if (!std::isfinite(xy[0]) || !std::isfinite(xy[1])) return err = "non-finite coordinate", false;
-      pts.emplace_back(xy[0], xy[1]);
-      ws();
-      if (i < s.size() && s[i] == ',') {
-        ++i;
-        continue;
-      }
-      if (i < s.size() && s[i] == ']') return ++i, true;
-      return err = "expected ',' or ']'", false;
-    }
-  }
-};
+  return true;
+}
 
 }  // namespace
 
 bool gesture_read_stroke_json(const std::string& path, Eigen::MatrixX2d& stroke, std::string& error) {
   std::string s;
   if (!read_whole_file(path, s, error)) return false;
-  JsonReader r{s};
+  // Strict JSON (nlohmann-json): no trailing garbage, commas, comments or hex.
+  const nlohmann::json j = nlohmann::json::parse(s, nullptr, /*allow_exceptions=*/false);
   std::vector<Eigen::Vector2d> pts;
   std::string err;
-  size_t at = s.find("\"points\"");
   bool ok = false;
-  if (at != std::string::npos) {
-    r.i = s.find(':', at);
-    if (r.i != std::string::npos) ++r.i, ok = r.array_of_points(pts, err);
-  } else if ((at = s.find("\"strokes\"")) != std::string::npos) {
-    r.i = s.find(':', at);
-    if (r.i != std::string::npos) {
-      ++r.i;
-      r.ws();
-      if (r.i < s.size() && s[r.i] == '[') {
-        ++r.i;
-        ok = r.array_of_points(pts, err);
-        r.ws();
-        if (ok && (r.i >= s.size() || s[r.i] != ']')) ok = false, err = "a gesture is exactly one stroke";
-      } else {
-        err = "expected '[' after \"strokes\"";
-      }
-    }
+  if (j.is_discarded()) {
+    err = "not valid JSON";
+  } else if (!j.is_object()) {
+    err = "expected a JSON object {\"points\": [[x, y], ...]}";
+  } else if (j.contains("points")) {
+    ok = json_points(j.at("points"), pts, err);
+  } else if (j.contains("strokes")) {
+    const nlohmann::json& st = j.at("strokes");
+    if (!st.is_array()) err = "expected '[' after \"strokes\"";
+    else if (st.size() != 1) err = "a gesture is exactly one stroke";
+    else ok = json_points(st[0], pts, err);
   } else {
     err = "no \"points\" or \"strokes\" key";
   }

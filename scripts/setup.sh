@@ -7,8 +7,9 @@ packages=(
   libeigen3-dev                           # dense and sparse linear algebra (geom)
   libglfw3-dev libglm-dev libimgui-dev    # window, maths and UI of the desktop app
   libstb-dev                              # PNG read/write
+  nlohmann-json3-dev                      # strict JSON reading (stroke files, ICT vertex_indices.json)
   catch2                                  # unit tests
-  clang libclang-rt-14-dev                # libFuzzer target for the weights loader (tests)
+  clang libclang-rt-14-dev                # libFuzzer targets of every reader (tests)
 )
 missing=()
 for p in "${packages[@]}"; do

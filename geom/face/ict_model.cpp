@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "base/file.h"
 #include "geom/mesh/read_obj.h"
 
@@ -32,58 +34,45 @@ bool is_ict_dir(const std::string& d) {
   return exists(d + "/ict_shapes.bin") || exists(d + "/identity000.obj");
 }
 
-// The text between the brackets of the array stored under `key` in
-// vertex_indices.json, as [begin, end) offsets; false when there is none.
-bool json_array_span(const std::string& json, const std::string& key, size_t& begin, size_t& end) {
-  const size_t k = json.find("\"" + key + "\"");
-  if (k == std::string::npos) return false;
-  begin = json.find('[', k);
-  end = begin == std::string::npos ? std::string::npos : json.find(']', begin);
-  return end != std::string::npos;
-}
-
-bool json_int_array(const std::string& json, const std::string& key, std::vector<int>& out) {
-  size_t b, e;
-  if (!json_array_span(json, key, b, e)) return false;
-  out.clear();
-  const char* s = json.c_str() + b + 1;
-  const char* end = json.c_str() + e;
-  while (s < end) {
-    char* next = nullptr;
-    const long v = std::strtol(s, &next, 10);
-    if (next == s) {
-      ++s;
-      continue;
-    }
-    out.push_back(int(v));
-    s = next;
-  }
-  return true;
-}
-
-bool json_string_array(const std::string& json, const std::string& key,
-                       std::vector<std::string>& out) {
-  size_t b, e;
-  if (!json_array_span(json, key, b, e)) return false;
-  out.clear();
-  for (size_t q = json.find('"', b); q != std::string::npos && q < e; q = json.find('"', q)) {
-    const size_t r = json.find('"', q + 1);
-    out.push_back(json.substr(q + 1, r - q - 1));
-    q = r + 1;
-  }
-  return true;
-}
-
+// vertex_indices.json, read as strict JSON (nlohmann-json): an object with
+// "idx_to_landmark_verts" (68 vertex ids) and "expressions" (names).
 bool load_indices(const std::string& dir, IctModel& m, std::vector<std::string>& expr_names,
                   std::string& error) {
   const std::string path = dir + "/vertex_indices.json";
-  std::string json;
-  if (!read_whole_file(path, json, error)) return false;
-  if (!json_int_array(json, "idx_to_landmark_verts", m.landmarks68) || m.landmarks68.size() != 68) {
+  std::string text;
+  if (!read_whole_file(path, text, error)) return false;
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object()) {
+    error = path + ": not a valid JSON object";
+    return false;
+  }
+  m.landmarks68.clear();
+  const auto lm = j.find("idx_to_landmark_verts");
+  if (lm != j.end() && lm->is_array()) {
+    for (const auto& v : *lm) {
+      if (!v.is_number_integer() || v.get<int64_t>() < 0 || v.get<int64_t>() > 2147483647) {
+        m.landmarks68.clear();
+        break;
+      }
+      m.landmarks68.push_back(int(v.get<int64_t>()));
+    }
+  }
+  if (m.landmarks68.size() != 68) {
     error = path + ": idx_to_landmark_verts must hold 68 vertex ids";
     return false;
   }
-  if (!json_string_array(json, "expressions", expr_names) || expr_names.empty()) {
+  expr_names.clear();
+  const auto ex = j.find("expressions");
+  if (ex != j.end() && ex->is_array()) {
+    for (const auto& v : *ex) {
+      if (!v.is_string()) {
+        expr_names.clear();
+        break;
+      }
+      expr_names.push_back(v.get<std::string>());
+    }
+  }
+  if (expr_names.empty()) {
     error = path + ": no \"expressions\" list";
     return false;
   }
