@@ -181,6 +181,20 @@ bool db_build(const BuildOptions& o, BuildReport& r, std::string& error,
   say("loading ICT model", 0);
   if (!geom::ict_load(ict_dir, ict, error)) return false;
   if (!make_dir(o.model_dir, error)) return false;
+  // Every committed input is read (or checked) before minutes of work go in.
+  geom::BilinearModel model;
+  if (!o.recompute_modes) {
+    if (!geom::read_modes(o.modes_path, model.mode_id, model.mode_ex, error)) {
+      error += " (run `sketch2face db build --recompute-modes` to create it)";
+      return false;
+    }
+    Eigen::MatrixXd shape_id, shape_ex;
+    if (!geom::read_modes(o.shape_modes_path, shape_id, shape_ex, error)) return false;
+  }
+  {
+    geom::CurveHandles handles;
+    if (!geom::read_curve_handles(o.handles_path, geom::ict_template_faces(ict), handles, error)) return false;
+  }
 
   geom::FaceDatabase db;
   if (!geom::face_database_build(ict, o.spec, db, error, progress, o.threads)) return false;
@@ -191,7 +205,6 @@ bool db_build(const BuildOptions& o, BuildReport& r, std::string& error,
   r.n_expressions = db.n_expressions;
 
   geom::TensorView T{db.vertices.data(), db.n_coords, db.n_rows, db.n_expressions};
-  geom::BilinearModel model;
   const Timer t1;
   if (o.recompute_modes) {
     say("N-mode SVD", 0);
@@ -204,9 +217,6 @@ bool db_build(const BuildOptions& o, BuildReport& r, std::string& error,
          << o.spec.n_identities << ", exaggeration levels " << o.spec.exaggeration.size() << ".";
     if (!geom::write_modes(o.modes_path, model.mode_id, model.mode_ex, note.str(), error)) return false;
     r.modes_recomputed = true;
-  } else if (!geom::read_modes(o.modes_path, model.mode_id, model.mode_ex, error)) {
-    error += " (run `sketch2face db build --recompute-modes` to create it)";
-    return false;
   }
   if (model.mode_id.rows() != db.n_rows || model.mode_ex.rows() != db.n_expressions) {
     error = o.modes_path + ": modes are " + std::to_string(model.mode_id.rows()) + " x " +

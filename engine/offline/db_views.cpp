@@ -21,8 +21,9 @@ int db_expression_index(const std::string& text, std::string& error) {
     if (rec[e].name == text) return int(e);
   char* end = nullptr;
   const long e = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end || e < 0 || e > 1000000) {
-    error = "unknown expression '" + text + "' (see db sample --list)";
+  if (text.empty() || *end || e < 0 || e >= long(rec.size())) {
+    error = "unknown expression '" + text + "': a name or 0.." + std::to_string(rec.size() - 1) +
+            " (see db sample --list)";
     return -1;
   }
   return int(e);

@@ -155,6 +155,17 @@ bool write_modes(const std::string& path, const Eigen::MatrixXd& mode_id,
   return write_file_atomically(path, out.str(), error);
 }
 
+namespace {
+
+// At most 40 characters of `s` for a message, non-printable bytes as '?'.
+std::string excerpt(const std::string& s) {
+  std::string out;
+  for (size_t i = 0; i < s.size() && i < 40; ++i) out += (s[i] >= 32 && s[i] < 127) ? s[i] : '?';
+  return s.size() > 40 ? out + "..." : out;
+}
+
+}  // namespace
+
 bool read_modes(const std::string& path, Eigen::MatrixXd& mode_id, Eigen::MatrixXd& mode_ex,
                 std::string& error) {
   std::ifstream in(path);
@@ -171,7 +182,7 @@ bool read_modes(const std::string& path, Eigen::MatrixXd& mode_id, Eigen::Matrix
     long rows = 0, cols = 0;
     if (!(head >> name >> rows >> cols) || name != want || rows <= 0 || cols <= 0 ||
         rows > 100000 || cols > rows) {
-      error = path + ": expected '" + std::string(want) + " ROWS COLS', got '" + line + "'";
+      error = path + ": expected '" + std::string(want) + " ROWS COLS', got '" + excerpt(line) + "'";
       return false;
     }
     Eigen::MatrixXd& M = std::string(want) == "mode_id" ? mode_id : mode_ex;

@@ -1,6 +1,10 @@
 #include "ui/cli/args.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -21,12 +25,22 @@ static bool contains(const std::vector<std::string>& v, const std::string& s) {
   return std::find(v.begin(), v.end(), s) != v.end();
 }
 
+// "-x..." that is not a number ("-1", "-.5").
+static bool looks_like_option(const std::string& a) {
+  return a.size() > 1 && a[0] == '-' && !(std::isdigit((unsigned char)a[1]) || a[1] == '.');
+}
+
 bool parse_args(int argc, char** argv, int first, const std::vector<std::string>& value_names,
-                const std::vector<std::string>& flag_names, Args& args, std::string& error) {
+                const std::vector<std::string>& flag_names, Args& args, std::string& error,
+                int max_positional) {
   for (int i = first; i < argc; ++i) {
     std::string a = argv[i];
-    bool is_option = a.size() > 1 && a[0] == '-' && !(a.size() > 1 && (isdigit(a[1]) || a[1] == '.'));
-    if (!is_option) {
+    if (!looks_like_option(a)) {
+      if (max_positional >= 0 && int(args.positional.size()) >= max_positional) {
+        error = max_positional == 0 ? "unexpected argument '" + a + "' (see --help)"
+                                    : "unexpected extra argument '" + a + "' (see --help)";
+        return false;
+      }
       args.positional.push_back(a);
       continue;
     }
@@ -35,7 +49,17 @@ bool parse_args(int argc, char** argv, int first, const std::vector<std::string>
         error = "option " + a + " needs a value";
         return false;
       }
-      args.values[a] = argv[++i];
+      const std::string v = argv[i + 1];
+      if (looks_like_option(v) || v.empty()) {
+        error = "option " + a + " needs a value, got " + (v.empty() ? std::string("''") : "option " + v);
+        return false;
+      }
+      if (args.values.count(a)) {
+        error = "option " + a + " given twice";
+        return false;
+      }
+      args.values[a] = v;
+      ++i;
     } else if (contains(flag_names, a)) {
       args.flags.push_back(a);
     } else {
@@ -46,15 +70,23 @@ bool parse_args(int argc, char** argv, int first, const std::vector<std::string>
   return true;
 }
 
-bool parse_int(const std::string& name, const std::string& text, long& out, std::string& error) {
+bool parse_int(const std::string& name, const std::string& text, long& out, std::string& error, long lo,
+               long hi) {
   errno = 0;
   char* end = nullptr;
-  long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno != 0) {
+  const bool digits = !text.empty() && (std::isdigit((unsigned char)text[0]) ||
+                                        ((text[0] == '-' || text[0] == '+') && text.size() > 1 &&
+                                         std::isdigit((unsigned char)text[1])));
+  const long long v = digits ? std::strtoll(text.c_str(), &end, 10) : 0;
+  if (!digits || *end != '\0') {
     error = name + " must be an integer, got '" + text + "'";
     return false;
   }
-  out = v;
+  if (errno == ERANGE || v < lo || v > hi) {
+    error = name + " must be " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + text + "'";
+    return false;
+  }
+  out = long(v);
   return true;
 }
 
@@ -62,8 +94,12 @@ bool parse_float(const std::string& name, const std::string& text, double& out,
                  std::string& error) {
   errno = 0;
   char* end = nullptr;
-  double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
+  // Decimal only: strtod would also take hex floats, "inf" and "nan".
+  bool plain = !text.empty();
+  for (char c : text)
+    if (!(std::isdigit((unsigned char)c) || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E')) plain = false;
+  double v = plain ? std::strtod(text.c_str(), &end) : 0;
+  if (!plain || *end != '\0' || errno != 0 || !std::isfinite(v)) {
     error = name + " must be a finite number, got '" + text + "'";
     return false;
   }
@@ -71,8 +107,70 @@ bool parse_float(const std::string& name, const std::string& text, double& out,
   return true;
 }
 
+bool output_writable(const std::string& path, std::string& error) {
+  if (path.empty()) {
+    error = "empty output path";
+    return false;
+  }
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0) {
+    if (!S_ISREG(st.st_mode)) {
+      error = path + ": exists and is not a regular file";
+      return false;
+    }
+    // No write bit is read-only even for root, who access() lets through.
+    if (::access(path.c_str(), W_OK) != 0 || (st.st_mode & 0222) == 0) {
+      error = path + ": not writable (read-only file)";
+      return false;
+    }
+  }
+  const size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    error = path + ": folder " + dir + " does not exist";
+    return false;
+  }
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    error = path + ": folder " + dir + " is not writable";
+    return false;
+  }
+  return true;
+}
+
+bool output_folder_writable(const std::string& dir, std::string& error) {
+  struct stat st;
+  if (::stat(dir.c_str(), &st) == 0) {
+    if (!S_ISDIR(st.st_mode)) {
+      error = dir + ": exists and is not a folder";
+      return false;
+    }
+    if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+      error = dir + ": folder is not writable";
+      return false;
+    }
+    return true;
+  }
+  // The nearest existing ancestor must be a writable folder (missing ones are made).
+  std::string parent = dir;
+  for (;;) {
+    while (parent.size() > 1 && parent.back() == '/') parent.pop_back();
+    const size_t slash = parent.find_last_of('/');
+    parent = slash == std::string::npos ? "." : slash == 0 ? "/" : parent.substr(0, slash);
+    if (::stat(parent.c_str(), &st) == 0 || parent == "." || parent == "/") break;
+  }
+  if (::stat(parent.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || ::access(parent.c_str(), W_OK | X_OK) != 0) {
+    error = dir + ": cannot be created (" + parent + " is not a writable folder)";
+    return false;
+  }
+  return true;
+}
+
 int fail(const std::string& cmd, const std::string& message, int code) {
-  std::fprintf(stderr, "sketch2face %s: %s\n", cmd.c_str(), message.c_str());
+  std::string m = message;
+  for (char& c : m)  // one line, printable
+    if (c == '\n' || c == '\r') c = ' ';
+    else if ((unsigned char)c < 32 || (unsigned char)c == 127) c = '?';
+  std::fprintf(stderr, "sketch2face %s: %s\n", cmd.c_str(), m.c_str());
   return code;
 }
 

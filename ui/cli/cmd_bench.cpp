@@ -34,7 +34,7 @@ void print_help() {
 int cmd_bench(int argc, char** argv) {
   Args args;
   std::string error;
-  if (!parse_args(argc, argv, 1, {"--only", "--runs", "--isa"}, {"--json", "--help", "-h"}, args, error))
+  if (!parse_args(argc, argv, 1, {"--only", "--runs", "--isa"}, {"--json", "--help", "-h"}, args, error, 0))
     return fail("bench", error, 2);
   if (args.has("--help") || args.has("-h")) {
     print_help();
@@ -45,8 +45,7 @@ int cmd_bench(int argc, char** argv) {
   opt.json = args.has("--json");
   opt.isa = args.get("--isa");
   if (args.values.count("--runs")) {
-    if (!parse_int("--runs", args.get("--runs"), opt.runs, error)) return fail("bench", error, 2);
-    if (opt.runs < 10 || opt.runs > 100000) return fail("bench", "--runs must be in 10..100000", 2);
+    if (!parse_int("--runs", args.get("--runs"), opt.runs, error, 10, 100000)) return fail("bench", error, 2);
   }
   const std::string only = args.get("--only");
   bool known = only.empty();

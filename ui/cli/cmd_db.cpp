@@ -38,7 +38,7 @@ int db_build(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 2, {"--ict", "--out", "--model", "--threads", "--modes", "--core-check"},
-                  {"--json", "--recompute-modes", "--help", "-h"}, a, error))
+                  {"--json", "--recompute-modes", "--help", "-h"}, a, error, 0))
     return fail("db build", error, 2);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kBuildHelp), 0;
   engine::BuildOptions o;
@@ -50,9 +50,13 @@ int db_build(int argc, char** argv) {
   o.shape_modes_path = engine::default_shape_modes_path();
   o.recompute_modes = a.has("--recompute-modes");
   long threads = 2;
-  if (a.values.count("--threads") && (!parse_int("--threads", a.get("--threads"), threads, error) || threads < 1 || threads > 64))
-    return fail("db build", error.empty() ? "--threads must be 1..64" : error, 2);
+  if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
+    return fail("db build", error, kExitUsage);
   o.threads = int(threads);
+  // The folder must take the files before minutes of work go into them.
+  if (!output_folder_writable(o.model_dir, error)) return fail("db build", error);
+  if (o.recompute_modes && (!output_writable(o.modes_path, error) || !output_writable(o.check_path, error)))
+    return fail("db build", error);
   const bool json = a.has("--json");
   engine::BuildReport r;
   std::string last_stage;
@@ -96,8 +100,11 @@ int db_build(int argc, char** argv) {
 int db_sample_interpolated(const Args& a) {
   std::string error;
   long k = 0;
-  if (!parse_int("--interpolated", a.get("--interpolated"), k, error)) return fail("db sample", error, 2);
+  if (!parse_int("--interpolated", a.get("--interpolated"), k, error, 0, 9999)) return fail("db sample", error, 2);
   if (!a.values.count("-o")) return fail("db sample", "missing -o (see --help)", 2);
+  for (const char* other : {"--identity", "--expression", "--level"})
+    if (a.values.count(other)) return fail("db sample", std::string(other) + " does not go with --interpolated", 2);
+  if (!output_writable(a.get("-o"), error)) return fail("db sample", error);
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   if (!engine::db_interpolated_face(engine::model_folder(a.get("--model")), k, V, F, error))
@@ -112,7 +119,7 @@ int db_sample(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 2, {"--identity", "--expression", "--level", "-o", "--model", "--interpolated"},
-                  {"--json", "--list", "--help", "-h"}, a, error))
+                  {"--json", "--list", "--help", "-h"}, a, error, 0))
     return fail("db sample", error, 2);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kSampleHelp), 0;
   if (a.has("--list")) {
@@ -125,11 +132,12 @@ int db_sample(int argc, char** argv) {
   for (const char* need : {"--identity", "--expression", "--level", "-o"})
     if (!a.values.count(need)) return fail("db sample", std::string("missing ") + need + " (see --help)", 2);
   long identity = 0, level = 0;
-  if (!parse_int("--identity", a.get("--identity"), identity, error) ||
-      !parse_int("--level", a.get("--level"), level, error))
+  if (!parse_int("--identity", a.get("--identity"), identity, error, 0, 149) ||
+      !parse_int("--level", a.get("--level"), level, error, 1, 4))
     return fail("db sample", error, 2);
   const int expression = engine::db_expression_index(a.get("--expression"), error);
   if (expression < 0) return fail("db sample", error, 2);
+  if (!output_writable(a.get("-o"), error)) return fail("db sample", error);
   const std::string dir = engine::model_folder(a.get("--model"));
   engine::FaceModel model;
   Eigen::MatrixXd V;
@@ -153,13 +161,14 @@ const char kGalleryHelp[] =
 int db_gallery(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 2, {"--identity", "-o", "--model", "--ict"}, {"--help", "-h", "--preview"}, a, error))
+  if (!parse_args(argc, argv, 2, {"--identity", "-o", "--model", "--ict"}, {"--help", "-h", "--preview"}, a, error, 0))
     return fail("db gallery", error, 2);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kGalleryHelp), 0;
   if (!a.values.count("-o")) return fail("db gallery", "missing -o (see --help)", 2);
   long identity = 7;
-  if (a.values.count("--identity") && !parse_int("--identity", a.get("--identity"), identity, error))
+  if (a.values.count("--identity") && !parse_int("--identity", a.get("--identity"), identity, error, 0, 149))
     return fail("db gallery", error, 2);
+  if (!output_writable(a.get("-o"), error)) return fail("db gallery", error);
   engine::Image out;
   if (!engine::db_gallery_render(engine::model_folder(a.get("--model")), a.get("--ict"), int(identity), a.has("--preview"),
                                  out, error))

@@ -26,15 +26,18 @@ int cmd_demo(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"--model", "--out", "--identity", "--expression"},
-                  {"--json", "--help", "-h"}, a, error))
+                  {"--json", "--help", "-h"}, a, error, 0))
     return fail("demo", error, 2);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kHelp), 0;
   const std::string dir = engine::model_folder(a.get("--model"));
   const std::string out = a.get("--out", dir);
   long row = 4 * 7 + 2, expr = 1;
-  if ((a.values.count("--identity") && !parse_int("--identity", a.get("--identity"), row, error)) ||
-      (a.values.count("--expression") && !parse_int("--expression", a.get("--expression"), expr, error)))
+  if ((a.values.count("--identity") && !parse_int("--identity", a.get("--identity"), row, error, 0, 1000000)) ||
+      (a.values.count("--expression") && !parse_int("--expression", a.get("--expression"), expr, error, 0, 1000000)))
     return fail("demo", error, 2);
+  if (!output_folder_writable(out, error) || !output_writable(out + "/demo_face.obj", error) ||
+      !output_writable(out + "/demo_face.png", error))
+    return fail("demo", error);
   engine::FaceModel model;
   if (!engine::face_model_load(dir, model, error)) return fail("demo", error);
   const auto& b = model.bilinear;

@@ -43,14 +43,17 @@ int cmd_eval(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"--weights", "--model", "--limit", "--error-maps", "--threads"},
-                  {"--clean", "--no-mmfit", "--targets", "--json", "--help"}, a, error))
+                  {"--clean", "--no-mmfit", "--targets", "--json", "--help"}, a, error, 0))
     return fail("eval", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   long limit = 0, threads = 2;
-  if (a.values.count("--limit") && (!parse_int("--limit", a.get("--limit"), limit, error) || limit < 1))
-    return fail("eval", error.empty() ? "--limit must be >= 1" : error, 2);
-  if (a.values.count("--threads") && (!parse_int("--threads", a.get("--threads"), threads, error) || threads < 1 || threads > 64))
-    return fail("eval", error.empty() ? "--threads must be 1..64" : error, 2);
+  if (a.values.count("--limit") && !parse_int("--limit", a.get("--limit"), limit, error, 1, 1000000))
+    return fail("eval", error, 2);
+  if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
+    return fail("eval", error, 2);
+  const std::string maps_dir = a.get("--error-maps");
+  if (!maps_dir.empty() && !output_writable(maps_dir + "/error_check.png", error))
+    return fail("eval", "--error-maps: " + error);
   std::vector<std::string> paths;
   if (a.values.count("--weights")) {
     std::stringstream ss(a.get("--weights"));

@@ -40,7 +40,7 @@ int run_train(int argc, char** argv) {
   std::string error;
   if (!parse_args(argc, argv, 2,
                   {"--out", "--seed", "--data-seed", "--epochs", "--lr", "--threads", "--max-steps", "--checkpoint"},
-                  {"--json", "--help"}, a, error))
+                  {"--json", "--help"}, a, error, 0))
     return fail("gesture train", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   engine::GestureTrainOptions o;
@@ -49,23 +49,23 @@ int run_train(int argc, char** argv) {
   long v;
   double f;
   if (a.values.count("--seed")) {
-    if (!parse_int("--seed", a.get("--seed"), v, error) || v < 0) return fail("gesture train", error.empty() ? "--seed must be >= 0" : error, 2);
+    if (!parse_int("--seed", a.get("--seed"), v, error, 0, 1L << 40)) return fail("gesture train", error, 2);
     o.seed = uint64_t(v);
   }
   if (a.values.count("--data-seed")) {
-    if (!parse_int("--data-seed", a.get("--data-seed"), v, error) || v < 0) return fail("gesture train", error.empty() ? "--data-seed must be >= 0" : error, 2);
+    if (!parse_int("--data-seed", a.get("--data-seed"), v, error, 0, 1L << 40)) return fail("gesture train", error, 2);
     o.data_seed = uint64_t(v);
   }
   if (a.values.count("--epochs")) {
-    if (!parse_int("--epochs", a.get("--epochs"), v, error) || v < 1 || v > 1000) return fail("gesture train", error.empty() ? "--epochs must be 1..1000" : error, 2);
+    if (!parse_int("--epochs", a.get("--epochs"), v, error, 1, 1000)) return fail("gesture train", error, 2);
     o.epochs = int(v);
   }
   if (a.values.count("--threads")) {
-    if (!parse_int("--threads", a.get("--threads"), v, error) || v < 1 || v > 64) return fail("gesture train", error.empty() ? "--threads must be 1..64" : error, 2);
+    if (!parse_int("--threads", a.get("--threads"), v, error, 1, 64)) return fail("gesture train", error, 2);
     o.threads = int(v);
   }
   if (a.values.count("--max-steps")) {
-    if (!parse_int("--max-steps", a.get("--max-steps"), v, error) || v < 0) return fail("gesture train", error.empty() ? "--max-steps must be >= 0" : error, 2);
+    if (!parse_int("--max-steps", a.get("--max-steps"), v, error, 0, 2147483647L)) return fail("gesture train", error, 2);
     o.max_steps = int(v);
   }
   if (a.values.count("--lr")) {
@@ -75,6 +75,7 @@ int run_train(int argc, char** argv) {
   o.command = "sketch2face gesture train --seed " + std::to_string(o.seed) + " --data-seed " +
               std::to_string(o.data_seed) + " --epochs " + std::to_string(o.epochs) + " --lr " + a.get("--lr", "0.01");
   const bool json = a.has("--json");
+  if (!output_writable(o.out, error)) return fail("gesture train", error);
   o.progress = [](const std::string& line, bool final) {
     std::fprintf(stderr, final ? "\r%s\033[K\n" : "\r%s\033[K", line.c_str());
     std::fflush(stderr);
@@ -100,12 +101,12 @@ void print_matrix(const int (*m)[engine::kGestureClasses]) {
 int run_eval(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 2, {"--weights", "--threads"}, {"--json", "--help"}, a, error))
+  if (!parse_args(argc, argv, 2, {"--weights", "--threads"}, {"--json", "--help"}, a, error, 0))
     return fail("gesture eval", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   long threads = 2;
-  if (a.values.count("--threads") && (!parse_int("--threads", a.get("--threads"), threads, error) || threads < 1 || threads > 64))
-    return fail("gesture eval", error.empty() ? "--threads must be 1..64" : error, 2);
+  if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
+    return fail("gesture eval", error, 2);
   const std::string w = a.get("--weights", default_weights());
   engine::GestureEval ev;
   if (!engine::gesture_evaluate(w, int(threads), ev, error)) return fail("gesture eval", error);
@@ -147,7 +148,7 @@ int cmd_gesture(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "eval") return run_eval(argc, argv);
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 1, {"--weights"}, {"--json", "--help"}, a, error)) return fail("gesture", error, 2);
+  if (!parse_args(argc, argv, 1, {"--weights"}, {"--json", "--help"}, a, error, 1)) return fail("gesture", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (a.positional.size() != 1) return fail("gesture", "give one GESTURE.png or STROKES.json (see --help)", 2);
   const std::string in = a.positional[0];
@@ -157,10 +158,11 @@ int cmd_gesture(int argc, char** argv) {
   if (ends_with(in, ".json")) {
     Eigen::MatrixX2d stroke;
     if (!engine::gesture_read_stroke_json(in, stroke, error) || !engine::gesture_classify_stroke(c, stroke, r, error))
-      return fail("gesture", error);
+      return fail("gesture", error, kExitBadInput);
   } else {
     engine::Image img;
-    if (!engine::read_image(in, 1, img, error) || !engine::gesture_classify_image(c, img, r, error)) return fail("gesture", error);
+    if (!engine::read_image(in, 1, img, error) || !engine::gesture_classify_image(c, img, r, error))
+      return fail("gesture", error, kExitBadInput);
   }
   const char* name = r.cls >= 0 ? engine::gesture_name(engine::Gesture(r.cls)) : "none";
   if (a.has("--json")) {

@@ -37,34 +37,42 @@ int cmd_infer(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"-o", "--out", "--picture", "--model", "--pixel", "--shape", "--snap-rounds"},
-                  {"--pixel-only", "--json", "--help"}, a, error))
-    return fail("infer", error, 2);
+                  {"--pixel-only", "--json", "--help"}, a, error, 1))
+    return fail("infer", error, kExitUsage);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (a.positional.size() != 1) return fail("infer", "give one sketch PNG (see --help)", 2);
   const std::string out = a.get("-o", a.get("--out"));
   if (out.empty()) return fail("infer", "give the output mesh with -o FACE.obj", 2);
+  if (a.values.count("-o") && a.values.count("--out")) return fail("infer", "give -o or --out, not both", 2);
+  const std::string pic = a.get("--picture");
+  if (!output_writable(out, error) || (!pic.empty() && !output_writable(pic, error))) return fail("infer", error);
+  if (!pic.empty() && pic == out) return fail("infer", "--picture and -o name the same file", 2);
   engine::Image sketch;
-  if (!engine::read_image(a.positional[0], 1, sketch, error)) return fail("infer", error, 2);
+  if (!engine::read_image(a.positional[0], 1, sketch, error)) return fail("infer", error, kExitBadInput);
+  std::string note;
+  if (!engine::sketch_check_plausible(sketch, note, error)) return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
+  if (!note.empty()) std::fprintf(stderr, "infer: %s: %s\n", a.positional[0].c_str(), note.c_str());
   const bool two_pass = !a.has("--pixel-only");
   engine::FaceInfer fi;
   const std::string rounds = a.get("--snap-rounds", "3");
   char* end = nullptr;
   const long nr = std::strtol(rounds.c_str(), &end, 10);
-  if (rounds.empty() || *end || nr < 0 || nr > 10) return fail("infer", "--snap-rounds takes 0 to 10, got '" + rounds + "'", 2);
+  if (rounds.empty() || *end || nr < 0 || nr > 10 || rounds[0] == ' ')
+    return fail("infer", "--snap-rounds takes 0 to 10, got '" + rounds + "'", 2);
   fi.snap_rounds = int(nr);
   if (!engine::face_infer_load(engine::model_folder(a.get("--model")), a.get("--pixel", weights_path("pixel_cnn.s2fw")),
                                two_pass ? a.get("--shape", weights_path("pixel_shape_cnn.s2fw")) : "", fi, error))
     return fail("infer", error);
   engine::FaceInferResult r;
-  if (!engine::face_infer(fi, sketch, r, error)) return fail("infer", a.positional[0] + ": " + error, 2);
+  if (!engine::face_infer(fi, sketch, r, error)) return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
   const Eigen::MatrixXd& V = r.V;
   const engine::FaceModel& model = fi.model;
-  if (!engine::write_face_mesh(out, V, model.F, error)) return fail("infer", error);
-  const std::string pic = a.get("--picture");
+  // The picture first: when it fails, no mesh is left behind.
   engine::Image picture;
   if (!pic.empty() && (!engine::face_infer_picture(fi, sketch, r, picture, error) ||
                        !engine::write_image(pic, picture, error)))
     return fail("infer", error);
+  if (!engine::write_face_mesh(out, V, model.F, error)) return fail("infer", error);
   if (a.has("--json"))
     std::printf("{\"out\": \"%s\", \"networks\": \"%s\", \"shape_fit_rms_px\": %.3f, "
                 "\"sketch_distance_px\": {\"face\": %.3f, \"template\": %.3f}}\n",

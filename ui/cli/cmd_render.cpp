@@ -37,6 +37,8 @@ const char kHelp[] =
 int make_handles(const Args& a) {
   std::string error;
   const std::string out = a.get("--make-handles");
+  if (!output_writable(out, error) || (!a.get("--picture").empty() && !output_writable(a.get("--picture"), error)))
+    return fail("render", error);
   long curves = 0, vertices = 0;
   if (!engine::curve_handles_make(a.get("--ict"), out, a.get("--picture"), curves, vertices, error))
     return fail("render", error);
@@ -50,6 +52,7 @@ int make_handles(const Args& a) {
 int gallery(const Args& a) {
   std::string error;
   engine::Image out;
+  if (!output_writable(a.get("--gallery"), error)) return fail("render", error);
   if (!engine::sketch_gallery_render(a.get("--ict"), a.get("--handles", engine::default_handles_path()), out, error))
     return fail("render", error);
   const std::string path = a.get("--gallery");
@@ -66,6 +69,8 @@ int shape_model(const Args& a) {
   o.handles_path = a.get("--handles", engine::default_handles_path());
   o.shape_modes_path = a.get("--modes", engine::default_shape_modes_path());
   o.model_dir = a.get("--out", dir);
+  if (!output_writable(o.model_dir + "/shape_model.bin", error) || !output_writable(o.shape_modes_path, error))
+    return fail("render", error);
   engine::ShapeModelReport r;
   if (!engine::db_rebuild_shape_model(dir, o, r, error)) return fail("render", error);
   const std::string& out = o.model_dir;
@@ -90,16 +95,19 @@ int cmd_render(int argc, char** argv) {
                   {"-o", "--seed", "--handles", "--ict", "--make-handles", "--picture", "--gallery",
                    "--model", "--modes", "--out"},
                   {"--no-wrinkles", "--augment", "--json", "--help", "-h", "--shape-model"}, a,
-                  error))
+                  error, 1))
     return fail("render", error, 2);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kHelp), 0;
+  const int modes = int(a.values.count("--make-handles")) + int(a.values.count("--gallery")) + int(a.has("--shape-model"));
+  if (modes > 1 || (modes == 1 && !a.positional.empty()))
+    return fail("render", "give one of MESH.obj, --make-handles, --gallery, --shape-model", 2);
   if (a.values.count("--make-handles")) return make_handles(a);
   if (a.values.count("--gallery")) return gallery(a);
   if (a.has("--shape-model")) return shape_model(a);
   if (a.positional.size() != 1) return fail("render", "expected one MESH.obj (see --help)", 2);
   if (!a.values.count("-o")) return fail("render", "missing -o SKETCH.png", 2);
   long seed = 0;
-  if (a.values.count("--seed") && !parse_int("--seed", a.get("--seed"), seed, error))
+  if (a.values.count("--seed") && !parse_int("--seed", a.get("--seed"), seed, error, 0, 1L << 40))
     return fail("render", error, 2);
   if (a.values.count("--seed") && !a.has("--augment"))
     return fail("render", "--seed only makes sense with --augment", 2);
@@ -111,8 +119,10 @@ int cmd_render(int argc, char** argv) {
   o.augment = a.has("--augment");
   o.seed = uint64_t(seed);
   engine::MeshSketch sk;
-  if (!engine::mesh_sketch_render(a.positional[0], o, sk, error)) return fail("render", error);
   const std::string out = a.get("-o");
+  if (!output_writable(out, error)) return fail("render", error);
+  if (!engine::mesh_sketch_render(a.positional[0], o, sk, error))
+    return fail("render", error, error.rfind(a.positional[0], 0) == 0 ? kExitBadInput : kExitFailed);
   if (!engine::write_image(out, sk.sketch, error)) return fail("render", error);
   if (a.has("--json"))
     std::printf(

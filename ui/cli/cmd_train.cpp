@@ -62,9 +62,10 @@ int run_plot(int argc, char** argv) {
   if (!parse_args(argc, argv, 2, {"-o"}, {"--help"}, a, error)) return fail("train plot", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (a.positional.empty() || a.get("-o").empty()) return fail("train plot", "give logs and -o CURVES.png", 2);
+  if (!output_writable(a.get("-o"), error)) return fail("train plot", error);
   std::vector<engine::CurveLog> logs(a.positional.size());
   for (size_t i = 0; i < logs.size(); ++i)
-    if (!engine::read_curve_log(a.positional[i], logs[i], error)) return fail("train plot", error, 2);
+    if (!engine::read_curve_log(a.positional[i], logs[i], error)) return fail("train plot", error, kExitBadInput);
   if (!engine::write_image(a.get("-o"), engine::plot_curves(logs), error)) return fail("train plot", error);
   return 0;
 }
@@ -91,10 +92,7 @@ int cmd_train(int argc, char** argv) {
   long v;
   auto int_opt = [&](const char* name, long lo, long hi, long& out) {
     if (!a.values.count(name)) return true;
-    if (!parse_int(name, a.get(name), v, error) || v < lo || v > hi) {
-      if (error.empty()) error = std::string(name) + " must be " + std::to_string(lo) + ".." + std::to_string(hi);
-      return false;
-    }
+    if (!parse_int(name, a.get(name), v, error, lo, hi)) return false;
     out = v;
     return true;
   };
@@ -145,6 +143,9 @@ int cmd_train(int argc, char** argv) {
     return fail("train", error, 2);
   o.head_lr = float(head_lr);
   o.clip_per_tensor = a.has("--clip-per-tensor");
+  if (!output_writable(o.out, error) || !output_writable(o.out + ".ckpt.step1", error) ||
+      !output_writable(o.out + ".log.csv", error))
+    return fail("train", error);
   char cmd[400];
   std::snprintf(cmd, sizeof cmd, "sketch2face train --net %s --seed %llu --data-seed %llu --sketches %d --epochs %d,%d,%d --lr %g,%g,%g "
                 "--head-epochs %d --head-lr %g --clip %g%s --handle-weight %g",

@@ -1,7 +1,11 @@
 // sketch2face: one binary, subcommands as in docs/system.md's command line contract.
 #include <cstdio>
 #include <cstring>
+#include <exception>
+#include <new>
 #include <string>
+
+#include "ui/cli/args.h"
 
 #include "ui/cli/commands.h"
 
@@ -25,9 +29,7 @@ void print_usage() {
   for (const Command& c : kCommands) std::printf("  %-10s %s\n", c.name, c.summary);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     print_usage();
     return argc < 2 ? 2 : 0;
@@ -36,4 +38,20 @@ int main(int argc, char** argv) {
     if (std::string(argv[1]) == c.name) return c.run(argc - 1, argv + 1);
   std::fprintf(stderr, "sketch2face: unknown command '%s' (see sketch2face --help)\n", argv[1]);
   return 2;
+}
+
+}  // namespace
+
+// Nothing escapes: an exception becomes one line and exit code 70 (args.h).
+int main(int argc, char** argv) {
+  const std::string cmd = argc >= 2 ? argv[1] : "";
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return s2f::cli::fail(cmd, "out of memory", s2f::cli::kExitInternal);
+  } catch (const std::exception& e) {
+    return s2f::cli::fail(cmd, std::string("internal error: ") + e.what(), s2f::cli::kExitInternal);
+  } catch (...) {
+    return s2f::cli::fail(cmd, "internal error (unknown exception)", s2f::cli::kExitInternal);
+  }
 }
