@@ -38,3 +38,22 @@ add_test(NAME cli/infer_refuses_wrong_size
 set_tests_properties(cli/infer_refuses_wrong_size PROPERTIES PASS_REGULAR_EXPRESSION "sketch must be 256 x 256")
 add_test(NAME cli/train_refuses_bad_epochs COMMAND sketch2face train --epochs 1,x,3 --out ${CMAKE_BINARY_DIR}/x.s2fw)
 set_tests_properties(cli/train_refuses_bad_epochs PROPERTIES PASS_REGULAR_EXPRESSION "--epochs")
+
+# Every bad input of docs/reliability.md: exit code, message, no hang, no
+# sanitizer report (tests/cli/bad_inputs.tsv, data in tests/cli/data).
+add_test(NAME cli/bad_inputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_bad_inputs.sh $<TARGET_FILE:sketch2face> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli/bad_inputs PROPERTIES TIMEOUT 900)
+
+# Bounded fuzzing of every reader (tests/fuzz; the weights loader's is
+# nn/fuzz_weights): 10 s each from the committed corpus. A gcc build makes
+# the clang side build in <build>/fuzz once (shared with nn/fuzz_weights,
+# hence the lock).
+# Sanitizer builds leave fuzzing to the release suite, as nn/fuzz_weights does.
+if(NOT S2F_SANITIZE)
+  foreach(t fuzz_png fuzz_obj fuzz_stroke_json fuzz_curve_log fuzz_model_files)
+    add_test(NAME fuzz/${t} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${t} 10)
+    set_tests_properties(fuzz/${t} PROPERTIES TIMEOUT 1500 RESOURCE_LOCK s2f_fuzz_build
+                         ENVIRONMENT "S2F_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
+  endforeach()
+endif()
