@@ -37,4 +37,4 @@ TMPDIR="$work" S2F_FUZZ_SEED_DIR="$work/seeds" "$bin" -max_total_time="$secs" -t
   done
   exit $rc
 }
-grep -E '^#[0-9]+ +(INITED|DONE)|^stat::|Done [0-9]+ runs' "$work/log" | tail -n 8
+grep -E '^#[0-9]+[[:space:]]+(INITED|DONE)|^stat::|Done [0-9]+ runs' "$work/log" | tail -n 8
