@@ -34,7 +34,9 @@ elseif(S2F_BUILD_TESTS AND NOT S2F_SANITIZE)
   # A gcc build still fuzzes in its test suite: run_fuzz.sh builds the target
   # with clang in a side folder (skipped with a message when clang is absent).
   enable_testing()
-  add_test(NAME nn/fuzz_weights COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20)
+  # From the committed corpus (tests/fuzz/corpus/fuzz_weights) plus the seeds
+  # the target writes itself.
+  add_test(NAME nn/fuzz_weights COMMAND sh ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh fuzz_weights 20)
   set_tests_properties(nn/fuzz_weights PROPERTIES TIMEOUT 1500 RESOURCE_LOCK s2f_fuzz_build
                        ENVIRONMENT "S2F_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
 endif()
