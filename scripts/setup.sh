@@ -7,10 +7,10 @@ packages=(
   libeigen3-dev                           # dense and sparse linear algebra (geom)
   libglfw3-dev libglm-dev libimgui-dev    # window, maths and UI of the desktop app
   libstb-dev                              # PNG read/write
-  nlohmann-json3-dev                      # JSON: session files, the independent gesture test set
+  nlohmann-json3-dev                      # strict JSON: session files, stroke files, ICT vertex_indices.json, the independent gesture set
   libtinygltf-dev                         # .glb face meshes (engine/mesh_glb.cpp)
   catch2                                  # unit tests
-  clang libclang-rt-14-dev                # libFuzzer target for the weights loader (tests)
+  clang libclang-rt-14-dev                # libFuzzer targets of every reader (tests)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -55,3 +55,28 @@ set_tests_properties(cli/session_refuses_malformed PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli/infer_fit_json
   COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/docs/freehand/smile.png --fit -o ${CMAKE_BINARY_DIR}/test_infer_fit.glb --json)
 set_tests_properties(cli/infer_fit_json PROPERTIES PASS_REGULAR_EXPRESSION "\"labels_found\": \\[\"silhouette\"")
+
+# Every bad input of docs/reliability.md: exit code, message, no hang, no
+# sanitizer report (tests/cli/bad_inputs.tsv, data in tests/cli/data).
+add_test(NAME cli/bad_inputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_bad_inputs.sh $<TARGET_FILE:sketch2face> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli/bad_inputs PROPERTIES TIMEOUT 900)
+
+# Bounded fuzzing of every reader (tests/fuzz; the weights loader's is
+# nn/fuzz_weights): 10 s each from the committed corpus. A gcc build makes
+# the clang side build in <build>/fuzz once (shared with nn/fuzz_weights,
+# hence the lock).
+# Sanitizer builds leave fuzzing to the release suite, as nn/fuzz_weights does.
+# In a gcc build the clang side build of the whole tree costs about 15 minutes
+# on the 2-core machine, so these run when S2F_FUZZ_TESTS is on (always in a
+# clang build): `S2F_FUZZ_TESTS=1 bash scripts/test.sh`.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(S2F_FUZZ_TESTS ON)
+endif()
+if(NOT S2F_SANITIZE AND S2F_FUZZ_TESTS)
+  foreach(t fuzz_png fuzz_obj fuzz_stroke_json fuzz_curve_log fuzz_model_files)
+    add_test(NAME fuzz/${t} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${t} 10)
+    set_tests_properties(fuzz/${t} PROPERTIES TIMEOUT 1500 RESOURCE_LOCK s2f_fuzz_build
+                         ENVIRONMENT "S2F_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
+  endforeach()
+endif()
