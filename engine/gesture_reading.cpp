@@ -37,7 +37,8 @@ GestureReading gesture_read(const Eigen::MatrixX2d& stroke) {
   g.extent = (hi - lo).maxCoeff();
   const Eigen::Vector2d a = p.front(), b = p.back(), chord = b - a;
   g.closure = g.extent > 0 ? chord.norm() / g.extent : 0;
-  if (g.extent < 1e-6) return g;
+  // A stroke far beyond any canvas (lengths overflow to inf) has no reading.
+  if (g.extent < 1e-6 || !std::isfinite(length) || g.extent > 1e6) return g;
   // Resample by arc length (pen speed and sampling do not matter), at least
   // 3 px apart so pen jitter does not turn, then smooth twice ([1 2 1] / 4).
   const double h = std::max(3.0, length / 150);
