@@ -39,7 +39,8 @@ if(S2F_BUILD_TESTS AND NOT S2F_SANITIZE)
              $<TARGET_FILE:fuzz_session_file>)
   else()
     add_test(NAME engine/fuzz_session_file COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20)
-    set_tests_properties(engine/fuzz_session_file PROPERTIES TIMEOUT 900
+    # The side build is shared with the other fuzz tests: one configures it at a time.
+    set_tests_properties(engine/fuzz_session_file PROPERTIES TIMEOUT 900 RESOURCE_LOCK s2f_fuzz_build
                          ENVIRONMENT "S2F_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
   endif()
 endif()
