@@ -34,11 +34,17 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (S2F_FUZZ OR S2F_BUILD_TESTS))
 endif()
 if(S2F_BUILD_TESTS AND NOT S2F_SANITIZE)
   enable_testing()
+  # Seeded with the recorded sessions and the malformed one (tests/data/).
+  file(GLOB S2F_SESSION_SEED_FILES ${CMAKE_SOURCE_DIR}/tests/data/sessions/*.json)
+  list(APPEND S2F_SESSION_SEED_FILES ${CMAKE_SOURCE_DIR}/tests/data/session_malformed.json)
+  list(JOIN S2F_SESSION_SEED_FILES " " S2F_SESSION_SEEDS)
+  set(S2F_SESSION_SEEDS "S2F_FUZZ_SEEDS=${S2F_SESSION_SEEDS}")
   if(TARGET fuzz_session_file)
-    add_test(NAME engine/fuzz_session_file COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20
-             $<TARGET_FILE:fuzz_session_file>)
+    add_test(NAME engine/fuzz_session_file COMMAND env "${S2F_SESSION_SEEDS}"
+             sh ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh fuzz_session_file 20 $<TARGET_FILE:fuzz_session_file>)
   else()
-    add_test(NAME engine/fuzz_session_file COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20)
+    add_test(NAME engine/fuzz_session_file COMMAND env "${S2F_SESSION_SEEDS}"
+             sh ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh fuzz_session_file 20)
     # The side build is shared with the other fuzz tests: one configures it at a time.
     set_tests_properties(engine/fuzz_session_file PROPERTIES TIMEOUT 900 RESOURCE_LOCK s2f_fuzz_build
                          ENVIRONMENT "S2F_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")

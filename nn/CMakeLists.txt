@@ -28,7 +28,7 @@ if(TARGET fuzz_weights AND S2F_BUILD_TESTS)
   # Bounded fuzzing as a test (run by ctest when the build uses clang). This
   # directory is configured before the top level's enable_testing(), hence ours.
   enable_testing()
-  add_test(NAME nn/fuzz_weights COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh 20
+  add_test(NAME nn/fuzz_weights COMMAND sh ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh fuzz_weights 20
            $<TARGET_FILE:fuzz_weights>)
 elseif(S2F_BUILD_TESTS AND NOT S2F_SANITIZE)
   # A gcc build still fuzzes in its test suite: run_fuzz.sh builds the target

@@ -5,7 +5,8 @@
 # build-fuzz/ (S2F_FUZZ_BUILD overrides the folder) and builds TARGET there.
 # Reads the committed corpus tests/fuzz/corpus/TARGET (never writes it: new
 # inputs go to a scratch folder; S2F_FUZZ_CAMPAIGN=1 adds them to the corpus
-# instead). A hang is a unit slower than 10 s. Exit status: libFuzzer's (0 = no
+# instead). S2F_FUZZ_SEEDS: extra seed files (space-separated) copied in
+# before the run. A hang is a unit slower than 10 s. Exit status: libFuzzer's (0 = no
 # crash, leak, hang or sanitizer report). The last lines are libFuzzer's figures.
 set -e
 target=${1:?target}
@@ -24,6 +25,7 @@ corpus="$root/tests/fuzz/corpus/$target"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/new" "$work/seeds" "$corpus"
+for f in ${S2F_FUZZ_SEEDS:-}; do cp "$f" "$work/seeds/"; done
 out="$work/new"
 [ "${S2F_FUZZ_CAMPAIGN:-0}" = "1" ] && out="$corpus"
 # Targets with an LLVMFuzzerInitialize (fuzz_weights, fuzz_model_files) write

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "engine/sketch_fit.h"
+#include "ui/cli/json_out.h"
 
 namespace s2f::cli {
 
@@ -22,23 +23,9 @@ bool infer_fit_sketch(const engine::FaceInfer& fi, const engine::Image& picture,
   return true;
 }
 
-namespace {
-
-std::string floats(const Eigen::VectorXf& x) {
-  std::string out = "[";
-  char b[32];
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    std::snprintf(b, sizeof b, "%s%.6g", i ? ", " : "", double(x[i]));
-    out += b;
-  }
-  return out + "]";
-}
-
-}  // namespace
-
 std::string infer_details_json(const engine::Image& sketch, const engine::FaceInferResult& r,
                                const engine::FaceInferStages& st, const geom::SketchLines& snapped) {
-  std::string out = ", \"u\": " + floats(r.u) + ", \"v\": " + floats(r.v) + ", \"labels_found\": [";
+  std::string out = ", \"u\": " + json_floats(r.u) + ", \"v\": " + json_floats(r.v) + ", \"labels_found\": [";
   const std::vector<std::string> labels = engine::sketch_labels_found(sketch, snapped);
   for (size_t k = 0; k < labels.size(); ++k) out += (k ? ", \"" : "\"") + labels[k] + "\"";
   char b[300];

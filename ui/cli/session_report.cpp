@@ -7,6 +7,7 @@
 #include "engine/model_folder.h"
 #include "engine/session_file.h"
 #include "ui/cli/args.h"
+#include "ui/cli/json_out.h"
 
 namespace s2f::cli {
 
@@ -24,28 +25,14 @@ int session_replay_file(const char* cmd, const std::string& path, const std::str
   return 0;
 }
 
-namespace {
-
-std::string floats(const Eigen::VectorXf& x) {
-  std::string out = "[";
-  char b[32];
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    std::snprintf(b, sizeof b, "%s%.6g", i ? ", " : "", double(x[i]));
-    out += b;
-  }
-  return out + "]";
-}
-
-}  // namespace
-
 std::string session_json(const engine::Session& s, double replay_ms) {
   const engine::SessionState& st = s.state;
   char b[512];
   std::snprintf(b, sizeof b, "\"mode\": \"%s\", \"yaw\": %.6g, \"ops\": %zu, \"mesh_hash\": \"%016" PRIx64 "\", \"replay_ms\": %.1f, ",
                 engine::session_mode_name(st.mode), st.yaw, s.log.size(), engine::session_mesh_hash(st.V), replay_ms);
   std::string out = b;
-  out += "\"has_face\": " + std::string(st.has_face ? "true" : "false") + ", \"u\": " + floats(st.u) +
-         ", \"v\": " + floats(st.v) + ", \"labels\": [";
+  out += "\"has_face\": " + std::string(st.has_face ? "true" : "false") + ", \"u\": " + json_floats(st.u) +
+         ", \"v\": " + json_floats(st.v) + ", \"labels\": [";
   for (size_t k = 0; k < st.strokes.size(); ++k)
     out += (k ? ", \"" : "\"") + engine::session_label_name(st.strokes[k].label) + "\"";
   out += "], \"follow_up\": {\"wrinkles\": " + std::to_string(st.wrinkles.size()) + ", \"erased_vertices\": ";
