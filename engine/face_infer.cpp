@@ -19,10 +19,7 @@ constexpr long kMinInkPixels = 50;
 // The face of u, v at the handle vertices only (the other rows: the template),
 // which is all sketch_handle_lines reads.
 Eigen::MatrixXd handle_face(const FaceInfer& fi, const Eigen::VectorXf& u, const Eigen::VectorXf& v) {
-  const int r1 = int(u.size()), r2 = int(v.size());
-  Eigen::VectorXf uv(r1 * r2);
-  for (int b = 0; b < r2; ++b) uv.segment(r1 * b, r1) = u * v(b);
-  const Eigen::VectorXf x = fi.handle_core * uv;
+  const Eigen::VectorXf x = fi.handle_basis * geom::bilinear_factor_code(fi.model.factor, u, v);
   Eigen::MatrixXd V = fi.model.V_template;
   for (size_t k = 0; k < fi.handle_vertices.size(); ++k)
     for (int c = 0; c < 3; ++c) V(fi.handle_vertices[k], c) = double(x(Eigen::Index(3 * k + c)));
@@ -42,10 +39,11 @@ bool face_infer_load(const std::string& model_dir, const std::string& pixel_path
     fi.handle_vertices.insert(fi.handle_vertices.end(), c.vertices.begin(), c.vertices.end());
   std::sort(fi.handle_vertices.begin(), fi.handle_vertices.end());
   fi.handle_vertices.erase(std::unique(fi.handle_vertices.begin(), fi.handle_vertices.end()), fi.handle_vertices.end());
-  fi.handle_core.resize(Eigen::Index(3 * fi.handle_vertices.size()), fi.model.bilinear.core.cols());
+  const geom::BilinearFactor& factor = fi.model.factor;
+  fi.handle_basis.resize(Eigen::Index(3 * fi.handle_vertices.size()), factor.rank());
   for (size_t k = 0; k < fi.handle_vertices.size(); ++k)
     for (int c = 0; c < 3; ++c)
-      fi.handle_core.row(Eigen::Index(3 * k + c)) = fi.model.bilinear.core.row(3 * Eigen::Index(fi.handle_vertices[k]) + c);
+      fi.handle_basis.row(Eigen::Index(3 * k + c)) = factor.basis.row(3 * Eigen::Index(fi.handle_vertices[k]) + c);
   if (fi.two_pass && !geom::read_shape_model(model_dir + "/shape_model.bin", fi.handles, fi.shape, error)) return false;
   if (!face_regressor_load(pixel_path, 1, fi.pixel, error)) return false;
   if (fi.pixel.shape() || !fi.pixel.image()) {

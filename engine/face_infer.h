@@ -30,12 +30,10 @@ struct FaceInfer {
   // face's curves encoded as they are (no snapping).
   int snap_rounds = 3;
   double snap_radius_px = 5;
-  // The core's rows of the curve-handle vertices (x, y, z of each, in
-  // handle_vertices order): the snap rounds need only those vertices, and
-  // 1,824 of the 33,744 rows make a round's face about 18x cheaper than the
-  // whole mesh (a 108 MB matrix read per face).
+  // The factored core's basis rows of the curve-handle vertices (x, y, z of
+  // each, in handle_vertices order): the snap rounds need only those vertices.
   std::vector<int> handle_vertices;  // ascending, unique
-  Eigen::MatrixXf handle_core;       // 3 #handle_vertices by r_id * r_ex
+  Eigen::MatrixXf handle_basis;      // 3 #handle_vertices by the factor's rank
 };
 
 // Loads the model folder `model_dir`, the committed curve handles and the two

@@ -24,6 +24,15 @@ bool face_model_load(const std::string& dir, FaceModel& model, std::string& erro
     return false;
   }
   if (!geom::read_obj_triangles(dir + "/template.obj", m.V_template, m.F, error)) return false;
+  if (!geom::read_bilinear_factor(dir + "/face_factor.bin", m.factor, error)) {
+    error += " (rebuild the model with `sketch2face db build`)";
+    return false;
+  }
+  if (m.factor.n() != m.bilinear.n() || m.factor.coeffs.cols() != m.bilinear.core.cols() ||
+      m.factor.r_id != m.bilinear.r_id()) {
+    error = dir + ": face_factor.bin does not belong to face_model.bin (rebuild with `sketch2face db build`)";
+    return false;
+  }
   if (m.bilinear.n() != 3 * m.V_template.rows()) {
     error = dir + ": face_model.bin and template.obj disagree on the vertex count";
     return false;
@@ -32,8 +41,10 @@ bool face_model_load(const std::string& dir, FaceModel& model, std::string& erro
   return true;
 }
 
-Eigen::MatrixXd face_model_vertices(const FaceModel& m, const Eigen::VectorXf& u, const Eigen::VectorXf& v) {
-  return vertices_from_coords(geom::bilinear_eval(m.bilinear, u, v).data(), m.V_template.rows());
+Eigen::MatrixXd face_model_vertices(const FaceModel& m, const Eigen::VectorXf& u, const Eigen::VectorXf& v,
+                                    int threads) {
+  const Eigen::VectorXf x = geom::bilinear_factor_eval(m.factor, geom::bilinear_factor_code(m.factor, u, v), threads);
+  return vertices_from_coords(x.data(), m.V_template.rows());
 }
 
 }  // namespace s2f::engine

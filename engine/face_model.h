@@ -1,6 +1,7 @@
 // The built face model: what `sketch2face db build` writes to the model folder
 // and every other command loads.
 //   <model>/face_model.bin   bilinear model (modes + core C, 33,744 x 50 x 16)
+//   <model>/face_factor.bin  C factored as B K (geom/face/bilinear_factor.h), what faces are made with
 //   <model>/meshes.pack      the 15,000 database meshes (float32, checksummed)
 //   <model>/template.obj     template topology (ICT neutral, triangulated)
 //   <model>/interpolated.bin u, v of the 10,000 interpolated faces (C x2 u x3 v)
@@ -11,12 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "geom/face/bilinear_factor.h"
 #include "geom/face/bilinear_model.h"
 
 namespace s2f::engine {
 
 struct FaceModel {
   geom::BilinearModel bilinear;
+  geom::BilinearFactor factor;  // the run time's faces: B (K (v kron u))
   Eigen::MatrixXd V_template;  // #V by 3 neutral template (cm)
   Eigen::MatrixXi F;           // #F by 3 template triangles
 };
@@ -33,7 +36,9 @@ bool face_model_load(const std::string& model_dir, FaceModel& model, std::string
 // #V by 3 positions of xyz-interleaved coordinates (a bilinear_eval result or a
 // database mesh).
 Eigen::MatrixXd vertices_from_coords(const float* xyz, long n_vertices);
-// The face of codes u (r_id) and v (r_ex): #V by 3 template-order vertices.
-Eigen::MatrixXd face_model_vertices(const FaceModel& m, const Eigen::VectorXf& u, const Eigen::VectorXf& v);
+// The face of codes u (r_id) and v (r_ex): #V by 3 template-order vertices,
+// from the factored core on `threads` threads (the same face for any count).
+Eigen::MatrixXd face_model_vertices(const FaceModel& m, const Eigen::VectorXf& u, const Eigen::VectorXf& v,
+                                    int threads = 1);
 
 }  // namespace s2f::engine

@@ -6,7 +6,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
 model="${SKETCH2FACE_MODEL:-$build/model}"
-if [ -f "$model/db.json" ] && [ -f "$model/face_model.bin" ] && [ "$model/db.json" -nt "$root/weights/face_modes.txt" ]; then
+if [ -f "$model/db.json" ] && [ -f "$model/face_model.bin" ] && [ -f "$model/face_factor.bin" ] && [ "$model/db.json" -nt "$root/weights/face_modes.txt" ]; then
   echo "model: $model is built"
   exit 0
 fi

@@ -10,7 +10,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "geom/sketch/curve_handles.h"
+#include "geom/face/bilinear_factor.h"
 #include "geom/face/expressions.h"
 #include "base/file.h"
 #include "base/timer.h"
@@ -40,31 +43,30 @@ bool make_dir(const std::string& dir, std::string& error) {
   return true;
 }
 
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o;
-}
-
 bool write_db_json(const std::string& path, const BuildOptions& o, const BuildReport& r,
                    const std::string& ict_source, std::string& error) {
-  std::ostringstream j;
-  j << "{\n  \"format\": \"sketch2face-model\", \"version\": 1,\n";
-  j << "  \"ict\": \"" << json_escape(ict_source) << "\",\n";
-  j << "  \"seed\": " << o.spec.seed << ", \"identities\": " << o.spec.n_identities
-    << ", \"exaggeration\": [";
-  for (size_t l = 0; l < o.spec.exaggeration.size(); ++l) j << (l ? ", " : "") << o.spec.exaggeration[l];
-  j << "],\n  \"expressions\": [";
-  const auto& rec = geom::expression_recipes();
-  for (size_t e = 0; e < rec.size(); ++e) j << (e ? ", " : "") << "\"" << rec[e].name << "\"";
-  j << "],\n  \"meshes\": " << r.n_meshes << ", \"interpolated\": " << r.n_interpolated
-    << ", \"r_id\": " << r.r_id << ", \"r_ex\": " << r.r_ex << ",\n";
-  j << "  \"mean_error_mm\": " << r.mean_error_mm << ", \"p95_error_mm\": " << r.p95_error_mm
-    << ", \"max_error_mm\": " << r.max_error_mm << ", \"core_check_error\": " << r.core_check_error << "\n}\n";
-  return write_file_atomically(path, j.str(), error);
+  nlohmann::ordered_json j;
+  j["format"] = "sketch2face-model";
+  j["version"] = 1;
+  j["ict"] = ict_source;
+  j["seed"] = o.spec.seed;
+  j["identities"] = o.spec.n_identities;
+  j["exaggeration"] = o.spec.exaggeration;
+  nlohmann::ordered_json names = nlohmann::ordered_json::array();
+  for (const auto& rec : geom::expression_recipes()) names.push_back(rec.name);
+  j["expressions"] = names;
+  j["meshes"] = r.n_meshes;
+  j["interpolated"] = r.n_interpolated;
+  j["r_id"] = r.r_id;
+  j["r_ex"] = r.r_ex;
+  j["mean_error_mm"] = r.mean_error_mm;
+  j["p95_error_mm"] = r.p95_error_mm;
+  j["max_error_mm"] = r.max_error_mm;
+  j["core_check_error"] = r.core_check_error;
+  j["factor_rank"] = r.factor_rank;
+  j["factor_mean_error_mm"] = r.factor_mean_error_mm;
+  j["factor_max_error_mm"] = r.factor_max_error_mm;
+  return write_file_atomically(path, j.dump(2) + "\n", error);
 }
 
 }  // namespace
@@ -242,11 +244,19 @@ bool db_build(const BuildOptions& o, BuildReport& r, std::string& error,
   say("model error", 0);
   bilinear_model_error(model, db, r.mean_error_mm, r.p95_error_mm, r.max_error_mm);
 
+  say("factored core", 0);
+  geom::BilinearFactor factor;
+  geom::bilinear_factor(model.core, model.r_id(), o.factor_rank, factor, o.threads);
+  bilinear_factor_error(model, factor, kFactorErrorSamples, r.factor_mean_error_mm, r.factor_max_error_mm);
+  r.factor_rank = factor.rank();
+  r.factor_mean_error_mm *= 10, r.factor_max_error_mm *= 10;  // cm to mm
+
   say("writing model folder", 0);
   const Eigen::MatrixXi F = geom::ict_template_faces(ict);
   const Eigen::MatrixXd V0 = geom::ict_synthesize(ict, Eigen::VectorXd::Zero(ict.n_identity),
                                             Eigen::VectorXd::Zero(ict.n_expression));
   if (!geom::write_bilinear(o.model_dir + "/face_model.bin", model, error) ||
+      !geom::write_bilinear_factor(o.model_dir + "/face_factor.bin", factor, error) ||
       !geom::write_mesh_pack(o.model_dir + "/meshes.pack", db, error) ||
       !geom::write_obj(o.model_dir + "/template.obj", V0, F, error))
     return false;

@@ -21,9 +21,15 @@ struct BuildOptions {
   std::string shape_modes_path;  // committed shape-code modes (weights/shape_modes.txt)
   bool recompute_modes = false;  // run the N-mode SVD and (re)write modes_path
   int r_id = 50, r_ex = 16;
+  // Rank of the factored core the run time makes faces with (face_factor.bin):
+  // 128 of the 800 keeps it within 0.01 mm on average of the exact core, at a
+  // sixth of its bytes (db.json reports the measured error).
+  int factor_rank = 128;
   int threads = 2;
   geom::FaceDatabaseSpec spec;
 };
+
+constexpr int kFactorErrorSamples = 300;
 
 struct BuildReport {
   long n_meshes = 0, n_interpolated = 0;
@@ -32,6 +38,8 @@ struct BuildReport {
   double mean_error_mm = 0, p95_error_mm = 0, max_error_mm = 0;
   bool modes_recomputed = false;
   double core_check_error = -1;  // largest relative difference to the committed fingerprint
+  int factor_rank = 0;           // factored core: rank, mean and largest vertex error (mm) over
+  double factor_mean_error_mm = 0, factor_max_error_mm = 0;  // kFactorErrorSamples database faces
 };
 
 // A fingerprint of a core (its norm and 64 entries at fixed places), written

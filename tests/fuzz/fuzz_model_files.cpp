@@ -6,11 +6,13 @@
 //   3 face_modes.txt / shape_modes.txt (geom::read_modes)
 //   4 curve_handles.txt (geom::read_curve_handles, on a strip of 11,248 vertices)
 //   5 face_core_check.txt (engine::compare_core_check against a small core)
+//   6 face_factor.bin (geom::read_bilinear_factor)
 // template.obj is fuzz_obj's.
 #include <string>
 
 #include "engine/offline/db_build.h"
 #include "fuzz_util.h"
+#include "geom/face/bilinear_factor.h"
 #include "geom/face/bilinear_model.h"
 #include "geom/face/face_database.h"
 #include "geom/sketch/curve_handles.h"
@@ -55,6 +57,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   if (geom::write_modes(tmp, m.mode_id, m.mode_ex, "seed", error)) seed(dir, "modes", 3, tmp);
   seed(dir, "handles", 4, std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt");
   if (engine::write_core_check(tmp, Eigen::MatrixXf::Random(16, 4), error)) seed(dir, "core_check", 5, tmp);
+  geom::BilinearFactor f;
+  geom::bilinear_factor(m.core, 2, 3, f, 1);
+  if (geom::write_bilinear_factor(tmp, f, error)) seed(dir, "factor", 6, tmp);
   std::remove(tmp.c_str());
   return 0;
 }
@@ -65,7 +70,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::write_scratch(path, data + 1, size - 1);
   std::string error;
   bool ok = false;
-  switch (data[0] % 6) {
+  switch (data[0] % 7) {
     case 0: {
       geom::BilinearModel m;
       ok = geom::read_bilinear(path, m, error);
@@ -105,6 +110,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       static const Eigen::MatrixXf core = Eigen::MatrixXf::Random(16, 4);
       double rel = 0;
       ok = engine::compare_core_check(path, core, rel, error);
+      break;
+    }
+    case 6: {
+      geom::BilinearFactor f;
+      ok = geom::read_bilinear_factor(path, f, error);
       break;
     }
   }

@@ -64,6 +64,25 @@ TEST_CASE("the built model reconstructs database meshes within a millimetre on a
   CHECK(error.find("level") != std::string::npos);
 }
 
+TEST_CASE("the run time's factored core stays within a hundredth of a millimetre of the exact one", "[model]") {
+  const engine::FaceModel& m = built_model();
+  REQUIRE(m.factor.rank() == 128);
+  double mean = 0, max = 0;
+  bilinear_factor_error(m.bilinear, m.factor, 60, mean, max);
+  CHECK(10 * mean < 0.02);  // cm to mm
+  CHECK(10 * max < 0.5);
+  // face_model_vertices is the factored face, on any thread count.
+  const Eigen::VectorXf u = m.bilinear.mode_id.row(41).transpose().cast<float>();
+  const Eigen::VectorXf v = m.bilinear.mode_ex.row(7).transpose().cast<float>();
+  const Eigen::MatrixXd V1 = engine::face_model_vertices(m, u, v, 1), V2 = engine::face_model_vertices(m, u, v, 2);
+  CHECK(V1 == V2);
+  const Eigen::VectorXf exact = bilinear_eval(m.bilinear, u, v);
+  double worst = 0;
+  for (long i = 0; i < V1.rows(); ++i)
+    worst = std::max(worst, 10 * (Eigen::Vector3d(exact(3 * i), exact(3 * i + 1), exact(3 * i + 2)) - V1.row(i).transpose()).norm());
+  CHECK(worst < 0.5);
+}
+
 TEST_CASE("a corrupt model folder is refused with a message", "[model]") {
   const std::string src = engine::model_folder("");
   const std::string dir = test_temp_dir("model");
@@ -76,6 +95,12 @@ TEST_CASE("a corrupt model folder is refused with a message", "[model]") {
   CHECK_FALSE(engine::face_model_load(dir, m, error));
   CHECK(error.find("face_model.bin") != std::string::npos);
   CHECK_FALSE(engine::face_model_load("/nonexistent", m, error));
+  CHECK(error.find("db build") != std::string::npos);
+  // A folder built before the factored core existed says to rebuild.
+  REQUIRE(read_whole_file(src + "/face_model.bin", bytes, error));
+  REQUIRE(write_file_atomically(dir + "/face_model.bin", bytes, error));
+  CHECK_FALSE(engine::face_model_load(dir, m, error));
+  CHECK(error.find("face_factor.bin") != std::string::npos);
   CHECK(error.find("db build") != std::string::npos);
 }
 
