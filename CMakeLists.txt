@@ -13,28 +13,21 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
 
-option(S2F_SANITIZE "Build with AddressSanitizer and UBSan (tests)" OFF)
 option(S2F_BUILD_TESTS "Build the tests" ON)
 option(S2F_BUILD_BENCH "Build the benchmarks" ON)
 option(S2F_BENCH_PEERS "Build the peer benchmarks (libtorch, OpenCV, CHOLMOD, CGAL) if installed" OFF)
-option(S2F_FUZZ "Build libFuzzer targets (needs clang)" OFF)
-option(S2F_FUZZ_TESTS "Run every reader's fuzz target in ctest (a gcc build makes a clang side build)" OFF)
+option(S2F_FUZZ "The sanitizer build: clang, ASan + UBSan, libFuzzer targets (scripts/test_sanitized.sh)" OFF)
 # Developers sharing a working tree: leave half-written files out of a build.
 set(S2F_EXCLUDE_SOURCES "" CACHE STRING "Regex of source files to leave out (development)")
 
-if(S2F_SANITIZE)
-  # GCC's "undefined" leaves out float-cast-overflow (a NaN or huge double
-  # converted to int); -fno-sanitize-recover makes any report abort, so it
-  # fails its test instead of scrolling by.
-  set(S2F_SANITIZERS address,undefined,float-cast-overflow)
-  add_compile_options(-fsanitize=${S2F_SANITIZERS} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
-  add_link_options(-fsanitize=${S2F_SANITIZERS} -fno-sanitize-recover=all)
-endif()
 if(S2F_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "S2F_FUZZ needs clang (tests/fuzz/run_fuzz.sh configures such a side build)")
   endif()
-  # Every library instrumented for libFuzzer, ASan and UBSan; a report aborts.
+  # Every library instrumented for libFuzzer, ASan and UBSan with
+  # float-cast-overflow (a NaN or huge double converted to int, which UBSan's
+  # "undefined" leaves out); -fno-sanitize-recover: a report aborts, so the
+  # test that triggered it fails instead of scrolling by.
   # -O1: ASan at -O3 on the Eigen-heavy geometry more than doubles build time.
   set(CMAKE_CXX_FLAGS_RELEASE "-O1 -DNDEBUG")
   set(CMAKE_C_FLAGS_RELEASE "-O1 -DNDEBUG")

@@ -22,7 +22,7 @@ foreach(t s2f_base s2f_geom s2f_nn s2f_nn_train s2f_engine s2f_offline)
 endforeach()
 
 # Session-file fuzz target (libFuzzer needs clang): the JSON reader alone.
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (S2F_FUZZ OR S2F_BUILD_TESTS))
+if(S2F_FUZZ)
   file(GLOB S2F_FUZZ_SESSION_BASE CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/base/*.cpp)
   add_executable(fuzz_session_file ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_session_file.cpp
                  ${CMAKE_CURRENT_SOURCE_DIR}/session_file_json.cpp ${CMAKE_CURRENT_SOURCE_DIR}/session_names.cpp
@@ -32,21 +32,13 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (S2F_FUZZ OR S2F_BUILD_TESTS))
   target_link_options(fuzz_session_file PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_session_file PRIVATE Eigen3::Eigen Threads::Threads)
 endif()
-if(S2F_BUILD_TESTS AND NOT S2F_SANITIZE)
+if(TARGET fuzz_session_file AND S2F_BUILD_TESTS AND S2F_FUZZ)
+  # Bounded fuzzing in the sanitizer build's suite, seeded with the recorded
+  # sessions and the malformed one (tests/data/).
   enable_testing()
-  # Seeded with the recorded sessions and the malformed one (tests/data/).
   file(GLOB S2F_SESSION_SEED_FILES ${CMAKE_SOURCE_DIR}/tests/data/sessions/*.json)
   list(APPEND S2F_SESSION_SEED_FILES ${CMAKE_SOURCE_DIR}/tests/data/session_malformed.json)
   list(JOIN S2F_SESSION_SEED_FILES " " S2F_SESSION_SEEDS)
-  set(S2F_SESSION_SEEDS "S2F_FUZZ_SEEDS=${S2F_SESSION_SEEDS}")
-  if(TARGET fuzz_session_file)
-    add_test(NAME engine/fuzz_session_file COMMAND env "${S2F_SESSION_SEEDS}"
-             sh ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh fuzz_session_file 20 $<TARGET_FILE:fuzz_session_file>)
-  else()
-    add_test(NAME engine/fuzz_session_file COMMAND env "${S2F_SESSION_SEEDS}"
-             sh ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh fuzz_session_file 20)
-    # The side build is shared with the other fuzz tests: one configures it at a time.
-    set_tests_properties(engine/fuzz_session_file PROPERTIES TIMEOUT 900 RESOURCE_LOCK s2f_fuzz_build
-                         ENVIRONMENT "S2F_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
-  endif()
+  add_test(NAME engine/fuzz_session_file COMMAND env "S2F_FUZZ_SEEDS=${S2F_SESSION_SEEDS}"
+           sh ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh fuzz_session_file 20 $<TARGET_FILE:fuzz_session_file>)
 endif()

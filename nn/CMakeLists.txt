@@ -14,7 +14,7 @@ target_include_directories(s2f_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(s2f_nn PUBLIC s2f_base)
 
 # Loader fuzz target: libFuzzer needs clang (S2F_FUZZ=ON or a clang build).
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (S2F_FUZZ OR S2F_BUILD_TESTS))
+if(S2F_FUZZ)
   add_executable(fuzz_weights ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_weights.cpp ${S2F_NN_SOURCES}
                  ${S2F_NN_AVX2} ${S2F_NN_AVX512})
   target_include_directories(fuzz_weights PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -24,20 +24,11 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (S2F_FUZZ OR S2F_BUILD_TESTS))
   target_sources(fuzz_weights PRIVATE ${S2F_FUZZ_BASE})
   target_link_libraries(fuzz_weights PRIVATE Threads::Threads)
 endif()
-if(TARGET fuzz_weights AND S2F_BUILD_TESTS)
-  # Bounded fuzzing as a test (run by ctest when the build uses clang). This
-  # directory is configured before the top level's enable_testing(), hence ours.
+if(TARGET fuzz_weights AND S2F_BUILD_TESTS AND S2F_FUZZ)
+  # Bounded fuzzing as a test of the sanitizer build (scripts/test_sanitized.sh).
+  # This directory is configured before the top level's enable_testing(), hence ours.
   enable_testing()
   add_test(NAME nn/fuzz_weights COMMAND sh ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh fuzz_weights 20
            $<TARGET_FILE:fuzz_weights>)
-elseif(S2F_BUILD_TESTS AND NOT S2F_SANITIZE)
-  # A gcc build still fuzzes in its test suite: run_fuzz.sh builds the target
-  # with clang in a side folder (skipped with a message when clang is absent).
-  enable_testing()
-  # From the committed corpus (tests/fuzz/corpus/fuzz_weights) plus the seeds
-  # the target writes itself.
-  add_test(NAME nn/fuzz_weights COMMAND sh ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh fuzz_weights 20)
-  set_tests_properties(nn/fuzz_weights PROPERTIES TIMEOUT 1500 RESOURCE_LOCK s2f_fuzz_build
-                       ENVIRONMENT "S2F_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
 endif()
 add_subdirectory(train)

@@ -10,7 +10,7 @@ packages=(
   nlohmann-json3-dev                      # strict JSON: session files, stroke files, ICT vertex_indices.json, the independent gesture set
   libtinygltf-dev                         # .glb face meshes (engine/mesh_glb.cpp)
   catch2                                  # unit tests
-  clang libclang-rt-14-dev                # libFuzzer targets of every reader (tests)
+  clang libclang-rt-14-dev                # the sanitizer build: ASan, UBSan, libFuzzer targets (scripts/test_sanitized.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -63,20 +63,11 @@ add_test(NAME cli/bad_inputs
 set_tests_properties(cli/bad_inputs PROPERTIES TIMEOUT 900)
 
 # Bounded fuzzing of every reader (tests/fuzz; the weights loader's is
-# nn/fuzz_weights): 10 s each from the committed corpus. A gcc build makes
-# the clang side build in <build>/fuzz once (shared with nn/fuzz_weights,
-# hence the lock).
-# Sanitizer builds leave fuzzing to the release suite, as nn/fuzz_weights does.
-# In a gcc build the clang side build of the whole tree costs about 15 minutes
-# on the 2-core machine, so these run when S2F_FUZZ_TESTS is on (always in a
-# clang build): `S2F_FUZZ_TESTS=1 bash scripts/test.sh`.
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  set(S2F_FUZZ_TESTS ON)
-endif()
-if(NOT S2F_SANITIZE AND S2F_FUZZ_TESTS)
+# nn/fuzz_weights, the session file's engine/fuzz_session_file): 10 s each from
+# the committed corpus, in the sanitizer build (S2F_FUZZ=ON, clang), which
+# scripts/test_sanitized.sh makes and the test command runs.
+if(S2F_FUZZ)
   foreach(t fuzz_png fuzz_obj fuzz_stroke_json fuzz_curve_log fuzz_model_files)
-    add_test(NAME fuzz/${t} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${t} 10)
-    set_tests_properties(fuzz/${t} PROPERTIES TIMEOUT 1500 RESOURCE_LOCK s2f_fuzz_build
-                         ENVIRONMENT "S2F_FUZZ_BUILD=${CMAKE_BINARY_DIR}/fuzz")
+    add_test(NAME fuzz/${t} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${t} 10 $<TARGET_FILE:${t}>)
   endforeach()
 endif()

@@ -59,6 +59,14 @@ bool read_png(const std::string& path, int channels, Image& image, std::string& 
     error = path + ": file too large for an image";
     return false;
   }
+  // The header's size first: a few bytes can claim a gigapixel image, which
+  // stb_image would allocate and clear before finding the data missing.
+  if (stbi_info_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()), int(bytes.size()), &w, &h, &c) &&
+      double(w) * double(h) > double(kMaxImagePixels)) {
+    error = path + ": image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels, more than the " +
+            std::to_string(kMaxImagePixels / 1000000) + " million a sketch may have";
+    return false;
+  }
   // Always read RGBA, then composite over white paper: a drawing on a
   // transparent background reads as its lines, not as all black.
   unsigned char* data = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),

@@ -28,6 +28,8 @@ bool write_png(const std::string& path, const Image& image, std::string& error);
 
 // Reads a PNG (or any format stb_image knows) into `image`, converted to
 // `channels` (1 grey, 3 RGB). False with `error` naming the file otherwise.
+// Images of more pixels are refused from their header, before decoding.
+constexpr long kMaxImagePixels = 64L * 1000 * 1000;
 bool read_png(const std::string& path, int channels, Image& image, std::string& error);
 
 // Copies `src` (grey or RGB) into `dst` (RGB) with its top-left corner at (x0, y0);

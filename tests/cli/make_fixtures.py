@@ -67,6 +67,10 @@ png(f"{out}/smile_transparent.png", S, S, 4, [sum(([0, 0, 0, 255 - v] for v in r
 png(f"{out}/small.png", 64, 64, 1, [[255] * 64 for _ in range(64)])
 # Only the signature and IHDR: no image data.
 open(f"{out}/ihdr_only.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", S, S, 8, 0, 0, 0, 0)))
+# A header claiming 64 x 16,121,920 pixels over a few bytes of data (fuzz_png
+# found that the decoder allocated and cleared 4 GB for it).
+open(f"{out}/huge_dims.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 64, 16121920, 8, 0, 0, 0, 0))
+                                     + chunk(b"IDAT", zlib.compress(bytes(65 * 4))) + chunk(b"IEND", b""))
 open(f"{out}/empty.png", "wb").write(b"")
 open(f"{out}/text.png", "wb").write(b"this is not a picture\n")
 # Stroke JSON: good, lax and hostile.

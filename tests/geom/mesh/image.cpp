@@ -77,3 +77,12 @@ TEST_CASE("png with a header and no image data says why", "[image]") {
   CHECK(error.find("()") == std::string::npos);
   CHECK(error.find("not a readable PNG (") != std::string::npos);
 }
+
+TEST_CASE("a PNG whose header claims a gigapixel is refused before decoding", "[image]") {
+  // 98 bytes claiming 64 x 16,121,920 pixels (found by fuzz_png: stb_image
+  // allocated and cleared 4 GB before noticing the data was missing).
+  Image r;
+  std::string error;
+  CHECK_FALSE(read_png(std::string(S2F_SOURCE_DIR) + "/tests/cli/data/huge_dims.png", 1, r, error));
+  CHECK(error.find("64 x 16121920 pixels") != std::string::npos);
+}
