@@ -76,9 +76,12 @@ bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
   using namespace s2f::nn;
   const Kernels* k = &kernels_best();
   if (!opt.isa.empty()) {
-    Isa want = opt.isa == "scalar" ? Isa::scalar : opt.isa == "avx2" ? Isa::avx2 : Isa::avx512;
-    if (opt.isa != "scalar" && opt.isa != "avx2" && opt.isa != "avx512") {
-      error = "--isa must be scalar, avx2 or avx512";
+    Isa want = opt.isa == "scalar" ? Isa::scalar
+               : opt.isa == "avx2"   ? Isa::avx2
+               : opt.isa == "neon"   ? Isa::neon
+                                     : Isa::avx512;
+    if (opt.isa != "scalar" && opt.isa != "avx2" && opt.isa != "avx512" && opt.isa != "neon") {
+      error = "--isa must be scalar, avx2, avx512 or neon";
       return false;
     }
     k = kernels_for(want);

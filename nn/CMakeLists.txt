@@ -1,22 +1,33 @@
-# nn/: weights file, kernels (ref/, avx2/, avx512/), networks. No ML runtime.
+# nn/: weights file, kernels (ref/, avx2/, avx512/, neon/), networks. No ML runtime.
 file(GLOB S2F_NN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/ref/*.cpp)
-file(GLOB S2F_NN_AVX2 CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avx2/*.cpp)
-file(GLOB S2F_NN_AVX512 CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avx512/*.cpp)
-# ISA flags per file only: the rest of the binary stays baseline x86-64 and the
-# kernel set is chosen at run time (nn/dispatch.cpp).
-set_source_files_properties(${S2F_NN_AVX2} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mf16c")
-set_source_files_properties(${S2F_NN_AVX512} PROPERTIES COMPILE_OPTIONS
-  "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;-mf16c;-mavx2;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
-# (gcc 12 warns falsely inside its own _mm512_reduce_add_ps.)
-add_library(s2f_nn STATIC ${S2F_NN_SOURCES} ${S2F_NN_AVX2} ${S2F_NN_AVX512})
+# The kernel sets of the target architecture only (nn/dispatch.cpp holds the
+# tables of the same ones): avx2/ + avx512/ on x86-64, neon/ on aarch64, the
+# scalar reference alone elsewhere.
+set(S2F_NN_ISA_SOURCES "")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  file(GLOB S2F_NN_AVX2 CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avx2/*.cpp)
+  file(GLOB S2F_NN_AVX512 CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avx512/*.cpp)
+  # ISA flags per file only: the rest of the binary stays baseline x86-64 and the
+  # kernel set is chosen at run time (nn/dispatch.cpp).
+  set_source_files_properties(${S2F_NN_AVX2} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mf16c")
+  set_source_files_properties(${S2F_NN_AVX512} PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;-mf16c;-mavx2;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+  # (gcc 12 warns falsely inside its own _mm512_reduce_add_ps.)
+  list(APPEND S2F_NN_ISA_SOURCES ${S2F_NN_AVX2} ${S2F_NN_AVX512})
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
+  # Advanced SIMD is baseline ARMv8-A: no flags, the whole binary may use it.
+  file(GLOB S2F_NN_NEON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neon/*.cpp)
+  list(APPEND S2F_NN_ISA_SOURCES ${S2F_NN_NEON})
+endif()
+add_library(s2f_nn STATIC ${S2F_NN_SOURCES} ${S2F_NN_ISA_SOURCES})
 target_include_directories(s2f_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(s2f_nn PUBLIC s2f_base)
 
 # Loader fuzz target: libFuzzer needs clang (S2F_FUZZ=ON or a clang build).
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND (S2F_FUZZ OR S2F_BUILD_TESTS))
   add_executable(fuzz_weights ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_weights.cpp ${S2F_NN_SOURCES}
-                 ${S2F_NN_AVX2} ${S2F_NN_AVX512})
+                 ${S2F_NN_ISA_SOURCES})
   target_include_directories(fuzz_weights PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_compile_options(fuzz_weights PRIVATE -fsanitize=fuzzer,address,undefined -g)
   target_link_options(fuzz_weights PRIVATE -fsanitize=fuzzer,address,undefined)

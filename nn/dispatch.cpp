@@ -1,29 +1,52 @@
-// The one dispatch point: a kernel table per ISA, the best chosen once from CPUID.
+// The one dispatch point: a kernel table per ISA, the best chosen once from
+// the CPU's features (base/cpu_features.h). A build holds the tables of its
+// architecture only (nn/CMakeLists.txt compiles avx2/ and avx512/ on x86-64,
+// neon/ on aarch64); every build has the scalar reference.
 #include "base/cpu_features.h"
 #include "nn/ops.h"
 
+#if defined(__x86_64__)
+#define S2F_NN_X86 1
+#elif defined(__aarch64__)
+#define S2F_NN_NEON 1
+#endif
+
 namespace s2f::nn {
 
-const char* isa_name(Isa i) {
-  return i == Isa::avx512 ? "avx512" : i == Isa::avx2 ? "avx2" : "scalar";
-}
+const char* isa_name(Isa i) { return simd_level_name(SimdLevel(int(i))); }
 
 static const Kernels kScalar = {Isa::scalar, 1, ref::conv, ref::fc, ref::maxpool, ref::relu};
+#if S2F_NN_X86
 static const Kernels kAvx2 = {Isa::avx2, 8, avx2::conv, avx2::fc, avx2::maxpool, avx2::relu};
 static const Kernels kAvx512 = {Isa::avx512, 16, avx512::conv, avx512::fc, avx512::maxpool,
                                 avx512::relu};
+#endif
+#if S2F_NN_NEON
+// 4 lanes of float32x4_t: the channel block is 4.
+static const Kernels kNeon = {Isa::neon, 4, neon::conv, neon::fc, neon::maxpool, neon::relu};
+#endif
 
 static bool cpu_has(Isa i) { return cpu_supports(SimdLevel(int(i))); }
 
 const Kernels* kernels_for(Isa i) {
   if (!cpu_has(i)) return nullptr;
-  return i == Isa::avx512 ? &kAvx512 : i == Isa::avx2 ? &kAvx2 : &kScalar;
+  switch (i) {
+    case Isa::scalar: return &kScalar;
+#if S2F_NN_X86
+    case Isa::avx2: return &kAvx2;
+    case Isa::avx512: return &kAvx512;
+#endif
+#if S2F_NN_NEON
+    case Isa::neon: return &kNeon;
+#endif
+    default: return nullptr;  // another architecture's set: not in this build
+  }
 }
 
-// S2F_ISA (base/cpu_features.h) caps the choice; the best set the CPU has below it.
+// S2F_ISA caps the choice (base/cpu_features.h decides, for every SIMD user
+// alike); the scalar reference when this build lacks the level's table.
 static const Kernels& choose() {
-  for (int i = int(simd_level_requested()); i >= 0; --i)
-    if (const Kernels* k = kernels_for(Isa(i))) return *k;
+  if (const Kernels* k = kernels_for(Isa(int(simd_level())))) return *k;
   return kScalar;
 }
 

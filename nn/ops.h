@@ -13,7 +13,8 @@
 
 namespace s2f::nn {
 
-enum class Isa { scalar = 0, avx2 = 1, avx512 = 2 };
+// Same numbers as base/cpu_features.h SimdLevel.
+enum class Isa { scalar = 0, avx2 = 1, avx512 = 2, neon = 3 };
 const char* isa_name(Isa i);
 
 // Convolution over a zero-padded input: the input buffer is
@@ -56,7 +57,8 @@ struct Kernels {
 };
 
 // The kernel set for this CPU, chosen once: the best the CPU supports, or the
-// one named by S2F_ISA=scalar|avx2|avx512 (clamped to what the CPU supports).
+// one named by S2F_ISA=scalar|avx2|avx512 (x86-64) or scalar|neon (aarch64),
+// clamped to what the CPU supports.
 const Kernels& kernels_best();
 // A specific set; null when this CPU (or this build) lacks it.
 const Kernels* kernels_for(nn::Isa i);
@@ -91,5 +93,14 @@ void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float
 void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
 }  // namespace avx512
+
+namespace neon {
+void conv(const ConvDesc& d, const float* in, const float* w, const float* bias, float* out,
+          int y0, int y1);
+void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float* y, int o0,
+        int o1);
+void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
+void relu(float* x, size_t n);
+}  // namespace neon
 
 }  // namespace s2f::nn

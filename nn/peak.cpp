@@ -20,7 +20,15 @@ static double thread_cpu_s() {
 
 double fma_peak_gflops(Isa i, int threads) {
   if (i == Isa::scalar || !kernels_for(i)) return 0;
+  // Only this architecture's loops are in the build (nn/CMakeLists.txt).
+#if defined(__x86_64__)
   auto loop = i == Isa::avx512 ? avx512::fma_loop : avx2::fma_loop;
+#elif defined(__aarch64__)
+  auto loop = neon::fma_loop;
+#else
+  double (*loop)(long) = nullptr;
+  return 0;
+#endif
   const long iters = 10'000'000;  // ~0.05 s per thread at ~4 GHz
   std::vector<double> rate(static_cast<size_t>(threads), 0.0);
   run_threads(threads, [&](int t) {

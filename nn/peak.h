@@ -14,6 +14,12 @@ double fma_loop(long iters);  // returns a value that depends on the loop (keeps
 namespace avx512 {
 double fma_loop(long iters);
 }
-constexpr int kFmaLoopFlops(Isa i) { return i == Isa::avx512 ? 12 * 16 * 2 : 12 * 8 * 2; }  // per iteration
+namespace neon {
+double fma_loop(long iters);
+}
+// Per iteration: 12 FMAs of the set's lanes, 2 flops each.
+constexpr int kFmaLoopFlops(Isa i) {
+  return 12 * 2 * (i == Isa::avx512 ? 16 : i == Isa::avx2 ? 8 : i == Isa::neon ? 4 : 1);
+}
 
 }  // namespace s2f::nn

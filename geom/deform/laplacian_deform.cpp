@@ -261,11 +261,15 @@ bool laplacian_deform_precompute(const Eigen::SparseMatrix<double>& L,
 
 #if defined(__x86_64__) && defined(__GNUC__)
 void laplacian_deform_solve4_avx2(const LaplacianDeformData& d, double* Y);  // _avx2.cpp
+#define S2F_DEFORM_SOLVE4 laplacian_deform_solve4_avx2
+#elif defined(__aarch64__)
+void laplacian_deform_solve4_neon(const LaplacianDeformData& d, double* Y);  // _neon.cpp
+#define S2F_DEFORM_SOLVE4 laplacian_deform_solve4_neon
 #endif
 
 namespace {
 
-// Baseline x86-64 build: rows of 3 doubles, scalar multiply-adds.
+// Baseline (portable) build: rows of 3 doubles, scalar multiply-adds.
 void solve3_baseline(const LaplacianDeformData& d, double* Y) {
   const int n = int(d.d.size());
   const int ns = int(d.sn_col.size()) - 1;
@@ -340,10 +344,13 @@ void solve3_baseline(const LaplacianDeformData& d, double* Y) {
   }
 }
 
-// The AVX2 + FMA build where the CPU has both and S2F_ISA allows it.
-bool use_avx2() {
+// The 4-wide build where this architecture has one: AVX2 + FMA where the CPU
+// has both and S2F_ISA allows it, NEON on aarch64 unless S2F_ISA=scalar.
+bool use_solve4() {
 #if defined(__x86_64__) && defined(__GNUC__)
-  return simd_level() >= SimdLevel::avx2;
+  return simd_level() == SimdLevel::avx2 || simd_level() == SimdLevel::avx512;
+#elif defined(__aarch64__)
+  return simd_level() == SimdLevel::neon;
 #else
   return false;
 #endif
@@ -351,20 +358,26 @@ bool use_avx2() {
 
 }  // namespace
 
-const char* laplacian_deform_kernel() { return use_avx2() ? "avx2+fma" : "baseline"; }
+const char* laplacian_deform_kernel() {
+#if defined(__aarch64__)
+  return use_solve4() ? "neon" : "baseline";
+#else
+  return use_solve4() ? "avx2+fma" : "baseline";
+#endif
+}
 
 void laplacian_deform_factor_solve(const LaplacianDeformData& d, double* x, bool baseline) {
   const int n = int(d.d.size());
   if (n == 0) return;
-  // y = P x (rows of 3, or 4 padded for AVX2), the solves, then x = P^T y.
-  const size_t m = use_avx2() && !baseline ? 4 : 3;
+  // y = P x (rows of 3, or 4 padded for the SIMD build), the solves, then x = P^T y.
+  const size_t m = use_solve4() && !baseline ? 4 : 3;
   std::vector<double> y(size_t(n) * m, 0.0);
   for (int i = 0; i < n; ++i) {
     const size_t p = size_t(d.perm[size_t(i)]);
     for (size_t c = 0; c < 3; ++c) y[p * m + c] = x[size_t(i) * 3 + c];
   }
-#if defined(__x86_64__) && defined(__GNUC__)
-  if (m == 4) laplacian_deform_solve4_avx2(d, y.data());
+#if defined(S2F_DEFORM_SOLVE4)
+  if (m == 4) S2F_DEFORM_SOLVE4(d, y.data());
   else solve3_baseline(d, y.data());
 #else
   solve3_baseline(d, y.data());

@@ -84,8 +84,8 @@ bool laplacian_deform_solve(const LaplacianDeformData& data, const Eigen::Matrix
 void laplacian_deform_factor_solve(const LaplacianDeformData& data, double* xyz,
                                    bool baseline = false);
 
-// Which build of the solve runs here: "avx2+fma" or "baseline" (the latter
-// also when S2F_ISA=scalar, to test the scalar path).
+// Which build of the solve runs here: "avx2+fma" (x86-64), "neon" (aarch64)
+// or "baseline" (the latter also when S2F_ISA=scalar, to test the scalar path).
 const char* laplacian_deform_kernel();
 
 }  // namespace s2f::geom

@@ -1,6 +1,6 @@
 // Direct convolution on channel-blocked activations, generic over a vector
-// type V (V::W lanes == the channel block). Included by avx2/conv.cpp and
-// avx512/conv.cpp, each compiled with its own ISA flags.
+// type V (V::W lanes == the channel block). Included by avx2/conv.cpp,
+// avx512/conv.cpp and neon/conv.cpp, each compiled with its own ISA flags.
 //
 // It is an implicit GEMM: M = output channels (NOB blocks of W), N = NX output
 // pixels of one row, K = input channels x kh x kw; the NOB x NX accumulators

@@ -1,7 +1,11 @@
 // Thin vector wrappers the generic kernels are written against. Each is only
 // usable in a file compiled with the matching ISA flags.
 #pragma once
+#if defined(__x86_64__)
 #include <immintrin.h>
+#elif defined(__aarch64__)
+#include <arm_neon.h>
+#endif
 
 namespace s2f::nn::simd {
 
@@ -28,6 +32,21 @@ struct V16 {
   static T zero() { return _mm512_setzero_ps(); }
   static T fmadd(T a, T b, T c) { return _mm512_fmadd_ps(a, b, c); }
   static T max(T a, T b) { return _mm512_max_ps(a, b); }
+};
+#endif
+
+#if defined(__aarch64__)
+// AArch64 Advanced SIMD: 4 floats; vfmaq_f32 is the fused multiply-add (no
+// flag needed, every ARMv8-A core has it).
+struct V4 {
+  using T = float32x4_t;
+  static constexpr int W = 4;
+  static T load(const float* p) { return vld1q_f32(p); }
+  static void store(float* p, T v) { vst1q_f32(p, v); }
+  static T set1(float x) { return vdupq_n_f32(x); }
+  static T zero() { return vdupq_n_f32(0.0f); }
+  static T fmadd(T a, T b, T c) { return vfmaq_f32(c, a, b); }  // a * b + c
+  static T max(T a, T b) { return vmaxq_f32(a, b); }
 };
 #endif
 

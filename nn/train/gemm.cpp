@@ -64,14 +64,25 @@ void pack_b(bool tb, const float* B, int ldb, int k0, int kc, int j0, int nc, fl
 
 GemmIsa detect() {
   if (simd_level() == SimdLevel::scalar) return GemmIsa::scalar;  // S2F_ISA=scalar
-  return gemm_isa_available(GemmIsa::avx2) ? GemmIsa::avx2 : GemmIsa::scalar;
+  if (gemm_isa_available(GemmIsa::avx2)) return GemmIsa::avx2;
+  return gemm_isa_available(GemmIsa::neon) ? GemmIsa::neon : GemmIsa::scalar;
 }
 
 }  // namespace
 
+// A micro-kernel is available when this build holds it (its architecture's
+// file, nn/train/CMakeLists.txt) and the CPU runs it.
 bool gemm_isa_available(GemmIsa i) {
-  if (i == GemmIsa::scalar) return true;
-  return cpu_supports(SimdLevel::avx2);
+  switch (i) {
+    case GemmIsa::scalar: return true;
+#if defined(__x86_64__)
+    case GemmIsa::avx2: return cpu_supports(SimdLevel::avx2);
+#endif
+#if defined(__aarch64__)
+    case GemmIsa::neon: return cpu_supports(SimdLevel::neon);
+#endif
+    default: return false;
+  }
 }
 
 GemmIsa gemm_isa_best() {
@@ -79,7 +90,9 @@ GemmIsa gemm_isa_best() {
   return best;
 }
 
-const char* gemm_isa_name(GemmIsa i) { return i == GemmIsa::avx2 ? "avx2" : "scalar"; }
+const char* gemm_isa_name(GemmIsa i) {
+  return i == GemmIsa::avx2 ? "avx2" : i == GemmIsa::neon ? "neon" : "scalar";
+}
 
 void sgemm_isa(GemmIsa isa, bool ta, bool tb, int M, int N, int K, float alpha, const float* A,
                int lda, const float* B, int ldb, float beta, float* C, int ldc) {
@@ -91,7 +104,13 @@ void sgemm_isa(GemmIsa isa, bool ta, bool tb, int M, int N, int K, float alpha, 
       for (int j = 0; j < N; ++j) c[j] *= beta;
   }
   if (K <= 0 || alpha == 0) return;
-  const MicroFn micro = isa == GemmIsa::avx2 ? gemm_micro_avx2 : gemm_micro_scalar;
+  MicroFn micro = gemm_micro_scalar;
+#if defined(__x86_64__)
+  if (isa == GemmIsa::avx2) micro = gemm_micro_avx2;
+#endif
+#if defined(__aarch64__)
+  if (isa == GemmIsa::neon) micro = gemm_micro_neon;
+#endif
   // Per-thread packing buffers, grown once.
   thread_local std::vector<float> pa, pb;
   const int nc_max = std::min(kNC, (N + kNR - 1) / kNR * kNR);

@@ -180,7 +180,7 @@ TEST_CASE("a hand-checkable network gives the computed answer", "[net]") {
   weights_builder_add_f32(b, "class.out.weight", DType::f32, {2, 1}, out_w);
   weights_builder_add_f32(b, "class.out.bias", DType::f32, {2}, out_b);
   auto img = weights_serialize(b);
-  for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512}) {
+  for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512, Isa::neon}) {
     const Kernels* k = kernels_for(i);
     if (!k) continue;
     WeightsFile f;
@@ -212,7 +212,7 @@ TEST_CASE("golden: the shipped PixelShapeCNN on the bench input gives the record
   const float v_want[4] = {-0.667604f, -1.238474f, -0.380706f, 0.5110683f};
   auto img = bench_image(256);
   auto shape = bench_shape_code(66);
-  for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512}) {
+  for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512, Isa::neon}) {
     const Kernels* k = kernels_for(i);
     if (!k) continue;
     WeightsFile f;

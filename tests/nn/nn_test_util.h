@@ -26,10 +26,11 @@ inline double nmse(const float* a, const float* ref, size_t n) {
   return den > 0 ? num / den : num;
 }
 
-// Every SIMD kernel set this CPU can run (the scalar reference excluded).
+// Every SIMD kernel set this CPU and build can run (the scalar reference
+// excluded): avx2 and avx512 on x86-64, neon on aarch64.
 inline std::vector<const Kernels*> simd_kernels() {
   std::vector<const Kernels*> v;
-  for (Isa i : {Isa::avx2, Isa::avx512})
+  for (Isa i : {Isa::avx2, Isa::avx512, Isa::neon})
     if (const Kernels* k = kernels_for(i)) v.push_back(k);
   return v;
 }

@@ -2,6 +2,8 @@
 // by normalised MSE, on odd sizes; the reference conv against a naive one.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 
 #include "nn/layout.h"
 #include "nn/ops.h"
@@ -220,4 +222,21 @@ TEST_CASE("fp16 and bf16 conversions round to nearest even", "[ops]") {
     CHECK(std::fabs(f16_to_f32(f16_from_f32(v)) - v) <= std::fabs(v) * 0.0005f + 6e-8f);
     CHECK(std::fabs(bf16_to_f32(bf16_from_f32(v)) - v) <= std::fabs(v) * 0.004f);
   }
+}
+
+// scripts/test_aarch64.sh runs this suite under qemu-aarch64: there the SIMD
+// tests above must have the NEON set to compare, and the product must pick it.
+TEST_CASE("an aarch64 build tests and picks its NEON kernels; x86 has none", "[ops]") {
+#if defined(__aarch64__)
+  const Kernels* k = kernels_for(Isa::neon);
+  REQUIRE(k != nullptr);
+  CHECK(k->cb == 4);
+  auto sets = s2f::nn::test::simd_kernels();
+  REQUIRE(sets.size() == 1);
+  CHECK(sets[0]->isa == Isa::neon);
+  const char* env = std::getenv("S2F_ISA");
+  if (!env || std::strcmp(env, "scalar")) CHECK(kernels_best().isa == Isa::neon);
+#else
+  CHECK(kernels_for(Isa::neon) == nullptr);
+#endif
 }

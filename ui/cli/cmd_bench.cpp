@@ -1,6 +1,6 @@
 // sketch2face bench: speed figures, one section per subsystem.
 //
-//   sketch2face bench [--json] [--only nn] [--runs N] [--isa scalar|avx2|avx512]
+//   sketch2face bench [--json] [--only nn] [--runs N] [--isa scalar|avx2|avx512|neon]
 //
 // The sections live in bench/sections.h (bench_sections()); this file parses,
 // runs the chosen ones and prints. Peers (libtorch, OpenCV dnn, CHOLMOD, CGAL)
@@ -18,7 +18,7 @@ namespace {
 
 void print_help() {
   std::printf(
-      "usage: sketch2face bench [--json] [--only SECTION] [--runs N] [--isa scalar|avx2|avx512]\n"
+      "usage: sketch2face bench [--json] [--only SECTION] [--runs N] [--isa scalar|avx2|avx512|neon]\n"
       "Speed figures per subsystem (sections:");
   for (const bench::Section& s : bench::bench_sections()) std::printf(" %s", s.name);
   std::printf(

@@ -10,7 +10,7 @@ using namespace s2f::nn;
 
 TEST_CASE("sgemm matches the reference for every transpose and odd sizes", "[train]") {
   const int sizes[][3] = {{1, 1, 1}, {7, 5, 3}, {13, 33, 17}, {6, 16, 1}, {97, 45, 300}, {5, 2100, 11}};
-  for (train::GemmIsa isa : {train::GemmIsa::scalar, train::GemmIsa::avx2}) {
+  for (train::GemmIsa isa : {train::GemmIsa::scalar, train::GemmIsa::avx2, train::GemmIsa::neon}) {
     if (!train::gemm_isa_available(isa)) continue;
     for (auto& s : sizes)
       for (int ta = 0; ta < 2; ++ta)

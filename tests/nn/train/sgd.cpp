@@ -104,7 +104,7 @@ TEST_CASE("a trained and saved network loads in net_build and matches the traine
     REQUIRE(train::train_net_save_weights(t, path, error));
     WeightsFile f;
     REQUIRE(weights_open(path, f, error));
-    for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512}) {
+    for (Isa i : {Isa::scalar, Isa::avx2, Isa::avx512, Isa::neon}) {
       const Kernels* k = kernels_for(i);
       if (!k) continue;
       Net n;
