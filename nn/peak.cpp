@@ -18,17 +18,21 @@ static double thread_cpu_s() {
   return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
 }
 
+// Only this architecture's loops are in the build (nn/CMakeLists.txt).
+static double (*fma_loop_for(Isa i))(long) {
+#if defined(__x86_64__)
+  if (i == Isa::avx512) return avx512::fma_loop;
+  if (i == Isa::avx2) return avx2::fma_loop;
+#elif defined(__aarch64__)
+  if (i == Isa::neon) return neon::fma_loop;
+#endif
+  return nullptr;
+}
+
 double fma_peak_gflops(Isa i, int threads) {
   if (i == Isa::scalar || !kernels_for(i)) return 0;
-  // Only this architecture's loops are in the build (nn/CMakeLists.txt).
-#if defined(__x86_64__)
-  auto loop = i == Isa::avx512 ? avx512::fma_loop : avx2::fma_loop;
-#elif defined(__aarch64__)
-  auto loop = neon::fma_loop;
-#else
-  double (*loop)(long) = nullptr;
-  return 0;
-#endif
+  auto loop = fma_loop_for(i);
+  if (!loop) return 0;
   const long iters = 10'000'000;  // ~0.05 s per thread at ~4 GHz
   std::vector<double> rate(static_cast<size_t>(threads), 0.0);
   run_threads(threads, [&](int t) {

@@ -25,9 +25,16 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 # lowest-priority system directory, and CMake drops /usr/include from targets
 # that name it (nlohmann-json, tinygltf) because it counts as implicit.
 set(CMAKE_C_FLAGS_INIT "-idirafter /usr/include")
-set(CMAKE_CXX_FLAGS_INIT "-idirafter /usr/include")
+# -Wno-psabi: gcc notes that passing std::pair<double, double> changed in GCC
+# 10.1 on aarch64; everything here is built by one compiler.
+set(CMAKE_CXX_FLAGS_INIT "-idirafter /usr/include -Wno-psabi")
 list(APPEND CMAKE_C_IMPLICIT_INCLUDE_DIRECTORIES /usr/include)
 list(APPEND CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES /usr/include)
 
-# Run aarch64 programs (ctest, Catch2's test discovery) under user-mode qemu.
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64 -L /usr/aarch64-linux-gnu)
+# Run aarch64 programs (ctest, Catch2's test discovery) under user-mode qemu,
+# with the arm64 loader and libraries of Debian multiarch (libc6:arm64,
+# libstdc++6:arm64 in /lib/aarch64-linux-gnu). Not with -L
+# /usr/aarch64-linux-gnu (QEMU_LD_PREFIX): with that sysroot's glibc
+# (2.36-8cross1) under Debian 12's qemu-user 7.2, a program that starts a
+# thread hangs before the thread runs (every test with a thread pool did).
+set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64)

@@ -3,10 +3,14 @@
 # Debian packages only (scripts/test_aarch64.sh runs it). Idempotent.
 # The header-only dependencies (Eigen, nlohmann-json, stb, Catch2 2.x) come
 # from the host's packages (scripts/setup.sh); the one compiled library the
-# product links, tinygltf, comes as arm64 through Debian multiarch.
+# product links, tinygltf, comes as arm64 through Debian multiarch, and so do
+# the C and C++ run-time libraries the emulated programs load. Multiarch
+# needs the arm64 libc6 at the host libc6's exact version, so on a host
+# behind the archive this also upgrades the host's libc6 (a point release).
 set -euo pipefail
 host=(g++-aarch64-linux-gnu qemu-user)        # cross compiler, user-mode emulator
-arm64=(libtinygltf-dev:arm64)                 # engine/mesh_glb.cpp (pulls libc6, libstdc++6, libstb0 :arm64)
+arm64=(libtinygltf-dev:arm64                  # engine/mesh_glb.cpp (pulls libstb0:arm64)
+       libc6:arm64 libstdc++6:arm64)         # run time under qemu (scripts/aarch64.cmake says why not the cross sysroot's)
 SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO="sudo"
 missing=()

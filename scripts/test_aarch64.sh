@@ -29,9 +29,9 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$root/scripts/aarc
 cmake --build "$build" -j"${S2F_BUILD_JOBS:-$(nproc)}"
 file "$build/sketch2face" | grep -q "ARM aarch64" || { echo "test_aarch64: $build/sketch2face is not an aarch64 binary"; exit 1; }
 
-# qemu-user finds the arm64 loader and libraries under this prefix; the
-# arm64 multiarch libraries (tinygltf) are on the binaries' build RPATH.
-export QEMU_LD_PREFIX=/usr/aarch64-linux-gnu
+# The programs load the arm64 multiarch loader and libraries
+# (/lib/aarch64-linux-gnu); no QEMU_LD_PREFIX: scripts/aarch64.cmake says why.
+unset QEMU_LD_PREFIX
 # The model folder is data: little-endian float32 and the checksummed formats
 # of docs/, read the same on aarch64 (little-endian) as on x86-64.
 export SKETCH2FACE_MODEL="${SKETCH2FACE_MODEL:-$root/build/model}"

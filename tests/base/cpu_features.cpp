@@ -17,7 +17,7 @@ TEST_CASE("simd_level is supported and capped by the request", "[cpu]") {
 
 // The emulated aarch64 run (scripts/test_aarch64.sh) must exercise the NEON
 // kernels, not fall back to scalar unnoticed.
-TEST_CASE("aarch64 runs NEON unless S2F_ISA=scalar; x86 never does", "[cpu]") {
+TEST_CASE("aarch64 runs NEON unless S2F_ISA=scalar, x86 never does", "[cpu]") {
   CHECK(std::strcmp(simd_level_name(SimdLevel::neon), "neon") == 0);
 #if defined(__aarch64__)
   const char* env = std::getenv("S2F_ISA");

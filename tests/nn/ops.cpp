@@ -226,7 +226,7 @@ TEST_CASE("fp16 and bf16 conversions round to nearest even", "[ops]") {
 
 // scripts/test_aarch64.sh runs this suite under qemu-aarch64: there the SIMD
 // tests above must have the NEON set to compare, and the product must pick it.
-TEST_CASE("an aarch64 build tests and picks its NEON kernels; x86 has none", "[ops]") {
+TEST_CASE("an aarch64 build tests and picks its NEON kernels, x86 has none", "[ops]") {
 #if defined(__aarch64__)
   const Kernels* k = kernels_for(Isa::neon);
   REQUIRE(k != nullptr);

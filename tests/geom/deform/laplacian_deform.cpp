@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 
 #include "test_util.h"
@@ -261,4 +263,20 @@ TEST_CASE("laplacian deform: a part with no handle and no fixed vertex is refuse
   // A degenerate region: all triangles collapsed to a point.
   Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(8, 3);
   CHECK_FALSE(laplacian_deform_precompute(Z, F, {0}, {0, 1, 2, 3}, data, error));
+}
+
+// The emulated aarch64 run (scripts/test_aarch64.sh) must test the NEON solve
+// above, not the baseline twice.
+TEST_CASE("laplacian deform: the SIMD solve in force is this architecture's", "[deform]") {
+  const char* env = std::getenv("S2F_ISA");
+  const bool scalar = env && !std::strcmp(env, "scalar");
+  const std::string k = laplacian_deform_kernel();
+#if defined(__aarch64__)
+  CHECK(k == (scalar ? "baseline" : "neon"));
+#elif defined(__x86_64__)
+  CHECK((k == "avx2+fma" || k == "baseline"));
+  if (scalar) CHECK(k == "baseline");
+#else
+  CHECK(k == "baseline");
+#endif
 }
