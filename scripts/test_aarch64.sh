@@ -10,6 +10,11 @@
 #   fuzz targets   the clang side build is a host (x86-64) build
 #   cli/bad_inputs its bash driver execs the binary directly (no binfmt_misc
 #                  here), and it checks argument handling, not kernels
+#   five engine tests over the 25,000-model training data (training resumed,
+#                  held-out faces, the committed networks' check figures, the
+#                  split, the Gram-matrix loss): 100 to 700 s each natively,
+#                  hours under qemu; they exercise the same kernels as the
+#                  nn/ tests on more data. S2F_AARCH64_ALL=1 runs them too.
 # S2F_AARCH64_TESTS=REGEX runs only the matching tests (ctest -R);
 # S2F_TEST_JOBS sets the parallel tests (2), S2F_BUILD_JOBS the build's.
 # The output ends with CTest's summary line and the wall time of the run.
@@ -43,7 +48,10 @@ select=()
 cd "$build"
 start=$(date +%s)
 set +e
-ctest --output-on-failure -j"${S2F_TEST_JOBS:-2}" --timeout 3000 -E '^(nn/fuzz_|engine/fuzz_|fuzz/|cli/bad_inputs$)' "${select[@]}"
+skip='^(nn/fuzz_|engine/fuzz_|fuzz/|cli/bad_inputs$)'
+heavy='^engine/(face training stopped|infer on held-out faces|the committed face networks load|the split holds out|the Gram-matrix vertex loss)'
+[ "${S2F_AARCH64_ALL:-0}" = "1" ] || skip="$skip|$heavy"
+ctest --output-on-failure -j"${S2F_TEST_JOBS:-2}" --timeout 3000 -E "$skip" "${select[@]}"
 rc=$?
 set -e
 echo "test_aarch64: qemu-aarch64 run took $(( $(date +%s) - start )) s wall"
