@@ -15,6 +15,14 @@
 #                  split, the Gram-matrix loss): 100 to 700 s each natively,
 #                  hours under qemu; they exercise the same kernels as the
 #                  nn/ tests on more data. S2F_AARCH64_ALL=1 runs them too.
+#   the five checks of the recorded sessions' mesh checksums
+#                  (engine/...every recorded session replays to its checksum,
+#                  cli/session_check_*, cli/infer_session_glb): a checksum
+#                  holds on the build and machine that recorded it only
+#                  (docs/session_format.md, "Determinism"); on NEON the
+#                  replayed meshes differ in the last bits (measured: initial
+#                  716c997c3ef2a535 against the file's c31e873f3ff3cb4f).
+#                  The sessions still replay through the other session tests.
 # S2F_AARCH64_TESTS=REGEX runs only the matching tests (ctest -R);
 # S2F_TEST_JOBS sets the parallel tests (2), S2F_BUILD_JOBS the build's.
 # The output ends with CTest's summary line and the wall time of the run.
@@ -49,6 +57,7 @@ cd "$build"
 start=$(date +%s)
 set +e
 skip='^(nn/fuzz_|engine/fuzz_|fuzz/|cli/bad_inputs$)'
+skip="$skip|^engine/session files: every recorded session replays to its checksum\$|^cli/(session_check_(initial|follow_up|refine)|infer_session_glb)\$"
 heavy='^engine/(face training stopped|infer on held-out faces|the committed face networks load|the split holds out|the Gram-matrix vertex loss)'
 [ "${S2F_AARCH64_ALL:-0}" = "1" ] || skip="$skip|$heavy"
 ctest --output-on-failure -j"${S2F_TEST_JOBS:-2}" --timeout 3000 -E "$skip" "${select[@]}"
