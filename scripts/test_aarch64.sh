@@ -19,9 +19,9 @@
 #                  (engine/...every recorded session replays to its checksum,
 #                  cli/session_check_*, cli/infer_session_glb): a checksum
 #                  holds on the build and machine that recorded it only
-#                  (docs/session_format.md, "Determinism"); on NEON the
-#                  replayed meshes differ in the last bits (measured: initial
-#                  716c997c3ef2a535 against the file's c31e873f3ff3cb4f).
+#                  (docs/session_format.md, "Determinism"), and the NEON
+#                  kernels round differently (measured: initial.json replays
+#                  to 716c997c3ef2a535, the file says c31e873f3ff3cb4f).
 #                  The sessions still replay through the other session tests.
 # S2F_AARCH64_TESTS=REGEX runs only the matching tests (ctest -R);
 # S2F_TEST_JOBS sets the parallel tests (2), S2F_BUILD_JOBS the build's.
