@@ -21,5 +21,6 @@ int cmd_train(int argc, char** argv);
 int cmd_eval(int argc, char** argv);
 int cmd_infer(int argc, char** argv);
 int cmd_session(int argc, char** argv);
+int cmd_ui(int argc, char** argv);
 
 }  // namespace s2f::cli

@@ -23,6 +23,7 @@ const Command kCommands[] = {
     {"eval", "mean vertex error (mm) of the face networks on the held-out models; --json", s2f::cli::cmd_eval},
     {"infer", "sketch PNG (or labelled strokes) to a face mesh", s2f::cli::cmd_infer},
     {"session", "replay or check a sketching session file (docs/session_format.md)", s2f::cli::cmd_session},
+    {"ui", "the desktop app: canvas, 3D face, modes and tools (--kiosk, --replay)", s2f::cli::cmd_ui},
 };
 
 void print_usage() {

@@ -1,0 +1,109 @@
+// sketch2face ui: the desktop app (ui/desktop/), or a clear word that this
+// build has none (S2F_GUI off: GLFW, OpenGL or Dear ImGui were not found).
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "ui/cli/args.h"
+#include "ui/cli/commands.h"
+#if S2F_HAVE_GUI
+#include "engine/model_folder.h"
+#include "ui/desktop/ui_main.h"
+#endif
+
+namespace s2f::cli {
+
+namespace {
+
+const char kHelp[] =
+    "usage: sketch2face ui [--model DIR] [--open SESSION.json] [--kiosk [--idle-reset S] [--export-dir DIR]]\n"
+    "                      [--record EVENTS.json | --replay EVENTS.json] [--screenshot OUT.png] [--layout OUT.json]\n"
+    "                      [--save-session OUT.json] [--export FACE.obj|ply|glb] [--frame-stats]\n"
+    "                      [--autosave FILE | --no-autosave] [--no-live] [--size WxH] [--timeout S]\n"
+    "  Opens the sketching window: the canvas and the 3D face side by side (Tab: one of them full size),\n"
+    "  the three modes and their tools; F1 lists every shortcut. Needs a display (xvfb-run works).\n"
+    "  --kiosk           full screen, large controls, no file menu, cannot be quit; back to a blank\n"
+    "                    canvas after --idle-reset seconds (90) without input; exports, when\n"
+    "                    --export-dir is given, go there only\n"
+    "  --record FILE     writes every input event of the run (docs/system.md, \"The desktop app\")\n"
+    "  --replay FILE     drives the window by a recording instead of the mouse and keyboard, waiting for\n"
+    "                    the engine between events, then ends: --screenshot, --layout (the window's\n"
+    "                    rectangles and state as JSON), --save-session and --export write what it made\n"
+    "  --frame-stats     prints the frame-time median and 99th percentile at the end\n"
+    "  --autosave FILE   rewritten after every operation (default $XDG_STATE_HOME or\n"
+    "                    ~/.local/state/sketch2face/autosave.json; none in replays unless given); a file\n"
+    "                    left by a session that was not closed is offered for recovery at the next start\n"
+    "  Exit 0; 1: no display, or (replay) the engine did not load; 2: bad command line; 3: a recording\n"
+    "  that does not parse.\n";
+
+}  // namespace
+
+int cmd_ui(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 1,
+                  {"--model", "--open", "--idle-reset", "--export-dir", "--record", "--replay", "--screenshot", "--layout",
+                   "--save-session", "--export", "--autosave", "--size", "--timeout"},
+                  {"--kiosk", "--frame-stats", "--no-autosave", "--no-live", "--help"}, a, error, 0))
+    return fail("ui", error, kExitUsage);
+  if (a.has("--help")) return std::printf("%s", kHelp), 0;
+#if !S2F_HAVE_GUI
+  return fail("ui", "this build has no desktop app (configured with S2F_GUI=OFF: GLFW 3.3, OpenGL or Dear ImGui "
+                    "were not found); the headless commands (session, infer, demo) work without it");
+#else
+  desktop::UiOptions o;
+  o.app.kiosk = a.has("--kiosk");
+  o.app.live = !a.has("--no-live");
+  if (a.values.count("--idle-reset")) {
+    double s = 0;
+    if (!parse_float("--idle-reset", a.get("--idle-reset"), s, error)) return fail("ui", error, kExitUsage);
+    if (s < 1 || s > 86400) return fail("ui", "--idle-reset must be 1 to 86400 seconds", kExitUsage);
+    o.app.idle_reset_s = s;
+  }
+  if (!o.app.kiosk && (a.values.count("--idle-reset") || a.values.count("--export-dir")))
+    return fail("ui", "--idle-reset and --export-dir are kiosk settings (add --kiosk)", kExitUsage);
+  o.app.export_dir = a.get("--export-dir");
+  if (!o.app.export_dir.empty() && !output_folder_writable(o.app.export_dir, error)) return fail("ui", error, kExitUsage);
+  if (!o.app.export_dir.empty()) std::filesystem::create_directories(o.app.export_dir);
+  o.model_dir = engine::model_folder(a.get("--model"));
+  o.weights_dir = std::string(S2F_SOURCE_DIR) + "/weights";
+  o.open_path = a.get("--open");
+  o.record_path = a.get("--record");
+  o.replay_path = a.get("--replay");
+  if (!o.record_path.empty() && !o.replay_path.empty()) return fail("ui", "give --record or --replay, not both", kExitUsage);
+  o.screenshot_path = a.get("--screenshot");
+  o.layout_path = a.get("--layout");
+  o.save_session_path = a.get("--save-session");
+  o.export_path = a.get("--export");
+  for (const std::string& p : {o.screenshot_path, o.layout_path, o.save_session_path, o.export_path, o.record_path})
+    if (!p.empty() && !output_writable(p, error)) return fail("ui", error, kExitUsage);
+  if (o.replay_path.empty() && (!o.screenshot_path.empty() || !o.layout_path.empty() || !o.save_session_path.empty() ||
+                                !o.export_path.empty()))
+    return fail("ui", "--screenshot, --layout, --save-session and --export are written at the end of a --replay",
+                kExitUsage);
+  o.frame_stats = a.has("--frame-stats");
+  if (a.values.count("--size")) {
+    const std::string s = a.get("--size");
+    int w = 0, h = 0;
+    char tail = 0;
+    if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 640 || h < 480 || w > 8192 || h > 8192)
+      return fail("ui", "--size must be WxH, at least 640x480", kExitUsage);
+    o.width = w, o.height = h;
+  }
+  if (a.values.count("--timeout")) {
+    long t = 0;
+    if (!parse_int("--timeout", a.get("--timeout"), t, error, 1, 86400)) return fail("ui", error, kExitUsage);
+    o.replay_timeout_s = double(t);
+  }
+  if (a.has("--no-autosave") && a.values.count("--autosave")) return fail("ui", "give --autosave or --no-autosave", kExitUsage);
+  if (a.values.count("--autosave")) o.autosave_path = a.get("--autosave");
+  else if (!a.has("--no-autosave") && o.replay_path.empty()) o.autosave_path = desktop::default_autosave_path();
+  if (!o.autosave_path.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(o.autosave_path).parent_path(), ec);
+  }
+  return desktop::ui_run(o);
+#endif
+}
+
+}  // namespace s2f::cli

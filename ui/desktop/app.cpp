@@ -1,0 +1,403 @@
+// The frame's logic: events to ImGui and tools, actions to commands, the
+// live preview and what the renderer holds. Drawing is app_draw.cpp.
+//
+// Sections: helpers | actions | events | live preview and mesh sync | frame.
+#include "ui/desktop/app.h"
+
+#include <Eigen/Geometry>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace s2f::desktop {
+
+namespace {
+
+using engine::SessionMode;
+
+// ---- helpers
+
+bool engine_ready(const App& app) { return !app.view.loading && app.view.load_error.empty(); }
+
+void say(App& app, const std::string& text, bool error = false) {
+  app.local_message = text;
+  app.local_is_error = error;
+  app.local_until = app.now + 4;
+}
+
+Eigen::MatrixXd vertex_normals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(V.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::RowVector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Eigen::RowVector3d n = (b - a).cross(c - a);  // area-weighted
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n;
+  }
+  for (Eigen::Index i = 0; i < N.rows(); ++i) {
+    const double l = N.row(i).norm();
+    if (l > 0) N.row(i) /= l;
+  }
+  return N;
+}
+
+void set_mode(App& app, SessionMode m) {
+  if (app.view.state.mode == m && app.mode == m) return say(app, std::string("already in ") + engine::session_mode_name(m) + " mode");
+  UiCommand c;
+  c.kind = UiCommand::set_mode, c.mode = m;
+  app_post(app, c);
+  app.mode = m;
+  tools_cancel(app.tools);
+  app.tools.tool = tool_default(m);
+}
+
+void open_dialog(App& app, Dialog d, const std::string& path) {
+  tools_cancel(app.tools);
+  app.dialog = d;
+  app.dialog_opened = false;
+  app.dialog_path = path;
+}
+
+void kiosk_export(App& app) {
+  if (app.opt.export_dir.empty()) return say(app, "exporting is off in this kiosk", true);
+  UiCommand c;
+  c.kind = UiCommand::export_mesh;
+  char name[64];
+  std::snprintf(name, sizeof name, "/face-%03d.glb", ++app.exports);
+  c.path = app.opt.export_dir + name;
+  app_post(app, c);
+}
+
+}  // namespace
+
+std::vector<float> displacement_scalars(const Eigen::MatrixXd& V, const Eigen::MatrixXd& ref) {
+  std::vector<float> s(size_t(V.rows()), 0.f);
+  if (ref.rows() != V.rows()) return s;
+  double top = 0.3;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) top = std::max(top, (V.row(i) - ref.row(i)).norm());
+  for (Eigen::Index i = 0; i < V.rows(); ++i) s[size_t(i)] = float((V.row(i) - ref.row(i)).norm() / top);
+  return s;
+}
+
+Eigen::MatrixX2d project_to_canvas(const Eigen::MatrixXd& V, const std::vector<int>& ids, double yaw) {
+  const double a = yaw * M_PI / 180.0, c = std::cos(a), s = std::sin(a);
+  Eigen::MatrixX2d P(Eigen::Index(ids.size()), 2);
+  for (size_t k = 0; k < ids.size(); ++k) {
+    const Eigen::RowVector3d p = V.row(ids[k]);
+    const double x = c * p.x() + s * p.z(), y = p.y();  // ortho_view(yaw): rows right and up
+    P(Eigen::Index(k), 0) = 128.0 + 9.0 * x;
+    P(Eigen::Index(k), 1) = 128.0 - 9.0 * (y - 2.0);
+  }
+  return P;
+}
+
+void app_post(App& app, const UiCommand& c) {
+  if (app.worker) worker_post(*app.worker, c);
+}
+
+// ---- actions
+
+void app_request_close(App& app) {
+  if (app.opt.kiosk) return;  // a visitor cannot quit
+  if (app.view.dirty && !app.opt.replay) return open_dialog(app, Dialog::confirm_close, "");
+  UiCommand c;
+  c.kind = UiCommand::discard_autosave;  // a clean close leaves nothing to recover
+  app_post(app, c);
+  app.should_close = true;
+}
+
+void app_action(App& app, Action a) {
+  UiCommand c;
+  switch (a) {
+    case Action::mode_initial: return set_mode(app, SessionMode::initial);
+    case Action::mode_follow_up: return set_mode(app, SessionMode::follow_up);
+    case Action::mode_refine: return set_mode(app, SessionMode::refine);
+    case Action::tool_pen: tools_select(app.tools, Tool::pen, app.mode); return;
+    case Action::tool_eraser: tools_select(app.tools, Tool::eraser, app.mode); return;
+    case Action::tool_gesture: tools_select(app.tools, Tool::gesture, app.mode); return;
+    case Action::tool_brush: tools_select(app.tools, Tool::brush, app.mode); return;
+    case Action::tool_lasso: tools_select(app.tools, Tool::lasso, app.mode); return;
+    case Action::radius_up: return tools_radius_step(app.tools, 1.25);
+    case Action::radius_down: return tools_radius_step(app.tools, 0.8);
+    case Action::strength_up: return tools_strength_step(app.tools, 1);
+    case Action::strength_down: return tools_strength_step(app.tools, -1);
+    case Action::bulge:
+    case Action::depress:
+      c.kind = UiCommand::bulge, c.strength = a == Action::bulge ? app.tools.strength : -app.tools.strength;
+      return app_post(app, c);
+    case Action::undo: c.kind = UiCommand::undo; return app_post(app, c);
+    case Action::redo: c.kind = UiCommand::redo; return app_post(app, c);
+    case Action::clear: c.kind = UiCommand::clear; return app_post(app, c);
+    case Action::from_template:
+      c.kind = UiCommand::from_template, app.mode = SessionMode::follow_up;
+      tools_mode_changed(app.tools, app.mode);
+      return app_post(app, c);
+    case Action::panes_cycle:
+      app.panes = app.panes == Panes::both ? Panes::canvas : app.panes == Panes::canvas ? Panes::view3d : Panes::both;
+      tools_cancel(app.tools);
+      return;
+    case Action::reset_view: app.camera = Camera(); app.camera.yaw = float(app.view.state.yaw); return;
+    case Action::wireframe: app.draw.wireframe = !app.draw.wireframe; return;
+    case Action::colour_map: app.draw.colour_map = !app.draw.colour_map; app.draw_dirty = true; return;
+    case Action::colour_source: app.cmap_from_template = !app.cmap_from_template; app.draw_dirty = true; return;
+    case Action::handles_3d: app.draw.handles = !app.draw.handles; return;
+    case Action::front_view:
+    case Action::side_view:
+      c.kind = UiCommand::set_view, c.yaw = a == Action::front_view ? 0 : 90;
+      app.camera.yaw = float(c.yaw), app.camera.pitch = 0;
+      return app_post(app, c);
+    case Action::new_session:
+      if (app.view.dirty && !app.opt.kiosk) return open_dialog(app, Dialog::confirm_new, "");
+      c.kind = UiCommand::new_session, app.mode = SessionMode::initial;
+      tools_mode_changed(app.tools, app.mode);
+      return app_post(app, c);
+    case Action::open: return open_dialog(app, Dialog::open, app.view.session_path.empty() ? "session.json" : app.view.session_path);
+    case Action::save:
+      if (app.view.session_path.empty()) return open_dialog(app, Dialog::save, "session.json");
+      c.kind = UiCommand::save, c.path = app.view.session_path;
+      return app_post(app, c);
+    case Action::save_as: return open_dialog(app, Dialog::save, app.view.session_path.empty() ? "session.json" : app.view.session_path);
+    case Action::export_mesh:
+      if (app.opt.kiosk) return kiosk_export(app);
+      return open_dialog(app, Dialog::export_mesh, "face.obj");
+    case Action::screenshot: return open_dialog(app, Dialog::screenshot, "screenshot.png");
+    case Action::help: app.help = !app.help; return;
+    case Action::frame_time: app.frame_readout = !app.frame_readout; return;
+    case Action::quit: return app_request_close(app);
+    case Action::none: return;
+  }
+}
+
+// ---- events
+
+namespace {
+
+void pointer_press(App& app, int button, int mods) {
+  const bool over_ui = app.layout.toolbar.contains(app.mouse_x, app.mouse_y) ||
+                       app.layout.status.contains(app.mouse_x, app.mouse_y) ||
+                       (app.help && app.controls.count("help") && app.controls["help"].contains(app.mouse_x, app.mouse_y));
+  if (app.dialog != Dialog::none || over_ui || !engine_ready(app)) return;
+  if (app.panes != Panes::view3d && app.layout.canvas.contains(app.mouse_x, app.mouse_y)) {
+    if (button != 0 && !(button == 1 && app.tools.tool == Tool::brush)) return;
+    app.drag = App::Drag::canvas;
+    tools_press(app.tools, layout_to_canvas(app.layout, app.mouse_x, app.mouse_y), app.now,
+                button == 1 || (mods & kModShift));
+    app.live_points = 0;
+  } else if (app.panes != Panes::canvas && app.layout.view3d.contains(app.mouse_x, app.mouse_y)) {
+    app.drag = button == 0 ? App::Drag::orbit : App::Drag::pan;
+  }
+}
+
+void pointer_release(App& app) {
+  if (app.drag == App::Drag::canvas) {
+    UiCommand c;
+    if (tools_release(app.tools, app.mode, c)) app_post(app, c);
+  }
+  app.drag = App::Drag::none;
+}
+
+void pointer_move(App& app, double x, double y) {
+  const double dx = x - app.mouse_x, dy = y - app.mouse_y;
+  app.mouse_x = x, app.mouse_y = y;
+  if (app.drag == App::Drag::canvas) tools_move(app.tools, layout_to_canvas(app.layout, x, y), app.now);
+  else if (app.drag == App::Drag::orbit) camera_orbit(app.camera, float(dx), float(dy));
+  else if (app.drag == App::Drag::pan) camera_pan(app.camera, float(dx), float(dy), app.layout.view3d.h);
+}
+
+void apply_event(App& app, const Event& e) {
+  ImGuiIO& io = ImGui::GetIO();
+  if (e.type != EventType::wait && e.type != EventType::resize) app.last_input = app.now;
+  switch (e.type) {
+    case EventType::move:
+      io.MousePos = ImVec2(float(e.x), float(e.y));
+      pointer_move(app, e.x, e.y);
+      break;
+    case EventType::button:
+      if (e.button < 5) io.MouseDown[e.button] = e.action != 0;
+      io.KeyShift = e.mods & kModShift, io.KeyCtrl = e.mods & kModControl, io.KeyAlt = e.mods & kModAlt;
+      if (e.action) pointer_press(app, e.button, e.mods);
+      else pointer_release(app);
+      break;
+    case EventType::scroll:
+      io.MouseWheel += float(e.y), io.MouseWheelH += float(e.x);
+      if (app.dialog == Dialog::none && app.panes != Panes::canvas && app.layout.view3d.contains(app.mouse_x, app.mouse_y))
+        camera_zoom(app.camera, float(e.y));
+      break;
+    case EventType::key: {
+      if (e.key >= 0 && e.key < 512) io.KeysDown[e.key] = e.action != 0;
+      io.KeyShift = e.mods & kModShift, io.KeyCtrl = e.mods & kModControl, io.KeyAlt = e.mods & kModAlt;
+      if (e.action == 0) break;
+      if (app.dialog != Dialog::none) {
+        if (e.key == 256 /* Escape */ && app.dialog != Dialog::recover) app.dialog = Dialog::none;
+        break;
+      }
+      if (io.WantTextInput) break;
+      const Action a = shortcut_action(e.key, e.mods, app.opt.kiosk);
+      // Repeats only for the steppers; a held key does not stack commands.
+      if (e.action == 2 && a != Action::radius_up && a != Action::radius_down) break;
+      app_action(app, a);
+      break;
+    }
+    case EventType::character:
+      io.AddInputCharacter(e.codepoint);
+      break;
+    case EventType::resize:
+      app.width = e.width, app.height = e.height;
+      break;
+    case EventType::close: app_request_close(app); break;
+    case EventType::wait: break;
+  }
+}
+
+// ---- live preview and mesh sync
+
+void live_update(App& app) {
+  const bool drawing = app.tools.drawing && app.tools.tool == Tool::pen && app.mode != SessionMode::refine;
+  if (app.opt.live && drawing && engine_ready(app) && app.tools.partial.points.rows() >= 2 &&
+      app.tools.partial.points.rows() != app.live_points && app.now - app.last_live_post >= 0.05) {
+    engine::Session light;
+    light.engine = &app.worker->engine;
+    light.state = app.view.state;
+    live_start(app.live);
+    live_post(app.live, light, app.tools.partial);
+    app.live_points = app.tools.partial.points.rows();
+    app.last_live_post = app.now;
+  }
+  engine::SessionPreview p;
+  uint64_t id = 0;
+  if (app.live.worker.joinable() && live_take(app.live, p, id) && app.tools.drawing && app.renderer) {
+    // A face for the stroke so far; the committed one replaces it.
+    const Eigen::MatrixXi& F = app.worker->engine.infer.model.F;
+    app.renderer->set_mesh(p.V, vertex_normals(p.V, F), F);
+    if (app.draw.colour_map) app.renderer->set_scalars(displacement_scalars(p.V, app.view.state.V));
+    app.preview_shown = true;
+    ++app.mesh_uploads;
+  }
+}
+
+}  // namespace
+
+void app_sync_mesh(App& app) {
+  if (!app.renderer || !engine_ready(app) || app.view.state.V.rows() == 0) return;
+  const bool fresh = app.uploaded_version != app.view.version;
+  if (!fresh && !app.draw_dirty) return;
+  const engine::SessionEngine& e = app.worker->engine;
+  const SessionView& v = app.view;
+  if (fresh) {
+    app.renderer->set_mesh(v.state.V, v.N, e.infer.model.F);
+    std::vector<std::vector<int>> lines;
+    for (const auto& c : e.infer.handles.curves) {
+      lines.push_back(c.vertices);
+      if (c.closed && !c.vertices.empty()) lines.back().push_back(c.vertices.front());
+    }
+    app.renderer->set_lines(lines);
+    app.renderer->set_points(v.state.refine_handles);
+    ++app.mesh_uploads;
+  }
+  app.renderer->set_scalars(displacement_scalars(v.state.V, app.cmap_from_template ? e.infer.model.V_template : v.V_before));
+  app.uploaded_version = v.version;
+  app.preview_shown = false;
+  app.draw_dirty = false;
+}
+
+// ---- frame
+
+void app_init(App& app) {
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // no imgui.ini: the layout is computed, and replays start alike
+  // GLFW key codes for ImGui's own keys (text fields, popups).
+  const int map[][2] = {{ImGuiKey_Tab, 258}, {ImGuiKey_LeftArrow, 263}, {ImGuiKey_RightArrow, 262},
+                        {ImGuiKey_UpArrow, 265}, {ImGuiKey_DownArrow, 264}, {ImGuiKey_PageUp, 266},
+                        {ImGuiKey_PageDown, 267}, {ImGuiKey_Home, 268}, {ImGuiKey_End, 269},
+                        {ImGuiKey_Insert, 260}, {ImGuiKey_Delete, 261}, {ImGuiKey_Backspace, 259},
+                        {ImGuiKey_Space, 32}, {ImGuiKey_Enter, 257}, {ImGuiKey_Escape, 256},
+                        {ImGuiKey_KeyPadEnter, 335}, {ImGuiKey_A, 65}, {ImGuiKey_C, 67},
+                        {ImGuiKey_V, 86}, {ImGuiKey_X, 88}, {ImGuiKey_Y, 89}, {ImGuiKey_Z, 90}};
+  for (const auto& m : map) io.KeyMap[m[0]] = m[1];
+  ImGui::StyleColorsDark();
+  ImGuiStyle& style = ImGui::GetStyle();
+  style.WindowRounding = 0, style.FrameRounding = 3;
+  if (app.opt.kiosk) {
+    style.ScaleAllSizes(1.6f);
+    io.FontGlobalScale = 1.6f;
+  }
+  app.imgui_ready = true;
+}
+
+void app_frame(App& app, const std::vector<Event>& events, double now, double dt) {
+  app.now = now;
+  if (app.worker && worker_take_view(*app.worker, app.view)) {
+    static_cast<void>(0);
+    // Undo, open or a new session may change the mode under the tools.
+    if (app.view.state.mode != app.mode && !app.view.loading) {
+      bool queued = false;
+      {
+        std::lock_guard<std::mutex> lock(app.worker->mutex);
+        queued = !app.worker->queue.empty() || app.worker->running;
+      }
+      if (!queued) app.mode = app.view.state.mode, tools_mode_changed(app.tools, app.mode);
+    }
+  }
+  app.layout = layout_compute(app.width, app.height, app.panes, app.opt.kiosk);
+  ImGuiIO& io = ImGui::GetIO();
+  io.DisplaySize = ImVec2(float(app.width), float(app.height));
+  io.DeltaTime = float(std::max(dt, 1e-4));
+  for (const Event& e : events) apply_event(app, e);
+  // Kiosk: a visitor who walked away leaves a blank canvas for the next.
+  if (app.opt.kiosk && engine_ready(app) && app.now - app.last_input > app.opt.idle_reset_s &&
+      (app.view.ops > 0 || app.view.state.mode != SessionMode::initial)) {
+    UiCommand c;
+    c.kind = UiCommand::new_session;
+    app_post(app, c);
+    tools_cancel(app.tools);
+    app.mode = SessionMode::initial;
+    app.tools.tool = Tool::pen;
+    app.camera = Camera();
+    app.last_input = app.now;
+    app.kiosk_reset_done = true;
+    ++app.kiosk_resets;
+    say(app, "reset to a blank canvas after " + std::to_string(int(app.opt.idle_reset_s)) + " s without input");
+  }
+  live_update(app);
+  if (!app.tools.drawing || !app.preview_shown) app_sync_mesh(app);
+  ImGui::NewFrame();
+  app_draw_ui(app);
+  ImGui::Render();
+}
+
+std::string app_layout_json(const App& app) {
+  using nlohmann::json;
+  auto rect = [](const Rect& r) { return json::array({r.x, r.y, r.w, r.h}); };
+  json controls = json::object();
+  for (const auto& [name, r] : app.controls) controls[name] = rect(r);
+  json o = {{"window", {app.width, app.height}},
+            {"panes", panes_name(app.panes)},
+            {"kiosk", app.opt.kiosk},
+            {"toolbar", rect(app.layout.toolbar)},
+            {"status", rect(app.layout.status)},
+            {"canvas", rect(app.layout.canvas)},
+            {"canvas_scale", app.layout.scale},
+            {"view3d", rect(app.layout.view3d)},
+            {"controls", controls},
+            {"mode", engine::session_mode_name(app.view.state.mode)},
+            {"tool", tool_name(app.tools.tool)},
+            {"strokes", app.view.state.strokes.size()},
+            {"wrinkles", app.view.state.wrinkles.size()},
+            {"ops", app.view.ops},
+            {"has_face", app.view.state.has_face},
+            {"marked_handles", app.view.state.refine_handles.size()},
+            {"mesh_hash", [&] {
+               char b[20];
+               std::snprintf(b, sizeof b, "%016llx", (unsigned long long)app.view.mesh_hash);
+               return std::string(b);
+             }()},
+            {"gesture", app.view.gesture},
+            {"message", app.view.message},
+            {"load_error", app.view.load_error},
+            {"kiosk_resets", app.kiosk_resets},
+            {"mesh_uploads", app.mesh_uploads}};
+  return o.dump(1) + "\n";
+}
+
+}  // namespace s2f::desktop

@@ -1,0 +1,107 @@
+// The desktop app's frame: events in, one Dear ImGui frame out. It keeps no
+// model state (style.md, Dear ImGui's way): it draws the session worker's
+// last published SessionView and sends UiCommands; what it keeps is the
+// window's own state (tools, camera, panes, dialogs, clocks).
+//
+// Sections: app.cpp (state, events, actions, live preview, mesh sync),
+// app_draw.cpp (toolbar, canvas, 3D pane, status line, dialogs, help).
+// The window (window.cpp) owns GLFW and GL and calls app_frame once a frame;
+// the tests call it with a mock renderer and no display.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/session_live.h"
+#include "ui/desktop/events.h"
+#include "ui/desktop/renderer.h"
+#include "ui/desktop/session_worker.h"
+#include "ui/desktop/shortcuts.h"
+#include "ui/desktop/tools.h"
+
+namespace s2f::desktop {
+
+struct AppOptions {
+  bool kiosk = false;
+  double idle_reset_s = 90;       // kiosk: back to a blank canvas after this long without input
+  std::string export_dir;         // kiosk: exports go here only (empty: exporting is off)
+  bool replay = false;            // driven by a recording: no recovery offer, deterministic clock
+  bool live = true;               // live faces while a stroke is drawn
+};
+
+enum class Dialog { none, open, save, export_mesh, screenshot, confirm_close, confirm_new, recover };
+
+struct App {
+  AppOptions opt;
+  SessionWorker* worker = nullptr;
+  FaceRenderer* renderer = nullptr;
+  engine::LiveUpdater live;
+  SessionView view;                   // the last view taken from the worker
+  engine::SessionMode mode = engine::SessionMode::initial;  // as asked for (the view catches up)
+  int width = 1600, height = 900;
+  Panes panes = Panes::both;
+  Layout layout;
+  ToolState tools;
+  Camera camera;
+  DrawOptions draw;
+  bool cmap_from_template = false;    // colour map: from the template instead of the last operation
+  // Input.
+  double mouse_x = -1, mouse_y = -1;
+  enum class Drag { none, canvas, orbit, pan } drag = Drag::none;
+  double now = 0, last_input = 0;
+  // Dialogs and panels.
+  Dialog dialog = Dialog::none;
+  bool dialog_opened = false;         // the ImGui popup was opened for `dialog`
+  std::string dialog_path;
+  bool help = false, frame_readout = false;
+  // What the window does after the frame.
+  bool should_close = false;
+  std::string screenshot_path;        // non-empty: the window saves the frame there, then clears it
+  // Messages the app makes itself (screenshots, kiosk reset), shown like the worker's.
+  std::string local_message;
+  bool local_is_error = false;
+  double local_until = 0;
+  uint64_t seen_message = 0, seen_gesture = 0;
+  double message_until = 0, gesture_until = 0;
+  // Live preview and the mesh the renderer holds.
+  uint64_t uploaded_version = ~uint64_t(0);
+  bool preview_shown = false, draw_dirty = true;
+  double last_live_post = -1;
+  Eigen::Index live_points = 0;
+  long mesh_uploads = 0;              // tests: how often the renderer got a mesh
+  // Frame times (ms) the window measured, newest last; the readout shows them.
+  std::vector<float> frame_ms;
+  // Rectangles of named controls from the last frame (layout file, tests).
+  std::map<std::string, Rect> controls;
+  int exports = 0;
+  bool kiosk_reset_done = false;      // tests: an idle reset happened
+  long kiosk_resets = 0;
+  bool imgui_ready = false;
+};
+
+// Sets up the ImGui context's input mapping and style (kiosk: larger). Call
+// after ImGui::CreateContext.
+void app_init(App& app);
+// One frame: `events` (this frame's, from event_queue_take_frame) applied to
+// ImGui and the tools, then the UI built and ImGui::Render called. `now` in
+// seconds (the replay clock in replays).
+void app_frame(App& app, const std::vector<Event>& events, double now, double dt);
+// Asks to close (window close button, Ctrl+Q): closes, or asks first when the
+// work is unsaved; never in kiosk mode.
+void app_request_close(App& app);
+void app_action(App& app, Action a);
+void app_post(App& app, const UiCommand& c);
+// The layout and controls as JSON (what the window tests read with a screenshot).
+std::string app_layout_json(const App& app);
+// Per-vertex displacement in [0, 1] (length of V - ref over its maximum, at least 0.3 cm).
+std::vector<float> displacement_scalars(const Eigen::MatrixXd& V, const Eigen::MatrixXd& ref);
+// Canvas points of vertices `ids` of V seen at `yaw` (the session's view convention).
+Eigen::MatrixX2d project_to_canvas(const Eigen::MatrixXd& V, const std::vector<int>& ids, double yaw);
+
+// Internal: app_draw.cpp.
+void app_draw_ui(App& app);
+void app_sync_mesh(App& app);
+
+}  // namespace s2f::desktop

@@ -1,0 +1,523 @@
+// The frame's drawing, from the SessionView only.
+// Sections: helpers | toolbar | canvas | 3D pane | status line | dialogs | help.
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "ui/desktop/app.h"
+
+namespace s2f::desktop {
+
+namespace {
+
+using engine::SessionMode;
+
+// ---- helpers
+
+ImU32 mode_colour(SessionMode m) {
+  switch (m) {
+    case SessionMode::initial: return IM_COL32(46, 160, 67, 255);
+    case SessionMode::follow_up: return IM_COL32(40, 100, 220, 255);
+    case SessionMode::refine: return IM_COL32(230, 130, 20, 255);
+  }
+  return IM_COL32(128, 128, 128, 255);
+}
+
+const char* mode_title(SessionMode m) {
+  switch (m) {
+    case SessionMode::initial: return "Initial sketching";
+    case SessionMode::follow_up: return "Follow-up sketching";
+    case SessionMode::refine: return "Refinement (gestures)";
+  }
+  return "?";
+}
+
+// Stroke colours by label: one per curve handle (geom's kCurveNames order), wrinkles dark grey.
+ImU32 label_colour(int label) {
+  static const ImU32 palette[13] = {
+      IM_COL32(20, 20, 20, 255),    IM_COL32(150, 75, 0, 255),   IM_COL32(150, 75, 0, 255),
+      IM_COL32(0, 110, 200, 255),   IM_COL32(0, 150, 190, 255),  IM_COL32(0, 110, 200, 255),
+      IM_COL32(0, 150, 190, 255),   IM_COL32(200, 20, 60, 255),  IM_COL32(220, 90, 120, 255),
+      IM_COL32(110, 60, 170, 255),  IM_COL32(110, 60, 170, 255), IM_COL32(0, 140, 60, 255),
+      IM_COL32(200, 20, 60, 255)};
+  if (label >= 0 && label < 13) return palette[label];
+  if (label == engine::kLabelWrinkle) return IM_COL32(90, 90, 90, 255);
+  return IM_COL32(0, 0, 0, 255);
+}
+
+ImVec2 to_window(const Layout& l, double cx, double cy) {
+  const Eigen::RowVector2d p = layout_to_window(l, cx, cy);
+  return ImVec2(float(p.x()), float(p.y()));
+}
+
+void polyline(ImDrawList* dl, const Layout& l, const Eigen::MatrixX2d& P, ImU32 col, float thick, bool closed = false) {
+  if (P.rows() == 0) return;
+  std::vector<ImVec2> pts(size_t(P.rows()));
+  for (Eigen::Index i = 0; i < P.rows(); ++i) pts[size_t(i)] = to_window(l, P(i, 0), P(i, 1));
+  if (pts.size() == 1) return dl->AddCircleFilled(pts[0], thick * 0.6f, col);
+  dl->AddPolyline(pts.data(), int(pts.size()), col, closed ? ImDrawFlags_Closed : 0, thick);
+}
+
+// A button whose rectangle the layout file reports as controls[name].
+bool button(App& app, const char* label, const std::string& name, bool active = false, bool enabled = true,
+            ImU32 active_col = IM_COL32(70, 90, 140, 255)) {
+  if (!enabled) ImGui::BeginDisabled();
+  if (active) ImGui::PushStyleColor(ImGuiCol_Button, active_col);
+  const bool hit = ImGui::Button(label);
+  if (active) ImGui::PopStyleColor();
+  if (!enabled) ImGui::EndDisabled();
+  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+  app.controls[name] = Rect{a.x, a.y, b.x - a.x, b.y - a.y};
+  return hit && enabled;
+}
+
+void begin_fixed(const char* name, const Rect& r, ImGuiWindowFlags extra = 0) {
+  ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
+  ImGui::SetNextWindowSize(ImVec2(r.w, r.h));
+  ImGui::Begin(name, nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoFocusOnAppearing | extra);
+}
+
+bool ready(const App& app) { return !app.view.loading && app.view.load_error.empty(); }
+
+// ---- toolbar
+
+void draw_toolbar(App& app) {
+  begin_fixed("toolbar", app.layout.toolbar);
+  const SessionMode m = app.mode;
+  const bool ok = ready(app);
+  if (!app.opt.kiosk) {
+    if (button(app, "New", "new", false, ok)) app_action(app, Action::new_session);
+    ImGui::SameLine();
+    if (button(app, "Open", "open", false, ok)) app_action(app, Action::open);
+    ImGui::SameLine();
+    if (button(app, "Save", "save", false, ok)) app_action(app, Action::save);
+    ImGui::SameLine();
+    if (button(app, "Save as", "save_as", false, ok)) app_action(app, Action::save_as);
+    ImGui::SameLine();
+    if (button(app, "Export", "export", false, ok)) app_action(app, Action::export_mesh);
+    ImGui::SameLine();
+    if (button(app, "Screenshot", "screenshot")) app_action(app, Action::screenshot);
+    ImGui::SameLine();
+    ImGui::TextDisabled("|");
+    ImGui::SameLine();
+  } else if (!app.opt.export_dir.empty()) {
+    if (button(app, "Save my face", "export", false, ok)) app_action(app, Action::export_mesh);
+    ImGui::SameLine();
+  }
+  const struct { SessionMode mode; const char* label; const char* name; Action a; } modes[] = {
+      {SessionMode::initial, "1 Initial", "mode_initial", Action::mode_initial},
+      {SessionMode::follow_up, "2 Follow-up", "mode_follow_up", Action::mode_follow_up},
+      {SessionMode::refine, "3 Refine", "mode_refine", Action::mode_refine}};
+  for (const auto& x : modes) {
+    if (button(app, x.label, x.name, m == x.mode, ok, mode_colour(x.mode))) app_action(app, x.a);
+    ImGui::SameLine();
+  }
+  ImGui::TextDisabled("|");
+  ImGui::SameLine();
+  if (button(app, "Undo", "undo", false, ok && app.view.can_undo)) app_action(app, Action::undo);
+  ImGui::SameLine();
+  if (button(app, "Redo", "redo", false, ok && app.view.can_redo)) app_action(app, Action::redo);
+  ImGui::SameLine();
+  if (button(app, "Clear", "clear", false, ok && m != SessionMode::refine)) app_action(app, Action::clear);
+  ImGui::SameLine();
+  if (button(app, "From template", "template", false, ok)) app_action(app, Action::from_template);
+  ImGui::SameLine();
+  if (button(app, "Help (F1)", "help_button", app.help)) app_action(app, Action::help);
+
+  // Row 2: tools of the mode, their settings, the 3D view.
+  const struct { Tool t; const char* label; const char* name; } tools[] = {
+      {Tool::pen, "Pen (P)", "tool_pen"},          {Tool::eraser, "Eraser (E)", "tool_eraser"},
+      {Tool::gesture, "Gesture pen (G)", "tool_gesture"}, {Tool::brush, "Handle brush (B)", "tool_brush"},
+      {Tool::lasso, "Lasso (L)", "tool_lasso"}};
+  for (const auto& x : tools) {
+    if (!tool_allowed(x.t, m)) continue;
+    if (button(app, x.label, x.name, app.tools.tool == x.t, ok)) tools_select(app.tools, x.t, m);
+    ImGui::SameLine();
+  }
+  const bool radius_tool = app.tools.tool == Tool::eraser || app.tools.tool == Tool::brush;
+  if (radius_tool) {
+    if (button(app, "-##r", "radius_down")) app_action(app, Action::radius_down);
+    ImGui::SameLine();
+    ImGui::Text("radius %.1f px", app.tools.tool == Tool::brush ? app.tools.brush_radius : app.tools.eraser_radius);
+    ImGui::SameLine();
+    if (button(app, "+##r", "radius_up")) app_action(app, Action::radius_up);
+    ImGui::SameLine();
+  }
+  if (m == SessionMode::refine) {
+    ImGui::TextDisabled("|");
+    ImGui::SameLine();
+    if (button(app, "-##s", "strength_down")) app_action(app, Action::strength_down);
+    ImGui::SameLine();
+    ImGui::Text("strength %d", app.tools.strength);
+    ImGui::SameLine();
+    if (button(app, "+##s", "strength_up")) app_action(app, Action::strength_up);
+    ImGui::SameLine();
+    const bool marked = !app.view.state.refine_handles.empty();
+    if (button(app, "Bulge (U)", "bulge", false, ok && marked)) app_action(app, Action::bulge);
+    ImGui::SameLine();
+    if (button(app, "Depress (D)", "depress", false, ok && marked)) app_action(app, Action::depress);
+    ImGui::SameLine();
+  }
+  ImGui::TextDisabled("|");
+  ImGui::SameLine();
+  if (button(app, "Front (F)", "front", app.view.state.yaw == 0, ok)) app_action(app, Action::front_view);
+  ImGui::SameLine();
+  if (button(app, "Side (S)", "side", app.view.state.yaw == 90, ok)) app_action(app, Action::side_view);
+  ImGui::SameLine();
+  if (button(app, "Reset view (R)", "reset_view")) app_action(app, Action::reset_view);
+  ImGui::SameLine();
+  ImGui::Checkbox("Wireframe", &app.draw.wireframe);
+  ImGui::SameLine();
+  if (ImGui::Checkbox("Colour map", &app.draw.colour_map)) app.draw_dirty = true;
+  ImGui::SameLine();
+  ImGui::Checkbox("Handles", &app.draw.handles);
+  ImGui::SameLine();
+  if (button(app, app.panes == Panes::both ? "Layout: both (Tab)" : app.panes == Panes::canvas ? "Layout: canvas (Tab)" : "Layout: 3D (Tab)",
+             "panes"))
+    app_action(app, Action::panes_cycle);
+  ImGui::End();
+}
+
+// ---- canvas
+
+void draw_canvas(App& app) {
+  const Layout& l = app.layout;
+  if (l.canvas.w <= 0) return;
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const Rect& a = l.canvas_area;
+  dl->AddRectFilled(ImVec2(a.x, a.y), ImVec2(a.x + a.w, a.y + a.h), IM_COL32(58, 60, 66, 255));
+  const Rect& c = l.canvas;
+  dl->AddRectFilled(ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), IM_COL32(252, 252, 248, 255));
+  dl->PushClipRect(ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), true);
+  const engine::SessionState& st = app.view.state;
+  const float thick = float(std::max(2.0, 1.2 * l.scale));
+  const bool segments = !st.curves.empty() && st.mode != SessionMode::initial;
+  if (!segments) {
+    for (const engine::Stroke& s : st.strokes) polyline(dl, l, s.points, label_colour(s.label), thick);
+  } else {
+    for (size_t i = 0; i < st.curves.size(); ++i) {
+      const engine::FollowUpCurve& fc = st.curves[i];
+      polyline(dl, l, fc.erased_from, IM_COL32(200, 200, 200, 255), thick * 0.6f);
+      // Kept runs in the label's colour; gaps left open.
+      Eigen::Index start = -1;
+      for (Eigen::Index k = 0; k <= fc.points.rows(); ++k) {
+        const bool kept = k < fc.points.rows() && !fc.erased[size_t(k)];
+        if (kept && start < 0) start = k;
+        if (!kept && start >= 0) {
+          polyline(dl, l, fc.points.middleRows(start, k - start), label_colour(int(i)), thick);
+          start = -1;
+        }
+      }
+    }
+    for (const engine::Stroke& s : st.wrinkles) polyline(dl, l, s.points, label_colour(engine::kLabelWrinkle), thick);
+  }
+  if (st.mode == SessionMode::refine && st.V.rows() > 0 && app.worker) {
+    // Refinement reads strokes in the current view: its curve handles as the face now has them.
+    for (const auto& h : app.worker->engine.infer.handles.curves)
+      polyline(dl, l, project_to_canvas(st.V, h.vertices, st.yaw), IM_COL32(120, 150, 230, 160), 1.5f, h.closed);
+    const Eigen::MatrixX2d R = project_to_canvas(st.V, st.refine_region, st.yaw);
+    for (Eigen::Index k = 0; k < R.rows(); k += 3) dl->AddCircleFilled(to_window(l, R(k, 0), R(k, 1)), 1.2f, IM_COL32(90, 180, 230, 120));
+    const Eigen::MatrixX2d H = project_to_canvas(st.V, st.refine_handles, st.yaw);
+    for (Eigen::Index k = 0; k < H.rows(); ++k) dl->AddCircleFilled(to_window(l, H(k, 0), H(k, 1)), 3.f, IM_COL32(230, 30, 20, 255));
+  }
+  // The stroke being drawn and the tool under the pointer.
+  const ToolState& ts = app.tools;
+  const ImU32 tool_col = ts.tool == Tool::eraser  ? IM_COL32(200, 60, 60, 140)
+                         : ts.tool == Tool::brush ? IM_COL32(230, 30, 20, 120)
+                         : ts.tool == Tool::lasso ? IM_COL32(40, 140, 220, 255)
+                         : ts.tool == Tool::gesture ? IM_COL32(150, 40, 190, 255)
+                                                    : IM_COL32(0, 0, 0, 255);
+  if (ts.drawing) {
+    const bool wide = ts.tool == Tool::eraser || ts.tool == Tool::brush;
+    const double r = ts.tool == Tool::brush ? ts.brush_radius : ts.eraser_radius;
+    polyline(dl, l, ts.partial.points, tool_col, wide ? float(2 * r * l.scale) : thick, ts.tool == Tool::lasso);
+  }
+  if ((ts.tool == Tool::eraser || ts.tool == Tool::brush) && c.contains(app.mouse_x, app.mouse_y)) {
+    const double r = ts.tool == Tool::brush ? ts.brush_radius : ts.eraser_radius;
+    dl->AddCircle(ImVec2(float(app.mouse_x), float(app.mouse_y)), float(r * l.scale), IM_COL32(200, 40, 40, 255), 48, 1.5f);
+  }
+  dl->PopClipRect();
+  // The mode, large, above the canvas; the gesture just recognised, briefly.
+  dl->AddText(nullptr, ImGui::GetFontSize() * 1.3f, ImVec2(c.x, std::max(a.y + 2, c.y - 22 * (app.opt.kiosk ? 1.6f : 1.f))),
+              mode_colour(st.mode), mode_title(st.mode));
+  if (app.now < app.gesture_until && !app.view.gesture.empty()) {
+    const std::string g = "gesture: " + app.view.gesture;
+    const float fs = ImGui::GetFontSize() * 2.f;
+    const ImVec2 sz = ImGui::GetFont()->CalcTextSizeA(fs, 1e9f, 0, g.c_str());
+    const ImVec2 p(c.x + (c.w - sz.x) / 2, c.y + 12);
+    dl->AddRectFilled(ImVec2(p.x - 10, p.y - 6), ImVec2(p.x + sz.x + 10, p.y + sz.y + 6), IM_COL32(230, 130, 20, 235), 6);
+    dl->AddText(nullptr, fs, p, IM_COL32(255, 255, 255, 255), g.c_str());
+    app.controls["gesture_banner"] = Rect{p.x - 10, p.y - 6, sz.x + 20, sz.y + 12};
+  } else {
+    app.controls.erase("gesture_banner");
+  }
+  if (app.opt.kiosk && st.strokes.empty() && st.mode == SessionMode::initial) {
+    const char* hint = "Draw a face here with the mouse or pen:\nthe outline first, then brows, eyes, nose and mouth.\n"
+                       "2: redraw a part   3: gestures to bulge and shape";
+    const float fs = ImGui::GetFontSize() * 1.1f;
+    const ImVec2 sz = ImGui::GetFont()->CalcTextSizeA(fs, 1e9f, 0, hint);
+    const ImVec2 p(c.x + (c.w - sz.x) / 2, c.y + c.h * 0.42f);
+    dl->AddText(nullptr, fs, p, IM_COL32(120, 120, 130, 255), hint);
+    app.controls["hint"] = Rect{p.x, p.y, sz.x, sz.y};
+  } else {
+    app.controls.erase("hint");
+  }
+}
+
+// ---- 3D pane
+
+void draw_view3d(App& app) {
+  const Rect& r = app.layout.view3d;
+  if (r.w <= 0) return;
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  dl->AddRectFilled(ImVec2(r.x, r.y), ImVec2(r.x + r.w, r.y + r.h), IM_COL32(41, 43, 51, 255));
+  const ImVec2 text(r.x + 14, r.y + 12);
+  if (app.view.loading) {
+    dl->AddText(text, IM_COL32(220, 220, 220, 255), "Loading the face model and the networks ...");
+    return;
+  }
+  if (!app.view.load_error.empty()) return;  // the error window says why
+  if (app.renderer) {
+    const uintptr_t tex = app.renderer->draw(int(r.w), int(r.h), app.camera, app.draw);
+    if (tex) dl->AddImage(ImTextureID(tex), ImVec2(r.x, r.y), ImVec2(r.x + r.w, r.y + r.h), ImVec2(0, 1), ImVec2(1, 0));
+  }
+  dl->AddText(ImVec2(r.x + 10, r.y + r.h - 22), IM_COL32(170, 170, 180, 255),
+              "drag: orbit   right drag: pan   wheel: zoom   R: reset   W: wireframe   M: colour map");
+  if (app.draw.colour_map) {
+    const float x = r.x + r.w - 200, y = r.y + 12;
+    const ImU32 c0 = IM_COL32(204, 204, 212, 255), c1 = IM_COL32(255, 184, 51, 255), c2 = IM_COL32(217, 26, 26, 255);
+    dl->AddRectFilledMultiColor(ImVec2(x, y), ImVec2(x + 90, y + 14), c0, c1, c1, c0);
+    dl->AddRectFilledMultiColor(ImVec2(x + 90, y), ImVec2(x + 180, y + 14), c1, c2, c2, c1);
+    dl->AddText(ImVec2(x, y + 16), IM_COL32(220, 220, 220, 255), app.cmap_from_template ? "moved from the template (K)" : "moved by the last operation (K)");
+  }
+}
+
+// ---- status line
+
+void draw_status(App& app) {
+  begin_fixed("status", app.layout.status);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const Rect& s = app.layout.status;
+  // The mode chip: a block of the mode's colour the window tests look for.
+  const float chip_w = app.opt.kiosk ? 300.f : 190.f;
+  const Rect chip{s.x + 4, s.y + 3, chip_w, s.h - 6};
+  dl->AddRectFilled(ImVec2(chip.x, chip.y), ImVec2(chip.x + chip.w, chip.y + chip.h), mode_colour(app.view.state.mode), 3);
+  dl->AddText(ImVec2(chip.x + 8, chip.y + (chip.h - ImGui::GetFontSize()) / 2), IM_COL32(255, 255, 255, 255),
+              mode_title(app.view.state.mode));
+  app.controls["mode_chip"] = chip;
+  ImGui::SetCursorScreenPos(ImVec2(chip.x + chip.w + 10, s.y + (s.h - ImGui::GetFontSize()) / 2));
+  const ToolState& ts = app.tools;
+  std::string line = std::string("tool: ") + tool_name(ts.tool);
+  if (ts.tool == Tool::eraser || ts.tool == Tool::brush) {
+    char b[32];
+    std::snprintf(b, sizeof b, " %.1f px", ts.tool == Tool::brush ? ts.brush_radius : ts.eraser_radius);
+    line += b;
+  }
+  if (app.view.state.mode == SessionMode::refine) line += "  strength " + std::to_string(ts.strength);
+  line += "   " + std::to_string(app.view.ops) + " ops" + (app.view.dirty ? " (unsaved)" : "");
+  if (!app.view.session_path.empty() && !app.opt.kiosk) line += "   " + app.view.session_path;
+  ImGui::TextUnformatted(line.c_str());
+  ImGui::SameLine();
+  if (app.worker && !worker_idle(*app.worker) && !app.view.loading) {
+    ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "  working ...");
+    ImGui::SameLine();
+  }
+  const bool local = app.now < app.local_until && !app.local_message.empty();
+  const std::string& msg = local ? app.local_message : app.view.message;
+  const bool err = local ? app.local_is_error : app.view.message_is_error;
+  if (!msg.empty() && (local || app.now < app.message_until)) {
+    ImGui::TextColored(err ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.9f, 0.75f, 1), "  %s", msg.c_str());
+    ImGui::SameLine();
+  }
+  if (app.frame_readout && !app.frame_ms.empty()) {
+    std::vector<float> f(app.frame_ms.end() - std::min<size_t>(app.frame_ms.size(), 120), app.frame_ms.end());
+    std::sort(f.begin(), f.end());
+    char b[96];
+    std::snprintf(b, sizeof b, "frame %.1f ms (median %.1f, max %.1f of %zu)", app.frame_ms.back(), f[f.size() / 2],
+                  f.back(), f.size());
+    const float w = ImGui::CalcTextSize(b).x;
+    ImGui::SetCursorScreenPos(ImVec2(s.x + s.w - w - 12, s.y + (s.h - ImGui::GetFontSize()) / 2));
+    ImGui::TextUnformatted(b);
+  }
+  ImGui::End();
+}
+
+// ---- dialogs
+
+void path_dialog(App& app, const char* title, const char* prompt) {
+  ImGui::TextUnformatted(prompt);
+  if (!app.controls.count("dialog_focused")) ImGui::SetKeyboardFocusHere();
+  app.controls["dialog_focused"] = Rect{};
+  ImGui::SetNextItemWidth(520);
+  const bool enter = ImGui::InputText("##path", &app.dialog_path,
+                                      ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
+  const bool ok = button(app, "OK", "dialog_ok") || enter;
+  ImGui::SameLine();
+  const bool cancel = button(app, "Cancel", "dialog_cancel");
+  if (cancel) app.dialog = Dialog::none;
+  if (!ok || app.dialog_path.empty()) return;
+  UiCommand c;
+  c.path = app.dialog_path;
+  switch (app.dialog) {
+    case Dialog::open: c.kind = UiCommand::open; app_post(app, c); break;
+    case Dialog::save: c.kind = UiCommand::save; app_post(app, c); break;
+    case Dialog::export_mesh: c.kind = UiCommand::export_mesh; app_post(app, c); break;
+    case Dialog::screenshot: app.screenshot_path = c.path; break;
+    default: break;
+  }
+  app.dialog = Dialog::none;
+}
+
+void draw_dialogs(App& app) {
+  if (app.dialog == Dialog::none) {
+    app.controls.erase("dialog_focused");
+    return;
+  }
+  const char* title = "Dialog";
+  switch (app.dialog) {
+    case Dialog::open: title = "Open session"; break;
+    case Dialog::save: title = "Save session"; break;
+    case Dialog::export_mesh: title = "Export face"; break;
+    case Dialog::screenshot: title = "Save screenshot"; break;
+    case Dialog::confirm_close: title = "Unsaved work"; break;
+    case Dialog::confirm_new: title = "Unsaved work##new"; break;
+    case Dialog::recover: title = "Recover"; break;
+    case Dialog::none: break;
+  }
+  if (!app.dialog_opened) {
+    ImGui::OpenPopup(title);
+    app.dialog_opened = true;
+  }
+  ImGui::SetNextWindowPos(ImVec2(app.width * 0.5f, app.height * 0.4f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove)) {
+    app.dialog = Dialog::none;
+    return;
+  }
+  const Dialog d = app.dialog;
+  switch (d) {
+    case Dialog::open: path_dialog(app, title, "Session file to open (.json):"); break;
+    case Dialog::save: path_dialog(app, title, "Save the session as (.json):"); break;
+    case Dialog::export_mesh: path_dialog(app, title, "Export the face as (.obj, .ply or .glb):"); break;
+    case Dialog::screenshot: path_dialog(app, title, "Save a screenshot as (.png):"); break;
+    case Dialog::confirm_close:
+      ImGui::TextUnformatted("The session has unsaved work. Close anyway?");
+      if (button(app, "Save first", "dialog_save")) {
+        app.dialog = Dialog::save;
+        app.dialog_path = app.view.session_path.empty() ? "session.json" : app.view.session_path;
+      }
+      ImGui::SameLine();
+      if (button(app, "Close without saving", "dialog_discard")) {
+        UiCommand c;
+        c.kind = UiCommand::discard_autosave;
+        app_post(app, c);
+        app.should_close = true, app.dialog = Dialog::none;
+      }
+      ImGui::SameLine();
+      if (button(app, "Cancel", "dialog_cancel")) app.dialog = Dialog::none;
+      break;
+    case Dialog::confirm_new:
+      ImGui::TextUnformatted("The session has unsaved work. Start a new one anyway?");
+      if (button(app, "Discard and start new", "dialog_discard")) {
+        UiCommand c;
+        c.kind = UiCommand::new_session;
+        app_post(app, c);
+        app.mode = SessionMode::initial;
+        tools_mode_changed(app.tools, app.mode);
+        app.dialog = Dialog::none;
+      }
+      ImGui::SameLine();
+      if (button(app, "Cancel", "dialog_cancel")) app.dialog = Dialog::none;
+      break;
+    case Dialog::recover:
+      ImGui::TextUnformatted("The last session was not closed. Recover it from the autosave?");
+      if (button(app, "Recover", "dialog_recover")) {
+        UiCommand c;
+        c.kind = UiCommand::open, c.path = app.worker ? app.worker->config.autosave_path : "";
+        app_post(app, c);
+        app.dialog = Dialog::none;
+      }
+      ImGui::SameLine();
+      if (button(app, "Start blank", "dialog_discard")) {
+        UiCommand c;
+        c.kind = UiCommand::discard_autosave;
+        app_post(app, c);
+        app.dialog = Dialog::none;
+      }
+      break;
+    case Dialog::none: break;
+  }
+  if (app.dialog != d) {
+    ImGui::CloseCurrentPopup();
+    if (app.dialog != Dialog::none) app.dialog_opened = false;
+  }
+  ImGui::EndPopup();
+}
+
+// ---- help and the engine's load error
+
+void draw_help(App& app) {
+  if (!app.help) {
+    app.controls.erase("help");
+    return;
+  }
+  const Rect& r = app.layout.view3d.w > 0 ? app.layout.view3d : app.layout.canvas_area;
+  ImGui::SetNextWindowPos(ImVec2(r.x + 20, r.y + 20), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(std::min(r.w - 40, 560.f), r.h - 60), ImGuiCond_Always);
+  ImGui::Begin("Keyboard shortcuts (F1 or ? to close)", &app.help, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                                                     ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse);
+  const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
+  app.controls["help"] = Rect{p.x, p.y, s.x, s.y};
+  if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg)) {
+    for (const Shortcut& k : shortcuts()) {
+      if (app.opt.kiosk && !k.kiosk) continue;
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(k.keys);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(k.what);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::Separator();
+  ImGui::TextWrapped("Canvas: draw with the left button. Initial mode: each stroke makes a new face. Follow-up mode: "
+                     "erase a curve and redraw it; the face deforms to the drawing. Refine mode: gestures (lines, "
+                     "loops, arrows), the handle brush and the lasso.");
+  ImGui::End();
+}
+
+void draw_load_error(App& app) {
+  if (app.view.load_error.empty()) return;
+  const Rect& r = app.layout.view3d.w > 0 ? app.layout.view3d : app.layout.canvas_area;
+  ImGui::SetNextWindowPos(ImVec2(r.x + 20, r.y + 20), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(r.w - 40, 0), ImGuiCond_Always);
+  ImGui::Begin("The face engine did not load", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                                           ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse);
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.55f, 0.5f, 1));
+  ImGui::TextWrapped("%s", app.view.load_error.c_str());
+  ImGui::PopStyleColor();
+  ImGui::TextWrapped("Build the model folder with scripts/model.sh and point SKETCH2FACE_MODEL (or --model DIR) at it; "
+                     "the networks are read from the checkout's weights/ folder.");
+  const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
+  app.controls["load_error"] = Rect{p.x, p.y, s.x, s.y};
+  ImGui::End();
+}
+
+}  // namespace
+
+void app_draw_ui(App& app) {
+  if (app.view.message_serial != app.seen_message) app.seen_message = app.view.message_serial, app.message_until = app.now + 5;
+  if (app.view.gesture_serial != app.seen_gesture) app.seen_gesture = app.view.gesture_serial, app.gesture_until = app.now + 2.5;
+  draw_canvas(app);
+  draw_view3d(app);
+  draw_toolbar(app);
+  draw_status(app);
+  draw_help(app);
+  draw_load_error(app);
+  draw_dialogs(app);
+}
+
+}  // namespace s2f::desktop

@@ -1,0 +1,214 @@
+#include "ui/desktop/session_worker.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "engine/pictures.h"
+#include "engine/session_file.h"
+
+namespace s2f::desktop {
+
+namespace {
+
+using engine::Session;
+using engine::SessionMode;
+
+const char* const kKindNames[] = {"draw", "erase", "brush", "lasso", "bulge", "mode", "view", "undo", "redo",
+                                  "clear", "template", "new", "open", "save", "export", "discard autosave"};
+
+// The gesture the last session_draw in refinement applied, from its log entry.
+std::string applied_gesture(const Session& s, size_t ops_before) {
+  if (s.log.size() <= ops_before) return "";
+  const engine::SessionOp& op = s.log.back();
+  if (op.kind == engine::SessionOpKind::gesture) return engine::gesture_name(engine::Gesture(op.gesture));
+  if (op.kind == engine::SessionOpKind::undo) return "left arrow: undo";
+  if (op.kind == engine::SessionOpKind::redo) return "right arrow: redo";
+  return "";
+}
+
+void publish(SessionWorker& w, const Eigen::MatrixXd* V_before, const std::string& message, bool is_error,
+             const std::string& gesture, double ms) {
+  const Session& s = w.session;
+  std::lock_guard<std::mutex> lock(w.mutex);
+  SessionView& v = w.view;
+  ++v.version;
+  v.state = s.state;
+  v.N = s.N;
+  if (V_before) v.V_before = *V_before;
+  if (v.V_before.rows() != s.state.V.rows()) v.V_before = s.state.V;
+  v.can_undo = !s.undo_stack.empty();
+  v.can_redo = !s.redo_stack.empty();
+  v.ops = s.log.size();
+  v.dirty = s.log.size() != w.saved_ops;
+  v.mesh_hash = engine::session_mesh_hash(s.state.V);
+  v.session_path = w.session_path;
+  v.last_ms = ms;
+  if (!message.empty()) v.message = message, v.message_is_error = is_error, ++v.message_serial;
+  if (!gesture.empty()) v.gesture = gesture, ++v.gesture_serial;
+}
+
+void run(SessionWorker* w) {
+  std::string error;
+  const bool loaded = engine::session_engine_load(w->config.model_dir, w->config.weights_dir, w->engine, error);
+  if (loaded) {
+    engine::session_start(w->engine, w->session);
+    w->session.autosave_path = w->config.autosave_path;
+    publish(*w, nullptr, "ready: draw a face on the canvas", false, "", 0);
+  }
+  {
+    std::lock_guard<std::mutex> lock(w->mutex);
+    w->view.loading = false;
+    if (!loaded) w->view.load_error = error, ++w->view.version;
+  }
+  w->done.notify_all();
+  std::unique_lock<std::mutex> lock(w->mutex);
+  for (;;) {
+    w->wake.wait(lock, [&] { return w->stopping || !w->queue.empty(); });
+    if (w->stopping) return;
+    UiCommand c = std::move(w->queue.front());
+    w->queue.pop_front();
+    w->running = true;
+    lock.unlock();
+    std::string message, gesture;
+    bool is_error = false;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!loaded) {
+      message = "the engine did not load: " + error, is_error = true;
+      publish(*w, nullptr, message, is_error, "", 0);
+    } else {
+      const Eigen::MatrixXd before = w->session.state.V;
+      run_ui_command(w->session, c, w->config.autosave_path, message, is_error, gesture);
+      if (c.kind == UiCommand::new_session || c.kind == UiCommand::from_template || c.kind == UiCommand::open ||
+          (c.kind == UiCommand::save && !is_error))
+        w->saved_ops = w->session.log.size();
+      if ((c.kind == UiCommand::open || c.kind == UiCommand::save) && !is_error) w->session_path = c.path;
+      if (c.kind == UiCommand::new_session || c.kind == UiCommand::from_template) w->session_path.clear();
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const bool moved = before.rows() != w->session.state.V.rows() || before != w->session.state.V;
+      publish(*w, moved ? &before : nullptr, message, is_error, gesture, ms);
+    }
+    lock.lock();
+    w->running = false;
+    w->done.notify_all();
+  }
+}
+
+}  // namespace
+
+const char* ui_command_name(UiCommand::Kind k) { return kKindNames[int(k)]; }
+
+bool run_ui_command(Session& s, const UiCommand& c, const std::string& autosave_path, std::string& message,
+                    bool& is_error, std::string& gesture) {
+  std::string error;
+  bool ok = false;
+  const size_t ops_before = s.log.size();
+  switch (c.kind) {
+    case UiCommand::draw: ok = engine::session_draw(s, c.stroke, error); break;
+    case UiCommand::erase: ok = engine::session_erase(s, c.stroke.points, c.radius, error); break;
+    case UiCommand::brush: ok = engine::session_brush(s, c.stroke, c.radius, c.erase_selection, error); break;
+    case UiCommand::lasso: ok = engine::session_lasso(s, c.stroke, error); break;
+    case UiCommand::bulge: ok = engine::session_bulge(s, c.strength, error); break;
+    case UiCommand::set_mode: ok = engine::session_set_mode(s, c.mode, error); break;
+    case UiCommand::set_view: ok = engine::session_set_view(s, c.yaw, error); break;
+    case UiCommand::undo: ok = engine::session_undo(s, error); break;
+    case UiCommand::redo: ok = engine::session_redo(s, error); break;
+    case UiCommand::clear: {
+      const bool initial = s.state.mode == SessionMode::initial;
+      if (s.state.mode == SessionMode::refine) {
+        error = "clear: nothing to clear in refine mode (undo, or start from the template)";
+        break;
+      }
+      int n = 0;
+      for (;;) {
+        const size_t left = initial ? s.state.strokes.size() : s.state.wrinkles.size();
+        if (left == 0 || !engine::session_erase_stroke(s, int(left) - 1, error)) break;
+        ++n;
+      }
+      ok = n > 0;
+      if (ok) message = "cleared " + std::to_string(n) + (initial ? " strokes" : " wrinkle lines");
+      else if (error.empty()) error = "clear: the canvas is already empty";
+      break;
+    }
+    case UiCommand::new_session:
+    case UiCommand::from_template:
+      engine::session_start(*s.engine, s);
+      s.autosave_path = autosave_path;
+      ok = true;
+      if (c.kind == UiCommand::from_template) ok = engine::session_set_mode(s, SessionMode::follow_up, error);
+      message = c.kind == UiCommand::new_session ? "new session" : "started from the template face (follow-up mode)";
+      break;
+    case UiCommand::open:
+      ok = engine::session_load(*s.engine, c.path, s, error);
+      if (ok) message = "opened " + c.path + " (" + std::to_string(s.log.size()) + " operations)";
+      else error = "could not open " + c.path + ": " + error + " (the current work stays open)";
+      break;
+    case UiCommand::save:
+      ok = engine::session_save(s, c.path, error);
+      if (ok) message = "saved " + c.path;
+      break;
+    case UiCommand::export_mesh:
+      ok = engine::write_face_mesh(c.path, s.state.V, s.engine->infer.model.F, error);
+      if (ok) message = "exported " + c.path;
+      break;
+    case UiCommand::discard_autosave:
+      if (!autosave_path.empty()) std::remove(autosave_path.c_str());
+      ok = true;
+      break;
+  }
+  if (s.state.mode == SessionMode::refine && c.kind == UiCommand::draw && ok) {
+    gesture = applied_gesture(s, ops_before);
+    if (message.empty()) message = "gesture: " + gesture;
+  }
+  if (!ok) {
+    is_error = true;
+    message = error.empty() ? std::string(ui_command_name(c.kind)) + ": refused" : error;
+  } else if (message.empty()) {
+    message = std::string(ui_command_name(c.kind)) + " done";
+  }
+  return ok;
+}
+
+SessionWorker::~SessionWorker() { worker_stop(*this); }
+
+void worker_start(SessionWorker& w, const WorkerConfig& config) {
+  if (w.thread.joinable()) return;
+  w.config = config;
+  w.stopping = false;
+  w.thread = std::thread(run, &w);
+}
+
+void worker_post(SessionWorker& w, const UiCommand& c) {
+  {
+    std::lock_guard<std::mutex> lock(w.mutex);
+    w.queue.push_back(c);
+  }
+  w.wake.notify_all();
+}
+
+bool worker_take_view(SessionWorker& w, SessionView& view) {
+  std::lock_guard<std::mutex> lock(w.mutex);
+  if (w.view.version == view.version && w.view.loading == view.loading) return false;
+  view = w.view;
+  return true;
+}
+
+bool worker_idle(SessionWorker& w) {
+  std::lock_guard<std::mutex> lock(w.mutex);
+  return !w.view.loading && w.queue.empty() && !w.running;
+}
+
+void worker_wait_idle(SessionWorker& w) {
+  std::unique_lock<std::mutex> lock(w.mutex);
+  w.done.wait(lock, [&] { return !w.view.loading && w.queue.empty() && !w.running; });
+}
+
+void worker_stop(SessionWorker& w) {
+  {
+    std::lock_guard<std::mutex> lock(w.mutex);
+    w.stopping = true;
+  }
+  w.wake.notify_all();
+  if (w.thread.joinable()) w.thread.join();
+}
+
+}  // namespace s2f::desktop

@@ -1,0 +1,159 @@
+#include "ui/desktop/tools.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace s2f::desktop {
+
+namespace {
+
+using engine::SessionMode;
+constexpr double kCanvasPx = 256;
+
+}  // namespace
+
+const char* panes_name(Panes p) {
+  switch (p) {
+    case Panes::both: return "both";
+    case Panes::canvas: return "canvas";
+    case Panes::view3d: return "view3d";
+  }
+  return "?";
+}
+
+Layout layout_compute(int width, int height, Panes panes, bool kiosk) {
+  Layout l;
+  l.width = width, l.height = height;
+  const float bar = kiosk ? 110.f : 64.f, status = kiosk ? 40.f : 26.f;
+  l.toolbar = {0, 0, float(width), bar};
+  l.status = {0, float(height) - status, float(width), status};
+  const float top = bar, h = std::max(1.f, float(height) - bar - status);
+  const float half = std::floor(width / 2.f);
+  if (panes == Panes::both) {
+    l.canvas_area = {0, top, half, h};
+    l.view3d = {half, top, float(width) - half, h};
+  } else if (panes == Panes::canvas) {
+    l.canvas_area = {0, top, float(width), h};
+    l.view3d = {0, 0, 0, 0};
+  } else {
+    l.canvas_area = {0, 0, 0, 0};
+    l.view3d = {0, top, float(width), h};
+  }
+  if (l.canvas_area.w > 0) {
+    // Quarter-pixel scales: a canvas point with few binary digits survives
+    // the trip to window pixels and back exactly.
+    const double side = std::max(16.0, std::min<double>(l.canvas_area.w, l.canvas_area.h) - 16);
+    l.scale = std::max(0.25, std::floor(side / kCanvasPx * 4) / 4);
+    const float s = float(l.scale * kCanvasPx);
+    l.canvas = {std::floor(l.canvas_area.x + (l.canvas_area.w - s) / 2), std::floor(l.canvas_area.y + (l.canvas_area.h - s) / 2),
+                s, s};
+  }
+  return l;
+}
+
+Eigen::RowVector2d layout_to_canvas(const Layout& l, double wx, double wy) {
+  return {(wx - l.canvas.x) / l.scale, (wy - l.canvas.y) / l.scale};
+}
+
+Eigen::RowVector2d layout_to_window(const Layout& l, double cx, double cy) {
+  return {l.canvas.x + cx * l.scale, l.canvas.y + cy * l.scale};
+}
+
+const char* tool_name(Tool t) {
+  switch (t) {
+    case Tool::pen: return "pen";
+    case Tool::eraser: return "eraser";
+    case Tool::gesture: return "gesture pen";
+    case Tool::brush: return "handle brush";
+    case Tool::lasso: return "lasso";
+  }
+  return "?";
+}
+
+bool tool_allowed(Tool t, SessionMode m) {
+  if (m == SessionMode::refine) return t == Tool::gesture || t == Tool::brush || t == Tool::lasso;
+  return t == Tool::pen || t == Tool::eraser;
+}
+
+Tool tool_default(SessionMode m) { return m == SessionMode::refine ? Tool::gesture : Tool::pen; }
+
+bool tools_select(ToolState& ts, Tool t, SessionMode m) {
+  const Tool next = tool_allowed(t, m) ? t : tool_default(m);
+  if (next == ts.tool) return false;
+  tools_cancel(ts);
+  ts.tool = next;
+  return true;
+}
+
+void tools_mode_changed(ToolState& ts, SessionMode m) {
+  if (!tool_allowed(ts.tool, m)) {
+    tools_cancel(ts);
+    ts.tool = tool_default(m);
+  }
+}
+
+void tools_radius_step(ToolState& ts, double factor) {
+  double& r = ts.tool == Tool::brush ? ts.brush_radius : ts.eraser_radius;
+  r = std::clamp(std::round(r * factor * 2) / 2, kMinRadius, kMaxRadius);
+}
+
+void tools_strength_step(ToolState& ts, int delta) { ts.strength = std::clamp(ts.strength + delta, 1, 3); }
+
+static Eigen::RowVector2d clamp_canvas(const Eigen::RowVector2d& p) {
+  return {std::clamp(p.x(), 0.0, kCanvasPx), std::clamp(p.y(), 0.0, kCanvasPx)};
+}
+
+void tools_press(ToolState& ts, const Eigen::RowVector2d& p, double t, bool unmark) {
+  ts.drawing = true;
+  ts.unmark = unmark;
+  ts.partial = engine::Stroke();
+  ts.partial.points.resize(1, 2);
+  ts.partial.points.row(0) = clamp_canvas(p);
+  ts.partial.times = {t};
+}
+
+void tools_move(ToolState& ts, const Eigen::RowVector2d& p, double t) {
+  if (!ts.drawing) return;
+  const Eigen::RowVector2d q = clamp_canvas(p);
+  const Eigen::Index n = ts.partial.points.rows();
+  if (n > 0 && ts.partial.points.row(n - 1) == q) return;  // no zero-length steps
+  ts.partial.points.conservativeResize(n + 1, 2);
+  ts.partial.points.row(n) = q;
+  ts.partial.times.push_back(t);
+}
+
+bool tools_release(ToolState& ts, SessionMode m, UiCommand& out) {
+  if (!ts.drawing) return false;
+  ts.drawing = false;
+  const Eigen::Index n = ts.partial.points.rows();
+  UiCommand c;
+  c.stroke = std::move(ts.partial);
+  ts.partial = engine::Stroke();
+  switch (ts.tool) {
+    case Tool::pen:
+    case Tool::gesture:
+      if (n < 2) return false;
+      c.kind = UiCommand::draw;
+      break;
+    case Tool::eraser:
+      c.kind = UiCommand::erase, c.radius = ts.eraser_radius;
+      break;
+    case Tool::brush:
+      c.kind = UiCommand::brush, c.radius = ts.brush_radius, c.erase_selection = ts.unmark;
+      break;
+    case Tool::lasso:
+      if (n < 3) return false;
+      c.kind = UiCommand::lasso;
+      break;
+  }
+  if (!tool_allowed(ts.tool, m)) return false;
+  out = std::move(c);
+  return true;
+}
+
+void tools_cancel(ToolState& ts) {
+  ts.drawing = false;
+  ts.partial = engine::Stroke();
+}
+
+}  // namespace s2f::desktop

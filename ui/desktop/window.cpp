@@ -1,0 +1,329 @@
+// The window: GLFW and GL 3.3 core, Dear ImGui's OpenGL 3 renderer backend,
+// and the main loop. GLFW's callbacks only push events into the one queue;
+// replays push recorded events into the same queue (events.h).
+//
+// Sections: callbacks | replay driver | screenshot and stats | main loop.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glcorearb.h>
+#include <imgui.h>
+#include <imgui_impl_opengl3.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <thread>
+
+#include "engine/pictures.h"
+#include "ui/desktop/ui_main.h"
+
+namespace s2f::desktop {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// ---- callbacks
+
+struct Input {
+  EventQueue queue;
+  bool replaying = false;   // live input is ignored while a recording drives the window
+  long frame = 0;
+  double now = 0;
+  std::string glfw_error;
+};
+
+Input* input_of(GLFWwindow* w) { return static_cast<Input*>(glfwGetWindowUserPointer(w)); }
+
+void push(GLFWwindow* w, Event e, bool always = false) {
+  Input* in = input_of(w);
+  if (in->replaying && !always) return;
+  e.frame = in->frame, e.t = in->now;
+  in->queue.push(e);
+}
+
+void on_cursor(GLFWwindow* w, double x, double y) {
+  Event e;
+  e.type = EventType::move, e.x = x, e.y = y;
+  push(w, e);
+}
+void on_button(GLFWwindow* w, int button, int action, int mods) {
+  Event e;
+  e.type = EventType::button, e.button = button, e.action = action == GLFW_PRESS, e.mods = mods;
+  push(w, e);
+}
+void on_scroll(GLFWwindow* w, double dx, double dy) {
+  Event e;
+  e.type = EventType::scroll, e.x = dx, e.y = dy;
+  push(w, e);
+}
+void on_key(GLFWwindow* w, int key, int, int action, int mods) {
+  Event e;
+  e.type = EventType::key, e.key = key, e.mods = mods;
+  e.action = action == GLFW_PRESS ? 1 : action == GLFW_REPEAT ? 2 : 0;
+  push(w, e);
+}
+void on_char(GLFWwindow* w, unsigned cp) {
+  Event e;
+  e.type = EventType::character, e.codepoint = cp;
+  push(w, e);
+}
+void on_size(GLFWwindow* w, int width, int height) {
+  if (width <= 0 || height <= 0) return;  // minimised
+  Event e;
+  e.type = EventType::resize, e.width = width, e.height = height;
+  push(w, e, true);
+}
+void on_close(GLFWwindow* w) {
+  glfwSetWindowShouldClose(w, GLFW_FALSE);  // the app decides (unsaved work, kiosk)
+  Event e;
+  e.type = EventType::close;
+  push(w, e, true);
+}
+
+// ---- replay driver
+
+struct Replay {
+  Recording rec;
+  size_t next = 0;
+  double clock = 0;
+  bool done() const { return next >= rec.events.size(); }
+};
+
+bool live_idle(engine::LiveUpdater& l) {
+  std::lock_guard<std::mutex> lock(l.mutex);
+  return !l.pending && l.computed + l.failed + l.dropped >= l.posted;
+}
+
+// Pushes the next recorded frame's events once the engine has caught up, so
+// every recorded event meets the session state it met when recorded.
+void replay_step(Replay& r, Input& in, App& app) {
+  if (r.done() || !in.queue.empty() || !worker_idle(*app.worker)) return;
+  {
+    std::lock_guard<std::mutex> lock(app.worker->mutex);
+    if (app.worker->view.version != app.view.version) return;  // the frame has not drawn the newest view yet
+  }
+  const long frame = r.rec.events[r.next].frame;
+  while (!r.done() && r.rec.events[r.next].frame == frame) {
+    const Event& e = r.rec.events[r.next++];
+    r.clock = std::max(r.clock, e.t);
+    if (e.type == EventType::wait) r.clock += e.seconds;
+    in.queue.push(e);
+  }
+}
+
+// ---- screenshot and stats
+
+bool save_screenshot(int w, int h, const std::string& path, std::string& error) {
+  engine::Image img(w, h, 3, 0);
+  std::vector<uint8_t> rows(size_t(w) * h * 3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_BACK);
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
+  for (int y = 0; y < h; ++y)  // GL's rows run bottom up
+    std::copy_n(rows.data() + size_t(h - 1 - y) * w * 3, size_t(w) * 3, img.at(0, y));
+  return engine::write_image(path, img, error);
+}
+
+double percentile(std::vector<float> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
+}
+
+bool write_text(const std::string& path, const std::string& text, std::string& error) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f << text;
+  if (!f.flush()) return error = path + ": cannot write", false;
+  return true;
+}
+
+bool file_exists(const std::string& p) {
+  struct stat st;
+  return !p.empty() && stat(p.c_str(), &st) == 0;
+}
+
+}  // namespace
+
+std::string default_autosave_path() {
+  if (const char* x = std::getenv("XDG_STATE_HOME"); x && *x) return std::string(x) + "/sketch2face/autosave.json";
+  if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.local/state/sketch2face/autosave.json";
+  return "";
+}
+
+// ---- main loop
+
+int ui_run(const UiOptions& o) {
+  Replay replay;
+  std::string error;
+  if (!o.replay_path.empty() && !recording_read(o.replay_path, replay.rec, error)) {
+    std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str());
+    return 3;
+  }
+  const bool replaying = !o.replay_path.empty();
+  Input in;
+  in.replaying = replaying;
+  glfwSetErrorCallback([](int, const char* d) { std::fprintf(stderr, "sketch2face ui: GLFW: %s\n", d); });
+  if (!glfwInit()) {
+    std::fprintf(stderr, "sketch2face ui: cannot open a window (no display? set DISPLAY, or run under xvfb-run); "
+                         "the headless commands (sketch2face session, infer, demo) need none\n");
+    return 1;
+  }
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  int width = replaying ? replay.rec.width : o.width, height = replaying ? replay.rec.height : o.height;
+  GLFWmonitor* monitor = nullptr;
+  if (o.app.kiosk && (monitor = glfwGetPrimaryMonitor())) {
+    const GLFWvidmode* mode = glfwGetVideoMode(monitor);
+    width = mode->width, height = mode->height;
+  }
+  GLFWwindow* win = glfwCreateWindow(width, height, "sketch2face", monitor, nullptr);
+  if (!win) {
+    std::fprintf(stderr, "sketch2face ui: cannot create an OpenGL 3.3 core window\n");
+    glfwTerminate();
+    return 1;
+  }
+  glfwSetWindowUserPointer(win, &in);
+  glfwMakeContextCurrent(win);
+  glfwSwapInterval(replaying || o.frame_stats ? 0 : 1);
+  glfwSetCursorPosCallback(win, on_cursor);
+  glfwSetMouseButtonCallback(win, on_button);
+  glfwSetScrollCallback(win, on_scroll);
+  glfwSetKeyCallback(win, on_key);
+  glfwSetCharCallback(win, on_char);
+  glfwSetWindowSizeCallback(win, on_size);
+  glfwSetWindowCloseCallback(win, on_close);
+
+  ImGui::CreateContext();
+  App app;
+  app.opt = o.app;
+  app.opt.replay = replaying;
+  glfwGetWindowSize(win, &app.width, &app.height);
+  app_init(app);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+  std::unique_ptr<FaceRenderer> renderer = make_gl_renderer(error);
+  if (!renderer) std::fprintf(stderr, "sketch2face ui: no 3D view: %s\n", error.c_str());
+  app.renderer = renderer.get();
+  SessionWorker worker;
+  app.worker = &worker;
+  const bool recover = !replaying && file_exists(o.autosave_path);
+  worker_start(worker, {o.model_dir, o.weights_dir, o.autosave_path});
+  if (recover) app.dialog = Dialog::recover;
+  if (!o.open_path.empty()) {
+    UiCommand c;
+    c.kind = UiCommand::open, c.path = o.open_path;
+    worker_post(worker, c);
+  }
+
+  Recording record;
+  record.width = app.width, record.height = app.height;
+  std::vector<float> frame_ms, busy_ms;
+  const auto t0 = Clock::now();
+  auto last = t0;
+  int settle = 0;
+  int rc = 0;
+  for (;;) {
+    const auto start = Clock::now();
+    const double wall = std::chrono::duration<double>(start - t0).count();
+    in.now = replaying ? replay.clock : wall;
+    glfwPollEvents();
+    if (replaying) {
+      replay_step(replay, in, app);
+      in.now = replay.clock;
+      if (wall > o.replay_timeout_s) {
+        std::fprintf(stderr, "sketch2face ui: the replay did not finish in %.0f s\n", o.replay_timeout_s);
+        rc = 1;
+        break;
+      }
+    }
+    const std::vector<Event> events = event_queue_take_frame(in.queue);
+    if (!o.record_path.empty())
+      for (const Event& e : events) record.events.push_back(e);
+    const bool engine_busy = !worker_idle(worker);
+    ImGui_ImplOpenGL3_NewFrame();  // builds the font texture on the first frame
+    app_frame(app, events, in.now, std::chrono::duration<double>(start - last).count());
+    last = start;
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(win, &fw, &fh);
+    glViewport(0, 0, fw, fh);
+    glClearColor(0.1f, 0.1f, 0.12f, 1.f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    if (!app.screenshot_path.empty()) {
+      if (save_screenshot(fw, fh, app.screenshot_path, error)) app.local_message = "saved " + app.screenshot_path, app.local_is_error = false;
+      else app.local_message = error, app.local_is_error = true;
+      app.local_until = app.now + 4;
+      app.screenshot_path.clear();
+    }
+    // A replay ends once the engine is idle and the newest view has been drawn twice.
+    bool finished = false;
+    if (replaying && replay.done() && in.queue.empty() && worker_idle(worker) && live_idle(app.live)) {
+      std::lock_guard<std::mutex> lock(worker.mutex);
+      settle = worker.view.version == app.view.version && app.uploaded_version == app.view.version ? settle + 1 : 0;
+      finished = settle >= 2 || (!app.view.load_error.empty() && settle >= 1) ? true : false;
+      if (!app.view.load_error.empty()) settle = std::max(settle, 1);
+    }
+    if (finished && !o.screenshot_path.empty() && !save_screenshot(fw, fh, o.screenshot_path, error)) {
+      std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str());
+      rc = 1;
+    }
+    glfwSwapBuffers(win);
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    if (in.frame > 10) {  // start-up frames (fonts, shaders) are not the steady state
+      frame_ms.push_back(float(ms));
+      if (engine_busy) busy_ms.push_back(float(ms));
+    }
+    app.frame_ms.push_back(float(ms));
+    if (app.frame_ms.size() > 600) app.frame_ms.erase(app.frame_ms.begin(), app.frame_ms.begin() + 300);
+    ++in.frame;
+    if (finished || app.should_close) break;
+    // 60 frames a second at most; a replay runs as fast as the engine allows.
+    const bool waiting = replaying && (!worker_idle(worker) || replay.done());
+    if (!replaying || waiting) std::this_thread::sleep_until(start + std::chrono::microseconds(16667));
+  }
+
+  if (replaying && !app.view.load_error.empty()) {
+    std::fprintf(stderr, "sketch2face ui: the face engine did not load: %s\n", app.view.load_error.c_str());
+    rc = 1;
+  }
+  if (!o.layout_path.empty() && !write_text(o.layout_path, app_layout_json(app), error))
+    std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str()), rc = 1;
+  // Files a replay asks for at its end, written by the worker like the app's own.
+  const size_t before = worker.view.message_serial;
+  auto run_final = [&](UiCommand::Kind kind, const std::string& path) {
+    UiCommand c;
+    c.kind = kind, c.path = path;
+    worker_post(worker, c);
+    worker_wait_idle(worker);
+    SessionView v;
+    worker_take_view(worker, v);
+    if (v.message_is_error) std::fprintf(stderr, "sketch2face ui: %s\n", v.message.c_str()), rc = 1;
+  };
+  static_cast<void>(before);
+  if (!o.save_session_path.empty() && app.view.load_error.empty()) run_final(UiCommand::save, o.save_session_path);
+  if (!o.export_path.empty() && app.view.load_error.empty()) run_final(UiCommand::export_mesh, o.export_path);
+  if (!o.record_path.empty() && !recording_write(o.record_path, record, error))
+    std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str()), rc = 1;
+  if (o.frame_stats) {
+    std::printf("frame-stats: %zu frames, median %.2f ms, p99 %.2f ms, max %.2f ms; while the engine worked: %zu frames, "
+                "median %.2f ms, p99 %.2f ms, max %.2f ms\n",
+                frame_ms.size(), percentile(frame_ms, 0.5), percentile(frame_ms, 0.99), percentile(frame_ms, 1.0),
+                busy_ms.size(), percentile(busy_ms, 0.5), percentile(busy_ms, 0.99), percentile(busy_ms, 1.0));
+  }
+  worker_stop(worker);
+  engine::live_stop(app.live);
+  renderer.reset();
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(win);
+  glfwTerminate();
+  return rc;
+}
+
+}  // namespace s2f::desktop
