@@ -13,7 +13,7 @@ namespace s2f::desktop {
 // Orbit camera around the face.
 struct Camera {
   float yaw = 0, pitch = 0;      // degrees
-  float distance = 62;           // centimetres from the target
+  float distance = 46;           // centimetres from the target
   float pan_x = 0, pan_y = 0;    // target offset (cm, screen axes)
 };
 void camera_orbit(Camera& c, float dx_px, float dy_px);

@@ -118,7 +118,7 @@ class GlRenderer final : public FaceRenderer {
         data_[size_t(i) * 7 + 3 + k] = N.rows() == V.rows() ? float(N(i, k)) : 0.f;
       }
     if (!has_target_ && n_ > 0) {
-      // The orbit centre: the middle of the first face's bounding box.
+      // The orbit centre until the curve handles come: the middle of the bounding box.
       const Eigen::RowVector3d c = (V.colwise().minCoeff() + V.colwise().maxCoeff()) / 2;
       target_ = glm::vec3(float(c.x()), float(c.y()), float(c.z()));
       has_target_ = true;
@@ -142,6 +142,17 @@ class GlRenderer final : public FaceRenderer {
 
   void set_lines(const std::vector<std::vector<int>>& polylines) override {
     std::vector<unsigned> idx;
+    if (!has_face_target_ && !polylines.empty() && n_ > 0) {
+      // The face, not the head and neck, in the middle of the view: the handles' bounding box.
+      glm::vec3 lo(1e9f), hi(-1e9f);
+      for (const auto& p : polylines)
+        for (int v : p)
+          if (v >= 0 && v < n_) {
+            const glm::vec3 q(data_[size_t(v) * 7], data_[size_t(v) * 7 + 1], data_[size_t(v) * 7 + 2]);
+            lo = glm::min(lo, q), hi = glm::max(hi, q);
+          }
+      if (lo.x <= hi.x) target_ = (lo + hi) * 0.5f, has_face_target_ = true;
+    }
     for (const auto& p : polylines)
       for (size_t k = 1; k < p.size(); ++k) idx.push_back(unsigned(p[k - 1])), idx.push_back(unsigned(p[k]));
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, lines_);
@@ -246,7 +257,7 @@ class GlRenderer final : public FaceRenderer {
   int w_ = 0, h_ = 0, n_ = 0, tris_ = 0, n_lines_ = 0, n_points_ = 0;
   std::vector<float> data_;  // #V by 7: position, normal, scalar
   glm::vec3 target_{0, 0, 0};
-  bool has_target_ = false;
+  bool has_target_ = false, has_face_target_ = false;
 };
 
 }  // namespace
