@@ -26,6 +26,32 @@ s2f_add_test_dir(geom s2f_geom)
 s2f_add_test_dir(nn s2f_nn s2f_nn_train)
 s2f_add_test_dir(engine s2f_offline)
 
+# The desktop app (ui/desktop): its logic with a mock renderer and no display
+# (test_ui), and the window tests: each recording replayed in a real window
+# under Xvfb with Mesa's software OpenGL, then its screenshot, layout file and
+# saved session checked (tests/ui/desktop/window).
+if(S2F_GUI)
+  file(GLOB ui_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui/desktop/*.cpp)
+  add_executable(test_ui ${ui_srcs})
+  target_link_libraries(test_ui PRIVATE s2f_test_main s2f_desktop_core)
+  target_include_directories(test_ui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(test_ui TEST_PREFIX "ui/")
+  add_executable(check_window ui/desktop/window/check_window.cpp)
+  target_link_libraries(check_window PRIVATE s2f_engine nlohmann_json::nlohmann_json)
+  target_include_directories(check_window PRIVATE ${CMAKE_SOURCE_DIR})
+  foreach(name initial follow_up refine undo_export kiosk)
+    add_test(NAME ui/window_${name}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/desktop/window/run_window_test.sh ${name} $<TARGET_FILE:sketch2face>
+              $<TARGET_FILE:check_window> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ui_window/${name})
+    set_tests_properties(ui/window_${name} PROPERTIES TIMEOUT 900)
+  endforeach()
+  # No model folder: the window says why (a layout file with the error, a screenshot), exit 1, no crash.
+  add_test(NAME ui/window_missing_model
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/desktop/window/run_missing_model.sh $<TARGET_FILE:sketch2face>
+            ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ui_window/missing_model)
+  set_tests_properties(ui/window_missing_model PROPERTIES TIMEOUT 300)
+endif()
+
 # The layout rules (docs/system.md, "Layout"): who may include and link whom.
 add_test(NAME layout/rules
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/layout)

@@ -265,9 +265,10 @@ int ui_run(const UiOptions& o) {
     bool finished = false;
     if (replaying && replay.done() && in.queue.empty() && worker_idle(worker) && live_idle(app.live)) {
       std::lock_guard<std::mutex> lock(worker.mutex);
-      settle = worker.view.version == app.view.version && app.uploaded_version == app.view.version ? settle + 1 : 0;
-      finished = settle >= 2 || (!app.view.load_error.empty() && settle >= 1) ? true : false;
-      if (!app.view.load_error.empty()) settle = std::max(settle, 1);
+      const bool drawn = worker.view.version == app.view.version &&
+                         (app.uploaded_version == app.view.version || !app.view.load_error.empty());
+      settle = drawn ? settle + 1 : 0;
+      finished = settle >= 2;
     }
     if (finished && !o.screenshot_path.empty() && !save_screenshot(fw, fh, o.screenshot_path, error)) {
       std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str());

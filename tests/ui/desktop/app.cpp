@@ -1,0 +1,170 @@
+// The app's frame with a mock renderer and no display (style.md, Polyscope's
+// way): events through the one queue, commands to a real session worker,
+// what the renderer is given, and a readable refusal when the engine is missing.
+#include "ui/desktop/app.h"
+
+#include <imgui.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <thread>
+
+#include "engine/model_folder.h"
+
+using namespace s2f::desktop;
+
+namespace {
+
+struct MockRenderer final : FaceRenderer {
+  long meshes = 0, scalars = 0, lines = 0, draws = 0;
+  Eigen::Index vertices = 0;
+  void set_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXd&, const Eigen::MatrixXi&) override { ++meshes, vertices = V.rows(); }
+  void set_scalars(const std::vector<float>&) override { ++scalars; }
+  void set_lines(const std::vector<std::vector<int>>&) override { ++lines; }
+  void set_points(const std::vector<int>&) override {}
+  uintptr_t draw(int, int, const Camera&, const DrawOptions&) override { return ++draws, 0; }
+};
+
+struct Headless {
+  Headless() {
+    ImGui::CreateContext();
+    unsigned char* px;
+    int w, h;
+    ImGui::GetIO().Fonts->GetTexDataAsRGBA32(&px, &w, &h);  // what a renderer backend does once
+  }
+  ~Headless() { ImGui::DestroyContext(); }
+};
+
+double frame_clock = 0;
+
+void frames(App& app, EventQueue& q, int n) {
+  for (int k = 0; k < n; ++k) {
+    frame_clock += 1.0 / 60;
+    app_frame(app, event_queue_take_frame(q), frame_clock, 1.0 / 60);
+  }
+}
+
+// Frames until the worker is idle and its newest view has been taken.
+void settle(App& app, EventQueue& q) {
+  for (int k = 0; k < 3000; ++k) {
+    frames(app, q, 1);
+    if (q.empty() && worker_idle(*app.worker)) {
+      std::lock_guard<std::mutex> lock(app.worker->mutex);
+      if (app.worker->view.version == app.view.version) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  frames(app, q, 1);
+}
+
+Event ev(EventType t) {
+  Event e;
+  e.type = t;
+  return e;
+}
+
+void key(EventQueue& q, int k, int mods = 0) {
+  Event e = ev(EventType::key);
+  e.key = k, e.mods = mods, e.action = 1;
+  q.push(e);
+  e.action = 0;
+  q.push(e);
+}
+
+void stroke(EventQueue& q, const Layout& l, const std::vector<Eigen::RowVector2d>& pts) {
+  auto at = [&](const Eigen::RowVector2d& p) {
+    Event e = ev(EventType::move);
+    const Eigen::RowVector2d w = layout_to_window(l, p.x(), p.y());
+    e.x = w.x(), e.y = w.y();
+    q.push(e);
+  };
+  at(pts[0]);
+  Event b = ev(EventType::button);
+  b.action = 1;
+  q.push(b);
+  for (size_t k = 1; k < pts.size(); ++k) at(pts[k]);
+  b.action = 0;
+  q.push(b);
+}
+
+}  // namespace
+
+TEST_CASE("a missing model folder gives a message in the window, and the canvas takes no strokes") {
+  Headless imgui;
+  MockRenderer r;
+  SessionWorker w;
+  App app;
+  app.worker = &w, app.renderer = &r;
+  app_init(app);
+  worker_start(w, {"/nonexistent/model", std::string(S2F_SOURCE_DIR) + "/weights", ""});
+  EventQueue q;
+  settle(app, q);
+  REQUIRE_FALSE(app.view.loading);
+  CHECK_FALSE(app.view.load_error.empty());
+  CHECK(app.controls.count("load_error") == 1);
+  app.layout = layout_compute(app.width, app.height, app.panes, false);
+  stroke(q, app.layout, {{100, 100}, {120, 110}, {140, 100}});
+  settle(app, q);
+  CHECK(app.view.state.strokes.empty());
+  CHECK(r.meshes == 0);
+  CHECK(app_layout_json(app).find("\"load_error\": \"") != std::string::npos);
+}
+
+TEST_CASE("events drive the session through the worker; the renderer gets each new face once") {
+  Headless imgui;
+  MockRenderer r;
+  SessionWorker w;
+  App app;
+  app.worker = &w, app.renderer = &r;
+  app.opt.live = false;
+  app_init(app);
+  worker_start(w, {s2f::engine::model_folder(""), std::string(S2F_SOURCE_DIR) + "/weights", ""});
+  EventQueue q;
+  settle(app, q);
+  REQUIRE(app.view.load_error.empty());
+  CHECK(r.meshes == 1);  // the template
+  CHECK(r.vertices == 11248);
+  const long draws = r.draws;
+  frames(app, q, 3);
+  CHECK(r.meshes == 1);  // nothing new: nothing uploaded
+  CHECK(r.draws == draws + 3);
+
+  // A face outline on the canvas: one stroke, one new face.
+  std::vector<Eigen::RowVector2d> ring;
+  for (int k = 0; k <= 60; ++k) ring.push_back({128 + 70 * std::cos(k * 0.1047), 128 + 95 * std::sin(k * 0.1047)});
+  stroke(q, app.layout, ring);
+  settle(app, q);
+  REQUIRE(app.view.state.strokes.size() == 1);
+  CHECK(app.view.state.strokes[0].points.rows() == 61);
+  CHECK(r.meshes == 2);
+  CHECK(app.view.dirty);
+
+  // Keys: follow-up mode, then undo back to initial mode; help; panes.
+  key(q, 50);  // 2
+  settle(app, q);
+  CHECK(app.view.state.mode == s2f::engine::SessionMode::follow_up);
+  CHECK(app.tools.tool == Tool::pen);
+  key(q, 90, kModControl);
+  settle(app, q);
+  CHECK(app.view.state.mode == s2f::engine::SessionMode::initial);
+  CHECK(app.view.can_redo);
+  key(q, 290);  // F1
+  frames(app, q, 3);
+  CHECK(app.help);
+  CHECK(app.controls.count("help") == 1);
+  key(q, 258);  // Tab: canvas full size
+  frames(app, q, 3);
+  CHECK(app.panes == Panes::canvas);
+  CHECK(app.layout.view3d.w == 0);
+
+  // Closing with unsaved work asks first; kiosk mode never closes.
+  app_request_close(app);
+  CHECK_FALSE(app.should_close);
+  CHECK(app.dialog == Dialog::confirm_close);
+  app.opt.kiosk = true;
+  app.dialog = Dialog::none;
+  app_request_close(app);
+  CHECK_FALSE(app.should_close);
+  CHECK(app.dialog == Dialog::none);
+  frames(app, q, 2);
+}

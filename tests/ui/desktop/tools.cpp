@@ -1,0 +1,77 @@
+// The layout and the canvas tools (ui/desktop/tools.h): no display, no engine.
+#include "ui/desktop/tools.h"
+
+#include <catch2/catch.hpp>
+
+#include "ui/desktop/events.h"
+#include "ui/desktop/shortcuts.h"
+
+using namespace s2f::desktop;
+using s2f::engine::SessionMode;
+
+TEST_CASE("the canvas maps window points to canvas points exactly at half pixels") {
+  const Layout l = layout_compute(1600, 900, Panes::both, false);
+  CHECK(l.scale == 3.0);
+  CHECK(l.canvas.w == 768);
+  CHECK(l.view3d.x == 800);
+  for (double c : {0.0, 0.5, 17.5, 128.0, 255.5}) {
+    const Eigen::RowVector2d w = layout_to_window(l, c, 256 - c);
+    const Eigen::RowVector2d back = layout_to_canvas(l, w.x(), w.y());
+    CHECK(back.x() == c);
+    CHECK(back.y() == 256 - c);
+  }
+  const Layout k = layout_compute(1600, 900, Panes::both, true);
+  CHECK(k.toolbar.h > l.toolbar.h);  // kiosk: larger controls
+  CHECK(layout_compute(1600, 900, Panes::canvas, false).view3d.w == 0);
+  CHECK(layout_compute(1600, 900, Panes::view3d, false).canvas.w == 0);
+}
+
+TEST_CASE("tools follow the mode; a stroke becomes one command on release") {
+  ToolState ts;
+  CHECK(ts.tool == Tool::pen);
+  CHECK_FALSE(tools_select(ts, Tool::lasso, SessionMode::initial));  // not in initial mode: stays the pen
+  CHECK(ts.tool == Tool::pen);
+  tools_mode_changed(ts, SessionMode::refine);
+  CHECK(ts.tool == Tool::gesture);
+  CHECK(tools_select(ts, Tool::lasso, SessionMode::refine));
+  tools_press(ts, {10, 10}, 0, false);
+  tools_move(ts, {20, 10}, 0.01);
+  UiCommand c;
+  CHECK_FALSE(tools_release(ts, SessionMode::refine, c));  // a lasso needs 3 points
+  tools_press(ts, {10, 10}, 0, false);
+  tools_move(ts, {20, 10}, 0.01);
+  tools_move(ts, {20, 10}, 0.02);  // repeats are dropped
+  tools_move(ts, {15, 20}, 0.03);
+  REQUIRE(tools_release(ts, SessionMode::refine, c));
+  CHECK(c.kind == UiCommand::lasso);
+  CHECK(c.stroke.points.rows() == 3);
+  CHECK_FALSE(ts.drawing);
+
+  tools_mode_changed(ts, SessionMode::initial);
+  CHECK(ts.tool == Tool::pen);
+  tools_select(ts, Tool::eraser, SessionMode::initial);
+  tools_radius_step(ts, 1.25);
+  CHECK(ts.eraser_radius == 7.5);
+  tools_press(ts, {300, -5}, 0, false);  // clamped onto the canvas
+  REQUIRE(tools_release(ts, SessionMode::initial, c));
+  CHECK(c.kind == UiCommand::erase);
+  CHECK(c.radius == 7.5);
+  CHECK(c.stroke.points(0, 0) == 256);
+  CHECK(c.stroke.points(0, 1) == 0);
+  for (int k = 0; k < 30; ++k) tools_radius_step(ts, 1.25);
+  CHECK(ts.eraser_radius == kMaxRadius);
+  for (int k = 0; k < 5; ++k) tools_strength_step(ts, 1);
+  CHECK(ts.strength == 3);
+}
+
+TEST_CASE("shortcuts: one table; kiosk mode leaves out files and quitting") {
+  CHECK(shortcut_action(90, kModControl, false) == Action::undo);
+  CHECK(shortcut_action(90, kModControl | kModShift, false) == Action::redo);
+  CHECK(shortcut_action(51, 0, false) == Action::mode_refine);
+  CHECK(shortcut_action(79, kModControl, false) == Action::open);
+  CHECK(shortcut_action(79, kModControl, true) == Action::none);
+  CHECK(shortcut_action(81, kModControl, true) == Action::none);
+  CHECK(shortcut_action(290, 0, true) == Action::help);
+  CHECK(shortcut_action(90, 0, false) == Action::none);  // Z without Ctrl is nothing
+  for (const Shortcut& s : shortcuts()) CHECK(shortcut_action(s.key, s.mods, false) != Action::none);
+}
