@@ -274,7 +274,9 @@ void draw_view3d(App& app) {
   const Rect& r = app.layout.view3d;
   if (r.w <= 0) return;
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
-  dl->AddRectFilled(ImVec2(r.x, r.y), ImVec2(r.x + r.w, r.y + r.h), IM_COL32(41, 43, 51, 255));
+  const bool image = app.renderer && !app.view.loading && app.view.load_error.empty();
+  if (!image)  // the renderer's image covers the pane otherwise (software GL: every filled pixel counts)
+    dl->AddRectFilled(ImVec2(r.x, r.y), ImVec2(r.x + r.w, r.y + r.h), IM_COL32(41, 43, 51, 255));
   const ImVec2 text(r.x + 14, r.y + 12);
   if (app.view.loading) {
     dl->AddText(text, IM_COL32(220, 220, 220, 255), "Loading the face model and the networks ...");
@@ -284,6 +286,7 @@ void draw_view3d(App& app) {
   if (app.renderer) {
     const uintptr_t tex = app.renderer->draw(int(r.w), int(r.h), app.camera, app.draw);
     if (tex) dl->AddImage(ImTextureID(tex), ImVec2(r.x, r.y), ImVec2(r.x + r.w, r.y + r.h), ImVec2(0, 1), ImVec2(1, 0));
+    else dl->AddRectFilled(ImVec2(r.x, r.y), ImVec2(r.x + r.w, r.y + r.h), IM_COL32(41, 43, 51, 255));
   }
   dl->AddText(ImVec2(r.x + 10, r.y + r.h - 22), IM_COL32(170, 170, 180, 255),
               "drag: orbit   right drag: pan   wheel: zoom   R: reset   W: wireframe   M: colour map");

@@ -158,6 +158,7 @@ class GlRenderer final : public FaceRenderer {
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, lines_);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(idx.size() * sizeof(unsigned)), idx.data(), GL_STATIC_DRAW);
     n_lines_ = int(idx.size());
+    ++revision_;
   }
 
   void set_points(const std::vector<int>& vertices) override {
@@ -165,10 +166,15 @@ class GlRenderer final : public FaceRenderer {
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, points_);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(idx.size() * sizeof(unsigned)), idx.data(), GL_STATIC_DRAW);
     n_points_ = int(idx.size());
+    ++revision_;
   }
 
   uintptr_t draw(int w, int h, const Camera& c, const DrawOptions& o) override {
     if (w <= 0 || h <= 0) return 0;
+    // Nothing changed since the last frame: the image is still in the texture.
+    const Key key{w, h, c.yaw, c.pitch, c.distance, c.pan_x, c.pan_y, o.wireframe, o.colour_map, o.handles, revision_};
+    if (fbo_ && key == last_) return uintptr_t(tex_);
+    last_ = key;
     resize(w, h);
     GLint old_fbo = 0, old_vp[4];
     glGetIntegerv(GL_FRAMEBUFFER_BINDING, &old_fbo);
@@ -229,7 +235,20 @@ class GlRenderer final : public FaceRenderer {
   }
 
  private:
+  struct Key {
+    int w, h;
+    float yaw, pitch, distance, pan_x, pan_y;
+    bool wireframe, colour_map, handles;
+    long revision;
+    bool operator==(const Key& k) const {
+      return w == k.w && h == k.h && yaw == k.yaw && pitch == k.pitch && distance == k.distance && pan_x == k.pan_x &&
+             pan_y == k.pan_y && wireframe == k.wireframe && colour_map == k.colour_map && handles == k.handles &&
+             revision == k.revision;
+    }
+  };
+
   void upload_vertices() {
+    ++revision_;
     glBindBuffer(GL_ARRAY_BUFFER, vbo_);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data_.size() * sizeof(float)), data_.data(), GL_DYNAMIC_DRAW);
   }
@@ -239,8 +258,8 @@ class GlRenderer final : public FaceRenderer {
     if (!fbo_) glGenFramebuffers(1, &fbo_), glGenTextures(1, &tex_), glGenRenderbuffers(1, &depth_);
     glBindTexture(GL_TEXTURE_2D, tex_);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // shown 1:1
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glBindRenderbuffer(GL_RENDERBUFFER, depth_);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
     GLint old = 0;
@@ -257,6 +276,8 @@ class GlRenderer final : public FaceRenderer {
   int w_ = 0, h_ = 0, n_ = 0, tris_ = 0, n_lines_ = 0, n_points_ = 0;
   std::vector<float> data_;  // #V by 7: position, normal, scalar
   glm::vec3 target_{0, 0, 0};
+  long revision_ = 0;  // bumps with every change of what is drawn
+  Key last_{};
   bool has_target_ = false, has_face_target_ = false;
 };
 

@@ -223,7 +223,7 @@ int ui_run(const UiOptions& o) {
 
   Recording record;
   record.width = app.width, record.height = app.height;
-  std::vector<float> frame_ms, busy_ms;
+  std::vector<float> frame_ms, busy_ms, ui_ms;  // ui: building the frame, without GL drawing and the swap
   const auto t0 = Clock::now();
   auto last = t0;
   int settle = 0;
@@ -247,7 +247,9 @@ int ui_run(const UiOptions& o) {
       for (const Event& e : events) record.events.push_back(e);
     const bool engine_busy = !worker_idle(worker);
     ImGui_ImplOpenGL3_NewFrame();  // builds the font texture on the first frame
+    const auto ui_start = Clock::now();
     app_frame(app, events, in.now, std::chrono::duration<double>(start - last).count());
+    const double ui = std::chrono::duration<double, std::milli>(Clock::now() - ui_start).count();
     last = start;
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(win, &fw, &fh);
@@ -274,10 +276,24 @@ int ui_run(const UiOptions& o) {
       std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str());
       rc = 1;
     }
-    glfwSwapBuffers(win);
+    static const bool split = std::getenv("S2F_FRAME_SPLIT") != nullptr;  // development: GL work and swap apart
+    if (split) {
+      const auto g0 = Clock::now();
+      glFinish();
+      const auto g1 = Clock::now();
+      glfwSwapBuffers(win);
+      const auto g2 = Clock::now();
+      if (in.frame % 60 == 0)
+        std::fprintf(stderr, "frame %ld: ui %.2f ms, gl %.2f ms, swap %.2f ms\n", in.frame, ui,
+                     std::chrono::duration<double, std::milli>(g1 - g0).count(),
+                     std::chrono::duration<double, std::milli>(g2 - g1).count());
+    } else {
+      glfwSwapBuffers(win);
+    }
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     if (in.frame > 10) {  // start-up frames (fonts, shaders) are not the steady state
       frame_ms.push_back(float(ms));
+      ui_ms.push_back(float(ui));
       if (engine_busy) busy_ms.push_back(float(ms));
     }
     app.frame_ms.push_back(float(ms));
@@ -316,6 +332,8 @@ int ui_run(const UiOptions& o) {
                 "median %.2f ms, p99 %.2f ms, max %.2f ms\n",
                 frame_ms.size(), percentile(frame_ms, 0.5), percentile(frame_ms, 0.99), percentile(frame_ms, 1.0),
                 busy_ms.size(), percentile(busy_ms, 0.5), percentile(busy_ms, 0.99), percentile(busy_ms, 1.0));
+    std::printf("frame-stats: of which building the UI (app_frame, incl. the 3D pass's GL calls): median %.2f ms, p99 %.2f ms\n",
+                percentile(ui_ms, 0.5), percentile(ui_ms, 0.99));
   }
   worker_stop(worker);
   engine::live_stop(app.live);

@@ -21,7 +21,7 @@ OUT = os.path.join(HERE, "recordings")
 W, H = 1600, 900
 
 # GLFW key codes and modifier bits.
-KEY = {"1": 49, "2": 50, "3": 51, "B": 66, "E": 69, "G": 71, "L": 76, "U": 85, "P": 80, "O": 79, "S": 83, "Z": 90,
+KEY = {"1": 49, "2": 50, "3": 51, "B": 66, "E": 69, "G": 71, "L": 76, "U": 85, "P": 80, "O": 79, "S": 83, "Z": 90, "M": 77,
        "Y": 89, "Q": 81, "[": 91, "]": 93, "=": 61, "-": 45, "ENTER": 257, "DELETE": 261, "TAB": 258}
 SHIFT, CTRL = 1, 2
 
@@ -211,6 +211,7 @@ def refine():
     r.key("G")
     r.stroke(g)
     r.ops.append({"op": "gesture", "class": "up_roll_2", "points": g})
+    r.key("M")                       # the colour map: how far the gesture moved the face
     r.write("refine", {"mode": "refine", "gesture": "up_roll_2", "face": True, "marked_handles": True})
 
 
