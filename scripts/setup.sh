@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev                      # strict JSON: session files, stroke files, ICT vertex_indices.json, the independent gesture set
   libtinygltf-dev                         # .glb face meshes (engine/mesh_glb.cpp)
   catch2                                  # unit tests
+  xvfb xauth libgl1-mesa-dri              # the desktop app's window tests: virtual X server, Mesa's software OpenGL
   clang libclang-rt-14-dev                # libFuzzer targets of every reader (tests)
 )
 missing=()

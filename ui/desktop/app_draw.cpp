@@ -291,7 +291,7 @@ void draw_view3d(App& app) {
   dl->AddText(ImVec2(r.x + 10, r.y + r.h - 22), IM_COL32(170, 170, 180, 255),
               "drag: orbit   right drag: pan   wheel: zoom   R: reset   W: wireframe   M: colour map");
   if (app.draw.colour_map) {
-    const float x = r.x + r.w - 200, y = r.y + 12;
+    const float x = r.x + r.w - 290, y = r.y + 12;
     const ImU32 c0 = IM_COL32(204, 204, 212, 255), c1 = IM_COL32(255, 184, 51, 255), c2 = IM_COL32(217, 26, 26, 255);
     dl->AddRectFilledMultiColor(ImVec2(x, y), ImVec2(x + 90, y + 14), c0, c1, c1, c0);
     dl->AddRectFilledMultiColor(ImVec2(x + 90, y), ImVec2(x + 180, y + 14), c1, c2, c2, c1);
