@@ -226,7 +226,15 @@ void apply_event(App& app, const Event& e) {
       break;
     case EventType::key: {
       if (e.key >= 0 && e.key < 512) io.KeysDown[e.key] = e.action != 0;
-      io.KeyShift = e.mods & kModShift, io.KeyCtrl = e.mods & kModControl, io.KeyAlt = e.mods & kModAlt;
+      if (e.action != 0) {
+        io.KeyShift = e.mods & kModShift, io.KeyCtrl = e.mods & kModControl, io.KeyAlt = e.mods & kModAlt;
+      } else {
+        // After a release only the modifier keys still down count (GLFW's mods
+        // then still hold the key let go, and Ctrl would swallow typed text).
+        io.KeyShift = io.KeysDown[340] || io.KeysDown[344];
+        io.KeyCtrl = io.KeysDown[341] || io.KeysDown[345];
+        io.KeyAlt = io.KeysDown[342] || io.KeysDown[346];
+      }
       if (e.action == 0) break;
       if (app.dialog != Dialog::none) {
         if (e.key == 256 /* Escape */ && app.dialog != Dialog::recover) app.dialog = Dialog::none;
