@@ -13,6 +13,12 @@ includes() { grep -rEn --include='*.cpp' --include='*.h' "^[[:space:]]*#[[:space
 
 # Front ends reach the libraries through engine/.
 while read -r hit; do [ -n "$hit" ] && broken "ui/ includes geom/, nn/ or base/ directly (front ends go through engine/): ${hit#$src/}"; done < <(includes ui 'geom|nn|base')
+# The desktop app's logic stays testable without a display: only its window
+# and GL renderer (ui/desktop/window.cpp, renderer_gl.cpp) include GLFW or GL.
+while read -r hit; do
+  [ -n "$hit" ] && broken "ui/desktop logic includes GLFW or GL (only window.cpp and renderer_gl.cpp may): ${hit#$src/}"
+done < <(grep -En "^[[:space:]]*#[[:space:]]*include[[:space:]]*[<\"](GLFW|GL)/" "$src"/ui/desktop/*.cpp "$src"/ui/desktop/*.h 2>/dev/null |
+         grep -Ev "/ui/desktop/(window|renderer_gl)\.cpp:")
 # nn/ and geom/ know nothing of each other, of engine/ or of ui/.
 while read -r hit; do [ -n "$hit" ] && broken "geom/ includes nn/, engine/, bench/ or ui/: ${hit#$src/}"; done < <(includes geom 'nn|engine|bench|ui')
 while read -r hit; do [ -n "$hit" ] && broken "nn/ includes geom/, engine/, bench/ or ui/: ${hit#$src/}"; done < <(includes nn 'geom|engine|bench|ui')
