@@ -56,6 +56,7 @@ void open_dialog(App& app, Dialog d, const std::string& path) {
   tools_cancel(app.tools);
   app.dialog = d;
   app.dialog_opened = false;
+  app.dialog_focus = true;
   app.dialog_path = path;
 }
 
@@ -336,7 +337,6 @@ void app_init(App& app) {
 void app_frame(App& app, const std::vector<Event>& events, double now, double dt) {
   app.now = now;
   if (app.worker && worker_take_view(*app.worker, app.view)) {
-    static_cast<void>(0);
     // Undo, open or a new session may change the mode under the tools.
     if (app.view.state.mode != app.mode && !app.view.loading) {
       bool queued = false;

@@ -54,6 +54,8 @@ struct App {
   // Dialogs and panels.
   Dialog dialog = Dialog::none;
   bool dialog_opened = false;         // the ImGui popup was opened for `dialog`
+  bool dialog_focus = false;          // the path field takes the keyboard on the next frame
+  std::string popup_open;             // title of the ImGui popup now open ("" none)
   std::string dialog_path;
   bool help = false, frame_readout = false;
   // What the window does after the frame.

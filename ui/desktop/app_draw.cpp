@@ -353,8 +353,8 @@ void draw_status(App& app) {
 
 void path_dialog(App& app, const char* title, const char* prompt) {
   ImGui::TextUnformatted(prompt);
-  if (!app.controls.count("dialog_focused")) ImGui::SetKeyboardFocusHere();
-  app.controls["dialog_focused"] = Rect{};
+  if (app.dialog_focus) ImGui::SetKeyboardFocusHere();
+  app.dialog_focus = false;
   ImGui::SetNextItemWidth(520);
   const bool enter = ImGui::InputText("##path", &app.dialog_path,
                                       ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
@@ -377,7 +377,12 @@ void path_dialog(App& app, const char* title, const char* prompt) {
 
 void draw_dialogs(App& app) {
   if (app.dialog == Dialog::none) {
-    app.controls.erase("dialog_focused");
+    // Closed outside the popup (Escape): close ImGui's popup too, or a modal would keep blocking input.
+    if (!app.popup_open.empty() && ImGui::BeginPopupModal(app.popup_open.c_str())) {
+      ImGui::CloseCurrentPopup();
+      ImGui::EndPopup();
+    }
+    app.popup_open.clear();
     return;
   }
   const char* title = "Dialog";
@@ -394,10 +399,12 @@ void draw_dialogs(App& app) {
   if (!app.dialog_opened) {
     ImGui::OpenPopup(title);
     app.dialog_opened = true;
+    app.popup_open = title;
   }
   ImGui::SetNextWindowPos(ImVec2(app.width * 0.5f, app.height * 0.4f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
   if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove)) {
     app.dialog = Dialog::none;
+    app.popup_open.clear();
     return;
   }
   const Dialog d = app.dialog;
@@ -455,7 +462,8 @@ void draw_dialogs(App& app) {
   }
   if (app.dialog != d) {
     ImGui::CloseCurrentPopup();
-    if (app.dialog != Dialog::none) app.dialog_opened = false;
+    app.popup_open.clear();
+    if (app.dialog != Dialog::none) app.dialog_opened = false, app.dialog_focus = true;
   }
   ImGui::EndPopup();
 }

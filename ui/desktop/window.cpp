@@ -225,7 +225,7 @@ int ui_run(const UiOptions& o) {
   record.width = app.width, record.height = app.height;
   std::vector<float> frame_ms, busy_ms, ui_ms;  // ui: building the frame, without GL drawing and the swap
   const auto t0 = Clock::now();
-  auto last = t0;
+  auto last = t0, last_drawn = t0;
   int settle = 0;
   int rc = 0;
   for (;;) {
@@ -242,6 +242,26 @@ int ui_run(const UiOptions& o) {
         break;
       }
     }
+    // Live use: a frame with nothing new (no input, no new face, no live
+    // preview, no stroke in progress) is not drawn, which leaves the CPU to
+    // the engine; messages that time out are redrawn within a quarter second.
+    if (!replaying && in.queue.empty() && !app.tools.drawing && app.dialog == Dialog::none &&
+        std::chrono::duration<double>(start - last_drawn).count() < 0.25) {
+      bool news = false;
+      {
+        std::lock_guard<std::mutex> lock(worker.mutex);
+        news = worker.view.version != app.view.version || worker.view.loading != app.view.loading;
+      }
+      if (!news && app.live.worker.joinable()) {
+        std::lock_guard<std::mutex> lock(app.live.mutex);
+        news = app.live.fresh;
+      }
+      if (!news) {
+        glfwWaitEventsTimeout(1.0 / 60);
+        continue;
+      }
+    }
+    last_drawn = start;
     const std::vector<Event> events = event_queue_take_frame(in.queue);
     if (!o.record_path.empty())
       for (const Event& e : events) record.events.push_back(e);

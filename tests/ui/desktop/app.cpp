@@ -7,6 +7,9 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "engine/model_folder.h"
@@ -110,7 +113,7 @@ TEST_CASE("a missing model folder gives a message in the window, and the canvas 
   CHECK(app_layout_json(app).find("\"load_error\": \"") != std::string::npos);
 }
 
-TEST_CASE("events drive the session through the worker; the renderer gets each new face once") {
+TEST_CASE("events drive the session through the worker: the renderer gets each new face once") {
   Headless imgui;
   MockRenderer r;
   SessionWorker w;
@@ -157,6 +160,26 @@ TEST_CASE("events drive the session through the worker; the renderer gets each n
   CHECK(app.panes == Panes::canvas);
   CHECK(app.layout.view3d.w == 0);
 
+  // A dialog closed by Escape blocks nothing: the Redo button takes a click after it.
+  key(q, 69, kModControl);  // Ctrl+E: the export dialog
+  frames(app, q, 3);
+  CHECK(app.dialog == Dialog::export_mesh);
+  key(q, 256);  // Escape
+  frames(app, q, 3);
+  CHECK(app.dialog == Dialog::none);
+  REQUIRE(app.controls.count("redo") == 1);
+  const Rect redo = app.controls["redo"];
+  Event m = ev(EventType::move);
+  m.x = redo.x + redo.w / 2, m.y = redo.y + redo.h / 2;
+  q.push(m);
+  Event b = ev(EventType::button);
+  b.action = 1;
+  q.push(b);
+  b.action = 0;
+  q.push(b);
+  settle(app, q);
+  CHECK(app.view.state.mode == s2f::engine::SessionMode::follow_up);
+
   // Closing with unsaved work asks first; kiosk mode never closes.
   app_request_close(app);
   CHECK_FALSE(app.should_close);
@@ -167,4 +190,42 @@ TEST_CASE("events drive the session through the worker; the renderer gets each n
   CHECK_FALSE(app.should_close);
   CHECK(app.dialog == Dialog::none);
   frames(app, q, 2);
+}
+
+TEST_CASE("the worker autosaves after each operation, a bad session file leaves the work open, a clean close removes the autosave") {
+  const std::string dir = std::string(S2F_BINARY_DIR) + "/test_ui_autosave";
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  const std::string autosave = dir + "/autosave.json";
+  SessionWorker w;
+  worker_start(w, {s2f::engine::model_folder(""), std::string(S2F_SOURCE_DIR) + "/weights", autosave});
+  worker_wait_idle(w);
+  SessionView v;
+  worker_take_view(w, v);
+  REQUIRE(v.load_error.empty());
+  UiCommand draw;
+  draw.kind = UiCommand::draw;
+  draw.stroke.points.resize(40, 2);
+  for (int k = 0; k < 40; ++k) draw.stroke.points.row(k) << 128 + 70 * std::cos(k * 0.161), 128 + 95 * std::sin(k * 0.161);
+  worker_post(w, draw);
+  worker_wait_idle(w);
+  worker_take_view(w, v);
+  REQUIRE(v.state.strokes.size() == 1);
+  std::FILE* f = std::fopen(autosave.c_str(), "rb");
+  CHECK(f != nullptr);  // what the next start offers to recover
+  if (f) std::fclose(f);
+  UiCommand open;
+  open.kind = UiCommand::open, open.path = std::string(S2F_SOURCE_DIR) + "/tests/data/session_malformed.json";
+  worker_post(w, open);
+  worker_wait_idle(w);
+  worker_take_view(w, v);
+  CHECK(v.message_is_error);
+  CHECK(v.message.find("the current work stays open") != std::string::npos);
+  CHECK(v.state.strokes.size() == 1);
+  UiCommand discard;
+  discard.kind = UiCommand::discard_autosave;
+  worker_post(w, discard);
+  worker_wait_idle(w);
+  f = std::fopen(autosave.c_str(), "rb");
+  CHECK(f == nullptr);
+  if (f) std::fclose(f);
 }

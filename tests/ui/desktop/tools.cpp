@@ -26,7 +26,7 @@ TEST_CASE("the canvas maps window points to canvas points exactly at half pixels
   CHECK(layout_compute(1600, 900, Panes::view3d, false).canvas.w == 0);
 }
 
-TEST_CASE("tools follow the mode; a stroke becomes one command on release") {
+TEST_CASE("tools follow the mode: a stroke becomes one command on release") {
   ToolState ts;
   CHECK(ts.tool == Tool::pen);
   CHECK_FALSE(tools_select(ts, Tool::lasso, SessionMode::initial));  // not in initial mode: stays the pen
@@ -64,7 +64,7 @@ TEST_CASE("tools follow the mode; a stroke becomes one command on release") {
   CHECK(ts.strength == 3);
 }
 
-TEST_CASE("shortcuts: one table; kiosk mode leaves out files and quitting") {
+TEST_CASE("shortcuts come from one table and kiosk mode leaves out files and quitting") {
   CHECK(shortcut_action(90, kModControl, false) == Action::undo);
   CHECK(shortcut_action(90, kModControl | kModShift, false) == Action::redo);
   CHECK(shortcut_action(51, 0, false) == Action::mode_refine);
