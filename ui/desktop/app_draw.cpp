@@ -189,9 +189,18 @@ void draw_canvas(App& app) {
   if (l.canvas.w <= 0) return;
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   const Rect& a = l.canvas_area;
-  dl->AddRectFilled(ImVec2(a.x, a.y), ImVec2(a.x + a.w, a.y + a.h), IM_COL32(58, 60, 66, 255));
   const Rect& c = l.canvas;
+  // Opaque fills without blending, and no pixel filled twice: the paper and
+  // the four margins around it.
+  auto opaque = app.renderer ? app.renderer->opaque_callback() : nullptr;
+  if (opaque) dl->AddCallback(opaque, nullptr);
+  const ImU32 margin = IM_COL32(58, 60, 66, 255);
+  dl->AddRectFilled(ImVec2(a.x, a.y), ImVec2(a.x + a.w, c.y), margin);
+  dl->AddRectFilled(ImVec2(a.x, c.y + c.h), ImVec2(a.x + a.w, a.y + a.h), margin);
+  dl->AddRectFilled(ImVec2(a.x, c.y), ImVec2(c.x, c.y + c.h), margin);
+  dl->AddRectFilled(ImVec2(c.x + c.w, c.y), ImVec2(a.x + a.w, c.y + c.h), margin);
   dl->AddRectFilled(ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), IM_COL32(252, 252, 248, 255));
+  if (opaque) dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
   dl->PushClipRect(ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), true);
   const engine::SessionState& st = app.view.state;
   const float thick = float(std::max(2.0, 1.2 * l.scale));
@@ -285,7 +294,10 @@ void draw_view3d(App& app) {
   if (!app.view.load_error.empty()) return;  // the error window says why
   if (app.renderer) {
     const uintptr_t tex = app.renderer->draw(int(r.w), int(r.h), app.camera, app.draw);
+    auto opaque = tex ? app.renderer->opaque_callback() : nullptr;
+    if (opaque) dl->AddCallback(opaque, nullptr);
     if (tex) dl->AddImage(ImTextureID(tex), ImVec2(r.x, r.y), ImVec2(r.x + r.w, r.y + r.h), ImVec2(0, 1), ImVec2(1, 0));
+    if (opaque) dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
     else dl->AddRectFilled(ImVec2(r.x, r.y), ImVec2(r.x + r.w, r.y + r.h), IM_COL32(41, 43, 51, 255));
   }
   dl->AddText(ImVec2(r.x + 10, r.y + r.h - 22), IM_COL32(170, 170, 180, 255),

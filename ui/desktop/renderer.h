@@ -8,6 +8,9 @@
 #include <string>
 #include <vector>
 
+struct ImDrawList;
+struct ImDrawCmd;
+
 namespace s2f::desktop {
 
 // Orbit camera around the face.
@@ -38,6 +41,10 @@ class FaceRenderer {
   virtual void set_points(const std::vector<int>& vertices) = 0;
   // Renders into an offscreen image of w x h; returns its texture (ImTextureID), 0 for none.
   virtual uintptr_t draw(int w, int h, const Camera& c, const DrawOptions& o) = 0;
+  // A Dear ImGui draw callback (ImDrawCallback) that turns blending off for
+  // the opaque quads after it (the canvas paper, the 3D image): software GL
+  // pays for every blended pixel. Null: none.
+  virtual void (*opaque_callback())(const ImDrawList*, const ImDrawCmd*) { return nullptr; }
 };
 
 // The GL 3.3 core renderer (needs a current context); null with `error` when

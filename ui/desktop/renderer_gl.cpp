@@ -10,6 +10,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <imgui.h>
+
 #include "ui/desktop/renderer.h"
 
 namespace s2f::desktop {
@@ -167,6 +169,10 @@ class GlRenderer final : public FaceRenderer {
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(idx.size() * sizeof(unsigned)), idx.data(), GL_STATIC_DRAW);
     n_points_ = int(idx.size());
     ++revision_;
+  }
+
+  void (*opaque_callback())(const ImDrawList*, const ImDrawCmd*) override {
+    return [](const ImDrawList*, const ImDrawCmd*) { glDisable(GL_BLEND); };
   }
 
   uintptr_t draw(int w, int h, const Camera& c, const DrawOptions& o) override {
