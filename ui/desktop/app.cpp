@@ -263,19 +263,18 @@ void apply_event(App& app, const Event& e) {
 
 void live_update(App& app) {
   const bool drawing = app.tools.drawing && app.tools.tool == Tool::pen && app.mode != SessionMode::refine;
-  if (app.opt.live && drawing && engine_ready(app) && app.tools.partial.points.rows() >= 2 &&
+  if (app.opt.live && app.view.live_ready && drawing && engine_ready(app) && app.tools.partial.points.rows() >= 2 &&
       app.tools.partial.points.rows() != app.live_points && app.now - app.last_live_post >= 0.05) {
     engine::Session light;
     light.engine = &app.worker->engine;
     light.state = app.view.state;
-    live_start(app.live);
     live_post(app.live, light, app.tools.partial);
     app.live_points = app.tools.partial.points.rows();
     app.last_live_post = app.now;
   }
   engine::SessionPreview p;
   uint64_t id = 0;
-  if (app.live.worker.joinable() && live_take(app.live, p, id) && app.tools.drawing && app.renderer) {
+  if (app.view.live_ready && live_take(app.live, p, id) && app.tools.drawing && app.renderer) {
     // A face for the stroke so far; the committed one replaces it.
     const Eigen::MatrixXi& F = app.worker->engine.infer.model.F;
     app.renderer->set_mesh(p.V, vertex_normals(p.V, F), F);

@@ -98,7 +98,31 @@ class GlRenderer final : public FaceRenderer {
     glEnableVertexAttribArray(2);
     glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 7 * sizeof(float), (void*)(6 * sizeof(float)));
     glBindVertexArray(0);
+    warm_up();
     return true;
+  }
+
+  // Software GL compiles a program variant for each state it is drawn in
+  // (about 100 ms each under llvmpipe): every pass drawn once at start-up, on
+  // a one-triangle mesh into a tiny target, moves that out of the frames.
+  void warm_up() {
+    Eigen::MatrixXd V(3, 3), N = Eigen::MatrixXd::Zero(3, 3);
+    V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+    N.col(2).setOnes();
+    Eigen::MatrixXi F(1, 3);
+    F << 0, 1, 2;
+    set_mesh(V, N, F);
+    set_lines({{0, 1, 2}});
+    set_points({0});
+    DrawOptions all;
+    all.wireframe = all.colour_map = all.handles = true;
+    draw(8, 8, Camera(), all);
+    draw(8, 8, Camera(), DrawOptions());
+    glFinish();
+    // Forget the dummy: the first real face sets the orbit centre and uploads its triangles.
+    has_target_ = has_face_target_ = false;
+    tris_ = -1;
+    last_ = Key{};
   }
 
   ~GlRenderer() override {

@@ -1,7 +1,13 @@
 #include "ui/desktop/session_worker.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#if defined(__linux__)
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 #include "engine/pictures.h"
 #include "engine/session_file.h"
@@ -48,6 +54,7 @@ void publish(SessionWorker& w, const Eigen::MatrixXd* V_before, const std::strin
 }
 
 void run(SessionWorker* w) {
+  lower_thread_priority();
   std::string error;
   const bool loaded = engine::session_engine_load(w->config.model_dir, w->config.weights_dir, w->engine, error);
   if (loaded) {
@@ -55,9 +62,11 @@ void run(SessionWorker* w) {
     w->session.autosave_path = w->config.autosave_path;
     publish(*w, nullptr, "ready: draw a face on the canvas", false, "", 0);
   }
+  if (loaded && w->config.live) engine::live_start(*w->config.live);  // inherits this thread's priority
   {
     std::lock_guard<std::mutex> lock(w->mutex);
     w->view.loading = false;
+    w->view.live_ready = loaded && w->config.live;
     if (!loaded) w->view.load_error = error, ++w->view.version;
   }
   w->done.notify_all();
@@ -96,6 +105,14 @@ void run(SessionWorker* w) {
 }  // namespace
 
 const char* ui_command_name(UiCommand::Kind k) { return kKindNames[int(k)]; }
+
+void lower_thread_priority() {
+#if defined(__linux__)
+  // Linux keeps a nice value per thread; raising it needs no privilege.
+  const id_t tid = id_t(syscall(SYS_gettid));
+  setpriority(PRIO_PROCESS, tid, std::min(19, getpriority(PRIO_PROCESS, tid) + 8));
+#endif
+}
 
 bool run_ui_command(Session& s, const UiCommand& c, const std::string& autosave_path, std::string& message,
                     bool& is_error, std::string& gesture) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "engine/session.h"
+#include "engine/session_live.h"
 
 namespace s2f::desktop {
 
@@ -59,11 +60,15 @@ struct SessionView {
   uint64_t gesture_serial = 0;
   uint64_t mesh_hash = 0;          // session_mesh_hash(state.V)
   double last_ms = 0;              // the last command's time
+  bool live_ready = false;         // the live updater runs (posting to it is safe)
 };
 
 struct WorkerConfig {
   std::string model_dir, weights_dir;
   std::string autosave_path;       // empty: no autosave
+  // Started by the worker thread once the engine is loaded, so it runs at the
+  // worker's lower priority (null: no live previews).
+  engine::LiveUpdater* live = nullptr;
 };
 
 struct SessionWorker {
@@ -96,6 +101,11 @@ bool worker_idle(SessionWorker& w);
 // Blocks until worker_idle (replays and tests only; the frame never calls it).
 void worker_wait_idle(SessionWorker& w);
 void worker_stop(SessionWorker& w);
+
+// The worker and live threads run below the UI thread's priority (Linux: nice
+// +8 for the calling thread; the networks' thread pool, made while loading,
+// inherits it), so on a busy machine the frame gets the CPU first.
+void lower_thread_priority();
 
 // Runs one command on a session (what the worker thread does; tests call it
 // directly). Sets `message` and returns whether the session changed.

@@ -213,7 +213,7 @@ int ui_run(const UiOptions& o) {
   SessionWorker worker;
   app.worker = &worker;
   const bool recover = !replaying && file_exists(o.autosave_path);
-  worker_start(worker, {o.model_dir, o.weights_dir, o.autosave_path});
+  worker_start(worker, {o.model_dir, o.weights_dir, o.autosave_path, o.app.live ? &app.live : nullptr});
   if (recover) app.dialog = Dialog::recover;
   if (!o.open_path.empty()) {
     UiCommand c;
@@ -252,7 +252,7 @@ int ui_run(const UiOptions& o) {
         std::lock_guard<std::mutex> lock(worker.mutex);
         news = worker.view.version != app.view.version || worker.view.loading != app.view.loading;
       }
-      if (!news && app.live.worker.joinable()) {
+      if (!news && app.view.live_ready) {
         std::lock_guard<std::mutex> lock(app.live.mutex);
         news = app.live.fresh;
       }
@@ -303,10 +303,13 @@ int ui_run(const UiOptions& o) {
       const auto g1 = Clock::now();
       glfwSwapBuffers(win);
       const auto g2 = Clock::now();
-      if (in.frame % 60 == 0)
-        std::fprintf(stderr, "frame %ld: ui %.2f ms, gl %.2f ms, swap %.2f ms\n", in.frame, ui,
+      if (in.frame % 60 == 0 || std::chrono::duration<double, std::milli>(g2 - start).count() > 40)
+        std::fprintf(stderr, "frame %ld: total %.2f ms, before ui %.2f ms, ui %.2f ms, gl %.2f ms, swap %.2f ms, mesh uploads %ld%s\n",
+                     in.frame, std::chrono::duration<double, std::milli>(g2 - start).count(),
+                     std::chrono::duration<double, std::milli>(ui_start - start).count(), ui,
                      std::chrono::duration<double, std::milli>(g1 - g0).count(),
-                     std::chrono::duration<double, std::milli>(g2 - g1).count());
+                     std::chrono::duration<double, std::milli>(g2 - g1).count(), app.mesh_uploads,
+                     engine_busy ? ", engine busy" : "");
     } else {
       glfwSwapBuffers(win);
     }
