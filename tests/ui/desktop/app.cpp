@@ -180,6 +180,22 @@ TEST_CASE("events drive the session through the worker: the renderer gets each n
   settle(app, q);
   CHECK(app.view.state.mode == s2f::engine::SessionMode::follow_up);
 
+  // Clear, start from the template, the side view.
+  key(q, 49);   // 1: initial mode, where the stroke is
+  settle(app, q);
+  key(q, 261);  // Delete: clear
+  settle(app, q);
+  CHECK(app.view.state.strokes.empty());
+  CHECK(app.view.message.find("cleared 1 strokes") != std::string::npos);
+  key(q, 84);   // T: from the template
+  settle(app, q);
+  CHECK(app.view.state.mode == s2f::engine::SessionMode::follow_up);
+  CHECK_FALSE(app.view.state.has_face);
+  key(q, 83);   // S: side view
+  settle(app, q);
+  CHECK(app.view.state.yaw == 90);
+  CHECK(app.camera.yaw == 90);
+
   // Closing with unsaved work asks first; kiosk mode never closes.
   app_request_close(app);
   CHECK_FALSE(app.should_close);
