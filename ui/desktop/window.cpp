@@ -223,7 +223,7 @@ int ui_run(const UiOptions& o) {
 
   Recording record;
   record.width = app.width, record.height = app.height;
-  std::vector<float> frame_ms, busy_ms, ui_ms;  // ui: building the frame, without GL drawing and the swap
+  std::vector<float> frame_ms, busy_ms, loading_ms, ui_ms;  // ui: building the frame, without GL drawing and the swap
   const auto t0 = Clock::now();
   auto last = t0, last_drawn = t0;
   int settle = 0;
@@ -266,6 +266,7 @@ int ui_run(const UiOptions& o) {
     if (!o.record_path.empty())
       for (const Event& e : events) record.events.push_back(e);
     const bool engine_busy = !worker_idle(worker);
+    const bool engine_loading = app.view.loading;
     ImGui_ImplOpenGL3_NewFrame();  // builds the font texture on the first frame
     const auto ui_start = Clock::now();
     app_frame(app, events, in.now, std::chrono::duration<double>(start - last).count());
@@ -317,7 +318,8 @@ int ui_run(const UiOptions& o) {
     if (in.frame > 10) {  // start-up frames (fonts, shaders) are not the steady state
       frame_ms.push_back(float(ms));
       ui_ms.push_back(float(ui));
-      if (engine_busy) busy_ms.push_back(float(ms));
+      if (engine_loading) loading_ms.push_back(float(ms));
+      else if (engine_busy) busy_ms.push_back(float(ms));
     }
     app.frame_ms.push_back(float(ms));
     if (app.frame_ms.size() > 600) app.frame_ms.erase(app.frame_ms.begin(), app.frame_ms.begin() + 300);
@@ -351,10 +353,11 @@ int ui_run(const UiOptions& o) {
   if (!o.record_path.empty() && !recording_write(o.record_path, record, error))
     std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str()), rc = 1;
   if (o.frame_stats) {
-    std::printf("frame-stats: %zu frames, median %.2f ms, p99 %.2f ms, max %.2f ms; while the engine worked: %zu frames, "
-                "median %.2f ms, p99 %.2f ms, max %.2f ms\n",
+    std::printf("frame-stats: %zu frames, median %.2f ms, p99 %.2f ms, max %.2f ms; while the engine ran commands: %zu frames, "
+                "median %.2f ms, p99 %.2f ms, max %.2f ms; while it loaded: %zu frames, median %.2f ms, max %.2f ms\n",
                 frame_ms.size(), percentile(frame_ms, 0.5), percentile(frame_ms, 0.99), percentile(frame_ms, 1.0),
-                busy_ms.size(), percentile(busy_ms, 0.5), percentile(busy_ms, 0.99), percentile(busy_ms, 1.0));
+                busy_ms.size(), percentile(busy_ms, 0.5), percentile(busy_ms, 0.99), percentile(busy_ms, 1.0),
+                loading_ms.size(), percentile(loading_ms, 0.5), percentile(loading_ms, 1.0));
     std::printf("frame-stats: of which building the UI (app_frame, incl. the 3D pass's GL calls): median %.2f ms, p99 %.2f ms\n",
                 percentile(ui_ms, 0.5), percentile(ui_ms, 0.99));
   }
