@@ -241,7 +241,8 @@ void apply_event(App& app, const Event& e) {
         if (e.key == 256 /* Escape */ && app.dialog != Dialog::recover) app.dialog = Dialog::none;
         break;
       }
-      if (io.WantTextInput) break;
+      // No dialog open means no text field: ImGui's WantTextInput may still be
+      // set for a frame after a dialog closed, and would eat the next shortcut.
       const Action a = shortcut_action(e.key, e.mods, app.opt.kiosk);
       // Repeats only for the steppers; a held key does not stack commands.
       if (e.action == 2 && a != Action::radius_up && a != Action::radius_down) break;

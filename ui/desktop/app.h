@@ -61,6 +61,7 @@ struct App {
   // What the window does after the frame.
   bool should_close = false;
   std::string screenshot_path;        // non-empty: the window saves the frame there, then clears it
+  int screenshot_wait = 0;            // frames to wait first (the dialog that asked closes)
   // Messages the app makes itself (screenshots, kiosk reset), shown like the worker's.
   std::string local_message;
   bool local_is_error = false;

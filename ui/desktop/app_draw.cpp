@@ -381,7 +381,7 @@ void path_dialog(App& app, const char* title, const char* prompt) {
     case Dialog::open: c.kind = UiCommand::open; app_post(app, c); break;
     case Dialog::save: c.kind = UiCommand::save; app_post(app, c); break;
     case Dialog::export_mesh: c.kind = UiCommand::export_mesh; app_post(app, c); break;
-    case Dialog::screenshot: app.screenshot_path = c.path; break;
+    case Dialog::screenshot: app.screenshot_path = c.path, app.screenshot_wait = 2; break;
     default: break;
   }
   app.dialog = Dialog::none;

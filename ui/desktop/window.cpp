@@ -278,7 +278,7 @@ int ui_run(const UiOptions& o) {
     glClearColor(0.1f, 0.1f, 0.12f, 1.f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    if (!app.screenshot_path.empty()) {
+    if (!app.screenshot_path.empty() && app.screenshot_wait-- <= 0) {  // after the dialog has gone
       if (save_screenshot(fw, fh, app.screenshot_path, error)) app.local_message = "saved " + app.screenshot_path, app.local_is_error = false;
       else app.local_message = error, app.local_is_error = true;
       app.local_until = app.now + 4;
@@ -337,7 +337,6 @@ int ui_run(const UiOptions& o) {
   if (!o.layout_path.empty() && !write_text(o.layout_path, app_layout_json(app), error))
     std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str()), rc = 1;
   // Files a replay asks for at its end, written by the worker like the app's own.
-  const size_t before = worker.view.message_serial;
   auto run_final = [&](UiCommand::Kind kind, const std::string& path) {
     UiCommand c;
     c.kind = kind, c.path = path;
@@ -347,7 +346,6 @@ int ui_run(const UiOptions& o) {
     worker_take_view(worker, v);
     if (v.message_is_error) std::fprintf(stderr, "sketch2face ui: %s\n", v.message.c_str()), rc = 1;
   };
-  static_cast<void>(before);
   if (!o.save_session_path.empty() && app.view.load_error.empty()) run_final(UiCommand::save, o.save_session_path);
   if (!o.export_path.empty() && app.view.load_error.empty()) run_final(UiCommand::export_mesh, o.export_path);
   if (!o.record_path.empty() && !recording_write(o.record_path, record, error))

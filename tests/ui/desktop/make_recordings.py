@@ -21,7 +21,7 @@ OUT = os.path.join(HERE, "recordings")
 W, H = 1600, 900
 
 # GLFW key codes and modifier bits.
-KEY = {"1": 49, "2": 50, "3": 51, "B": 66, "E": 69, "G": 71, "L": 76, "U": 85, "P": 80, "O": 79, "S": 83, "Z": 90, "M": 77,
+KEY = {"1": 49, "2": 50, "3": 51, "B": 66, "E": 69, "G": 71, "L": 76, "U": 85, "P": 80, "O": 79, "S": 83, "Z": 90, "M": 77, "F12": 301,
        "Y": 89, "Q": 81, "[": 91, "]": 93, "=": 61, "-": 45, "ENTER": 257, "DELETE": 261, "TAB": 258}
 SHIFT, CTRL = 1, 2
 
@@ -230,10 +230,12 @@ def undo_export():
     r.type_text("ui_export_face.glb")
     r.key("S", CTRL)                 # no file yet: the save dialog
     r.type_text("ui_saved_in_app.json")
+    r.key("F12")                     # a screenshot through the app's own dialog
+    r.type_text("ui_in_app_shot.png")
     r.key("O", CTRL)                 # a malformed session file: refused, the work stays
     r.type_text("bad_session.json")
     r.write("undo_export", {"mode": "initial", "strokes": 3, "ink": ink_of(strokes[:3]), "face": True,
-                            "files": ["ui_export_face.glb", "ui_saved_in_app.json"],
+                            "files": ["ui_export_face.glb", "ui_saved_in_app.json", "ui_in_app_shot.png"],
                             "message_contains": "could not open bad_session.json"})
 
 
