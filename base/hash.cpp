@@ -29,6 +29,7 @@ void hash64_init(Hash64State& s) {
 }
 
 void hash64_update(Hash64State& s, const void* data, size_t size) {
+  if (size == 0) return;  // data may then be null (an empty vector's), which memcpy must not get
   const uint8_t* p = static_cast<const uint8_t*>(data);
   s.total += size;
   if (s.buf_len) {

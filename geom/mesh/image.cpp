@@ -1,5 +1,8 @@
 #include "geom/mesh/image.h"
 
+#include <cstdint>
+#include <cstring>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -47,6 +50,28 @@ bool write_png(const std::string& path, const Image& image, std::string& error) 
   return write_file_atomically(path, bytes, error);
 }
 
+namespace {
+
+// A PNG's chunks must lie within the file: a few bytes can claim a chunk of
+// gigabytes, which stb_image would allocate before finding the data missing.
+// Empty when they fit (or the bytes are not a PNG), else the reason.
+std::string png_chunk_problem(const std::string& bytes) {
+  static const char kSignature[8] = {'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0) return "";
+  size_t at = 8;
+  while (at + 12 <= bytes.size()) {
+    const auto* b = reinterpret_cast<const unsigned char*>(bytes.data() + at);
+    const uint64_t length = (uint64_t(b[0]) << 24) | (uint64_t(b[1]) << 16) | (uint64_t(b[2]) << 8) | b[3];
+    if (at + 12 + length > bytes.size())
+      return "a chunk of " + std::to_string(length) + " bytes runs past the end of the file";
+    if (std::memcmp(b + 4, "IEND", 4) == 0) return "";
+    at += 12 + size_t(length);
+  }
+  return "";  // truncated between chunks: stb_image says so
+}
+
+}  // namespace
+
 bool read_png(const std::string& path, int channels, Image& image, std::string& error) {
   if (channels != 1 && channels != 3) {
     error = path + ": can only read into 1 or 3 channels";
@@ -57,6 +82,10 @@ bool read_png(const std::string& path, int channels, Image& image, std::string& 
   int w = 0, h = 0, c = 0;
   if (bytes.size() > size_t(1) << 30) {
     error = path + ": file too large for an image";
+    return false;
+  }
+  if (const std::string why = png_chunk_problem(bytes); !why.empty()) {
+    error = path + ": not a readable PNG (" + why + ")";
     return false;
   }
   // The header's size first: a few bytes can claim a gigapixel image, which

@@ -22,6 +22,17 @@ TEST_CASE("hash64 streaming equals one shot for any split", "[hash]") {
   CHECK(hash64(v.data(), v.size()) != whole);
 }
 
+TEST_CASE("hash64 takes empty pieces with a null pointer (an empty vector's data)", "[hash]") {
+  // The sanitizer suite caught memcpy(dst, nullptr, 0) here: undefined even for 0 bytes.
+  const std::vector<uint8_t> empty, v = {1, 2, 3};
+  Hash64State s;
+  hash64_init(s);
+  hash64_update(s, empty.data(), 0);
+  hash64_update(s, v.data(), v.size());
+  hash64_update(s, nullptr, 0);
+  CHECK(hash64_final(s) == hash64(v.data(), v.size()));
+}
+
 TEST_CASE("fnv1a64 chains and detects a flipped bit", "[hash]") {
   const char a[] = "sketch", b[] = "2face", ab[] = "sketch2face";
   CHECK(fnv1a64(b, 5, fnv1a64(a, 6)) == fnv1a64(ab, 11));

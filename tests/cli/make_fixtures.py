@@ -71,6 +71,10 @@ open(f"{out}/ihdr_only.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", s
 # found that the decoder allocated and cleared 4 GB for it).
 open(f"{out}/huge_dims.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 64, 16121920, 8, 0, 0, 0, 0))
                                      + chunk(b"IDAT", zlib.compress(bytes(65 * 4))) + chunk(b"IEND", b""))
+# A chunk header claiming 1.6 GB of image data in a 141-byte file (fuzz_png:
+# the decoder allocated it before finding the data missing).
+open(f"{out}/huge_chunk.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", S, S, 8, 0, 0, 0, 0))
+                                      + struct.pack(">I", 0x64000054) + b"IDAT" + zlib.compress(bytes(64)))
 open(f"{out}/empty.png", "wb").write(b"")
 open(f"{out}/text.png", "wb").write(b"this is not a picture\n")
 # Stroke JSON: good, lax and hostile.

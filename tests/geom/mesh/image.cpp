@@ -86,3 +86,12 @@ TEST_CASE("a PNG whose header claims a gigapixel is refused before decoding", "[
   CHECK_FALSE(read_png(std::string(S2F_SOURCE_DIR) + "/tests/cli/data/huge_dims.png", 1, r, error));
   CHECK(error.find("64 x 16121920 pixels") != std::string::npos);
 }
+
+TEST_CASE("a PNG chunk that claims more bytes than the file has is refused before decoding", "[image]") {
+  // 141 bytes whose IDAT header claims 1.6 GB (found by fuzz_png: stb_image
+  // allocated that much before noticing the data was missing).
+  Image r;
+  std::string error;
+  CHECK_FALSE(read_png(std::string(S2F_SOURCE_DIR) + "/tests/cli/data/huge_chunk.png", 1, r, error));
+  CHECK(error.find("a chunk of 1677721684 bytes runs past the end of the file") != std::string::npos);
+}
