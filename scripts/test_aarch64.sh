@@ -37,7 +37,7 @@ if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$root/scripts/aarch64.cmake" \
-  -DCMAKE_BUILD_TYPE=Release -DS2F_GUI=OFF -DS2F_EXCLUDE_SOURCES= -DS2F_FUZZ_TESTS=OFF \
+  -DCMAKE_BUILD_TYPE=Release -DS2F_GUI=OFF -DS2F_EXCLUDE_SOURCES= \
   "${launcher[@]}" >/dev/null
 cmake --build "$build" -j"${S2F_BUILD_JOBS:-$(nproc)}"
 file "$build/sketch2face" | grep -q "ARM aarch64" || { echo "test_aarch64: $build/sketch2face is not an aarch64 binary"; exit 1; }

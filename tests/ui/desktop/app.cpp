@@ -48,8 +48,12 @@ void frames(App& app, EventQueue& q, int n) {
 }
 
 // Frames until the worker is idle and its newest view has been taken.
+// Frames until the worker is idle and its view is drawn. Bounded by time,
+// not frames: the engine loads in seconds here but in minutes on a machine
+// whose cores are busy with other builds.
 void settle(App& app, EventQueue& q) {
-  for (int k = 0; k < 3000; ++k) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (std::chrono::steady_clock::now() < deadline) {
     frames(app, q, 1);
     if (q.empty() && worker_idle(*app.worker)) {
       std::lock_guard<std::mutex> lock(app.worker->mutex);
