@@ -54,6 +54,7 @@ namespace {
 
 // A PNG's chunks must lie within the file: a few bytes can claim a chunk of
 // gigabytes, which stb_image would allocate before finding the data missing.
+// Image data chunks must not be empty.
 // Empty when they fit (or the bytes are not a PNG), else the reason.
 std::string png_chunk_problem(const std::string& bytes) {
   static const char kSignature[8] = {'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
@@ -64,6 +65,9 @@ std::string png_chunk_problem(const std::string& bytes) {
     const uint64_t length = (uint64_t(b[0]) << 24) | (uint64_t(b[1]) << 16) | (uint64_t(b[2]) << 8) | b[3];
     if (at + 12 + length > bytes.size())
       return "a chunk of " + std::to_string(length) + " bytes runs past the end of the file";
+    // stb_image copies an empty first IDAT into a null buffer (undefined, if
+    // harmless); no encoder needs one.
+    if (length == 0 && std::memcmp(b + 4, "IDAT", 4) == 0) return "an empty IDAT chunk";
     if (std::memcmp(b + 4, "IEND", 4) == 0) return "";
     at += 12 + size_t(length);
   }

@@ -75,6 +75,9 @@ open(f"{out}/huge_dims.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", s
 # the decoder allocated it before finding the data missing).
 open(f"{out}/huge_chunk.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", S, S, 8, 0, 0, 0, 0))
                                       + struct.pack(">I", 0x64000054) + b"IDAT" + zlib.compress(bytes(64)))
+# An empty IDAT chunk (fuzz_png: stb_image copied it into a null buffer).
+open(f"{out}/empty_idat.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 64, 64, 8, 0, 0, 0, 0))
+                                      + chunk(b"IDAT", b"") + chunk(b"IDAT", zlib.compress(bytes(65 * 64))) + chunk(b"IEND", b""))
 open(f"{out}/empty.png", "wb").write(b"")
 open(f"{out}/text.png", "wb").write(b"this is not a picture\n")
 # Stroke JSON: good, lax and hostile.

@@ -17,9 +17,14 @@ work=$(mktemp -d)
 trap 'chmod -R u+w "$work"; rm -rf "$work"' EXIT
 export S2F D SRC
 bad=0 n=0
+# A build without the desktop app (S2F_GUI=OFF, e.g. the sanitizer build)
+# skips the rows of `sketch2face ui`.
+gui=1
+"$S2F" ui --size 10x10 2>&1 | grep -q "has no desktop app" && gui=0
 [ -n "$markdown" ] && { echo "| input | exit | message |"; echo "| --- | --- | --- |"; }
 while IFS=$'\t' read -r name code regex cmd after; do
   case "$name" in '#'*|'') continue ;; esac
+  case "$name" in ui:*) [ "$gui" = 0 ] && { echo "skip: $name (no desktop app in this build)"; continue; } ;; esac
   n=$((n + 1))
   T="$work/$n"
   mkdir -p "$T"

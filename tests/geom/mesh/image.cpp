@@ -95,3 +95,12 @@ TEST_CASE("a PNG chunk that claims more bytes than the file has is refused befor
   CHECK_FALSE(read_png(std::string(S2F_SOURCE_DIR) + "/tests/cli/data/huge_chunk.png", 1, r, error));
   CHECK(error.find("a chunk of 1677721684 bytes runs past the end of the file") != std::string::npos);
 }
+
+TEST_CASE("a PNG with an empty image data chunk is refused before decoding", "[image]") {
+  // Found by fuzz_png: stb_image copies an empty first IDAT into a null
+  // buffer, which UBSan reports.
+  Image r;
+  std::string error;
+  CHECK_FALSE(read_png(std::string(S2F_SOURCE_DIR) + "/tests/cli/data/empty_idat.png", 1, r, error));
+  CHECK(error.find("an empty IDAT chunk") != std::string::npos);
+}
