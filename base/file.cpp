@@ -1,5 +1,7 @@
 #include "base/file.h"
 
+#include "base/hash.h"
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -53,6 +55,22 @@ bool write_file_atomically(const std::string& path, const std::function<bool(FIL
 bool write_file_atomically(const std::string& path, const std::string& bytes, std::string& error) {
   return write_file_atomically(
       path, [&](FILE* f) { return std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size(); }, error);
+}
+
+bool check_framed_file(const std::string& path, const std::string& bytes, size_t header, size_t need,
+                       std::string& error) {
+  if (bytes.size() != need) {
+    error = path + ": size " + std::to_string(bytes.size()) + " bytes, expected " + std::to_string(need) +
+            (bytes.size() < need ? " (truncated)" : "");
+    return false;
+  }
+  uint64_t sum;
+  std::memcpy(&sum, bytes.data() + need - sizeof sum, sizeof sum);
+  if (sum != fnv1a64(bytes.data() + header, need - header - sizeof sum)) {
+    error = path + ": checksum mismatch (corrupt file)";
+    return false;
+  }
+  return true;
 }
 
 }  // namespace s2f

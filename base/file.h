@@ -18,4 +18,10 @@ bool write_file_atomically(const std::string& path, const std::function<bool(FIL
                            std::string& error, bool binary = true);
 bool write_file_atomically(const std::string& path, const std::string& bytes, std::string& error);
 
+// The binary model files' framing: `bytes` (the whole file at `path`) must be
+// exactly `need` bytes, a header of `header` bytes, a body, and the body's
+// fnv1a64 (base/hash.h) as the last 8. False with "PATH: why" otherwise.
+bool check_framed_file(const std::string& path, const std::string& bytes, size_t header, size_t need,
+                       std::string& error);
+
 }  // namespace s2f

@@ -152,17 +152,7 @@ bool read_bilinear_factor(const std::string& path, BilinearFactor& f, std::strin
     return false;
   }
   const size_t need = sizeof h + sizeof(float) * (size_t(h.n) * h.rank + size_t(h.rank) * h.k) + sizeof(uint64_t);
-  if (bytes.size() != need) {
-    error = path + ": size " + std::to_string(bytes.size()) + " bytes, expected " + std::to_string(need) +
-            (bytes.size() < need ? " (truncated)" : "");
-    return false;
-  }
-  uint64_t sum;
-  std::memcpy(&sum, bytes.data() + need - sizeof sum, sizeof sum);
-  if (sum != fnv1a64(bytes.data() + sizeof h, need - sizeof h - sizeof sum)) {
-    error = path + ": checksum mismatch (corrupt file)";
-    return false;
-  }
+  if (!check_framed_file(path, bytes, sizeof h, need, error)) return false;
   BilinearFactor g;
   g.r_id = int(h.r_id);
   g.basis.resize(long(h.n), long(h.rank));

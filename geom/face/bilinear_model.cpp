@@ -249,17 +249,7 @@ bool read_bilinear(const std::string& path, BilinearModel& model, std::string& e
   }
   const size_t need = sizeof h + sizeof(double) * (size_t(h.I) * h.r_id + size_t(h.E) * h.r_ex) +
                       sizeof(float) * size_t(h.n) * h.r_id * h.r_ex + sizeof(uint64_t);
-  if (bytes.size() != need) {
-    error = path + ": size " + std::to_string(bytes.size()) + " bytes, expected " +
-            std::to_string(need) + (bytes.size() < need ? " (truncated)" : "");
-    return false;
-  }
-  uint64_t sum;
-  std::memcpy(&sum, bytes.data() + need - sizeof sum, sizeof sum);
-  if (sum != fnv1a64(bytes.data() + sizeof h, need - sizeof h - sizeof sum)) {
-    error = path + ": checksum mismatch (corrupt file)";
-    return false;
-  }
+  if (!check_framed_file(path, bytes, sizeof h, need, error)) return false;
   const char* p = bytes.data() + sizeof h;
   model.mode_id.resize(h.I, h.r_id);
   model.mode_ex.resize(h.E, h.r_ex);
