@@ -13,7 +13,6 @@
 #include "nn/train/loss.h"
 #include "nn/train/sgd.h"
 #include "nn/train/train_net.h"
-#include "base/timer.h"
 
 namespace s2f::engine {
 
@@ -52,12 +51,12 @@ double trainer_accuracy(nn::train::TrainNet& t, const GestureSet& s, ThreadPool*
   return s.count() ? double(correct) / s.count() : 0;
 }
 
-// Top probabilities of a set through the trainer (for the threshold).
-std::vector<double> trainer_confidence(nn::train::TrainNet& t, const GestureSet& s, bool gestures,
-                                       ThreadPool* pool) {
+// Runs the set through the trainer in batches and calls fn(index, probs) for
+// each gesture (gestures true) or each non-gesture (false).
+template <class Fn>
+void for_each_trainer_output(nn::train::TrainNet& t, const GestureSet& s, bool gestures, ThreadPool* pool, Fn fn) {
   const int B = 50, S = kGestureImage * kGestureImage;
   std::vector<float> img(size_t(B) * S);
-  std::vector<double> v;
   float p[kGestureClasses];
   for (int b0 = 0; b0 < s.count(); b0 += B) {
     const int n = std::min(B, s.count() - b0);
@@ -66,9 +65,17 @@ std::vector<double> trainer_confidence(nn::train::TrainNet& t, const GestureSet&
     for (int i = 0; i < n; ++i) {
       if ((s.labels[size_t(b0 + i)] >= 0) != gestures) continue;
       nn::train::train_net_output(t, 0, i, p);
-      v.push_back(*std::max_element(p, p + kGestureClasses));
+      fn(b0 + i, p);
     }
   }
+}
+
+// Top probabilities of a set through the trainer (for the threshold).
+std::vector<double> trainer_confidence(nn::train::TrainNet& t, const GestureSet& s, bool gestures,
+                                       ThreadPool* pool) {
+  std::vector<double> v;
+  for_each_trainer_output(t, s, gestures, pool,
+                          [&](int, const float* p) { v.push_back(*std::max_element(p, p + kGestureClasses)); });
   return v;
 }
 
@@ -77,22 +84,14 @@ std::vector<double> trainer_confidence(nn::train::TrainNet& t, const GestureSet&
 // compares with the kind threshold. A stroke the reading refuses counts 0.
 std::vector<double> trainer_kind_confidence(nn::train::TrainNet& t, const GestureSet& s, bool gestures,
                                             ThreadPool* pool) {
-  const int B = 50, S = kGestureImage * kGestureImage;
-  std::vector<float> img(size_t(B) * S);
   std::vector<double> v;
-  for (int b0 = 0; b0 < s.count(); b0 += B) {
-    const int n = std::min(B, s.count() - b0);
-    for (int i = 0; i < n; ++i) s.image(b0 + i, img.data() + size_t(i) * S);
-    nn::train::train_forward(t, n, img.data(), nullptr, pool);
-    for (int i = 0; i < n; ++i) {
-      if ((s.labels[size_t(b0 + i)] >= 0) != gestures) continue;
-      GestureResult r;
-      nn::train::train_net_output(t, 0, i, r.probs);
-      const GestureReading g = size_t(b0 + i) < s.strokes.size() ? gesture_read(s.strokes[size_t(b0 + i)]) : GestureReading{};
-      gesture_reading_combine(g, 0.0, r);
-      v.push_back(r.cls >= 0 ? r.confidence : 0.0);
-    }
-  }
+  for_each_trainer_output(t, s, gestures, pool, [&](int k, const float* p) {
+    GestureResult r;
+    std::copy(p, p + kGestureClasses, r.probs);
+    const GestureReading g = size_t(k) < s.strokes.size() ? gesture_read(s.strokes[size_t(k)]) : GestureReading{};
+    gesture_reading_combine(g, 0.0, r);
+    v.push_back(r.cls >= 0 ? r.confidence : 0.0);
+  });
   return v;
 }
 
