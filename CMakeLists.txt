@@ -41,9 +41,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # strict JSON reading (geom, engine)
 
-# Where the checkout lives: the ICT data is looked up beside it (../shared).
-add_compile_definitions(S2F_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                        S2F_BINARY_DIR="${CMAKE_BINARY_DIR}")
+# Where the checkout lives is compiled into base/source_dirs.cpp only.
 
 add_subdirectory(base)
 add_subdirectory(geom)

@@ -20,6 +20,7 @@
 #include "nn/bench_cases.h"
 #include "nn/net.h"
 #include "nn/peak.h"
+#include "base/source_dirs.h"
 
 namespace s2f::bench {
 
@@ -176,7 +177,7 @@ bool bench_deform_section(const BenchOptions& opt, SectionResult& out, std::stri
 // reading alone, on the shipped weights; target under 2 ms.
 bool bench_gesture(const BenchOptions& opt, SectionResult& out, std::string& error) {
   engine::GestureClassifier c;
-  if (!engine::gesture_classifier_load(std::string(S2F_SOURCE_DIR) + "/weights/gesture_cnn.s2fw", c, error))
+  if (!engine::gesture_classifier_load(s2f::source_dir() + "/weights/gesture_cnn.s2fw", c, error))
     return false;
   const double pi = 3.14159265358979323846;
   struct Case {
@@ -251,9 +252,9 @@ double quantile(std::vector<double> v, double q) {
 bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& error) {
   const double load = load_average();
   engine::SessionEngine e;
-  if (!engine::session_engine_load(engine::model_folder(""), std::string(S2F_SOURCE_DIR) + "/weights", e, error))
+  if (!engine::session_engine_load(engine::model_folder(""), s2f::source_dir() + "/weights", e, error))
     return false;
-  const std::string dir = std::string(S2F_SOURCE_DIR) + "/tests/data/sessions/";
+  const std::string dir = s2f::source_dir() + "/tests/data/sessions/";
   std::map<std::string, StageSamples> by_mode;
   const long rounds = std::max(2L, std::min(opt.runs / 20, 10L));
   engine::Stroke live_stroke;

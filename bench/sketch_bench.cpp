@@ -24,6 +24,7 @@
 #include "base/rng.h"
 #include "geom/sketch/shape_code.h"
 #include "base/timer.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 
@@ -53,7 +54,7 @@ geom::SketchLines handle_curves_only(const geom::SketchLines& lines) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string model_dir = std::string(S2F_BINARY_DIR) + "/model";
+  std::string model_dir = s2f::binary_dir() + "/model";
   int n_faces = 50, runs = 5;
   bool json = false;
   for (int i = 1; i < argc; ++i) {
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
   const Eigen::MatrixXi F = geom::ict_template_faces(ict);
   const Eigen::MatrixXd V0 = ict.neutral.topRows(geom::kTemplateVertices).cast<double>();
   geom::CurveHandles h;
-  if (!geom::read_curve_handles(std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt", F, h,
+  if (!geom::read_curve_handles(s2f::source_dir() + "/weights/curve_handles.txt", F, h,
                           error)) {
     std::fprintf(stderr, "sketch_bench: %s\n", error.c_str());
     return 1;

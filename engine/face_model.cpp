@@ -2,14 +2,15 @@
 
 #include "base/file.h"
 #include "geom/mesh/read_obj.h"
+#include "base/source_dirs.h"
 
 namespace s2f::engine {
 
-std::string default_modes_path() { return std::string(S2F_SOURCE_DIR) + "/weights/face_modes.txt"; }
-std::string default_handles_path() { return std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt"; }
-std::string default_shape_modes_path() { return std::string(S2F_SOURCE_DIR) + "/weights/shape_modes.txt"; }
+std::string default_modes_path() { return s2f::source_dir() + "/weights/face_modes.txt"; }
+std::string default_handles_path() { return s2f::source_dir() + "/weights/curve_handles.txt"; }
+std::string default_shape_modes_path() { return s2f::source_dir() + "/weights/shape_modes.txt"; }
 std::string default_core_check_path() {
-  return std::string(S2F_SOURCE_DIR) + "/weights/face_core_check.txt";
+  return s2f::source_dir() + "/weights/face_core_check.txt";
 }
 
 Eigen::MatrixXd vertices_from_coords(const float* xyz, long n_vertices) {

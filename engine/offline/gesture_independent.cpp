@@ -5,11 +5,12 @@
 
 #include "base/file.h"
 #include "engine/gesture_classes.h"
+#include "base/source_dirs.h"
 
 namespace s2f::engine {
 
 std::string gesture_independent_default_path() {
-  return std::string(S2F_SOURCE_DIR) + "/tests/data/gestures_independent.json";
+  return s2f::source_dir() + "/tests/data/gestures_independent.json";
 }
 
 bool gesture_stroke_set_read(const std::string& path, GestureStrokeSet& out, std::string& error) {

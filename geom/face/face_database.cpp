@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "geom/face/exaggerate.h"
+#include "geom/face/face_sample.h"
 #include "geom/face/expressions.h"
 #include "base/file.h"
 #include "base/hash.h"
@@ -16,10 +17,6 @@
 namespace s2f::geom {
 
 namespace {
-
-// Eye and mouth regions held by the exaggeration (cm around their landmarks).
-constexpr double kEyeRadius = 1.6;
-constexpr double kMouthRadius = 1.2;
 
 Eigen::MatrixXd draw_identities(uint64_t seed, int n, int dims) {
   Rng rng(seed);
@@ -42,13 +39,8 @@ bool face_database_build(const IctModel& ict, const FaceDatabaseSpec& spec, Face
   for (size_t e = 0; e < recipes.size(); ++e)
     if (!expression_weights(ict, recipes[e], expr[e], error)) return false;
 
-  const Eigen::MatrixXi F = ict_template_faces(ict);
-  const Eigen::MatrixXd V_ref = ict_synthesize(ict, Eigen::VectorXd::Zero(ict.n_identity),
-                                               Eigen::VectorXd::Zero(ict.n_expression));
   ExaggerateData ex;
-  if (!exaggerate_precompute(V_ref, F, eye_mouth_region(V_ref, ict.landmarks68, kEyeRadius, kMouthRadius),
-                             ex, error))
-    return false;
+  if (!face_sample_exaggeration(ict, ex, error)) return false;
 
   FaceDatabase out;
   out.spec = spec;

@@ -13,6 +13,7 @@
 
 #include "base/file.h"
 #include "geom/mesh/read_obj.h"
+#include "base/source_dirs.h"
 
 namespace s2f::geom {
 
@@ -232,7 +233,7 @@ bool ict_locate(const std::string& cli_dir, std::string& dir, std::string& error
     error = std::string("no ICT Face Model in ") + env + " (ICT_FACEKIT_DIR); " + kWhereToGet;
     return false;
   }
-  if (accept(std::string(S2F_SOURCE_DIR) + "/../shared/ict-facekit")) return true;
+  if (accept(s2f::source_dir() + "/../shared/ict-facekit")) return true;
   if (accept("../shared/ict-facekit")) return true;
   std::string list;
   for (const auto& t : tried) list += (list.empty() ? "" : ", ") + t;

@@ -7,6 +7,7 @@
 
 #include "engine/offline/face_data.h"
 #include "engine/model_folder.h"
+#include "base/source_dirs.h"
 
 namespace s2f::face_test {
 using namespace s2f::geom;
@@ -25,6 +26,6 @@ inline const engine::FaceData& face_data() {
   return *d;
 }
 
-inline std::string committed(const char* name) { return std::string(S2F_SOURCE_DIR) + "/weights/" + name; }
+inline std::string committed(const char* name) { return s2f::source_dir() + "/weights/" + name; }
 
 }  // namespace s2f::face_test

@@ -10,6 +10,7 @@
 #include "engine/offline/face_eval.h"
 #include "geom/sketch/rasterize_sketch.h"
 #include "base/rng.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 using namespace s2f::geom;
@@ -34,7 +35,7 @@ engine::FaceInfer& infer_models() {
 Image read_sketch(const char* name) {
   Image img;
   std::string error;
-  if (!read_png(std::string(S2F_SOURCE_DIR) + "/docs/freehand/" + name, 1, img, error)) FAIL(error);
+  if (!read_png(s2f::source_dir() + "/docs/freehand/" + name, 1, img, error)) FAIL(error);
   return img;
 }
 

@@ -15,6 +15,7 @@
 #include "nn/net_config.h"
 #include "nn/train/train_net.h"
 #include "test_util.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 using namespace s2f::geom;
@@ -148,7 +149,7 @@ TEST_CASE("threshold choice separates gesture and non-gesture confidences", "[ge
 }
 
 TEST_CASE("shipped gesture weights classify fresh generated gestures", "[gesture]") {
-  const std::string path = std::string(S2F_SOURCE_DIR) + "/weights/gesture_cnn.s2fw";
+  const std::string path = s2f::source_dir() + "/weights/gesture_cnn.s2fw";
   GestureClassifier c;
   std::string error;
   if (!std::ifstream(path)) {

@@ -16,6 +16,7 @@
 #include "geom/sketch/gesture_image.h"
 #include "geom/sketch/rasterize_sketch.h"
 #include "test_util.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 using namespace s2f::engine;
@@ -72,7 +73,7 @@ GestureResult with_probs(int cls, double p) {
   return r;
 }
 
-std::string shipped_weights() { return std::string(S2F_SOURCE_DIR) + "/weights/gesture_cnn.s2fw"; }
+std::string shipped_weights() { return s2f::source_dir() + "/weights/gesture_cnn.s2fw"; }
 
 }  // namespace
 
@@ -185,7 +186,7 @@ TEST_CASE("a whole face sketch through the gesture path is not a gesture", "[ges
   if (!std::ifstream(shipped_weights())) return;
   REQUIRE(gesture_classifier_load(shipped_weights(), c, error));
   geom::Image face;
-  REQUIRE(read_image(std::string(S2F_SOURCE_DIR) + "/docs/freehand/smile.png", 1, face, error));
+  REQUIRE(read_image(s2f::source_dir() + "/docs/freehand/smile.png", 1, face, error));
   CHECK(geom::gesture_ink_components(face, 15) > 2);
   GestureResult r;
   REQUIRE(gesture_classify_image(c, face, r, error));

@@ -12,6 +12,7 @@
 #include "engine/session_file.h"
 #include "geom/sketch/rasterize_sketch.h"
 #include "geom/sketch/render_sketch.h"
+#include "base/source_dirs.h"
 
 namespace s2f::session_test {
 
@@ -22,14 +23,14 @@ inline SessionEngine& test_engine() {
   if (!e) {
     auto* p = new SessionEngine;
     std::string error;
-    if (!session_engine_load(model_folder(""), std::string(S2F_SOURCE_DIR) + "/weights", *p, error))
+    if (!session_engine_load(model_folder(""), s2f::source_dir() + "/weights", *p, error))
       FAIL(error + " -- run scripts/model.sh first");
     e = p;
   }
   return *e;
 }
 
-inline std::string sessions_dir() { return std::string(S2F_SOURCE_DIR) + "/tests/data/sessions"; }
+inline std::string sessions_dir() { return s2f::source_dir() + "/tests/data/sessions"; }
 
 // A polyline resampled every `step` px, with a wobble of `amp` px across it,
 // as a stroke drawn at 120 points per second from time t0.

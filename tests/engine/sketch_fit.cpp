@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/pictures.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 using namespace s2f::engine;
@@ -12,7 +13,7 @@ using namespace s2f::engine;
 TEST_CASE("sketch_fit: size, polarity and placement do not change the mapped canvas", "[sketch_fit]") {
   Image smile;
   std::string error;
-  REQUIRE(read_image(std::string(S2F_SOURCE_DIR) + "/docs/freehand/smile.png", 1, smile, error));
+  REQUIRE(read_image(s2f::source_dir() + "/docs/freehand/smile.png", 1, smile, error));
   const double box[4] = {60, 40, 196, 230};
   Image a, b;
   SketchFit fa, fb;

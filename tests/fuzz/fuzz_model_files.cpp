@@ -16,6 +16,7 @@
 #include "geom/face/bilinear_model.h"
 #include "geom/face/face_database.h"
 #include "geom/sketch/curve_handles.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 
@@ -55,7 +56,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   if (engine::write_interpolated(tmp, Eigen::MatrixXf::Random(3, 2), Eigen::MatrixXf::Random(3, 2), error))
     seed(dir, "interpolated", 2, tmp);
   if (geom::write_modes(tmp, m.mode_id, m.mode_ex, "seed", error)) seed(dir, "modes", 3, tmp);
-  seed(dir, "handles", 4, std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt");
+  seed(dir, "handles", 4, s2f::source_dir() + "/weights/curve_handles.txt");
   if (engine::write_core_check(tmp, Eigen::MatrixXf::Random(16, 4), error)) seed(dir, "core_check", 5, tmp);
   geom::BilinearFactor f;
   geom::bilinear_factor(m.core, 2, 3, f, 1);

@@ -10,6 +10,7 @@
 #include "geom/face/ict_model.h"
 #include "geom/sketch/render_sketch.h"
 #include "test_util.h"
+#include "base/source_dirs.h"
 
 namespace s2f::sketch_test {
 using namespace s2f::geom;
@@ -29,7 +30,7 @@ inline const Fixture& fixture() {
     x->F = ict_template_faces(m);
     x->V0 = m.neutral.topRows(kTemplateVertices).cast<double>();
     std::string error;
-    if (!read_curve_handles(std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt", x->F,
+    if (!read_curve_handles(s2f::source_dir() + "/weights/curve_handles.txt", x->F,
                             x->handles, error))
       FAIL(error);
     if (!render_sketch_precompute(x->V0, x->F, x->handles, x->render, error)) FAIL(error);

@@ -7,6 +7,7 @@
 #include "base/hash.h"
 #include "nn/net.h"
 #include "nn/weights.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 using namespace s2f::nn;
@@ -92,7 +93,7 @@ TEST_CASE("weights round trip: metadata and tensors", "[weights]") {
   weights_builder_add_f32(b, "t.f32", DType::f32, {2, 3}, t1.data());
   weights_builder_add_f32(b, "t.f16", DType::f16, {6}, t1.data());
   weights_builder_add_f32(b, "t.bf16", DType::bf16, {3, 2}, t1.data());
-  const std::string path = std::string(S2F_BINARY_DIR) + "/test_nn_roundtrip.s2fw";
+  const std::string path = s2f::binary_dir() + "/test_nn_roundtrip.s2fw";
   std::string error;
   REQUIRE(weights_write(b, path, error));
   WeightsFile f;
@@ -155,7 +156,7 @@ TEST_CASE("weights: corrupt files are refused with a message", "[weights]") {
     CHECK(error.find("weights_open") == 0);
   }
   SECTION("truncated file on disk (mmap path)") {
-    const std::string path = std::string(S2F_BINARY_DIR) + "/test_nn_truncated.s2fw";
+    const std::string path = s2f::binary_dir() + "/test_nn_truncated.s2fw";
     FILE* fp = std::fopen(path.c_str(), "wb");
     REQUIRE(fp);
     std::fwrite(good.data(), 1, good.size() - 100, fp);

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "test_util.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 using namespace s2f::geom;
@@ -83,7 +84,7 @@ TEST_CASE("a PNG whose header claims a gigapixel is refused before decoding", "[
   // allocated and cleared 4 GB before noticing the data was missing).
   Image r;
   std::string error;
-  CHECK_FALSE(read_png(std::string(S2F_SOURCE_DIR) + "/tests/cli/data/huge_dims.png", 1, r, error));
+  CHECK_FALSE(read_png(s2f::source_dir() + "/tests/cli/data/huge_dims.png", 1, r, error));
   CHECK(error.find("64 x 16121920 pixels") != std::string::npos);
 }
 
@@ -92,7 +93,7 @@ TEST_CASE("a PNG chunk that claims more bytes than the file has is refused befor
   // allocated that much before noticing the data was missing).
   Image r;
   std::string error;
-  CHECK_FALSE(read_png(std::string(S2F_SOURCE_DIR) + "/tests/cli/data/huge_chunk.png", 1, r, error));
+  CHECK_FALSE(read_png(s2f::source_dir() + "/tests/cli/data/huge_chunk.png", 1, r, error));
   CHECK(error.find("a chunk of 1677721684 bytes runs past the end of the file") != std::string::npos);
 }
 
@@ -101,6 +102,6 @@ TEST_CASE("a PNG with an empty image data chunk is refused before decoding", "[i
   // buffer, which UBSan reports.
   Image r;
   std::string error;
-  CHECK_FALSE(read_png(std::string(S2F_SOURCE_DIR) + "/tests/cli/data/empty_idat.png", 1, r, error));
+  CHECK_FALSE(read_png(s2f::source_dir() + "/tests/cli/data/empty_idat.png", 1, r, error));
   CHECK(error.find("an empty IDAT chunk") != std::string::npos);
 }

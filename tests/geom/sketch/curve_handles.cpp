@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "geom/sketch_fixture.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 using namespace s2f::geom;
@@ -24,7 +25,7 @@ std::set<std::pair<int, int>> edges(const Eigen::MatrixXi& F) {
 }
 
 std::string committed_text() {
-  std::ifstream in(std::string(S2F_SOURCE_DIR) + "/weights/curve_handles.txt");
+  std::ifstream in(s2f::source_dir() + "/weights/curve_handles.txt");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

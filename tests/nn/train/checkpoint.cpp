@@ -10,6 +10,7 @@
 #include "nn/train/loss.h"
 #include "nn/train/sgd.h"
 #include "nn/train/train_net.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 using namespace s2f::nn;
@@ -49,7 +50,7 @@ TEST_CASE("checkpoint resume continues bit-identically", "[train]") {
   train::TrainState sa;
   sa.rng = train::TrainRng(42);
   for (int i = 0; i < 5; ++i) step(a, sa, &pool);
-  const std::string path = std::string(S2F_BINARY_DIR) + "/train_ckpt_test.s2fw";
+  const std::string path = s2f::binary_dir() + "/train_ckpt_test.s2fw";
   sa.counters["epoch"] = 3;
   REQUIRE(train::checkpoint_save(a, sa, path, error));
   for (int i = 0; i < 5; ++i) step(a, sa, &pool);
@@ -76,7 +77,7 @@ TEST_CASE("checkpoint_load refuses a truncated file, another network and plain w
   train::TrainNet a;
   REQUIRE(train::train_net_init(tiny(), {}, 9, a, error));
   train::TrainState s;
-  const std::string path = std::string(S2F_BINARY_DIR) + "/train_ckpt_bad.s2fw";
+  const std::string path = s2f::binary_dir() + "/train_ckpt_bad.s2fw";
   REQUIRE(train::checkpoint_save(a, s, path, error));
   {
     std::ifstream in(path, std::ios::binary);

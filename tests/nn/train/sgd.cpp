@@ -9,6 +9,7 @@
 #include "nn/train/sgd.h"
 #include "nn/train/train_net.h"
 #include "nn/nn_test_util.h"
+#include "base/source_dirs.h"
 
 using namespace s2f;
 using namespace s2f::nn;
@@ -100,7 +101,7 @@ TEST_CASE("a trained and saved network loads in net_build and matches the traine
     train::sgd_step(t, {}, 0.01f, &pool);
     train::train_forward(t, batch, img.data(), c.shape_dim ? shape.data() : nullptr, &pool);
 
-    const std::string path = std::string(S2F_BINARY_DIR) + "/train_roundtrip_" + c.kind + ".s2fw";
+    const std::string path = s2f::binary_dir() + "/train_roundtrip_" + c.kind + ".s2fw";
     REQUIRE(train::train_net_save_weights(t, path, error));
     WeightsFile f;
     REQUIRE(weights_open(path, f, error));

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "engine/model_folder.h"
+#include "base/source_dirs.h"
 
 using namespace s2f::desktop;
 
@@ -103,7 +104,7 @@ TEST_CASE("a missing model folder gives a message in the window, and the canvas 
   App app;
   app.worker = &w, app.renderer = &r;
   app_init(app);
-  worker_start(w, {"/nonexistent/model", std::string(S2F_SOURCE_DIR) + "/weights", ""});
+  worker_start(w, {"/nonexistent/model", s2f::source_dir() + "/weights", ""});
   EventQueue q;
   settle(app, q);
   REQUIRE_FALSE(app.view.loading);
@@ -125,7 +126,7 @@ TEST_CASE("events drive the session through the worker: the renderer gets each n
   app.worker = &w, app.renderer = &r;
   app.opt.live = false;
   app_init(app);
-  worker_start(w, {s2f::engine::model_folder(""), std::string(S2F_SOURCE_DIR) + "/weights", ""});
+  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
   EventQueue q;
   settle(app, q);
   REQUIRE(app.view.load_error.empty());
@@ -213,11 +214,11 @@ TEST_CASE("events drive the session through the worker: the renderer gets each n
 }
 
 TEST_CASE("the worker autosaves after each operation, a bad session file leaves the work open, a clean close removes the autosave") {
-  const std::string dir = std::string(S2F_BINARY_DIR) + "/test_ui_autosave";
+  const std::string dir = s2f::binary_dir() + "/test_ui_autosave";
   std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
   const std::string autosave = dir + "/autosave.json";
   SessionWorker w;
-  worker_start(w, {s2f::engine::model_folder(""), std::string(S2F_SOURCE_DIR) + "/weights", autosave});
+  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", autosave});
   worker_wait_idle(w);
   SessionView v;
   worker_take_view(w, v);
@@ -234,7 +235,7 @@ TEST_CASE("the worker autosaves after each operation, a bad session file leaves 
   CHECK(f != nullptr);  // what the next start offers to recover
   if (f) std::fclose(f);
   UiCommand open;
-  open.kind = UiCommand::open, open.path = std::string(S2F_SOURCE_DIR) + "/tests/data/session_malformed.json";
+  open.kind = UiCommand::open, open.path = s2f::source_dir() + "/tests/data/session_malformed.json";
   worker_post(w, open);
   worker_wait_idle(w);
   worker_take_view(w, v);
