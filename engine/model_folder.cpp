@@ -11,4 +11,6 @@ std::string model_folder(const std::string& cli_dir) {
   return s2f::binary_dir() + "/model";
 }
 
+std::string weights_folder() { return s2f::source_dir() + "/weights"; }
+
 }  // namespace s2f::engine

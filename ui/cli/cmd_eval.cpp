@@ -11,7 +11,6 @@
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
 #include "engine/offline/plot_curves.h"
-#include "base/source_dirs.h"
 
 namespace s2f::cli {
 
@@ -62,7 +61,7 @@ int cmd_eval(int argc, char** argv) {
       if (!p.empty()) paths.push_back(p);
   } else {
     for (const char* n : engine::kFaceVariants) {
-      const std::string p = s2f::source_dir() + "/weights/" + n + ".s2fw";
+      const std::string p = engine::weights_folder() + "/" + n + ".s2fw";
       if (exists(p)) paths.push_back(p);
       else std::fprintf(stderr, "eval: %s not found, skipped\n", p.c_str());
     }

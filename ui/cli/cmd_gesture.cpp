@@ -3,13 +3,13 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/model_folder.h"
 #include "engine/gesture_classifier.h"
 #include "engine/pictures.h"
 #include "engine/offline/gesture_independent.h"
 #include "engine/offline/gesture_train.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
-#include "base/source_dirs.h"
 
 namespace s2f::cli {
 
@@ -34,7 +34,7 @@ const char kHelp[] =
     "  geometric reading). A PNG is cropped to its ink and centred as strokes are.\n"
     "  Weights default to weights/gesture_cnn.s2fw of the checkout.\n";
 
-std::string default_weights() { return s2f::source_dir() + "/weights/gesture_cnn.s2fw"; }
+std::string default_weights() { return engine::weights_folder() + "/gesture_cnn.s2fw"; }
 
 bool ends_with(const std::string& s, const std::string& e) {
   return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;

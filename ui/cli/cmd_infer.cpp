@@ -9,7 +9,6 @@
 #include "ui/cli/commands.h"
 #include "ui/cli/infer_report.h"
 #include "ui/cli/session_report.h"
-#include "base/source_dirs.h"
 
 namespace s2f::cli {
 
@@ -38,7 +37,7 @@ const char kHelp[] =
     "  scaled onto the template face's box and centred; engine/sketch_fit.h).\n"
     "  --json adds u, v, the curves found on the drawing and the stage times (ms).\n";
 
-std::string weights_path(const char* name) { return s2f::source_dir() + "/weights/" + name; }
+std::string weights_path(const char* name) { return engine::weights_folder() + "/" + name; }
 
 }  // namespace
 

@@ -10,7 +10,6 @@
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
 #include "engine/offline/plot_curves.h"
-#include "base/source_dirs.h"
 
 namespace s2f::cli {
 
@@ -88,7 +87,7 @@ int cmd_train(int argc, char** argv) {
   o.variant = a.get("--net", "pixel_shape_cnn");
   engine::FaceVariant var;
   if (!engine::face_variant(o.variant, var, error)) return fail("train", error, 2);
-  o.out = a.get("--out", s2f::source_dir() + "/weights/" + o.variant + ".s2fw");
+  o.out = a.get("--out", engine::weights_folder() + "/" + o.variant + ".s2fw");
   o.model_dir = engine::model_folder(a.get("--model"));
   long v;
   auto int_opt = [&](const char* name, long lo, long hi, long& out) {

@@ -9,7 +9,6 @@
 #if S2F_HAVE_GUI
 #include "engine/model_folder.h"
 #include "ui/desktop/ui_main.h"
-#include "base/source_dirs.h"
 #endif
 
 namespace s2f::cli {
@@ -67,7 +66,7 @@ int cmd_ui(int argc, char** argv) {
   if (!o.app.export_dir.empty() && !output_folder_writable(o.app.export_dir, error)) return fail("ui", error, kExitUsage);
   if (!o.app.export_dir.empty()) std::filesystem::create_directories(o.app.export_dir);
   o.model_dir = engine::model_folder(a.get("--model"));
-  o.weights_dir = s2f::source_dir() + "/weights";
+  o.weights_dir = engine::weights_folder();
   o.open_path = a.get("--open");
   o.record_path = a.get("--record");
   o.replay_path = a.get("--replay");

@@ -8,7 +8,6 @@
 #include "engine/session_file.h"
 #include "ui/cli/args.h"
 #include "ui/cli/json_out.h"
-#include "base/source_dirs.h"
 
 namespace s2f::cli {
 
@@ -18,7 +17,7 @@ int session_replay_file(const char* cmd, const std::string& path, const std::str
   std::vector<engine::SessionOp> ops;
   uint64_t hash = 0;
   if (!engine::session_file_read(path, ops, hash, error)) return fail(cmd, error, 2);
-  if (!engine::session_engine_load(engine::model_folder(model_dir), s2f::source_dir() + "/weights", e, error))
+  if (!engine::session_engine_load(engine::model_folder(model_dir), engine::weights_folder(), e, error))
     return fail(cmd, error);
   const auto t0 = std::chrono::steady_clock::now();
   if (!engine::session_replay(e, ops, verify ? &hash : nullptr, s, error)) return fail(cmd, path + ": " + error);
