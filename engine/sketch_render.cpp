@@ -62,6 +62,7 @@ bool mesh_sketch_render(const std::string& mesh_path, const MeshSketchOptions& o
   geom::SketchOptions so;
   so.wrinkles = o.wrinkles;
   so.augment = o.augment;
+  so.conventions = o.conventions;
   so.seed = o.seed;
   geom::SketchLines lines;
   const Timer t;
@@ -69,6 +70,7 @@ bool mesh_sketch_render(const std::string& mesh_path, const MeshSketchOptions& o
     error = mesh_path + ": " + error;
     return false;
   }
+  geom::sketch_strokes(data, so, lines);
   out.sketch = geom::sketch_canvas();
   geom::rasterize_sketch_lines(lines, out.sketch);
   out.ms = t.ms();

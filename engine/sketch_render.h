@@ -16,6 +16,7 @@ struct MeshSketchOptions {
   bool wrinkles = true;      // suggestive contours and the outer lip contour
   bool augment = false;      // view noise, line removal, stroke deformation
   uint64_t seed = 0;         // augmentation seed
+  bool conventions = false;  // with augment: drawing conventions (as training with --conventions)
 };
 
 struct MeshSketch {

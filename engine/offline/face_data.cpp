@@ -13,6 +13,7 @@
 #include "engine/offline/db_build.h"
 #include "engine/offline/run_util.h"
 #include "geom/deform/region.h"
+#include "geom/face/ict_model.h"
 #include "base/rng.h"
 #include "nn/train/gemm.h"
 
@@ -70,6 +71,11 @@ void FaceData::coords(int m, float* out) const {
     std::copy(pack.mesh(row(m), expression(m)), pack.mesh(row(m), expression(m)) + n, out);
     return;
   }
+  if (is_fresh(m)) {
+    const float* g = fresh.data() + size_t(m - n_grid) * size_t(n);
+    std::copy(g, g + n, out);
+    return;
+  }
   if (interpolated.empty()) {  // not cached: one product
     const Eigen::VectorXf g = geom::bilinear_eval(model.bilinear, U.row(m).transpose(), W.row(m).transpose());
     std::copy(g.data(), g.data() + n, out);
@@ -77,6 +83,112 @@ void FaceData::coords(int m, float* out) const {
   }
   const float* g = interpolated.data() + size_t(m - n_pack) * size_t(n);
   std::copy(g, g + n, out);
+}
+
+uint64_t fresh_train_stream(uint64_t data_seed) { return mix(data_seed, 0xf2e5f2e5ull); }
+
+geom::FaceSampleSpec new_face_spec() {
+  geom::FaceSampleSpec s;
+  s.seed = kNewFaceStream;
+  s.recipe_fraction = 0;
+  s.max_blendshapes = 3;
+  return s;
+}
+
+namespace {
+
+// Faces [0, count) of stream `spec` as template coordinates (n_coords each).
+bool make_fresh_faces(const geom::FaceSampleSpec& spec, int count, const geom::IctModel& ict,
+                      const geom::ExaggerateData& ex, int threads, float* out, long n_coords) {
+  std::atomic<bool> finite{true};
+  parallel_for_each(count, threads, [&](int i) {
+    const Eigen::MatrixXd V = geom::face_sample_mesh(ict, &ex, geom::face_sample(ict, spec, i));
+    float* dst = out + size_t(i) * size_t(n_coords);
+    for (long v = 0; v < n_coords / 3; ++v)
+      for (int k = 0; k < 3; ++k) {
+        dst[3 * v + k] = float(V(v, k));
+        if (!std::isfinite(dst[3 * v + k])) finite = false;
+      }
+  });
+  return finite;
+}
+
+// u, v minimising the vertex loss z'Mz - 2z'b (z = u (x) v, index a + ru b) by
+// alternating least squares from the given u, v: with v fixed the loss is
+// quadratic in u with matrix J'MJ, J = v (x) I, and likewise for v.
+void fit_codes(const Eigen::MatrixXf& M, const Eigen::VectorXf& b, int iterations, Eigen::VectorXf& u,
+               Eigen::VectorXf& v) {
+  const int ru = int(u.size()), rv = int(v.size()), k = ru * rv;
+  Eigen::MatrixXd MJ(k, std::max(ru, rv));
+  for (int it = 0; it < iterations; ++it) {
+    // u given v: MJ(:, a) = sum_b v_b M(:, a + ru b).
+    MJ.setZero();
+    for (int bb = 0; bb < rv; ++bb)
+      MJ.leftCols(ru) += double(v[bb]) * M.middleCols(ru * bb, ru).cast<double>();
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(ru, ru);
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(ru);
+    for (int bb = 0; bb < rv; ++bb) {
+      A += double(v[bb]) * MJ.block(ru * bb, 0, ru, ru);
+      r += double(v[bb]) * b.segment(ru * bb, ru).cast<double>();
+    }
+    A.diagonal().array() += 1e-9 * A.diagonal().mean();
+    u = A.ldlt().solve(r).cast<float>();
+    // v given u: MJ(:, b) = sum_a u_a M(:, a + ru b).
+    for (int bb = 0; bb < rv; ++bb) MJ.col(bb) = M.middleCols(ru * bb, ru).cast<double>() * u.cast<double>();
+    Eigen::MatrixXd Av(rv, rv);
+    Eigen::VectorXd rvv(rv);
+    for (int b2 = 0; b2 < rv; ++b2) {
+      for (int bb = 0; bb < rv; ++bb) Av(b2, bb) = u.cast<double>().dot(MJ.block(ru * b2, bb, ru, 1).col(0));
+      rvv[b2] = u.cast<double>().dot(b.segment(ru * b2, ru).cast<double>());
+    }
+    Av.diagonal().array() += 1e-9 * Av.diagonal().mean();
+    v = Av.ldlt().solve(rvv).cast<float>();
+  }
+}
+
+}  // namespace
+
+// Adds the fresh faces (training stream, then the new-face split) after the
+// database's models, with the codes that fit them best as their targets.
+static bool face_data_add_fresh(const FaceDataOptions& o, FaceData& d, std::string& error) {
+  const int n_train = std::max(0, o.fresh_train), n_new = std::max(0, o.new_faces);
+  if (n_train + n_new == 0) return true;
+  auto say = [&](const std::string& s) {
+    if (o.progress) o.progress(s, true);
+  };
+  geom::IctModel ict;
+  std::string dir;
+  if (!geom::ict_locate(o.ict_dir, dir, error) || !geom::ict_load(dir, ict, error)) return false;
+  geom::ExaggerateData ex;
+  if (!geom::face_sample_exaggeration(ict, ex, error)) return false;
+  const geom::BilinearModel& bm = d.model.bilinear;
+  const long n = bm.n();
+  say("making " + std::to_string(n_train) + " fresh training faces and " + std::to_string(n_new) + " new faces");
+  d.fresh.assign(size_t(n_train + n_new) * size_t(n), 0.f);
+  geom::FaceSampleSpec train_spec;
+  train_spec.seed = fresh_train_stream(d.seed);
+  if (!make_fresh_faces(train_spec, n_train, ict, ex, o.threads, d.fresh.data(), n) ||
+      !make_fresh_faces(new_face_spec(), n_new, ict, ex, o.threads, d.fresh.data() + size_t(n_train) * size_t(n), n))
+    return error = "face_data_load: a fresh face came out non-finite", false;
+  const int first = d.n_models;
+  d.n_models += n_train + n_new;
+  d.U.conservativeResize(d.n_models, bm.r_id());
+  d.W.conservativeResize(d.n_models, bm.r_ex());
+  std::vector<int> fresh(size_t(n_train + n_new));
+  for (size_t i = 0; i < fresh.size(); ++i) fresh[i] = first + int(i);
+  say("fitting the fresh faces' codes");
+  VertexLoss vl;
+  if (!vertex_loss_build(d, fresh, o.threads, vl, error)) return false;
+  const Eigen::VectorXf u0 = bm.mode_id.colwise().mean().transpose().cast<float>();
+  const Eigen::VectorXf v0 = bm.mode_ex.row(0).transpose().cast<float>();  // the neutral expression
+  parallel_for_each(int(fresh.size()), o.threads, [&](int i) {
+    Eigen::VectorXf u = u0, v = v0;
+    fit_codes(vl.M, vl.B.col(fresh[size_t(i)]), 8, u, v);
+    d.U.row(fresh[size_t(i)]) = u.transpose(), d.W.row(fresh[size_t(i)]) = v.transpose();
+  });
+  d.train.insert(d.train.end(), fresh.begin(), fresh.begin() + n_train);
+  d.test_new.assign(fresh.begin() + n_train, fresh.end());
+  return true;
 }
 
 bool face_data_load(const FaceDataOptions& o, FaceData& d, std::string& error) {
@@ -107,7 +219,7 @@ bool face_data_load(const FaceDataOptions& o, FaceData& d, std::string& error) {
     return false;
   }
   d.n_pack = int(d.pack.n_meshes());
-  d.n_models = d.n_pack + int(Ui.rows());
+  d.n_models = d.n_grid = d.n_pack + int(Ui.rows());
   d.U.resize(d.n_models, bm.r_id());
   d.W.resize(d.n_models, bm.r_ex());
   for (int m = 0; m < d.n_pack; ++m) {
@@ -142,12 +254,14 @@ bool face_data_load(const FaceDataOptions& o, FaceData& d, std::string& error) {
   d.train.assign(perm.begin() + n_test, perm.end());
   std::sort(d.test.begin(), d.test.end());
   std::sort(d.train.begin(), d.train.end());
+  if (!o.train_interpolated)
+    d.train.erase(std::remove_if(d.train.begin(), d.train.end(), [&](int m) { return !d.is_pack(m); }), d.train.end());
   d.seed = o.seed;
   d.metric = face_metric(d.model.V_template, d.handles);
   d.vertex_weight = Eigen::VectorXf::Ones(d.model.V_template.rows());
   for (const geom::CurveHandle& c : d.handles.curves)
     for (int v : c.vertices) d.vertex_weight[v] = float(o.handle_weight);
-  return true;
+  return face_data_add_fresh(o, d, error);
 }
 
 bool vertex_loss_build(const FaceData& d, const std::vector<int>& models, int threads, VertexLoss& out,
@@ -172,7 +286,7 @@ bool vertex_loss_build(const FaceData& d, const std::vector<int>& models, int th
     if (m < 0 || m >= d.n_models) return error = "vertex_loss_build: model index out of range", false;
     if (out.ready[size_t(m)]) continue;
     out.ready[size_t(m)] = 1;
-    if (d.is_pack(m)) {
+    if (d.is_pack(m) || d.is_fresh(m)) {  // a mesh of its own
       pack.push_back(m);
       continue;
     }
@@ -190,7 +304,7 @@ bool vertex_loss_build(const FaceData& d, const std::vector<int>& models, int th
     const int cnt = int(std::min<size_t>(block, pack.size() - i0));
     for (int j = 0; j < cnt; ++j) {
       const int m = pack[i0 + size_t(j)];
-      G.col(j) = Eigen::Map<const Eigen::VectorXf>(d.pack.mesh(d.row(m), d.expression(m)), n);
+      d.coords(m, G.col(j).data());
     }
     gemm_colmajor(true, false, int(k), cnt, int(n), WC.data(), int(n), G.data(), int(n), Bb.data(), threads);
     for (int j = 0; j < cnt; ++j) {
@@ -307,6 +421,7 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
       geom::SketchOptions so;
       so.wrinkles = o.wrinkles;
       so.augment = o.augment;
+      so.conventions = o.conventions;
       so.seed = mix(mix(o.seed, uint64_t(m)), uint64_t(v));
       geom::SketchLines lines;
       std::string err;
@@ -315,13 +430,14 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
         if (first_error.empty()) first_error = "model " + std::to_string(m) + ": " + err;
         continue;
       }
-      geom::Image img = geom::sketch_canvas();
-      geom::rasterize_sketch_lines(lines, img);
-      sketch_bits_from_image(img, out.bits.data() + e * kSketchWords);
       // A sketch whose labelled curves were all dropped gets the mean code.
       geom::ShapeFitResult fit;
       const bool ok = geom::shape_code_fit(d.shape, lines, fit, err) && fit.code.size() == geom::kShapeCodeSize &&
                       fit.code.allFinite();
+      geom::sketch_strokes(d.render, so, lines);  // how the lines are drawn: for the picture, after the fit
+      geom::Image img = geom::sketch_canvas();
+      geom::rasterize_sketch_lines(lines, img);
+      sketch_bits_from_image(img, out.bits.data() + e * kSketchWords);
       if (!ok) ++failures;
       const Eigen::VectorXf& c = ok ? fit.code : mean_code;
       std::copy(c.data(), c.data() + geom::kShapeCodeSize, out.codes.data() + e * geom::kShapeCodeSize);

@@ -1,11 +1,16 @@
 // Training and test data of the face networks (paper 4.4): the 25,000 models
-// of the database (15,000 meshes of the pack, 10,000 interpolated codes), a
-// seeded 90/10 split by model, regression targets, the vertex-loss terms and
-// rendered sketches with their shape codes.
+// of the database (15,000 meshes of the pack, 10,000 interpolated codes) with
+// a seeded 90/10 split by model (the grid split), faces drawn afresh from the
+// ICT model for training, and the new-face split: faces of a stream no
+// training face comes from (new identities, new blendshape mixtures). Also
+// regression targets, the vertex-loss terms and rendered sketches with their
+// shape codes.
 //
 // Model m: 0..14,999 are pack meshes (row = m / 25, expression = m % 25; the
-// ground-truth mesh is the pack mesh, the targets its mode rows); 15,000 and
-// up are interpolated faces (ground truth C x2 u x3 v, no class labels).
+// ground-truth mesh is the pack mesh, the targets its mode rows); then the
+// interpolated faces (ground truth C x2 u x3 v, no class labels); then the
+// fresh training faces and the new-face test faces (ground truth the ICT
+// mesh, targets the codes that fit it best under the vertex loss).
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
@@ -14,6 +19,7 @@
 #include <vector>
 
 #include "engine/face_model.h"
+#include "geom/face/face_sample.h"
 #include "geom/sketch/rasterize_sketch.h"
 #include "geom/sketch/render_sketch.h"
 #include "geom/sketch/shape_code.h"
@@ -21,7 +27,16 @@
 namespace s2f::engine {
 
 // Bumped whenever what a seed produces changes (recorded in weights files).
-constexpr int kFaceDataVersion = 1;
+// 1: the database's models only; 2: with fresh training faces.
+constexpr int kFaceDataVersion = 2;
+
+// Streams of geom::face_sample: the training faces' depends on the data seed,
+// the new-face split's is fixed (and used by nothing else), so every network
+// is scored on the same new faces.
+uint64_t fresh_train_stream(uint64_t data_seed);
+constexpr uint64_t kNewFaceStream = 5003;
+// The new-face split's faces: expressions only as new mixtures (no named recipe).
+geom::FaceSampleSpec new_face_spec();
 
 // The face region of the template and the eval scale: face height is the
 // vertical (y) extent of the template's silhouette handle, the paper's
@@ -43,6 +58,10 @@ struct FaceDataOptions {
   int threads = 2;
   double handle_weight = 5;  // vertex-loss weight of curve-handle vertices (others 1)
   bool cache_interpolated = true;  // evaluate all interpolated meshes at load (else per use)
+  int fresh_train = 0;             // fresh training faces (fresh_train_stream), all trained on
+  int new_faces = 0;               // the new-face split (kNewFaceStream), never trained on
+  bool train_interpolated = true;  // the interpolated faces in the training set
+  std::string ict_dir;             // for fresh faces (empty: ICT_FACEKIT_DIR, then ../shared)
   std::function<void(const std::string&, bool)> progress;
 };
 
@@ -55,12 +74,15 @@ struct FaceData {
   geom::FaceDatabase pack;           // the pack meshes (read whole)
   std::vector<float> interpolated;  // the interpolated faces' coordinates, n_coords each
   Eigen::MatrixXf U, W;        // per model: identity (50) and expression (16) targets
-  std::vector<int> train, test;  // model indices
-  int n_pack = 0, n_models = 0;
+  std::vector<float> fresh;         // the fresh faces' coordinates, n_coords each
+  std::vector<int> train, test;  // model indices; test: the grid split
+  std::vector<int> test_new;     // the new-face split
+  int n_pack = 0, n_grid = 0, n_models = 0;  // n_grid: pack + interpolated; fresh faces follow
   uint64_t seed = 1;
   Eigen::VectorXf vertex_weight;  // per vertex (handle_weight on handles, else 1)
 
   bool is_pack(int m) const { return m < n_pack; }
+  bool is_fresh(int m) const { return m >= n_grid; }
   int row(int m) const { return m / pack.n_expressions; }
   int expression(int m) const { return m % pack.n_expressions; }
   // Ground-truth coordinates of model m (xyz interleaved, n_coords).
@@ -123,6 +145,7 @@ struct SketchSetOptions {
   int variants = 1;
   bool wrinkles = true;
   bool augment = true;
+  bool conventions = false;  // with augment: drawing conventions (geom/sketch/drawing_conventions.h)
   uint64_t seed = 1;  // entry seeds derive from (seed, model, variant)
   int threads = 2;
 };

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <thread>
 
 #include "engine/offline/run_util.h"
@@ -34,45 +35,73 @@ Eigen::Vector3d heat(double t) {  // 0 blue -> cyan -> green -> yellow -> 1 red
 uint64_t face_test_seed(uint64_t data_seed) { return data_seed ^ 0x7e57ull; }
 
 
-void face_score_codes(const FaceData& d, const std::vector<int>& models, const Eigen::MatrixXf& U,
-                      const Eigen::MatrixXf& W, int threads, FaceEvalResult& out) {
-  const geom::BilinearModel& bm = d.model.bilinear;
-  const long n = bm.n(), nv = n / 3;
+namespace {
+
+// Scores a prediction per model (`predict(i, p)` writes model i's n
+// coordinates into p) against the ground truth of `models`.
+void face_score(const FaceData& d, const std::vector<int>& models,
+                const std::function<void(int, Eigen::VectorXf&)>& predict, int threads, FaceEvalResult& out) {
+  const long n = d.model.bilinear.n(), nv = n / 3;
   const double s = d.metric.mm_per_unit;
+  const long n_ict = std::min<long>(nv, kIctFaceVertices);
   const int N = int(models.size());
-  std::vector<double> model_mean(static_cast<size_t>(N)), model_face(static_cast<size_t>(N));
+  std::vector<double> model_mean(static_cast<size_t>(N)), model_face(static_cast<size_t>(N)),
+      model_ict(static_cast<size_t>(N));
   std::vector<Eigen::VectorXd> per_thread_vertex(size_t(std::max(1, threads)), Eigen::VectorXd::Zero(nv));
-  // Per model: V = C z (one GEMV), distance to the ground truth per vertex.
   const int T = std::max(1, threads);
   std::atomic<int> next{0};
   run_threads(T, [&](int me) {
-    Eigen::VectorXf z(bm.core.cols()), g(n);
+    Eigen::VectorXf p(n), g(n);
     for (int i; (i = next.fetch_add(1)) < N;) {
-      for (int b = 0; b < bm.r_ex(); ++b)
-        for (int a = 0; a < bm.r_id(); ++a) z[a + bm.r_id() * b] = U(i, a) * W(i, b);
-      const Eigen::VectorXf p = bm.core * z;
+      predict(i, p);
       d.coords(models[size_t(i)], g.data());
-      double sum = 0, face = 0;
+      double sum = 0, face = 0, ict = 0;
       for (long v = 0; v < nv; ++v) {
-        const double e = s * double((p.segment<3>(3 * v) - g.segment<3>(3 * v)).norm());
+        const double cm = double((p.segment<3>(3 * v) - g.segment<3>(3 * v)).norm());
+        const double e = s * cm;
         sum += e;
         if (d.metric.face_region[size_t(v)]) face += e;
+        if (v < n_ict) ict += 10 * cm;
         per_thread_vertex[size_t(me)][v] += e;
       }
       model_mean[size_t(i)] = sum / nv;
       model_face[size_t(i)] = d.metric.region_count ? face / d.metric.region_count : 0;
+      model_ict[size_t(i)] = n_ict ? ict / n_ict : 0;
     }
   });
   out.models = N;
   out.vertex_mm = Eigen::VectorXd::Zero(nv);
   for (const auto& v : per_thread_vertex) out.vertex_mm += v;
   if (N) out.vertex_mm /= N;
-  double a = 0, f = 0;
-  for (int i = 0; i < N; ++i) a += model_mean[size_t(i)], f += model_face[size_t(i)];
+  double a = 0, f = 0, c = 0;
+  for (int i = 0; i < N; ++i) a += model_mean[size_t(i)], f += model_face[size_t(i)], c += model_ict[size_t(i)];
   out.mean_mm = N ? a / N : 0;
   out.face_mm = N ? f / N : 0;
+  out.ict_face_mm = N ? c / N : 0;
   out.median_model_mm = percentile(model_mean, 0.5);
   out.p95_model_mm = percentile(model_mean, 0.95);
+}
+
+}  // namespace
+
+void face_score_codes(const FaceData& d, const std::vector<int>& models, const Eigen::MatrixXf& U,
+                      const Eigen::MatrixXf& W, int threads, FaceEvalResult& out) {
+  const geom::BilinearModel& bm = d.model.bilinear;
+  face_score(d, models, [&](int i, Eigen::VectorXf& p) {
+    Eigen::VectorXf z(bm.core.cols());
+    for (int b = 0; b < bm.r_ex(); ++b)
+      for (int a = 0; a < bm.r_id(); ++a) z[a + bm.r_id() * b] = U(i, a) * W(i, b);
+    p.noalias() = bm.core * z;
+  }, threads, out);
+}
+
+void face_score_mean_face(const FaceData& d, const std::vector<int>& models, int threads, FaceEvalResult& out) {
+  const Eigen::MatrixXd& V = d.model.V_template;
+  face_score(d, models, [&](int, Eigen::VectorXf& p) {
+    for (long v = 0; v < V.rows(); ++v)
+      for (int k = 0; k < 3; ++k) p[3 * v + k] = float(V(v, k));
+  }, threads, out);
+  out.name = "mean_face";
 }
 
 bool face_evaluate(const FaceData& d, FaceRegressor& r, const SketchSet& set, int threads, FaceEvalResult& out,

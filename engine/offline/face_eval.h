@@ -12,6 +12,8 @@
 
 namespace s2f::engine {
 
+constexpr long kIctFaceVertices = 9409;  // ICT's face area: vertices 0..9408
+
 // The test sketches of a data split: one per test model, augmented (as the
 // training sketches are) unless `clean`, from a seed the training never uses.
 uint64_t face_test_seed(uint64_t data_seed);
@@ -21,6 +23,7 @@ struct FaceEvalResult {
   int models = 0;
   double mean_mm = 0;       // over all template vertices of all test models
   double face_mm = 0;       // over the face region's vertices
+  double ict_face_mm = 0;   // real ICT mm (cm x 10) over ICT vertices 0..9408 (face, ears, front of the neck)
   double median_model_mm = 0, p95_model_mm = 0;  // per-model mean errors (all vertices)
   double ms_mean = 0;       // one network forward pass (0 for MMfitting)
   Eigen::VectorXd vertex_mm;  // per vertex, mean over the models
@@ -30,6 +33,9 @@ struct FaceEvalResult {
 // ground truth of `models`.
 void face_score_codes(const FaceData& d, const std::vector<int>& models, const Eigen::MatrixXf& U,
                       const Eigen::MatrixXf& W, int threads, FaceEvalResult& out);
+// The ICT neutral face (the template) for every model: what a tool that
+// ignores the drawing would score.
+void face_score_mean_face(const FaceData& d, const std::vector<int>& models, int threads, FaceEvalResult& out);
 // A network on the test sketches `set` (made by sketch_set_make for its models).
 bool face_evaluate(const FaceData& d, FaceRegressor& r, const SketchSet& set, int threads, FaceEvalResult& out,
                    std::string& error);

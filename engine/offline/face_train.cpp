@@ -238,15 +238,26 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   dopt.handle_weight = o.handle_weight;
   dopt.progress = say;
   dopt.cache_interpolated = o.limit_models <= 0;
+  dopt.fresh_train = o.fresh_faces;
+  dopt.new_faces = o.fresh_faces > 0 ? std::max(0, o.val_models) : 0;
+  dopt.train_interpolated = o.train_interpolated;
   FaceData d;
   if (!face_data_load(dopt, d, error)) return false;
   SketchSetOptions so;
   so.variants = o.sketch_variants;
   so.wrinkles = var.wrinkles;
+  so.conventions = o.conventions;
   so.seed = o.data_seed;
   so.threads = o.threads;
   SketchSet train_set, val_set;
-  if (o.limit_models > 0 && size_t(o.limit_models) < d.train.size()) d.train.resize(size_t(o.limit_models));
+  if (o.limit_models > 0 && size_t(o.limit_models) < d.train.size()) {
+    // Keep both kinds when there are fresh faces: the first of the database's and of the fresh ones.
+    std::vector<int> keep(d.train.begin(), d.train.begin() + o.limit_models / (o.fresh_faces > 0 ? 2 : 1));
+    if (o.fresh_faces > 0)
+      for (int m : d.train)
+        if (d.is_fresh(m) && int(keep.size()) < o.limit_models) keep.push_back(m);
+    d.train = keep;
+  }
   if (!sketch_set_make(d, d.train, so, train_set, error, [&](double f) {
         char b[96];
         std::snprintf(b, sizeof b, "rendering %d training sketches: %.0f%%", int(d.train.size()) * so.variants, 100 * f);
@@ -257,7 +268,9 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   SketchSetOptions vo = so;
   vo.variants = 1;
   vo.seed = o.data_seed ^ 0x7e57ull;
-  std::vector<int> val_models(d.test.begin(), d.test.begin() + std::min<size_t>(d.test.size(), size_t(std::max(0, o.val_models))));
+  const std::vector<int>& val_from = d.test_new.empty() ? d.test : d.test_new;
+  std::vector<int> val_models(val_from.begin(),
+                              val_from.begin() + std::min<size_t>(val_from.size(), size_t(std::max(0, o.val_models))));
   if (!sketch_set_make(d, val_models, vo, val_set, error)) return false;
   say("building the vertex-loss Gram matrix", true);
   VertexLoss vl;
@@ -284,7 +297,9 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   cfg.train_command = o.command;
   cfg.seed = int64_t(o.seed);
   cfg.data_version = "face_data v" + std::to_string(kFaceDataVersion) + ", data seed " + std::to_string(o.data_seed) +
-                     ", " + std::to_string(o.sketch_variants) + " sketches per model" + (var.wrinkles ? "" : ", no wrinkles");
+                     ", " + std::to_string(o.sketch_variants) + " sketches per model" + (var.wrinkles ? "" : ", no wrinkles") +
+                     (o.fresh_faces > 0 ? ", " + std::to_string(o.fresh_faces) + " fresh faces" : "") +
+                     (o.train_interpolated ? "" : ", no interpolated faces") + (o.conventions ? ", drawing conventions" : "");
 
   std::vector<Stage> stages;
   {
@@ -379,7 +394,9 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
     std::map<std::string, int64_t> settings = {
         {"seed", int64_t(o.seed)},        {"data_seed", int64_t(o.data_seed)},
         {"epochs", sg.epochs}, {"batch", o.batch},
-        {"sketch_variants", o.sketch_variants}, {"data_version", kFaceDataVersion}};
+        {"sketch_variants", o.sketch_variants}, {"data_version", kFaceDataVersion},
+        {"fresh_faces", o.fresh_faces}, {"train_interpolated", o.train_interpolated ? 1 : 0},
+        {"conventions", o.conventions ? 1 : 0}};
     if (sg.index >= 2) settings["shape_input_norm"] = 1;  // regressors train on standardised codes
     const bool resumed = file_exists(ckpt);
     if (resumed) {
@@ -519,6 +536,8 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   nn::weights_builder_set_i64(b, "face.data_seed", int64_t(o.data_seed));
   nn::weights_builder_set_i64(b, "face.wrinkles", var.wrinkles ? 1 : 0);
   nn::weights_builder_set_i64(b, "face.data_version", kFaceDataVersion);
+  nn::weights_builder_set_i64(b, "face.fresh_faces", o.fresh_faces);
+  nn::weights_builder_set_i64(b, "face.conventions", o.conventions ? 1 : 0);
   nn::weights_builder_set_f64(b, "face.handle_weight", o.handle_weight);
   nn::weights_builder_set_i64(b, "face.epochs1", o.epochs[0]);
   nn::weights_builder_set_i64(b, "face.epochs2", o.epochs[1]);

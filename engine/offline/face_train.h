@@ -61,7 +61,11 @@ struct FaceTrainOptions {
   int checkpoint_every = 100;  // steps
   int max_steps = -1;          // stop (checkpointed) after this many steps in this run
   int limit_models = 0;        // train on the first N training models only (tests; 0: all)
-  int val_models = 500;        // test models scored at the end of each epoch (the curve)
+  int fresh_faces = 0;         // fresh training faces beside the database's (face_data.h)
+  bool train_interpolated = true;  // the database's interpolated faces in the training set
+  bool conventions = false;    // drawing conventions in the training sketches (drawing_conventions.h)
+  int val_models = 500;        // test models scored at the end of each epoch (the curve):
+                               // the new-face split's when there are fresh faces, else the grid's
   std::string command;         // recorded in the weights file
   std::function<void(const std::string& line, bool final)> progress;
 };

@@ -17,6 +17,7 @@ struct SketchCurve {
   int handle = -1;  // index into CurveHandles::curves; -1 for a wrinkle line found on the mesh
   bool closed = false;
   Eigen::MatrixX2d points;  // #P by 2 canvas points (column, row)
+  double width = 0;         // pen width in canvas pixels (0: kSketchLineWidth)
 };
 using SketchLines = std::vector<SketchCurve>;
 

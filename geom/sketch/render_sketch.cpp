@@ -344,17 +344,33 @@ bool sketch_lines(const SketchRenderData& data, const Eigen::MatrixXd& V,
     }
   }
   if (options.augment) augment_lines(options.augment_params, rng, lines);
+  if (options.augment && options.conventions) {
+    Rng crng(convention_seed(options.seed));  // its own stream: the augmentation's draws stay as they were
+    drawing_conventions(options.convention_params, data.handles, crng, lines);
+  }
   return true;
 }
 
+void sketch_strokes(const SketchRenderData& data, const SketchOptions& options, SketchLines& lines) {
+  if (!options.augment || !options.conventions) return;
+  Rng rng(convention_seed(options.seed) + 1);
+  drawing_strokes(options.convention_params, data.handles, rng, lines);
+}
+
 void rasterize_sketch_lines(const SketchLines& lines, Image& sketch) {
-  for (const SketchCurve& c : lines) rasterize_stroke(c.points, c.closed, sketch);
+  const uint8_t ink[3] = {kInk, kInk, kInk};
+  for (const SketchCurve& c : lines)
+    if (c.width > 0)
+      rasterize_polyline(c.points, c.closed, c.width, sketch, ink);
+    else
+      rasterize_stroke(c.points, c.closed, sketch);
 }
 
 bool render_sketch(const SketchRenderData& data, const Eigen::MatrixXd& V,
                    const SketchOptions& options, Image& sketch, std::string& error) {
   SketchLines lines;
   if (!sketch_lines(data, V, options, lines, error)) return false;
+  sketch_strokes(data, options, lines);
   sketch = sketch_canvas();
   rasterize_sketch_lines(lines, sketch);
   return true;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "geom/sketch/augment_sketch.h"
+#include "geom/sketch/drawing_conventions.h"
 #include "geom/sketch/curve_handles.h"
 #include "geom/mesh/image.h"
 #include "geom/mesh/principal_curvature.h"
@@ -47,6 +48,10 @@ struct SketchOptions {
   bool augment = false;  // view noise, line removal, stroke deformation
   uint64_t seed = 0;     // augmentation seed
   AugmentParams augment_params;
+  // With augment: drawing_conventions on the lines (drawing_strokes is the
+  // caller's, after any shape-code fit: see drawing_conventions.h).
+  bool conventions = false;
+  ConventionParams convention_params;
 };
 
 // The lines of the sketch of V (#V by 3, template order, centimetres): handle
@@ -56,10 +61,14 @@ struct SketchOptions {
 bool sketch_lines(const SketchRenderData& data, const Eigen::MatrixXd& V,
                   const SketchOptions& options, SketchLines& lines, std::string& error);
 
+// The conventions' stroke pass (drawing_strokes) when options.augment and
+// options.conventions, else nothing: after any shape-code fit, before rasterising.
+void sketch_strokes(const SketchRenderData& data, const SketchOptions& options, SketchLines& lines);
+
 // Strokes `lines` into `sketch` (a kSketchSize canvas from sketch_canvas()).
 void rasterize_sketch_lines(const SketchLines& lines, Image& sketch);
 
-// sketch_lines + rasterize_sketch_lines into a fresh canvas.
+// sketch_lines + sketch_strokes + rasterize_sketch_lines into a fresh canvas.
 bool render_sketch(const SketchRenderData& data, const Eigen::MatrixXd& V,
                    const SketchOptions& options, Image& sketch, std::string& error);
 

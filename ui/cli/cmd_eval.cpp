@@ -19,7 +19,13 @@ namespace {
 const char kHelp[] =
     "usage: sketch2face eval [--weights A.s2fw,B.s2fw,...] [--model DIR] [--limit N] [--clean]\n"
     "                        [--no-mmfit] [--targets] [--error-maps DIR] [--threads T] [--json]\n"
-    "  Mean vertex error (mm) on the held-out 10% of the 25,000 models, meshes scaled\n"
+    "                        [--split new|grid|both] [--new-faces N]\n"
+    "  Two splits, the new-face split first: N faces (default 1000) drawn afresh from\n"
+    "  the ICT model by a stream no training face comes from (new identities, a quarter\n"
+    "  of them strong; expressions as new mixtures of up to 3 blendshapes; needs the\n"
+    "  ICT data), then the grid split: the held-out 10% of the 25,000 database models\n"
+    "  (identities and expressions seen in training with other partners).\n"
+    "  Mean vertex error (mm), meshes scaled\n"
     "  so the face is 200 mm tall (face height: the vertical extent of the template's\n"
     "  silhouette handle), over all template vertices and over the face region\n"
     "  (vertices inside the front-view silhouette, in front of its mean depth).\n"
@@ -27,7 +33,9 @@ const char kHelp[] =
     "  augmented), from a seed training never uses. Weights default to the five\n"
     "  networks in weights/ (PixelShapeCNN, PixelCNN, PixelCNN-Wrinkle, ShapeNN,\n"
     "  PixelCNNSingle); MMfitting fits u, v to the x, y of the test meshes' handle\n"
-    "  vertices. --targets adds the test models' own target codes (the error the\n"
+    "  vertices; mean_face is the ICT neutral for every model. \"ICT face\" is real ICT\n"
+    "  mm over ICT vertices 0..9408 (face, ears, front of the neck).\n"
+    "  --targets adds the test models' own target codes (the error the\n"
     "  truncated bilinear model cannot avoid). --limit scores the first N test\n"
     "  models only. --error-maps writes a per-vertex error picture per network\n"
     "  (colour bar 0 to 8 mm).\n";
@@ -42,7 +50,7 @@ bool exists(const std::string& p) {
 int cmd_eval(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 1, {"--weights", "--model", "--limit", "--error-maps", "--threads"},
+  if (!parse_args(argc, argv, 1, {"--weights", "--model", "--limit", "--error-maps", "--threads", "--split", "--new-faces"},
                   {"--clean", "--no-mmfit", "--targets", "--json", "--help"}, a, error, 0))
     return fail("eval", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
@@ -74,49 +82,68 @@ int cmd_eval(int argc, char** argv) {
     if (uint64_t(n.data_seed) != data_seed) return fail("eval", n.path + " was trained on another split (data seed)", 2);
   if (nets.empty() && a.has("--no-mmfit")) return fail("eval", "nothing to evaluate", 2);
 
+  const std::string split = a.get("--split", "both");
+  if (split != "both" && split != "new" && split != "grid") return fail("eval", "--split must be new, grid or both", 2);
+  long new_faces = 1000;
+  if (a.values.count("--new-faces") && !parse_int("--new-faces", a.get("--new-faces"), new_faces, error, 1, 100000))
+    return fail("eval", error, 2);
   engine::FaceDataOptions dopt;
   dopt.model_dir = engine::model_folder(a.get("--model"));
   dopt.seed = data_seed;
   dopt.threads = int(threads);
+  dopt.new_faces = split == "grid" ? 0 : int(new_faces);
   engine::FaceData d;
   if (!engine::face_data_load(dopt, d, error)) return fail("eval", error);
-  std::vector<int> models = d.test;
-  if (limit > 0 && size_t(limit) < models.size()) models.resize(size_t(limit));
-  engine::SketchSet with, without;
-  bool have_with = false, have_without = false;
-  std::vector<engine::FaceEvalResult> results;
-  for (auto& n : nets) {
-    engine::SketchSet& set = n.wrinkles ? with : without;
-    bool& have = n.wrinkles ? have_with : have_without;
-    if (!have) {
-      engine::SketchSetOptions so;
-      so.wrinkles = n.wrinkles;
-      so.augment = !a.has("--clean");
-      so.seed = engine::face_test_seed(data_seed);
-      so.threads = int(threads);
-      if (!engine::sketch_set_make(d, models, so, set, error)) return fail("eval", error);
-      have = true;
+
+  struct SplitResults {
+    std::string name;
+    std::vector<int> models;
+    std::vector<engine::FaceEvalResult> results;
+  };
+  std::vector<SplitResults> splits;
+  if (split != "grid") splits.push_back({"new_faces", d.test_new, {}});
+  if (split != "new") splits.push_back({"grid", d.test, {}});
+  for (SplitResults& sp : splits) {
+    std::vector<int>& models = sp.models;
+    if (limit > 0 && size_t(limit) < models.size()) models.resize(size_t(limit));
+    engine::SketchSet with, without;
+    bool have_with = false, have_without = false;
+    for (auto& n : nets) {
+      engine::SketchSet& set = n.wrinkles ? with : without;
+      bool& have = n.wrinkles ? have_with : have_without;
+      if (!have) {
+        engine::SketchSetOptions so;
+        so.wrinkles = n.wrinkles;
+        so.augment = !a.has("--clean");
+        so.seed = engine::face_test_seed(data_seed);
+        so.threads = int(threads);
+        if (!engine::sketch_set_make(d, models, so, set, error)) return fail("eval", error);
+        have = true;
+      }
+      engine::FaceEvalResult r;
+      if (!engine::face_evaluate(d, n, set, int(threads), r, error)) return fail("eval", error);
+      sp.results.push_back(r);
     }
-    engine::FaceEvalResult r;
-    if (!engine::face_evaluate(d, n, set, int(threads), r, error)) return fail("eval", error);
-    results.push_back(r);
-  }
-  if (!a.has("--no-mmfit")) {
-    engine::FaceEvalResult r;
-    engine::face_evaluate_mmfit(d, models, int(threads), r);
-    results.push_back(r);
-  }
-  if (a.has("--targets")) {  // the floor: codes a perfect network would output
-    Eigen::MatrixXf U(models.size(), d.U.cols()), W(models.size(), d.W.cols());
-    for (size_t i = 0; i < models.size(); ++i) U.row(Eigen::Index(i)) = d.U.row(models[i]), W.row(Eigen::Index(i)) = d.W.row(models[i]);
-    engine::FaceEvalResult r;
-    engine::face_score_codes(d, models, U, W, int(threads), r);
-    r.name = "target_codes";
-    results.push_back(r);
+    if (!a.has("--no-mmfit")) {
+      engine::FaceEvalResult r;
+      engine::face_evaluate_mmfit(d, models, int(threads), r);
+      sp.results.push_back(r);
+    }
+    engine::FaceEvalResult mean;
+    engine::face_score_mean_face(d, models, int(threads), mean);
+    sp.results.push_back(mean);
+    if (a.has("--targets")) {  // the floor: codes a perfect network would output
+      Eigen::MatrixXf U(models.size(), d.U.cols()), W(models.size(), d.W.cols());
+      for (size_t i = 0; i < models.size(); ++i) U.row(Eigen::Index(i)) = d.U.row(models[i]), W.row(Eigen::Index(i)) = d.W.row(models[i]);
+      engine::FaceEvalResult r;
+      engine::face_score_codes(d, models, U, W, int(threads), r);
+      r.name = "target_codes";
+      sp.results.push_back(r);
+    }
   }
   const std::string maps = a.get("--error-maps");
   if (!maps.empty())
-    for (const auto& r : results)
+    for (const auto& r : splits.back().results)  // the grid split's (the paper's table)
     {
       engine::Image img = engine::face_error_map(d, r.vertex_mm, 8.0);
       for (int mm = 0; mm <= 8; mm += 2)  // colour bar ticks (mm), bar spans x 10 .. width - 11
@@ -124,25 +151,33 @@ int cmd_eval(int argc, char** argv) {
       if (!engine::write_image(maps + "/error_" + r.name + ".png", img, error)) return fail("eval", error);
     }
   if (a.has("--json")) {
-    std::printf("{\"test_models\": %zu, \"augmented\": %s, \"face_height_cm\": %.3f, \"mm_per_cm\": %.4f, "
-                "\"face_region_vertices\": %ld, \"results\": [",
-                models.size(), a.has("--clean") ? "false" : "true", d.metric.face_height_cm, d.metric.mm_per_unit,
-                d.metric.region_count);
-    for (size_t i = 0; i < results.size(); ++i) {
-      const auto& r = results[i];
-      std::printf("%s{\"net\": \"%s\", \"mean_mm\": %.4f, \"face_mm\": %.4f, \"median_model_mm\": %.4f, "
-                  "\"p95_model_mm\": %.4f, \"ms\": %.3f}",
-                  i ? ", " : "", r.name.c_str(), r.mean_mm, r.face_mm, r.median_model_mm, r.p95_model_mm, r.ms_mean);
+    std::printf("{\"augmented\": %s, \"face_height_cm\": %.3f, \"mm_per_cm\": %.4f, \"face_region_vertices\": %ld, "
+                "\"splits\": [",
+                a.has("--clean") ? "false" : "true", d.metric.face_height_cm, d.metric.mm_per_unit, d.metric.region_count);
+    for (size_t k = 0; k < splits.size(); ++k) {
+      std::printf("%s{\"split\": \"%s\", \"test_models\": %zu, \"results\": [", k ? ", " : "", splits[k].name.c_str(),
+                  splits[k].models.size());
+      for (size_t i = 0; i < splits[k].results.size(); ++i) {
+        const auto& r = splits[k].results[i];
+        std::printf("%s{\"net\": \"%s\", \"mean_mm\": %.4f, \"face_mm\": %.4f, \"ict_face_mm\": %.4f, "
+                    "\"median_model_mm\": %.4f, \"p95_model_mm\": %.4f, \"ms\": %.3f}",
+                    i ? ", " : "", r.name.c_str(), r.mean_mm, r.face_mm, r.ict_face_mm, r.median_model_mm,
+                    r.p95_model_mm, r.ms_mean);
+      }
+      std::printf("]}");
     }
     std::printf("]}\n");
     return 0;
   }
-  std::printf("%zu test models, %s sketches; face height %.2f cm -> 200 mm\n", models.size(),
-              a.has("--clean") ? "clean" : "augmented", d.metric.face_height_cm);
-  std::printf("%-20s %10s %10s %10s %10s %8s\n", "network", "all (mm)", "face (mm)", "median", "p95", "ms");
-  for (const auto& r : results)
-    std::printf("%-20s %10.3f %10.3f %10.3f %10.3f %8.3f\n", r.name.c_str(), r.mean_mm, r.face_mm, r.median_model_mm,
-                r.p95_model_mm, r.ms_mean);
+  for (const SplitResults& sp : splits) {
+    std::printf("%s split: %zu test models, %s sketches; face height %.2f cm -> 200 mm\n", sp.name.c_str(),
+                sp.models.size(), a.has("--clean") ? "clean" : "augmented", d.metric.face_height_cm);
+    std::printf("%-20s %10s %10s %10s %10s %10s %8s\n", "network", "all (mm)", "face (mm)", "ICT face", "median", "p95",
+                "ms");
+    for (const auto& r : sp.results)
+      std::printf("%-20s %10.3f %10.3f %10.3f %10.3f %10.3f %8.3f\n", r.name.c_str(), r.mean_mm, r.face_mm,
+                  r.ict_face_mm, r.median_model_mm, r.p95_model_mm, r.ms_mean);
+  }
   return 0;
 }
 

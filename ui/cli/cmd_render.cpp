@@ -17,7 +17,7 @@ namespace s2f::cli {
 namespace {
 
 const char kHelp[] =
-    "usage: sketch2face render MESH.obj -o SKETCH.png [--no-wrinkles] [--augment --seed S]\n"
+    "usage: sketch2face render MESH.obj -o SKETCH.png [--no-wrinkles] [--augment [--conventions] --seed S]\n"
     "                          [--handles FILE] [--ict DIR] [--json]\n"
     "       sketch2face render --make-handles OUT.txt [--picture OUT.png] [--ict DIR]\n"
     "       sketch2face render --gallery OUT.png [--handles FILE] [--ict DIR]\n"
@@ -25,7 +25,10 @@ const char kHelp[] =
     "  Draws the 256x256 binary sketch of a mesh in template order (11,248 vertices):\n"
     "  silhouette and feature lines from the curve handles, wrinkle lines (suggestive\n"
     "  contours and the outer lip contour) unless --no-wrinkles. --augment adds view\n"
-    "  noise, random line removal and stroke deformation, the same for the same --seed.\n"
+    "  noise, random line removal and stroke deformation, the same for the same --seed;\n"
+    "  --conventions adds the drawing conventions training uses with --conventions\n"
+    "  (face-only silhouette, no ears, nose base, single-line eyes and lips, creases,\n"
+    "  nostrils, broken and overdrawn strokes, pen width 1-4 px).\n"
     "  --make-handles generates the curve handles on the ICT template (and a picture of\n"
     "  them); --gallery writes meshes beside their plain and augmented sketches;\n"
     "  --shape-model builds the 2D shape-code model from the database in the model\n"
@@ -94,7 +97,7 @@ int cmd_render(int argc, char** argv) {
   if (!parse_args(argc, argv, 1,
                   {"-o", "--seed", "--handles", "--ict", "--make-handles", "--picture", "--gallery",
                    "--model", "--modes", "--out"},
-                  {"--no-wrinkles", "--augment", "--json", "--help", "-h", "--shape-model"}, a,
+                  {"--no-wrinkles", "--augment", "--conventions", "--json", "--help", "-h", "--shape-model"}, a,
                   error, 1))
     return fail("render", error, 2);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kHelp), 0;
@@ -117,6 +120,8 @@ int cmd_render(int argc, char** argv) {
   o.handles_path = a.get("--handles", engine::default_handles_path());
   o.wrinkles = !a.has("--no-wrinkles");
   o.augment = a.has("--augment");
+  o.conventions = a.has("--conventions");
+  if (o.conventions && !o.augment) return fail("render", "--conventions only makes sense with --augment", 2);
   o.seed = uint64_t(seed);
   engine::MeshSketch sk;
   const std::string out = a.get("-o");

@@ -19,7 +19,8 @@ const char kHelp[] =
     "usage: sketch2face train [--net NAME] [--out FILE] [--model DIR] [--seed S] [--data-seed D]\n"
     "                         [--sketches K] [--epochs E1,E2,E3] [--lr R1,R2,R3] [--threads T]\n"
     "                         [--head-epochs H] [--head-lr R] [--clip C] [--handle-weight W]\n"
-    "                         [--clip-per-tensor] [--max-steps N] [--json]\n"
+    "                         [--clip-per-tensor] [--max-steps N] [--fresh F] [--no-interpolated]\n"
+    "                         [--conventions] [--json]\n"
     "  Trains NAME (pixel_shape_cnn, the default and shipped network; pixel_cnn,\n"
     "  pixel_cnn_wrinkle, shape_nn, pixel_cnn_single for the ablation table) on the\n"
     "  25,000 database models of the model folder, 10% held out by --data-seed.\n"
@@ -35,6 +36,12 @@ const char kHelp[] =
     "  Checkpoints go to FILE.ckpt.step1, .step2, .step3h, .step3; a rerun resumes;\n"
     "  --max-steps stops early. The training curve is appended to FILE.log.csv.\n"
     "  --limit-models N trains on the first N training models only (quick trials).\n"
+    "  --fresh F adds F faces drawn afresh from the ICT model (new identities, blendshape\n"
+    "  mixtures, continuous exaggeration) to the training set, and the end-of-epoch\n"
+    "  curve scores the new-face split; --no-interpolated leaves the database's\n"
+    "  interpolated faces out of training. Both need the ICT data (ICT_FACEKIT_DIR).\n"
+    "  --conventions draws the training sketches with varied drawing conventions\n"
+    "  (docs/training.md; `render --augment --conventions` shows them).\n"
     "  FILE defaults to weights/NAME.s2fw of the checkout.\n"
     "       sketch2face train plot LOG.csv [LOG2.csv ...] -o CURVES.png\n"
     "  Draws training logs: a row per log, a panel per step, loss (log scale; blue)\n"
@@ -78,8 +85,9 @@ int cmd_train(int argc, char** argv) {
   std::string error;
   if (!parse_args(argc, argv, 1,
                   {"--net", "--out", "--model", "--seed", "--data-seed", "--sketches", "--epochs", "--lr", "--threads",
-                   "--handle-weight", "--max-steps", "--limit-models", "--head-epochs", "--head-lr", "--clip"},
-                  {"--clip-per-tensor", "--json", "--help"}, a, error))
+                   "--handle-weight", "--max-steps", "--limit-models", "--head-epochs", "--head-lr", "--clip",
+                   "--fresh"},
+                  {"--clip-per-tensor", "--no-interpolated", "--conventions", "--json", "--help"}, a, error))
     return fail("train", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (!a.positional.empty()) return fail("train", "unexpected argument '" + a.positional[0] + "'", 2);
@@ -111,6 +119,11 @@ int cmd_train(int argc, char** argv) {
   long limit_models = 0;
   if (!int_opt("--limit-models", 1, 1L << 30, limit_models)) return fail("train", error, 2);
   o.limit_models = int(limit_models);
+  long fresh = 0;
+  if (!int_opt("--fresh", 0, 200000, fresh)) return fail("train", error, 2);
+  o.fresh_faces = int(fresh);
+  o.train_interpolated = !a.has("--no-interpolated");
+  o.conventions = a.has("--conventions");
   long seed = 1, data_seed = 1, sketches = o.sketch_variants, threads = o.threads, max_steps = -1;
   if (!int_opt("--seed", 0, 1L << 40, seed) || !int_opt("--data-seed", 0, 1L << 40, data_seed) ||
       !int_opt("--sketches", 1, 32, sketches) || !int_opt("--threads", 1, 64, threads) ||
@@ -146,11 +159,13 @@ int cmd_train(int argc, char** argv) {
   if (!output_writable(o.out, error) || !output_writable(o.out + ".ckpt.step1", error) ||
       !output_writable(o.out + ".log.csv", error))
     return fail("train", error);
-  char cmd[400];
+  char cmd[512];
   std::snprintf(cmd, sizeof cmd, "sketch2face train --net %s --seed %llu --data-seed %llu --sketches %d --epochs %d,%d,%d --lr %g,%g,%g "
-                "--head-epochs %d --head-lr %g --clip %g%s --handle-weight %g",
+                "--head-epochs %d --head-lr %g --clip %g%s --handle-weight %g%s%s%s",
                 o.variant.c_str(), (unsigned long long)o.seed, (unsigned long long)o.data_seed, o.sketch_variants,
-                o.epochs[0], o.epochs[1], o.epochs[2], o.lr[0], o.lr[1], o.lr[2], o.head_epochs, o.head_lr, o.clip, o.clip_per_tensor ? " --clip-per-tensor" : "", o.handle_weight);
+                o.epochs[0], o.epochs[1], o.epochs[2], o.lr[0], o.lr[1], o.lr[2], o.head_epochs, o.head_lr, o.clip, o.clip_per_tensor ? " --clip-per-tensor" : "", o.handle_weight,
+                o.fresh_faces > 0 ? (" --fresh " + std::to_string(o.fresh_faces)).c_str() : "",
+                o.train_interpolated ? "" : " --no-interpolated", o.conventions ? " --conventions" : "");
   o.command = cmd;
   o.progress = [](const std::string& line, bool final) {
     std::fprintf(stderr, final ? "\r%s\033[K\n" : "\r%s\033[K", line.c_str());
