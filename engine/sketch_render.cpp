@@ -63,6 +63,10 @@ bool mesh_sketch_render(const std::string& mesh_path, const MeshSketchOptions& o
   so.wrinkles = o.wrinkles;
   so.augment = o.augment;
   so.conventions = o.conventions;
+  if (!o.only_convention.empty() && !geom::convention_params_only(o.only_convention, so.convention_params)) {
+    error = "unknown drawing convention '" + o.only_convention + "'";
+    return false;
+  }
   so.seed = o.seed;
   geom::SketchLines lines;
   const Timer t;

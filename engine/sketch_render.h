@@ -17,6 +17,7 @@ struct MeshSketchOptions {
   bool augment = false;      // view noise, line removal, stroke deformation
   uint64_t seed = 0;         // augmentation seed
   bool conventions = false;  // with augment: drawing conventions (as training with --conventions)
+  std::string only_convention;  // with conventions: this one alone (geom::convention_names())
 };
 
 struct MeshSketch {

@@ -14,24 +14,22 @@ train() {  # net epochs rates [more options]
   if [ -f "$out" ]; then echo "train: $out exists (remove it to retrain), skipped"; return; fi
   "$bin" train --net "$net" --epochs "$epochs" --lr "$rates" --seed 1 --data-seed 1 --json "$@"
 }
-# Step 1 (the classifier) is the same network, seed and data for PixelCNN and
-# PixelCNNSingle (3 sketches per model, wrinkles), so the second starts from
-# the first's. PixelShapeCNN trains on 12 sketches per model: its own step 1.
-share_step1() {
-  local from="$root/weights/pixel_cnn.s2fw.ckpt.step1" to="$root/weights/$1.s2fw.ckpt.step1"
-  if [ -f "$from" ] && [ ! -f "$to" ] && [ ! -f "$root/weights/$1.s2fw" ]; then cp "$from" "$to"; fi
-}
 nets="${*:-pixel_shape_cnn pixel_cnn pixel_cnn_wrinkle pixel_cnn_single shape_nn}"
 # Step 3 starts with epochs of the FC layers on cached conv features (cheap):
 # PixelShapeCNN 160 on 12 sketches per model, then all layers for 5 more; the
 # image ablations 60 on 3 sketches per model and stop there (a shorter
 # budget). ShapeNN has no convs: 165 epochs on the shipped network's data.
 head="--head-epochs 60 --head-lr 0.01"
+# The two networks `infer` runs learn faces, not the database's grid: 16,000
+# faces drawn afresh from the ICT model beside the database's meshes (its
+# interpolated faces left out) and sketches in varied drawing conventions.
+# The other ablation networks keep the paper's data (docs/training.md).
+faces="--fresh 16000 --no-interpolated --conventions"
 for n in $nets; do
   case "$n" in
-    pixel_shape_cnn) train "$n" 3,5,5 0.01,0.01,0.001 --sketches 12 --head-epochs 160 --head-lr 0.01 ;;
-    pixel_cnn) train "$n" 3,5,0 0.01,0.01,0.001 $head ;;
-    pixel_cnn_single) share_step1 "$n"; train "$n" 3,5,0 0.01,0.01,0.001 $head ;;
+    pixel_shape_cnn) train "$n" 3,5,4 0.01,0.01,0.001 --sketches 8 --head-epochs 120 --head-lr 0.01 $faces ;;
+    pixel_cnn) train "$n" 3,5,0 0.01,0.01,0.001 $head $faces ;;
+    pixel_cnn_single) train "$n" 3,5,0 0.01,0.01,0.001 $head ;;
     pixel_cnn_wrinkle) train "$n" 2,5,0 0.01,0.01,0.001 $head ;;
     shape_nn) train "$n" 0,5,165 0.01,0.01,0.01 --sketches 12 ;;
   esac

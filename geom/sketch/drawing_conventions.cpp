@@ -114,6 +114,36 @@ std::vector<SketchCurve> break_line(const SketchCurve& c, Rng& rng, int cuts, do
 
 }  // namespace
 
+const std::vector<std::string>& convention_names() {
+  static const std::vector<std::string> names = {"face_only", "hairline", "no_ears", "nose_base", "nostrils",
+                                                 "single_line_eyes", "eye_creases", "single_line_lips", "broken",
+                                                 "overdrawn", "misplaced", "thin_pen", "thick_pen"};
+  return names;
+}
+
+bool convention_params_only(const std::string& name, ConventionParams& p) {
+  ConventionParams q;
+  q.face_only = q.hairline_drawn = q.drop_ears = q.nose_base_only = q.nostrils = q.single_line_eyes = 0;
+  q.eye_creases = q.single_line_lips = q.broken = q.overdrawn = q.misplaced_px = 0;
+  q.width[0] = q.width[1] = 2.5;  // the renderer's own width
+  if (name == "face_only") q.face_only = 1;
+  else if (name == "hairline") q.face_only = q.hairline_drawn = 1;
+  else if (name == "no_ears") q.drop_ears = 1;
+  else if (name == "nose_base") q.nose_base_only = 1;
+  else if (name == "nostrils") q.nostrils = 1;
+  else if (name == "single_line_eyes") q.single_line_eyes = 1;
+  else if (name == "eye_creases") q.eye_creases = 1;
+  else if (name == "single_line_lips") q.single_line_lips = 1;
+  else if (name == "broken") q.broken = 1;
+  else if (name == "overdrawn") q.overdrawn = 1;
+  else if (name == "misplaced") q.misplaced_px = 3;
+  else if (name == "thin_pen") q.width[0] = q.width[1] = 1.2;
+  else if (name == "thick_pen") q.width[0] = q.width[1] = 4.2;
+  else return false;
+  p = q;
+  return true;
+}
+
 void drawing_conventions(const ConventionParams& p, const CurveHandles& handles, Rng& rng, SketchLines& lines) {
   const double u_face = rng.uniform(), depth = rng.uniform(0.15, 0.45), u_ears = rng.uniform(),
                u_nose = rng.uniform(), u_eyes = rng.uniform(), u_lips = rng.uniform();

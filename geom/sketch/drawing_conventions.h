@@ -9,6 +9,9 @@
 //     across an open silhouette, eyelid creases, nostrils, strokes broken
 //     into pieces, overdrawn, misplaced, one pen width from 1 to 4 pixels).
 #pragma once
+#include <string>
+#include <vector>
+
 #include "base/rng.h"
 #include "geom/sketch/augment_sketch.h"
 #include "geom/sketch/curve_handles.h"
@@ -29,6 +32,11 @@ struct ConventionParams {
   double misplaced_px = 1.5;       // s.d. of a whole curve's shift
   double width[2] = {1.2, 4.2};    // pen width, uniform, one per sketch
 };
+
+// Parameters with every convention off but `name` (one of convention_names(),
+// always on); false for an unknown name. For pictures of each convention.
+bool convention_params_only(const std::string& name, ConventionParams& p);
+const std::vector<std::string>& convention_names();
 
 // The conventions' random stream for a sketch of augmentation seed `seed`
 // (structural pass; the stroke pass uses convention_seed(seed) + 1).

@@ -28,7 +28,10 @@ const char kHelp[] =
     "  noise, random line removal and stroke deformation, the same for the same --seed;\n"
     "  --conventions adds the drawing conventions training uses with --conventions\n"
     "  (face-only silhouette, no ears, nose base, single-line eyes and lips, creases,\n"
-    "  nostrils, broken and overdrawn strokes, pen width 1-4 px).\n"
+    "  nostrils, broken and overdrawn strokes, pen width 1-4 px); --convention NAME\n"
+    "  draws that one alone (face_only, hairline, no_ears, nose_base, nostrils,\n"
+    "  single_line_eyes, eye_creases, single_line_lips, broken, overdrawn,\n"
+    "  misplaced, thin_pen, thick_pen).\n"
     "  --make-handles generates the curve handles on the ICT template (and a picture of\n"
     "  them); --gallery writes meshes beside their plain and augmented sketches;\n"
     "  --shape-model builds the 2D shape-code model from the database in the model\n"
@@ -95,7 +98,7 @@ int cmd_render(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1,
-                  {"-o", "--seed", "--handles", "--ict", "--make-handles", "--picture", "--gallery",
+                  {"-o", "--seed", "--convention", "--handles", "--ict", "--make-handles", "--picture", "--gallery",
                    "--model", "--modes", "--out"},
                   {"--no-wrinkles", "--augment", "--conventions", "--json", "--help", "-h", "--shape-model"}, a,
                   error, 1))
@@ -120,8 +123,9 @@ int cmd_render(int argc, char** argv) {
   o.handles_path = a.get("--handles", engine::default_handles_path());
   o.wrinkles = !a.has("--no-wrinkles");
   o.augment = a.has("--augment");
-  o.conventions = a.has("--conventions");
-  if (o.conventions && !o.augment) return fail("render", "--conventions only makes sense with --augment", 2);
+  o.conventions = a.has("--conventions") || a.values.count("--convention");
+  o.only_convention = a.get("--convention");
+  if (o.conventions && !o.augment) return fail("render", "--conventions and --convention go with --augment", 2);
   o.seed = uint64_t(seed);
   engine::MeshSketch sk;
   const std::string out = a.get("-o");

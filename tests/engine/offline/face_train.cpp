@@ -1,5 +1,6 @@
 // Face-network data, vertex loss, training resumption and the committed
 // weights' recorded figure (paper 4.4 and 6.3).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -234,4 +235,50 @@ TEST_CASE("a corrupt or foreign weights file is refused as a face network", "[fa
   }
   CHECK_FALSE(engine::face_regressor_load(dir + "/cut.s2fw", 1, r, error));
   CHECK(!error.empty());
+}
+
+TEST_CASE("fresh faces follow the database's models: trained on, or the new-face split, with fitted codes", "[face_train]") {
+  engine::FaceDataOptions o;
+  o.model_dir = engine::model_folder("");
+  o.cache_interpolated = false;
+  o.fresh_train = 12;
+  o.new_faces = 6;
+  o.train_interpolated = false;
+  engine::FaceData d;
+  std::string error;
+  REQUIRE(engine::face_data_load(o, d, error));
+  REQUIRE(d.n_grid == 25000);
+  REQUIRE(d.n_models == 25018);
+  CHECK(d.test.size() == 2500);  // the grid split is as without fresh faces
+  CHECK(d.test == face_data().test);
+  REQUIRE(d.test_new.size() == 6);
+  for (int m : d.test_new) CHECK(d.is_fresh(m));
+  int fresh_train = 0;
+  for (int m : d.train) {
+    CHECK((d.is_pack(m) || d.is_fresh(m)));  // no interpolated face
+    fresh_train += d.is_fresh(m);
+    CHECK(std::find(d.test_new.begin(), d.test_new.end(), m) == d.test_new.end());
+  }
+  CHECK(fresh_train == 12);
+  // The new faces come from their own stream: not the training faces.
+  std::vector<float> a(size_t(d.model.bilinear.n())), b(a.size());
+  d.coords(d.test_new[0], a.data());
+  d.coords(25000, b.data());
+  CHECK(a != b);
+  // Fitted codes: far nearer the mesh than the mean code, within a few mm.
+  engine::FaceEvalResult fit, mean;
+  const std::vector<int> models = d.test_new;
+  Eigen::MatrixXf U(6, d.U.cols()), W(6, d.W.cols()), Um(6, d.U.cols()), Wm(6, d.W.cols());
+  for (int i = 0; i < 6; ++i) {
+    U.row(i) = d.U.row(models[size_t(i)]), W.row(i) = d.W.row(models[size_t(i)]);
+    Um.row(i) = d.U.topRows(15000).colwise().mean(), Wm.row(i) = d.W.topRows(15000).colwise().mean();
+  }
+  engine::face_score_codes(d, models, U, W, 2, fit);
+  engine::face_score_codes(d, models, Um, Wm, 2, mean);
+  CHECK(fit.mean_mm < 3.0);
+  CHECK(fit.mean_mm < 0.5 * mean.mean_mm);
+  engine::FaceEvalResult neutral;
+  engine::face_score_mean_face(d, models, 2, neutral);
+  CHECK(neutral.mean_mm > fit.mean_mm);
+  CHECK(neutral.ict_face_mm > 0);
 }

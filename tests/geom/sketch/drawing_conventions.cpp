@@ -1,0 +1,107 @@
+#include "geom/sketch/drawing_conventions.h"
+
+#include <catch2/catch.hpp>
+
+#include "geom/sketch/rasterize_sketch.h"
+#include "geom/sketch/render_sketch.h"
+#include "geom/sketch_fixture.h"
+
+using namespace s2f;
+using namespace s2f::geom;
+
+namespace {
+
+SketchLines template_lines(const SketchRenderData& data) {
+  SketchOptions o;
+  SketchLines lines;
+  std::string error;
+  REQUIRE(sketch_lines(data, sketch_test::fixture().V0, o, lines, error));
+  return lines;
+}
+
+const SketchCurve* named(const SketchRenderData& d, const SketchLines& lines, const std::string& name) {
+  for (const SketchCurve& c : lines)
+    if (c.handle >= 0 && d.handles.curves[size_t(c.handle)].name == name) return &c;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("drawing_conventions: face-only silhouette, no ears, nose base, single-line eyes and lips", "[conventions]") {
+  const SketchRenderData& data = sketch_test::fixture().render;
+  const SketchLines plain = template_lines(data);
+  ConventionParams all;
+  all.face_only = all.drop_ears = all.nose_base_only = all.single_line_eyes = all.single_line_lips = 1;
+  SketchLines lines = plain;
+  Rng rng(1);
+  drawing_conventions(all, data.handles, rng, lines);
+  const SketchCurve* s0 = named(data, plain, "silhouette");
+  const SketchCurve* s1 = named(data, lines, "silhouette");
+  REQUIRE(s0);
+  REQUIRE(s1);
+  CHECK(s0->closed);
+  CHECK_FALSE(s1->closed);
+  CHECK(s1->points.rows() < s0->points.rows());
+  CHECK(s1->points.col(1).minCoeff() > s0->points.col(1).minCoeff() + 5);  // the crown left out
+  CHECK(s1->points.col(1).maxCoeff() == s0->points.col(1).maxCoeff());    // the chin kept
+  CHECK_FALSE(named(data, lines, "ear_left"));
+  CHECK_FALSE(named(data, lines, "ear_right"));
+  CHECK_FALSE(named(data, lines, "eye_left_lower"));
+  CHECK(named(data, lines, "eye_left_upper"));
+  CHECK_FALSE(named(data, lines, "lip_outer"));
+  const SketchCurve* n0 = named(data, plain, "nose");
+  const SketchCurve* n1 = named(data, lines, "nose");
+  REQUIRE(n1);
+  CHECK(n1->points.rows() < n0->points.rows());
+  CHECK(n1->points.col(1).minCoeff() > n0->points.col(1).minCoeff());  // the bridge left out
+  // Nothing asked: nothing changes.
+  ConventionParams none;
+  none.face_only = none.drop_ears = none.nose_base_only = none.single_line_eyes = none.single_line_lips = 0;
+  SketchLines same = plain;
+  drawing_conventions(none, data.handles, rng, same);
+  REQUIRE(same.size() == plain.size());
+  for (size_t i = 0; i < same.size(); ++i) CHECK(same[i].points == plain[i].points);
+}
+
+TEST_CASE("drawing_strokes: one pen width, pieces and extra lines for the picture, seeded", "[conventions]") {
+  const SketchRenderData& data = sketch_test::fixture().render;
+  const SketchLines plain = template_lines(data);
+  ConventionParams p;
+  p.broken = 1, p.overdrawn = 1, p.eye_creases = 1, p.nostrils = 1;
+  SketchLines a = plain, b = plain;
+  Rng ra(5), rb(5);
+  drawing_strokes(p, data.handles, ra, a);
+  drawing_strokes(p, data.handles, rb, b);
+  REQUIRE(a.size() == b.size());
+  for (size_t i = 0; i < a.size(); ++i) CHECK(a[i].points == b[i].points);
+  CHECK(a.size() > 2 * plain.size());  // each curve broken and drawn again, plus creases and nostrils
+  const double w = a[0].width;
+  CHECK(w >= p.width[0]);
+  CHECK(w <= p.width[1]);
+  for (const SketchCurve& c : a) {
+    CHECK(c.width == w);
+    CHECK(c.points.allFinite());
+  }
+  // The picture has ink where the template's lines are, in the chosen width.
+  Image img = sketch_canvas();
+  rasterize_sketch_lines(a, img);
+  long ink = 0;
+  for (uint8_t px : img.pixels) ink += px == kInk;
+  CHECK(ink > 500);
+}
+
+TEST_CASE("render with conventions: the augmentation's own draws are unchanged", "[conventions]") {
+  const SketchRenderData& data = sketch_test::fixture().render;
+  SketchOptions o;
+  o.augment = true;
+  o.seed = 77;
+  SketchLines without, with;
+  std::string error;
+  REQUIRE(sketch_lines(data, sketch_test::fixture().V0, o, without, error));
+  o.conventions = true;
+  o.convention_params.face_only = o.convention_params.drop_ears = o.convention_params.nose_base_only = 0;
+  o.convention_params.single_line_eyes = o.convention_params.single_line_lips = 0;
+  REQUIRE(sketch_lines(data, sketch_test::fixture().V0, o, with, error));
+  REQUIRE(with.size() == without.size());
+  for (size_t i = 0; i < with.size(); ++i) CHECK(with[i].points == without[i].points);
+}
