@@ -19,6 +19,8 @@ int cmd_bench(int argc, char** argv);
 int cmd_gesture(int argc, char** argv);
 int cmd_train(int argc, char** argv);
 int cmd_eval(int argc, char** argv);
+int cmd_eval_drawings(int argc, char** argv);  // eval --drawings
+int cmd_faces(int argc, char** argv);
 int cmd_infer(int argc, char** argv);
 int cmd_session(int argc, char** argv);
 int cmd_ui(int argc, char** argv);

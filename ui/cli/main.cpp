@@ -21,6 +21,7 @@ const Command kCommands[] = {
     {"gesture", "classify a pen gesture; train / eval the gesture CNN", s2f::cli::cmd_gesture},
     {"train", "train a face regression network (three steps, resumable)", s2f::cli::cmd_train},
     {"eval", "mean vertex error (mm) of the face networks on the held-out models; --json", s2f::cli::cmd_eval},
+    {"faces", "new ICT faces with their landmarks and outline, for independent drawings", s2f::cli::cmd_faces},
     {"infer", "sketch PNG (or labelled strokes) to a face mesh", s2f::cli::cmd_infer},
     {"session", "replay or check a sketching session file (docs/session_format.md)", s2f::cli::cmd_session},
     {"ui", "the desktop app: canvas, 3D face, modes and tools (--kiosk, --replay)", s2f::cli::cmd_ui},
