@@ -30,7 +30,9 @@ const char kHelp[] =
     "  vertices. --targets adds the test models' own target codes (the error the\n"
     "  truncated bilinear model cannot avoid). --limit scores the first N test\n"
     "  models only. --error-maps writes a per-vertex error picture per network\n"
-    "  (colour bar 0 to 8 mm).\n";
+    "  (colour bar 0 to 8 mm).\n"
+    "       sketch2face eval --drawings [DIR] [--styles A,B] [--json]: infer on drawings of new\n"
+    "  faces made outside the project, per style (see eval --drawings --help).\n";
 
 bool exists(const std::string& p) {
   struct stat st;
@@ -40,6 +42,8 @@ bool exists(const std::string& p) {
 }  // namespace
 
 int cmd_eval(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--drawings") return cmd_eval_drawings(argc, argv);
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"--weights", "--model", "--limit", "--error-maps", "--threads"},

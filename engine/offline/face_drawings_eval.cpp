@@ -1,0 +1,164 @@
+#include "engine/offline/face_drawings_eval.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "base/file.h"
+#include "base/thread_pool.h"
+#include "engine/model_folder.h"
+#include "engine/pictures.h"
+#include "geom/face/bilinear_model.h"
+
+namespace s2f::engine {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Stored landmarks are rounded to 0.001 px; anything beyond this is other data.
+constexpr double kLandmarkTolerancePx = 0.05;
+
+bool has_png(const fs::path& d) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(d, ec))
+    if (e.path().extension() == ".png") return true;
+  return false;
+}
+
+bool list_styles(const std::string& dir, std::vector<std::string>& styles, std::string& error) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_directory(ec) && has_png(e.path())) styles.push_back(e.path().filename().string());
+  if (ec) {
+    error = dir + ": cannot list (" + ec.message() + ")";
+    return false;
+  }
+  std::sort(styles.begin(), styles.end());
+  if (styles.empty()) {
+    error = dir + ": no style folder with drawings (<style>/<face id>.png)";
+    return false;
+  }
+  return true;
+}
+
+// The bilinear model's best u, v for a mesh (from the mean code), as a mesh.
+Eigen::MatrixXd bilinear_floor(const geom::BilinearModel& bm, const Eigen::MatrixXd& truth) {
+  Eigen::VectorXf g(bm.n());
+  for (long v = 0; v < truth.rows(); ++v)
+    for (int k = 0; k < 3; ++k) g(3 * v + k) = float(truth(v, k));
+  Eigen::VectorXf u = bm.mode_id.colwise().mean().transpose().cast<float>();
+  Eigen::VectorXf w = bm.mode_ex.colwise().mean().transpose().cast<float>();
+  geom::bilinear_fit(bm, g, Eigen::VectorXi(), 10, 1e-6, u, w);
+  const Eigen::VectorXf f = geom::bilinear_eval(bm, u, w);
+  return vertices_from_coords(f.data(), truth.rows());
+}
+
+}  // namespace
+
+MeshError mesh_error(const FaceMetric& metric, const Eigen::MatrixXd& V, const Eigen::MatrixXd& truth) {
+  MeshError e;
+  double all = 0, face = 0, front = 0;
+  const long n = std::min(V.rows(), truth.rows()), n_front = std::min<long>(n, kIctFrontVertices);
+  for (long v = 0; v < n; ++v) {
+    const double d = (V.row(v) - truth.row(v)).norm();
+    all += d;
+    if (size_t(v) < metric.face_region.size() && metric.face_region[size_t(v)]) face += d;
+    if (v < n_front) front += d;
+  }
+  e.mm = n ? metric.mm_per_unit * all / double(n) : 0;
+  e.face_mm = metric.region_count ? metric.mm_per_unit * face / double(metric.region_count) : 0;
+  e.ict_mm = n_front ? 10.0 * front / double(n_front) : 0;
+  return e;
+}
+
+bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::string& error) {
+  DrawingsEval ev;
+  ev.dir = o.dir.empty() ? face_set_independent_dir() : o.dir;
+  FaceSet set;
+  if (!face_set_read(ev.dir + "/faces.json", set, error)) return false;
+  ev.styles = o.styles;
+  if (ev.styles.empty() && !list_styles(ev.dir, ev.styles, error)) return false;
+  for (const std::string& s : ev.styles)
+    for (const FaceSetFace& f : set.faces)
+      if (!file_exists(ev.dir + "/" + s + "/" + f.id + ".png")) {
+        error = ev.dir + "/" + s + ": no drawing " + f.id + ".png (every style draws every face of faces.json)";
+        return false;
+      }
+
+  geom::IctModel ict;
+  Eigen::MatrixXd V0;
+  Eigen::MatrixXi F;
+  std::vector<Eigen::MatrixXd> truth;
+  if (!geom::ict_template(o.ict_dir, ict, V0, F, error) || !face_set_meshes(ict, set, o.threads, truth, error))
+    return false;
+  for (size_t i = 0; i < set.faces.size(); ++i) {
+    const Eigen::MatrixX2d L = face_set_project(truth[i], ict.landmarks68);
+    const double d = (L - set.faces[i].landmarks).rowwise().norm().maxCoeff();
+    ev.landmark_check_px = std::max(ev.landmark_check_px, d);
+    if (!(d <= kLandmarkTolerancePx)) {
+      error = ev.dir + "/faces.json: " + set.faces[i].id + ": the mesh made from its weights puts the landmarks " +
+              std::to_string(d) + " px from the stored ones (other ICT data than the set was made with?)";
+      return false;
+    }
+  }
+
+  FaceInfer fi;
+  if (!face_infer_load(o.model_dir.empty() ? model_folder("") : o.model_dir,
+                       o.pixel_path.empty() ? weights_folder() + "/pixel_cnn.s2fw" : o.pixel_path,
+                       o.full_path.empty() ? weights_folder() + "/pixel_shape_cnn.s2fw" : o.full_path, fi, error))
+    return false;
+  if (fi.model.bilinear.n() != 3 * truth[0].rows()) {
+    error = "drawings_evaluate: the model folder's template and the ICT template differ in size";
+    return false;
+  }
+  ev.metric = face_metric(fi.model.V_template, fi.handles);
+  const Eigen::MatrixXd mean_face =
+      geom::ict_synthesize(ict, Eigen::VectorXd::Zero(ict.n_identity), Eigen::VectorXd::Zero(ict.n_expression));
+
+  ev.faces.resize(set.faces.size());
+  parallel_for_each(int(set.faces.size()), o.threads, [&](int i) {
+    DrawingsFace& df = ev.faces[size_t(i)];
+    df.id = set.faces[size_t(i)].id;
+    df.strong = set.faces[size_t(i)].sample.sigma > 1.0;
+    df.mean_face = mesh_error(ev.metric, mean_face, truth[size_t(i)]);
+    df.floor = mesh_error(ev.metric, bilinear_floor(fi.model.bilinear, truth[size_t(i)]), truth[size_t(i)]);
+  });
+  for (const std::string& s : ev.styles)
+    for (size_t i = 0; i < set.faces.size(); ++i) {
+      const std::string path = ev.dir + "/" + s + "/" + set.faces[i].id + ".png";
+      Image sketch;
+      std::string note;
+      FaceInferResult r;
+      if (!read_image(path, 1, sketch, error)) return false;
+      if (!sketch_check_plausible(sketch, note, error) || !face_infer(fi, sketch, r, error)) {
+        error = path + ": " + error;
+        return false;
+      }
+      ev.faces[i].infer.push_back(mesh_error(ev.metric, r.V, truth[i]));
+      ev.faces[i].sketch_px.push_back(r.sketch_px);
+    }
+  out = std::move(ev);
+  return true;
+}
+
+MeshError drawings_mean(const DrawingsEval& e, int which, int group, int* count) {
+  MeshError m;
+  int n = 0;
+  for (const DrawingsFace& f : e.faces) {
+    if (group >= 0 && int(f.strong) != group) continue;
+    const MeshError& x = which == kMeanFace ? f.mean_face : which == kFloor ? f.floor : f.infer[size_t(which)];
+    m.mm += x.mm, m.face_mm += x.face_mm, m.ict_mm += x.ict_mm, ++n;
+  }
+  if (n) m.mm /= n, m.face_mm /= n, m.ict_mm /= n;
+  if (count) *count = n;
+  return m;
+}
+
+double drawings_mean_sketch_px(const DrawingsEval& e, int style) {
+  double s = 0;
+  for (const DrawingsFace& f : e.faces) s += f.sketch_px[size_t(style)];
+  return e.faces.empty() ? 0 : s / double(e.faces.size());
+}
+
+}  // namespace s2f::engine

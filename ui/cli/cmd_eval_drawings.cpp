@@ -1,0 +1,114 @@
+// sketch2face eval --drawings: the product path on drawings of new faces made
+// outside the project, per drawing style (docs/independent_faces.md).
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/offline/face_drawings_eval.h"
+#include "ui/cli/args.h"
+#include "ui/cli/commands.h"
+
+namespace s2f::cli {
+
+namespace {
+
+const char kHelp[] =
+    "usage: sketch2face eval --drawings [DIR] [--styles A,B,...] [--model DIR] [--ict DIR]\n"
+    "                        [--pixel A.s2fw] [--full B.s2fw] [--threads T] [--json]\n"
+    "  DIR (default tests/data/faces_independent) holds faces.json (sketch2face faces\n"
+    "  sample) and a folder per drawing style with <face id>.png for every face.\n"
+    "  Each drawing goes through infer's path (PixelCNN, snapped shape code,\n"
+    "  PixelShapeCNN; weights/pixel_cnn.s2fw and pixel_shape_cnn.s2fw by default)\n"
+    "  and is compared with the face's true mesh, rebuilt from its ICT weights:\n"
+    "  mean vertex distance in eval millimetres (face 200 mm tall; all template\n"
+    "  vertices and the face region, as eval reports) and in ICT millimetres over\n"
+    "  vertices 0-9408 (face, ears, front of the neck), ordinary and strong\n"
+    "  identities apart. Beside it: the mean face (ICT neutral) and the bilinear\n"
+    "  model's floor (u, v fitted to the true mesh).\n";
+
+void print_row(const char* name, int n, const engine::MeshError& all, const engine::MeshError& ord,
+               const engine::MeshError& strong, double px) {
+  std::printf("%-20s %5d %9.3f %9.3f %9.3f %9.3f %9.3f", name, n, all.mm, all.face_mm, ord.ict_mm, strong.ict_mm,
+              all.ict_mm);
+  if (px >= 0) std::printf(" %9.2f", px);
+  std::printf("\n");
+}
+
+std::string error_json(const engine::MeshError& e) {
+  char b[160];
+  std::snprintf(b, sizeof b, "{\"mm\": %.4f, \"face_mm\": %.4f, \"ict_mm\": %.4f}", e.mm, e.face_mm, e.ict_mm);
+  return b;
+}
+
+std::string groups_json(const engine::DrawingsEval& ev, int which) {
+  int n0 = 0, n1 = 0;
+  const engine::MeshError all = engine::drawings_mean(ev, which, -1), o = engine::drawings_mean(ev, which, 0, &n0),
+                          s = engine::drawings_mean(ev, which, 1, &n1);
+  return "\"all\": " + error_json(all) + ", \"ordinary\": " + error_json(o) + ", \"strong\": " + error_json(s);
+}
+
+}  // namespace
+
+int cmd_eval_drawings(int argc, char** argv) {
+  // `--drawings` with no folder after it means the committed set.
+  std::vector<std::string> words(argv, argv + argc);
+  for (size_t i = 0; i < words.size(); ++i)
+    if (words[i] == "--drawings" && (i + 1 == words.size() || words[i + 1].rfind("--", 0) == 0))
+      words.insert(words.begin() + long(i) + 1, engine::face_set_independent_dir());
+  std::vector<char*> av;
+  for (std::string& w : words) av.push_back(&w[0]);
+  Args a;
+  std::string error;
+  if (!parse_args(int(av.size()), av.data(), 1,
+                  {"--drawings", "--styles", "--model", "--ict", "--pixel", "--full", "--threads"},
+                  {"--json", "--help"}, a, error, 0))
+    return fail("eval", error, kExitUsage);
+  if (a.has("--help")) return std::printf("%s", kHelp), 0;
+  engine::DrawingsEvalOptions o;
+  long threads = 2;
+  if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
+    return fail("eval", error, kExitUsage);
+  o.dir = a.get("--drawings"), o.model_dir = a.get("--model"), o.ict_dir = a.get("--ict");
+  o.pixel_path = a.get("--pixel"), o.full_path = a.get("--full"), o.threads = int(threads);
+  std::stringstream ss(a.get("--styles"));
+  for (std::string s; std::getline(ss, s, ',');)
+    if (!s.empty()) o.styles.push_back(s);
+  engine::DrawingsEval ev;
+  if (!engine::drawings_evaluate(o, ev, error))  // the set's own faults are bad input; the model's, a failure
+    return fail("eval", error, error.rfind(o.dir, 0) == 0 ? kExitBadInput : kExitFailed);
+  int n_ord = 0, n_strong = 0;
+  engine::drawings_mean(ev, engine::kMeanFace, 0, &n_ord);
+  engine::drawings_mean(ev, engine::kMeanFace, 1, &n_strong);
+  if (a.has("--json")) {
+    std::printf("{\"drawings\": \"%s\", \"faces\": %zu, \"ordinary\": %d, \"strong\": %d, \"face_height_cm\": %.3f, "
+                "\"mm_per_cm\": %.4f, \"face_region_vertices\": %ld, \"ict_front_vertices\": %d, "
+                "\"landmark_check_px\": %.4f, \"styles\": [",
+                ev.dir.c_str(), ev.faces.size(), n_ord, n_strong, ev.metric.face_height_cm, ev.metric.mm_per_unit,
+                ev.metric.region_count, engine::kIctFrontVertices, ev.landmark_check_px);
+    for (size_t s = 0; s < ev.styles.size(); ++s) {
+      std::printf("%s{\"style\": \"%s\", %s, \"sketch_px\": %.3f, \"per_face_ict_mm\": [", s ? ", " : "",
+                  ev.styles[s].c_str(), groups_json(ev, int(s)).c_str(), engine::drawings_mean_sketch_px(ev, int(s)));
+      for (size_t i = 0; i < ev.faces.size(); ++i) std::printf("%s%.3f", i ? ", " : "", ev.faces[i].infer[s].ict_mm);
+      std::printf("]}");
+    }
+    std::printf("], \"mean_face\": {%s}, \"bilinear_floor\": {%s}}\n", groups_json(ev, engine::kMeanFace).c_str(),
+                groups_json(ev, engine::kFloor).c_str());
+    return 0;
+  }
+  std::printf("%s: %zu faces (%d ordinary, %d strong); eval mm: face %.2f cm -> 200 mm; ICT mm over vertices 0-%d\n",
+              ev.dir.c_str(), ev.faces.size(), n_ord, n_strong, ev.metric.face_height_cm,
+              engine::kIctFrontVertices - 1);
+  std::printf("%-20s %5s %9s %9s %9s %9s %9s %9s\n", "style", "faces", "all mm", "face mm", "ICT ord", "ICT strong",
+              "ICT all", "lines px");
+  for (size_t s = 0; s < ev.styles.size(); ++s)
+    print_row(("infer: " + ev.styles[s]).c_str(), int(ev.faces.size()), engine::drawings_mean(ev, int(s), -1),
+              engine::drawings_mean(ev, int(s), 0), engine::drawings_mean(ev, int(s), 1),
+              engine::drawings_mean_sketch_px(ev, int(s)));
+  for (int w : {engine::kMeanFace, engine::kFloor})
+    print_row(w == engine::kMeanFace ? "mean face" : "bilinear floor", int(ev.faces.size()),
+              engine::drawings_mean(ev, w, -1), engine::drawings_mean(ev, w, 0), engine::drawings_mean(ev, w, 1), -1);
+  return 0;
+}
+
+}  // namespace s2f::cli
