@@ -82,6 +82,12 @@ add_test(NAME cli/infer_fit_json
   COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/docs/freehand/smile.png --fit -o ${CMAKE_BINARY_DIR}/test_infer_fit.glb --json)
 set_tests_properties(cli/infer_fit_json PROPERTIES PASS_REGULAR_EXPRESSION "\"labels_found\": \\[\"silhouette\"")
 
+# The independent face drawings (docs/independent_faces.md): the set read whole,
+# figures finite, infer nearer than the mean face, each style within its guard.
+add_test(NAME cli/eval_drawings
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_eval_drawings.py $<TARGET_FILE:sketch2face>)
+set_tests_properties(cli/eval_drawings PROPERTIES TIMEOUT 1800)
+
 # Every bad input of docs/reliability.md: exit code, message, no hang, no
 # sanitizer report (tests/cli/bad_inputs.tsv, data in tests/cli/data).
 add_test(NAME cli/bad_inputs

@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""Checks `sketch2face eval --drawings --json` on the committed independent set
+(tests/data/faces_independent, docs/independent_faces.md).
+
+    check_eval_drawings.py SKETCH2FACE
+
+Fails when the set is not read whole (60 faces, the five styles), a figure is
+not finite, the true meshes do not rebuild (landmarks), the bilinear floor is
+not below every style, infer is not nearer than the mean face on render's
+sketches and on the average over the styles, or a style is worse than the
+guard: its figure when the set was made (docs/independent_faces.md) plus 5%.
+"""
+import json
+import math
+import subprocess
+import sys
+
+STYLES = ["cartoon", "clean", "detailed", "render", "sketchy"]
+# ICT mm (vertices 0-9408, all 60 faces) measured with the shipped weights when
+# the set was committed; a retrained network may beat them, not lose 5% on one.
+MEASURED_ICT_MM = {"cartoon": 6.324, "clean": 6.592, "detailed": 7.067, "render": 5.899, "sketchy": 6.317}
+
+
+def main():
+    out = subprocess.run([sys.argv[1], "eval", "--drawings", "--json"], capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit("eval --drawings failed (%d): %s" % (out.returncode, out.stderr.strip()))
+    r = json.loads(out.stdout)
+    bad = []
+
+    def check(ok, what):
+        print(("ok:   " if ok else "FAIL: ") + what)
+        if not ok:
+            bad.append(what)
+
+    check(r["faces"] == 60 and r["ordinary"] + r["strong"] == 60, "60 faces read (%d)" % r["faces"])
+    got = [s["style"] for s in r["styles"]]
+    check(got == STYLES, "styles %s" % ", ".join(got))
+    check(r["landmark_check_px"] < 0.05, "true meshes rebuild (landmarks within %.4f px)" % r["landmark_check_px"])
+    figures = []
+    for block in [s for s in r["styles"]] + [r["mean_face"], r["bilinear_floor"]]:
+        for g in ("all", "ordinary", "strong"):
+            figures += list(block[g].values())
+    for s in r["styles"]:
+        figures += s["per_face_ict_mm"] + [s["sketch_px"]]
+        check(len(s["per_face_ict_mm"]) == 60, "%s: 60 faces scored" % s["style"])
+    check(all(isinstance(x, (int, float)) and math.isfinite(x) and x > 0 for x in figures),
+          "%d figures finite and positive" % len(figures))
+    mean_face = r["mean_face"]["all"]["ict_mm"]
+    floor = r["bilinear_floor"]["all"]["ict_mm"]
+    by = {s["style"]: s["all"]["ict_mm"] for s in r["styles"]}
+    check(all(floor < v for v in by.values()), "bilinear floor %.3f below every style" % floor)
+    check(by.get("render", 1e9) < mean_face, "render: infer %.3f nearer than the mean face %.3f" %
+          (by.get("render", float("nan")), mean_face))
+    avg = sum(by.values()) / max(1, len(by))
+    check(avg < mean_face, "styles' average: infer %.3f nearer than the mean face %.3f" % (avg, mean_face))
+    for s, v in sorted(by.items()):
+        if s in MEASURED_ICT_MM:
+            check(v <= 1.05 * MEASURED_ICT_MM[s], "%s: %.3f ICT mm within 5%% of the measured %.3f" %
+                  (s, v, MEASURED_ICT_MM[s]))
+    if bad:
+        sys.exit("%d check(s) failed" % len(bad))
+
+
+if __name__ == "__main__":
+    main()
