@@ -15,7 +15,7 @@ namespace {
 const char kHelp[] =
     "usage: sketch2face faces sample -o faces.json [--seed S] [--first K] [--count N]\n"
     "                                [--strong-fraction F] [--recipe-fraction F] [--max-blendshapes M]\n"
-    "                                [--meshes DIR] [--ict DIR] [--threads T]\n"
+    "                                [--meshes DIR] [--ict DIR] [--threads T] [--json]\n"
     "  Faces K .. K+N-1 of the face stream S, drawn afresh from the ICT model\n"
     "  (geom/face/face_sample.h): identity weights N(0, 1), or stronger for a\n"
     "  fraction F of them; expressions as random mixtures of 1 to M blendshapes\n"
@@ -36,7 +36,7 @@ int cmd_faces(int argc, char** argv) {
   if (!parse_args(argc, argv, 2,
                   {"-o", "--seed", "--first", "--count", "--strong-fraction", "--recipe-fraction",
                    "--max-blendshapes", "--meshes", "--ict", "--threads"},
-                  {"--help"}, a, error, 0))
+                  {"--json", "--help"}, a, error, 0))
     return fail("faces sample", error, kExitUsage);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   geom::FaceSampleSpec spec;
@@ -72,6 +72,11 @@ int cmd_faces(int argc, char** argv) {
     return fail("faces sample", error);
   int strong_n = 0, exaggerated = 0;
   for (const auto& f : set.faces) strong_n += f.sample.sigma != 1.0, exaggerated += f.sample.exaggeration != 1.0;
+  if (a.has("--json"))
+    return std::printf("{\"out\": \"%s\", \"seed\": %ld, \"first\": %ld, \"faces\": %zu, \"strong\": %d, "
+                       "\"exaggerated\": %d}\n",
+                       out.c_str(), seed, first, set.faces.size(), strong_n, exaggerated),
+           0;
   std::printf("%s: %zu faces of stream %ld from %ld (%d strong, %d exaggerated)%s%s\n", out.c_str(), set.faces.size(),
               seed, first, strong_n, exaggerated, meshes.empty() ? "" : "; meshes in ", meshes.c_str());
   return 0;
