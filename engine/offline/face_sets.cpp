@@ -1,6 +1,7 @@
 #include "engine/offline/face_sets.h"
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "base/file.h"
