@@ -86,7 +86,7 @@ set_tests_properties(cli/infer_fit_json PROPERTIES PASS_REGULAR_EXPRESSION "\"la
 # figures finite, infer nearer than the mean face, each style within its guard.
 add_test(NAME cli/eval_drawings
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_eval_drawings.py $<TARGET_FILE:sketch2face>)
-set_tests_properties(cli/eval_drawings PROPERTIES TIMEOUT 1800)
+set_tests_properties(cli/eval_drawings PROPERTIES TIMEOUT 900)
 
 # Every bad input of docs/reliability.md: exit code, message, no hang, no
 # sanitizer report (tests/cli/bad_inputs.tsv, data in tests/cli/data).
