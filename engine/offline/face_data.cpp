@@ -113,39 +113,6 @@ bool make_fresh_faces(const geom::FaceSampleSpec& spec, int count, const geom::I
   return finite;
 }
 
-// u, v minimising the vertex loss z'Mz - 2z'b (z = u (x) v, index a + ru b) by
-// alternating least squares from the given u, v: with v fixed the loss is
-// quadratic in u with matrix J'MJ, J = v (x) I, and likewise for v.
-void fit_codes(const Eigen::MatrixXf& M, const Eigen::VectorXf& b, int iterations, Eigen::VectorXf& u,
-               Eigen::VectorXf& v) {
-  const int ru = int(u.size()), rv = int(v.size()), k = ru * rv;
-  Eigen::MatrixXd MJ(k, std::max(ru, rv));
-  for (int it = 0; it < iterations; ++it) {
-    // u given v: MJ(:, a) = sum_b v_b M(:, a + ru b).
-    MJ.setZero();
-    for (int bb = 0; bb < rv; ++bb)
-      MJ.leftCols(ru) += double(v[bb]) * M.middleCols(ru * bb, ru).cast<double>();
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(ru, ru);
-    Eigen::VectorXd r = Eigen::VectorXd::Zero(ru);
-    for (int bb = 0; bb < rv; ++bb) {
-      A += double(v[bb]) * MJ.block(ru * bb, 0, ru, ru);
-      r += double(v[bb]) * b.segment(ru * bb, ru).cast<double>();
-    }
-    A.diagonal().array() += 1e-9 * A.diagonal().mean();
-    u = A.ldlt().solve(r).cast<float>();
-    // v given u: MJ(:, b) = sum_a u_a M(:, a + ru b).
-    for (int bb = 0; bb < rv; ++bb) MJ.col(bb) = M.middleCols(ru * bb, ru).cast<double>() * u.cast<double>();
-    Eigen::MatrixXd Av(rv, rv);
-    Eigen::VectorXd rvv(rv);
-    for (int b2 = 0; b2 < rv; ++b2) {
-      for (int bb = 0; bb < rv; ++bb) Av(b2, bb) = u.cast<double>().dot(MJ.block(ru * b2, bb, ru, 1).col(0));
-      rvv[b2] = u.cast<double>().dot(b.segment(ru * b2, ru).cast<double>());
-    }
-    Av.diagonal().array() += 1e-9 * Av.diagonal().mean();
-    v = Av.ldlt().solve(rvv).cast<float>();
-  }
-}
-
 }  // namespace
 
 // Adds the fresh faces (training stream, then the new-face split) after the
@@ -183,7 +150,7 @@ static bool face_data_add_fresh(const FaceDataOptions& o, FaceData& d, std::stri
   const Eigen::VectorXf v0 = bm.mode_ex.row(0).transpose().cast<float>();  // the neutral expression
   parallel_for_each(int(fresh.size()), o.threads, [&](int i) {
     Eigen::VectorXf u = u0, v = v0;
-    fit_codes(vl.M, vl.B.col(fresh[size_t(i)]), 8, u, v);
+    geom::bilinear_fit_gram(vl.M, vl.B.col(fresh[size_t(i)]), 8, u, v);
     d.U.row(fresh[size_t(i)]) = u.transpose(), d.W.row(fresh[size_t(i)]) = v.transpose();
   });
   d.train.insert(d.train.end(), fresh.begin(), fresh.begin() + n_train);

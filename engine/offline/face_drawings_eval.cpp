@@ -42,15 +42,10 @@ bool list_styles(const std::string& dir, std::vector<std::string>& styles, std::
   return true;
 }
 
-// The bilinear model's floor: its best u, v for a mesh, by the alternating
-// least squares of geom::bilinear_fit (10 rounds from the mean code, ridge
-// 1e-6) through the core's Gram matrix C'C, formed once: a face then costs
-// one C't instead of copying and multiplying the 33,744 x 800 core each round.
-struct BilinearGram {
-  Eigen::MatrixXd G;  // (r_id r_ex) square, C'C
-};
-
-BilinearGram bilinear_gram(const geom::BilinearModel& bm, int threads) {
+// The bilinear model's floor: its best u, v for a mesh by least squares over
+// all coordinates (geom::bilinear_fit_gram, 10 rounds from the mean code)
+// through the core's Gram matrix C'C, formed once.
+Eigen::MatrixXf bilinear_gram(const geom::BilinearModel& bm, int threads) {
   const long n = bm.n(), k = bm.core.cols(), block = 2048;
   threads = std::max(1, threads);
   std::vector<Eigen::MatrixXd> part(size_t(threads), Eigen::MatrixXd::Zero(k, k));
@@ -60,39 +55,20 @@ BilinearGram bilinear_gram(const geom::BilinearModel& bm, int threads) {
       part[size_t(t)].selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
     }
   });
-  BilinearGram g;
-  g.G = Eigen::MatrixXd::Zero(k, k);
-  for (const Eigen::MatrixXd& p : part) g.G += p;
-  g.G = g.G.selfadjointView<Eigen::Lower>();
-  return g;
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(k, k);
+  for (const Eigen::MatrixXd& p : part) G += p;
+  G = G.selfadjointView<Eigen::Lower>();
+  return G.cast<float>();
 }
 
-Eigen::MatrixXd bilinear_floor(const geom::BilinearModel& bm, const BilinearGram& g, const Eigen::MatrixXd& truth) {
-  const int r1 = bm.r_id(), r2 = bm.r_ex();
+Eigen::MatrixXd bilinear_floor(const geom::BilinearModel& bm, const Eigen::MatrixXf& G, const Eigen::MatrixXd& truth) {
   Eigen::VectorXd h = Eigen::VectorXd::Zero(bm.core.cols());  // C't
   for (long v = 0; v < truth.rows(); ++v)
     for (int c = 0; c < 3; ++c) h += truth(v, c) * bm.core.row(3 * v + c).transpose().cast<double>();
-  Eigen::VectorXd u = bm.mode_id.colwise().mean().transpose(), w = bm.mode_ex.colwise().mean().transpose();
-  u = u.cast<float>().cast<double>(), w = w.cast<float>().cast<double>();  // bilinear_fit's start
-  for (int it = 0; it < 10; ++it) {
-    Eigen::MatrixXd N = Eigen::MatrixXd::Zero(r1, r1);
-    Eigen::VectorXd y = Eigen::VectorXd::Zero(r1);
-    for (int b = 0; b < r2; ++b) {
-      y += w(b) * h.segment(long(r1) * b, r1);
-      for (int b2 = 0; b2 < r2; ++b2) N += w(b) * w(b2) * g.G.block(long(r1) * b, long(r1) * b2, r1, r1);
-    }
-    N.diagonal().array() += 1e-6;
-    u = N.ldlt().solve(y);
-    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(r2, r2);
-    Eigen::VectorXd z = Eigen::VectorXd::Zero(r2);
-    for (int b = 0; b < r2; ++b) {
-      z(b) = u.dot(h.segment(long(r1) * b, r1));
-      for (int b2 = 0; b2 < r2; ++b2) M(b, b2) = u.dot(g.G.block(long(r1) * b, long(r1) * b2, r1, r1) * u);
-    }
-    M.diagonal().array() += 1e-6;
-    w = M.ldlt().solve(z);
-  }
-  const Eigen::VectorXf f = geom::bilinear_eval(bm, u.cast<float>(), w.cast<float>());
+  Eigen::VectorXf u = bm.mode_id.colwise().mean().transpose().cast<float>();
+  Eigen::VectorXf w = bm.mode_ex.colwise().mean().transpose().cast<float>();
+  geom::bilinear_fit_gram(G, h.cast<float>(), 10, u, w);
+  const Eigen::VectorXf f = geom::bilinear_eval(bm, u, w);
   return vertices_from_coords(f.data(), truth.rows());
 }
 
@@ -158,7 +134,7 @@ bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::str
   const Eigen::MatrixXd mean_face =
       geom::ict_synthesize(ict, Eigen::VectorXd::Zero(ict.n_identity), Eigen::VectorXd::Zero(ict.n_expression));
 
-  const BilinearGram gram = bilinear_gram(fi.model.bilinear, o.threads);
+  const Eigen::MatrixXf gram = bilinear_gram(fi.model.bilinear, o.threads);
   ev.faces.resize(set.faces.size());
   parallel_for_each(int(set.faces.size()), o.threads, [&](int i) {
     DrawingsFace& df = ev.faces[size_t(i)];

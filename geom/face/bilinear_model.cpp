@@ -263,4 +263,34 @@ bool read_bilinear(const std::string& path, BilinearModel& model, std::string& e
   return true;
 }
 
+void bilinear_fit_gram(const Eigen::MatrixXf& M, const Eigen::VectorXf& b, int iterations, Eigen::VectorXf& u,
+                       Eigen::VectorXf& v) {
+  const int ru = int(u.size()), rv = int(v.size()), k = ru * rv;
+  Eigen::MatrixXd MJ(k, std::max(ru, rv));
+  for (int it = 0; it < iterations; ++it) {
+    // u given v: MJ(:, a) = sum_b v_b M(:, a + ru b).
+    MJ.setZero();
+    for (int bb = 0; bb < rv; ++bb)
+      MJ.leftCols(ru) += double(v[bb]) * M.middleCols(ru * bb, ru).cast<double>();
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(ru, ru);
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(ru);
+    for (int bb = 0; bb < rv; ++bb) {
+      A += double(v[bb]) * MJ.block(ru * bb, 0, ru, ru);
+      r += double(v[bb]) * b.segment(ru * bb, ru).cast<double>();
+    }
+    A.diagonal().array() += 1e-9 * A.diagonal().mean();
+    u = A.ldlt().solve(r).cast<float>();
+    // v given u: MJ(:, b) = sum_a u_a M(:, a + ru b).
+    for (int bb = 0; bb < rv; ++bb) MJ.col(bb) = M.middleCols(ru * bb, ru).cast<double>() * u.cast<double>();
+    Eigen::MatrixXd Av(rv, rv);
+    Eigen::VectorXd rvv(rv);
+    for (int b2 = 0; b2 < rv; ++b2) {
+      for (int bb = 0; bb < rv; ++bb) Av(b2, bb) = u.cast<double>().dot(MJ.block(ru * b2, bb, ru, 1).col(0));
+      rvv[b2] = u.cast<double>().dot(b.segment(ru * b2, ru).cast<double>());
+    }
+    Av.diagonal().array() += 1e-9 * Av.diagonal().mean();
+    v = Av.ldlt().solve(rvv).cast<float>();
+  }
+}
+
 }  // namespace s2f::geom

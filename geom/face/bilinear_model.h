@@ -48,6 +48,15 @@ void bilinear_fit(const BilinearModel& model, const Eigen::VectorXf& target,
                   const Eigen::VectorXi& rows, int iterations, double lambda, Eigen::VectorXf& u,
                   Eigen::VectorXf& v);
 
+// bilinear_fit through a Gram matrix: u, v minimising z'Gz - 2z'h (z = u (x) v,
+// index a + r_id b) from the given u, v by alternating solves (with v fixed the
+// loss is quadratic in u with matrix J'GJ, J = v (x) I; likewise for v; a ridge
+// of 1e-9 of the mean diagonal keeps them defined). With G = C'WC, h = C'Wt it
+// fits target t under vertex weights W, and a face costs one C'Wt, not the
+// 33,744 x 800 core in every round.
+void bilinear_fit_gram(const Eigen::MatrixXf& G, const Eigen::VectorXf& h, int iterations, Eigen::VectorXf& u,
+                       Eigen::VectorXf& v);
+
 // The committed mode matrices: text file, exact (%.17g) so the core can be rebuilt
 // identically from the ICT data on any machine.
 bool write_modes(const std::string& path, const Eigen::MatrixXd& mode_id,
