@@ -78,9 +78,12 @@ set_tests_properties(cli/infer_session_glb PROPERTIES PASS_REGULAR_EXPRESSION "\
 add_test(NAME cli/session_refuses_malformed
   COMMAND sketch2face session check ${CMAKE_SOURCE_DIR}/tests/data/session_malformed.json)
 set_tests_properties(cli/session_refuses_malformed PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli/infer_scan_json
+  COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/docs/freehand/smile.png --scan -o ${CMAKE_BINARY_DIR}/test_infer_scan.glb --json)
+set_tests_properties(cli/infer_scan_json PROPERTIES PASS_REGULAR_EXPRESSION "\"labels_found\": \\[\"silhouette\"")
 add_test(NAME cli/infer_fit_json
-  COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/docs/freehand/smile.png --fit -o ${CMAKE_BINARY_DIR}/test_infer_fit.glb --json)
-set_tests_properties(cli/infer_fit_json PROPERTIES PASS_REGULAR_EXPRESSION "\"labels_found\": \\[\"silhouette\"")
+  COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/docs/freehand/smile.png --fit -o ${CMAKE_BINARY_DIR}/test_infer_fit.obj --json)
+set_tests_properties(cli/infer_fit_json PROPERTIES PASS_REGULAR_EXPRESSION "\"fit\": {\"points\": [1-9][0-9]*, \"on_ink\": [1-9]")
 
 # Every bad input of docs/reliability.md: exit code, message, no hang, no
 # sanitizer report (tests/cli/bad_inputs.tsv, data in tests/cli/data).

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "engine/face_fit.h"
 #include "engine/face_infer.h"
 #include "engine/model_folder.h"
 #include "ui/cli/args.h"
@@ -16,7 +17,8 @@ namespace {
 
 const char kHelp[] =
     "usage: sketch2face infer SKETCH.png -o FACE.obj [--picture FACE.png] [--model DIR]\n"
-    "                         [--pixel FILE] [--shape FILE] [--snap-rounds N] [--pixel-only] [--json]\n"
+    "                         [--pixel FILE] [--shape FILE] [--snap-rounds N] [--pixel-only]\n"
+    "                         [--no-fit] [--scan] [--json]\n"
     "  SKETCH.png: 256 x 256, dark lines on white, in the canvas convention of\n"
     "  docs/system.md. Freehand lines carry no labels, so the shape code comes from a\n"
     "  first pass: PixelCNN (--pixel, default weights/pixel_cnn.s2fw) gives a face,\n"
@@ -32,9 +34,14 @@ const char kHelp[] =
     "  beside the same for the template face.\n"
     "  infer SESSION.json -o FACE.obj|.ply|.glb [--json] replays a session file\n"
     "  (docs/session_format.md) and writes its face; .glb is glTF binary.\n"
-    "  --fit: a picture of any size, dark lines on light or light on dark, is mapped\n"
+    "  --scan: a picture of any size, dark lines on light or light on dark, is mapped\n"
     "  onto the canvas (Otsu threshold, the minority class is ink, its bounding box\n"
-    "  scaled onto the template face's box and centred; engine/sketch_fit.h).\n"
+    "  scaled onto the template face's box and centred; engine/sketch_scan.h).\n"
+    "  After the networks the face is fitted to the drawing: deformed so its curve\n"
+    "  handles land on the drawn lines they snapped to (x, y moved, depth kept; only\n"
+    "  points on ink, bad snaps refused; engine/face_fit.h). It is the default (it\n"
+    "  brought the faces nearer on independently drawn sketches); --no-fit keeps the\n"
+    "  networks' face, --fit says the default explicitly. --pixel-only does not fit.\n"
     "  --json adds u, v, the curves found on the drawing and the stage times (ms).\n";
 
 std::string weights_path(const char* name) { return engine::weights_folder() + "/" + name; }
@@ -45,7 +52,7 @@ int cmd_infer(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"-o", "--out", "--picture", "--model", "--pixel", "--shape", "--snap-rounds"},
-                  {"--pixel-only", "--fit", "--json", "--help"}, a, error, 1))
+                  {"--pixel-only", "--fit", "--no-fit", "--scan", "--json", "--help"}, a, error, 1))
     return fail("infer", error, kExitUsage);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (a.positional.size() != 1) return fail("infer", "give one sketch PNG (see --help)", 2);
@@ -58,15 +65,18 @@ int cmd_infer(int argc, char** argv) {
   if (!pic.empty() && pic == out) return fail("infer", "--picture and -o name the same file", 2);
   engine::Image sketch;
   if (!engine::read_image(a.positional[0], 1, sketch, error)) return fail("infer", error, kExitBadInput);
-  // A --fit picture of any size is mapped onto the canvas first, then checked.
+  // A --scan picture of any size is mapped onto the canvas first, then checked.
   auto check_plausible = [&]() {
     std::string note;
     if (!engine::sketch_check_plausible(sketch, note, error)) return false;
     if (!note.empty()) std::fprintf(stderr, "infer: %s: %s\n", a.positional[0].c_str(), note.c_str());
     return true;
   };
-  if (!a.has("--fit") && !check_plausible()) return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
+  if (!a.has("--scan") && !check_plausible()) return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
   const bool two_pass = !a.has("--pixel-only");
+  if (a.has("--fit") && a.has("--no-fit")) return fail("infer", "give --fit or --no-fit, not both", 2);
+  if (a.has("--fit") && !two_pass) return fail("infer", "--fit needs the second pass's snapped curves: drop --pixel-only", 2);
+  const bool fit_face = two_pass && !a.has("--no-fit");
   engine::FaceInfer fi;
   const std::string rounds = a.get("--snap-rounds", "3");
   char* end = nullptr;
@@ -77,16 +87,21 @@ int cmd_infer(int argc, char** argv) {
   if (!engine::face_infer_load(engine::model_folder(a.get("--model")), a.get("--pixel", weights_path("pixel_cnn.s2fw")),
                                two_pass ? a.get("--shape", weights_path("pixel_shape_cnn.s2fw")) : "", fi, error))
     return fail("infer", error);
-  std::string fit_json;
-  if (a.has("--fit")) {
+  engine::FaceFit fit;
+  if (fit_face && !engine::face_fit_precompute(fi, fit, error)) return fail("infer", error);
+  std::string scan_json;
+  if (a.has("--scan")) {
     engine::Image picture = sketch;
-    if (!infer_fit_sketch(fi, picture, sketch, fit_json, error) || !check_plausible())
+    if (!infer_scan_sketch(fi, picture, sketch, scan_json, error) || !check_plausible())
       return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
   }
   engine::FaceInferResult r;
   engine::FaceInferStages stages;
   geom::SketchLines snapped;
   if (!engine::face_infer_staged(fi, sketch, true, r, stages, &snapped, error))
+    return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
+  std::string fit_json;
+  if (fit_face && !infer_fit_face(fi, fit, sketch, snapped, r, fit_json, error))
     return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
   const Eigen::MatrixXd& V = r.V;
   const engine::FaceModel& model = fi.model;
@@ -99,12 +114,12 @@ int cmd_infer(int argc, char** argv) {
   if (a.has("--json"))
     std::printf("{\"out\": \"%s\", %s\"networks\": \"%s\", \"shape_fit_rms_px\": %.3f, "
                 "\"sketch_distance_px\": {\"face\": %.3f, \"template\": %.3f}%s}\n",
-                out.c_str(), fit_json.c_str(), two_pass ? "pixel_cnn -> shape code -> pixel_shape_cnn" : "pixel_cnn",
+                out.c_str(), (scan_json + fit_json).c_str(), two_pass ? "pixel_cnn -> shape code -> pixel_shape_cnn" : "pixel_cnn",
                 r.shape_fit_rms_px, r.sketch_px, r.template_px, infer_details_json(sketch, r, stages, snapped).c_str());
   else
-    std::printf("wrote %s (%s); its curve handles lie %.2f px from the sketch's lines (the template face's: %.2f)\n",
-                out.c_str(), two_pass ? "PixelCNN, then PixelShapeCNN with its shape code" : "PixelCNN", r.sketch_px,
-                r.template_px);
+    std::printf("wrote %s (%s%s); its curve handles lie %.2f px from the sketch's lines (the template face's: %.2f)\n",
+                out.c_str(), two_pass ? "PixelCNN, then PixelShapeCNN with its shape code" : "PixelCNN",
+                fit_face ? ", fitted to the drawing" : "", r.sketch_px, r.template_px);
   return 0;
 }
 

@@ -1,16 +1,24 @@
-// infer's additions kept apart from cmd_infer.cpp: --fit (any picture mapped
-// onto the canvas, engine/sketch_fit.h) and the --json details.
+// infer's additions kept apart from cmd_infer.cpp: --scan (any picture mapped
+// onto the canvas, engine/sketch_scan.h), --fit (the face fitted to the
+// drawing, engine/face_fit.h) and the --json details.
 #pragma once
 #include <string>
 
+#include "engine/face_fit.h"
 #include "engine/face_infer.h"
 
 namespace s2f::cli {
 
-// Maps `picture` onto the canvas (engine::sketch_fit_to_canvas); `fit_json`
-// gets the mapping as a JSON member ("fit": {...}).
-bool infer_fit_sketch(const engine::FaceInfer& fi, const engine::Image& picture, engine::Image& sketch,
-                      std::string& fit_json, std::string& error);
+// Maps `picture` onto the canvas (engine::sketch_scan_to_canvas); `scan_json`
+// gets the mapping as a JSON member ("scan": {...}).
+bool infer_scan_sketch(const engine::FaceInfer& fi, const engine::Image& picture, engine::Image& sketch,
+                       std::string& scan_json, std::string& error);
+
+// Fits r.V to the drawing (engine::face_fit) and updates r.sketch_px;
+// `fit_json` gets the fit's report and time as a JSON member ("fit": {...}).
+bool infer_fit_face(const engine::FaceInfer& fi, const engine::FaceFit& fit, const engine::Image& sketch,
+                    const geom::SketchLines& snapped, engine::FaceInferResult& r, std::string& fit_json,
+                    std::string& error);
 
 // JSON members: u, v, the labels found, stage times (ms) and the distance.
 std::string infer_details_json(const engine::Image& sketch, const engine::FaceInferResult& r,

@@ -1,4 +1,4 @@
-#include "engine/sketch_fit.h"
+#include "engine/sketch_scan.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,10 +18,10 @@ void sketch_face_box(const FaceInfer& fi, double box[4]) {
     }
 }
 
-bool sketch_fit_to_canvas(const Image& pic, const double target[4], Image& canvas, SketchFit& fit,
-                          std::string& error) {
+bool sketch_scan_to_canvas(const Image& pic, const double target[4], Image& canvas, SketchScan& scan,
+                           std::string& error) {
   if (pic.width <= 0 || pic.height <= 0 || (pic.channels != 1 && pic.channels != 3)) {
-    error = "sketch_fit_to_canvas: an empty picture or one with neither 1 nor 3 channels";
+    error = "sketch_scan_to_canvas: an empty picture or one with neither 1 nor 3 channels";
     return false;
   }
   const long n = long(pic.width) * pic.height;
@@ -51,7 +51,7 @@ bool sketch_fit_to_canvas(const Image& pic, const double target[4], Image& canva
   }
   long dark = 0;
   for (uint8_t g : grey) dark += g <= thr;
-  SketchFit f;
+  SketchScan f;
   f.threshold = thr;
   f.inverted = dark * 2 > n;
   std::vector<uint8_t> ink(static_cast<size_t>(n));
@@ -67,7 +67,7 @@ bool sketch_fit_to_canvas(const Image& pic, const double target[4], Image& canva
       f.box[2] = std::max(f.box[2], x), f.box[3] = std::max(f.box[3], y);
     }
   if (f.ink_pixels < 20 || best <= 0) {
-    error = "sketch_fit_to_canvas: no drawing found (" + std::to_string(f.ink_pixels) + " ink pixels)";
+    error = "sketch_scan_to_canvas: no drawing found (" + std::to_string(f.ink_pixels) + " ink pixels)";
     return false;
   }
   const double iw = f.box[2] - f.box[0] + 1, ih = f.box[3] - f.box[1] + 1;
@@ -99,7 +99,7 @@ bool sketch_fit_to_canvas(const Image& pic, const double target[4], Image& canva
                        I[size_t(b1 + 1) * (W + 1) + a0] + I[size_t(b0) * (W + 1) + a0];
       if (cnt > 0) canvas.pixels[size_t(r) * geom::kSketchSize + c] = geom::kInk;
     }
-  fit = f;
+  scan = f;
   return true;
 }
 

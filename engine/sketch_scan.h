@@ -1,6 +1,6 @@
 // Pictures that are not in the canvas convention (any size, dark lines on
 // light paper or light lines on dark) mapped onto the 256 x 256 canvas, so
-// `infer --fit` can read scans and screenshots:
+// `infer --scan` can read scans and screenshots:
 //   1. grey (channel mean), then Otsu's threshold of the grey histogram;
 //   2. polarity: the class with fewer pixels is the ink (lines cover less than
 //      half a drawing), so light-on-dark pictures are inverted;
@@ -17,7 +17,7 @@
 
 namespace s2f::engine {
 
-struct SketchFit {
+struct SketchScan {
   int threshold = 128;      // grey level: ink is darker (or, inverted, lighter)
   bool inverted = false;    // light lines on a dark ground
   int box[4] = {0, 0, 0, 0};  // ink bounding box in the picture: x0, y0, x1, y1 (inclusive)
@@ -31,8 +31,8 @@ void sketch_face_box(const FaceInfer& fi, double box[4]);
 
 // Maps `picture` (1 or 3 channels, any size) onto a canvas. Refuses pictures
 // with fewer than 20 ink pixels.
-bool sketch_fit_to_canvas(const Image& picture, const double target[4], Image& canvas, SketchFit& fit,
-                          std::string& error);
+bool sketch_scan_to_canvas(const Image& picture, const double target[4], Image& canvas, SketchScan& scan,
+                           std::string& error);
 
 // The curves face_infer_staged's snapped handles found on the sketch: those
 // with at least half of their points on ink.
