@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include "engine/offline/face_eval.h"
+#include "engine/offline/face_eval_fit.h"
 #include "engine/offline/face_train.h"
 #include "engine/model_folder.h"
 #include "engine/pictures.h"
@@ -18,7 +19,7 @@ namespace {
 
 const char kHelp[] =
     "usage: sketch2face eval [--weights A.s2fw,B.s2fw,...] [--model DIR] [--limit N] [--clean]\n"
-    "                        [--no-mmfit] [--targets] [--error-maps DIR] [--threads T] [--json]\n"
+    "                        [--no-mmfit] [--targets] [--fit] [--error-maps DIR] [--threads T] [--json]\n"
     "  Mean vertex error (mm) on the held-out 10% of the 25,000 models, meshes scaled\n"
     "  so the face is 200 mm tall (face height: the vertical extent of the template's\n"
     "  silhouette handle), over all template vertices and over the face region\n"
@@ -30,7 +31,9 @@ const char kHelp[] =
     "  vertices. --targets adds the test models' own target codes (the error the\n"
     "  truncated bilinear model cannot avoid). --limit scores the first N test\n"
     "  models only. --error-maps writes a per-vertex error picture per network\n"
-    "  (colour bar 0 to 8 mm).\n";
+    "  (colour bar 0 to 8 mm). --fit adds the faces `infer` makes (PixelCNN, the\n"
+    "  shape code snapped from the drawing, PixelShapeCNN: row infer) and the same\n"
+    "  fitted to the drawing (row infer+fit, `infer --fit`), on one thread.\n";
 
 bool exists(const std::string& p) {
   struct stat st;
@@ -43,7 +46,7 @@ int cmd_eval(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"--weights", "--model", "--limit", "--error-maps", "--threads"},
-                  {"--clean", "--no-mmfit", "--targets", "--json", "--help"}, a, error, 0))
+                  {"--clean", "--no-mmfit", "--targets", "--fit", "--json", "--help"}, a, error, 0))
     return fail("eval", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   long limit = 0, threads = 2;
@@ -100,6 +103,26 @@ int cmd_eval(int argc, char** argv) {
     engine::FaceEvalResult r;
     if (!engine::face_evaluate(d, n, set, int(threads), r, error)) return fail("eval", error);
     results.push_back(r);
+  }
+  if (a.has("--fit")) {  // the run-time path, then fitted to the drawing
+    engine::FaceInfer fi;
+    engine::FaceFit fit;
+    const std::string w = engine::weights_folder() + "/";
+    if (!engine::face_infer_load(dopt.model_dir, w + "pixel_cnn.s2fw", w + "pixel_shape_cnn.s2fw", fi, error) ||
+        !engine::face_fit_precompute(fi, fit, error))
+      return fail("eval", error);
+    if (uint64_t(fi.full.data_seed) != data_seed) return fail("eval", "--fit: the shipped networks were trained on another split", 2);
+    engine::SketchSet own;
+    engine::SketchSetOptions so;
+    so.wrinkles = fi.full.wrinkles;
+    so.augment = !a.has("--clean");
+    so.seed = engine::face_test_seed(data_seed);
+    so.threads = int(threads);
+    if (!engine::sketch_set_make(d, models, so, own, error)) return fail("eval", error);
+    engine::FaceEvalResult plain, fitted;
+    if (!engine::face_evaluate_infer(d, fi, &fit, own, plain, fitted, error)) return fail("eval", error);
+    results.push_back(plain);
+    results.push_back(fitted);
   }
   if (!a.has("--no-mmfit")) {
     engine::FaceEvalResult r;
