@@ -12,11 +12,14 @@
 #include <thread>
 
 #include "bench/deform_cases.h"
+#include "engine/face_fit.h"
+#include "engine/face_infer.h"
 #include "engine/gesture_classifier.h"
 #include "engine/gesture_reading.h"
 #include "engine/model_folder.h"
 #include "engine/session_file.h"
 #include "engine/session_live.h"
+#include "geom/sketch/render_sketch.h"
 #include "nn/bench_cases.h"
 #include "nn/net.h"
 #include "nn/peak.h"
@@ -335,6 +338,82 @@ bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& erro
   return true;
 }
 
+// infer: one sketch to a face on one thread as `infer` runs it (PixelCNN,
+// three snap rounds and PixelShapeCNN: face_infer_staged without the
+// distances), and with the fit to the drawing after it (`infer --fit`,
+// engine/face_fit.h). Sketches: the hand-typed ones of docs/freehand and the
+// renderer's sketches of the faces inferred from them.
+bool bench_infer(const BenchOptions& opt, SectionResult& out, std::string& error) {
+  const double load = load_average();
+  engine::FaceInfer fi;
+  engine::FaceFit fit;
+  const std::string w = s2f::source_dir() + "/weights/";
+  if (!engine::face_infer_load(engine::model_folder(""), w + "pixel_cnn.s2fw", w + "pixel_shape_cnn.s2fw", fi, error) ||
+      !engine::face_fit_precompute(fi, fit, error))
+    return false;
+  std::vector<std::pair<std::string, geom::Image>> sketches;
+  for (const char* name : {"smile", "long_open", "wide_frown"}) {
+    geom::Image img;
+    if (!engine::read_image(s2f::source_dir() + "/docs/freehand/" + name + ".png", 1, img, error)) return false;
+    sketches.emplace_back(std::string(name), img);
+  }
+  geom::SketchRenderData rd;
+  if (!geom::render_sketch_precompute(fi.model.V_template, fi.model.F, fi.handles, rd, error)) return false;
+  for (size_t k = 0, n = sketches.size(); k < n; ++k) {
+    engine::FaceInferResult r;
+    if (!engine::face_infer(fi, sketches[k].second, r, error)) return false;
+    geom::Image img;
+    if (!geom::render_sketch(rd, r.V, geom::SketchOptions(), img, error)) return false;
+    sketches.emplace_back(sketches[k].first + "_rendered", img);
+  }
+  std::ostringstream js, tx;
+  js << "{\"load_average\":" << fmt("%.2f", load) << ",\"runs\":" << opt.runs << ",\"threads\":1,\"cases\":[";
+  tx << "  one sketch -> face on one thread, ms (" << opt.runs << " runs each; load " << fmt("%.2f", load) << ")\n";
+  tx << "  sketch                 infer median    p99   cpu |  +fit median    p99   cpu | fit alone  trusted/points\n";
+  std::vector<double> all_plain, all_fit, cpu_plain, cpu_fit;
+  for (size_t k = 0; k < sketches.size(); ++k) {
+    const geom::Image& sk = sketches[k].second;
+    engine::FaceInferResult r;
+    engine::FaceInferStages st;
+    geom::SketchLines snapped;
+    Eigen::MatrixXd U;
+    engine::FaceFitReport rep;
+    bool ok = true;
+    std::string err;
+    const Latency plain = measure([&] { ok = engine::face_infer_staged(fi, sk, false, r, st, &snapped, err) && ok; }, opt.runs);
+    const Latency fitted = measure([&] {
+      ok = engine::face_infer_staged(fi, sk, false, r, st, &snapped, err) &&
+           engine::face_fit(fit, fi.handles, sk, snapped, r.V, U, rep, err) && ok;
+    }, opt.runs);
+    const Latency alone = measure([&] { ok = engine::face_fit(fit, fi.handles, sk, snapped, r.V, U, rep, err) && ok; },
+                                  opt.runs);
+    if (!ok) return error = sketches[k].first + ": " + err, false;
+    all_plain.push_back(plain.median_ms), all_fit.push_back(fitted.median_ms);
+    cpu_plain.push_back(plain.cpu_median_ms), cpu_fit.push_back(fitted.cpu_median_ms);
+    js << (k ? "," : "") << "{\"sketch\":\"" << sketches[k].first << "\",\"infer_median_ms\":" << fmt("%.3f", plain.median_ms)
+       << ",\"infer_p99_ms\":" << fmt("%.3f", plain.p99_ms) << ",\"infer_cpu_median_ms\":" << fmt("%.3f", plain.cpu_median_ms)
+       << ",\"infer_fit_median_ms\":" << fmt("%.3f", fitted.median_ms)
+       << ",\"infer_fit_p99_ms\":" << fmt("%.3f", fitted.p99_ms)
+       << ",\"infer_fit_cpu_median_ms\":" << fmt("%.3f", fitted.cpu_median_ms)
+       << ",\"fit_median_ms\":" << fmt("%.3f", alone.median_ms) << ",\"fit_trusted\":" << rep.trusted
+       << ",\"fit_points\":" << rep.points << "}";
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-22s %12.2f %6.2f %5.2f | %11.2f %6.2f %5.2f | %9.2f  %d/%d\n",
+                  sketches[k].first.c_str(), plain.median_ms, plain.p99_ms, plain.cpu_median_ms, fitted.median_ms, fitted.p99_ms, fitted.cpu_median_ms, alone.median_ms,
+                  rep.trusted, rep.points);
+    tx << line;
+  }
+  const double mp = quantile(all_plain, 0.5), mf = quantile(all_fit, 0.5);
+  const double cp = quantile(cpu_plain, 0.5), cf = quantile(cpu_fit, 0.5);
+  js << "],\"median_of_medians_ms\":{\"infer\":" << fmt("%.3f", mp) << ",\"infer_fit\":" << fmt("%.3f", mf)
+     << ",\"infer_cpu\":" << fmt("%.3f", cp) << ",\"infer_fit_cpu\":" << fmt("%.3f", cf) << "},\"target_ms\":10}";
+  tx << "  median over sketches: infer " << fmt("%.2f", mp) << " ms (cpu " << fmt("%.2f", cp) << "), infer + fit "
+     << fmt("%.2f", mf) << " ms (cpu " << fmt("%.2f", cf) << "); target: under 10 ms with the fit\n";
+  out.json = js.str();
+  out.text = tx.str();
+  return true;
+}
+
 }  // namespace
 
 const std::vector<Section>& bench_sections() {
@@ -343,6 +422,7 @@ const std::vector<Section>& bench_sections() {
       {"deform", bench_deform_section},
       {"gesture", bench_gesture},
       {"engine", bench_engine},
+      {"infer", bench_infer},
   };
   return sections;
 }
