@@ -9,12 +9,12 @@ namespace s2f::engine {
 
 namespace {
 
-// Mean vertex distances (mm, all vertices and the face region) of meshes to
+// Mean vertex distances (mm, all vertices, the face region, ICT mm over its face area) of meshes to
 // their models' ground truth, accumulated one mesh at a time, as
 // face_score_codes reports them for codes.
 struct MeshScore {
   const FaceData& d;
-  std::vector<double> model_mean, model_face;
+  std::vector<double> model_mean, model_face, model_ict;
   Eigen::VectorXd vertex_mm;
   std::vector<float> g;
   explicit MeshScore(const FaceData& data)
@@ -22,23 +22,28 @@ struct MeshScore {
   void add(int model, const Eigen::MatrixXd& V) {
     d.coords(model, g.data());
     const double s = d.metric.mm_per_unit;
-    double sum = 0, face = 0;
+    const Eigen::Index n_ict = std::min<Eigen::Index>(vertex_mm.size(), kIctFaceVertices);
+    double sum = 0, face = 0, ict = 0;
     for (Eigen::Index v = 0; v < vertex_mm.size(); ++v) {
       const Eigen::Vector3d t(g[size_t(3 * v)], g[size_t(3 * v + 1)], g[size_t(3 * v + 2)]);
-      const double e = s * (V.row(v).transpose() - t).norm();
+      const double cm = (V.row(v).transpose() - t).norm(), e = s * cm;
       sum += e;
       if (d.metric.face_region[size_t(v)]) face += e;
+      if (v < n_ict) ict += 10 * cm;
       vertex_mm[v] += e;
     }
     model_mean.push_back(sum / double(vertex_mm.size()));
     model_face.push_back(d.metric.region_count ? face / double(d.metric.region_count) : 0);
+    model_ict.push_back(n_ict ? ict / double(n_ict) : 0);
   }
   void result(const std::string& name, double ms, FaceEvalResult& out) const {
     const int N = int(model_mean.size());
     out = FaceEvalResult();
     out.name = name, out.models = N, out.ms_mean = ms;
     out.vertex_mm = N ? Eigen::VectorXd(vertex_mm / N) : vertex_mm;
-    for (int i = 0; i < N; ++i) out.mean_mm += model_mean[size_t(i)] / N, out.face_mm += model_face[size_t(i)] / N;
+    for (int i = 0; i < N; ++i)
+      out.mean_mm += model_mean[size_t(i)] / N, out.face_mm += model_face[size_t(i)] / N,
+          out.ict_face_mm += model_ict[size_t(i)] / N;
     std::vector<double> m = model_mean;
     std::sort(m.begin(), m.end());
     auto at = [&](double q) { return N ? m[size_t(std::min<double>(N - 1, q * (N - 1) + 0.5))] : 0.0; };
