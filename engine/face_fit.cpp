@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/timer.h"
 #include "geom/deform/handle_targets.h"
 #include "geom/sketch/rasterize_sketch.h"
 #include "geom/sketch/render_sketch.h"
@@ -40,7 +41,7 @@ struct CurveFit {
 // Local median displacement over trusted points within the window: a point
 // far from it jumped onto another line.
 void reject_off_trend(const FaceFitParams& p, CurveFit& c) {
-  const int n = int(c.P.rows()), w = int(p.trend_window);
+  const int n = int(c.P.rows()), w = std::max(0, p.trend_window);
   std::vector<uint8_t> keep = c.trust;
   std::vector<double> dx, dy;
   for (int k = 0; k < n; ++k) {
@@ -191,6 +192,7 @@ bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom:
               const geom::SketchLines& snapped, const Eigen::MatrixXd& V, Eigen::MatrixXd& U, FaceFitReport& report,
               std::string& error) {
   report = FaceFitReport();
+  const Timer timer;
   const FaceFitParams& p = fit.params;
   if (sketch.width != geom::kSketchSize || sketch.height != geom::kSketchSize || sketch.channels != 1)
     return error = "face_fit: the sketch must be " + std::to_string(geom::kSketchSize) + " square grey", false;
@@ -263,7 +265,11 @@ bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom:
     fill_untrusted(p, c);
   }
   if (report.trusted) report.mean_move_px /= report.trusted;
-  if (!report.trusted) return U = V, true;
+  if (!report.trusted) {
+    U = V;
+    report.ms = timer.ms();
+    return true;
+  }
 
   // Per handle vertex: the mean displacement over its curves, trusted ones
   // first (corners are shared by two curves).
@@ -294,6 +300,7 @@ bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom:
   if (!geom::follow_up_targets(V, hv, xy, Eigen::Matrix3d::Identity(), targets, error) ||
       !geom::laplacian_deform_solve(fit.deform, V, targets, 0, U, error))
     return error = "face_fit: " + error, false;
+  report.ms = timer.ms();
   return true;
 }
 

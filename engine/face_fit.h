@@ -28,7 +28,7 @@ enum class FitPose { follow, keep_rigid, keep_similarity };
 struct FaceFitParams {
   FitPose pose = FitPose::follow;
   double max_move_px = 6;    // a snap moving a point farther than this is refused (snap radius 5 + line width)
-  double trend_window = 4;   // points either side along the curve that give the local median displacement
+  int trend_window = 4;      // points either side along the curve that give the local median displacement
   double outlier_px = 1.5;   // ... and a point farther than this from it is a bad snap (jumped to another line)
   double collide_px = 1.0;   // two handle points landing this near although ...
   double apart_px = 3.0;     // ... the face had them this far apart: both snapped onto one line, both refused
@@ -65,6 +65,7 @@ struct FaceFitReport {
   int vertices_moved = 0;       // handle vertices given a non-zero displacement (trusted or filled)
   double mean_move_px = 0;      // mean displacement of the trusted points
   double max_move_px = 0;
+  double ms = 0;                // the fit's time, deformation included
 };
 
 // U (#V by 3): V (#V by 3, the face of `snapped`'s last round, template

@@ -216,3 +216,31 @@ TEST_CASE("face_fit is deterministic", "[face_fit]") {
   CHECK(ra.trusted == rb.trusted);
   CHECK(ra.mean_move_px == rb.mean_move_px);
 }
+
+TEST_CASE("face_fit follows a moved drawing, or keeps the face's placement when asked", "[face_fit]") {
+  Fixture& f = fixture();
+  const Eigen::MatrixXd& V = f.other;
+  Eigen::MatrixXd W = V;  // the same face drawn 3 px to the right and 2 px up
+  W.col(0).array() += 3.0 / kSketchPixelsPerCm;
+  W.col(1).array() += 2.0 / kSketchPixelsPerCm;
+  const Image sketch = curves_sketch(f, W);
+  const SketchLines snapped = snapped_onto(f, V, sketch);
+  std::string error;
+  Eigen::MatrixXd follow, rigid, similar;
+  engine::FaceFitReport rep;
+  engine::FaceFit keep = f.fit;
+  REQUIRE(engine::face_fit(f.fit, f.fi.handles, sketch, snapped, V, follow, rep, error));
+  keep.params.pose = engine::FitPose::keep_rigid;
+  REQUIRE(engine::face_fit(keep, f.fi.handles, sketch, snapped, V, rigid, rep, error));
+  keep.params.pose = engine::FitPose::keep_similarity;
+  REQUIRE(engine::face_fit(keep, f.fi.handles, sketch, snapped, V, similar, rep, error));
+  const double shift = std::hypot(3.0, 2.0);
+  INFO("handles move " << handle_px(f, follow, V) << " px following, " << handle_px(f, rigid, V) << " rigid kept, "
+                       << handle_px(f, similar, V) << " similarity kept; the drawing is " << shift << " px away");
+  // Snapping sees only the shift across each line (along a line it finds
+  // nothing to move to), so the face follows part of it, and the pose it
+  // takes out is estimated from those parts: less, not none, remains.
+  CHECK(handle_px(f, follow, V) > 0.3 * shift);
+  CHECK(handle_px(f, rigid, V) < 0.8 * handle_px(f, follow, V));
+  CHECK(handle_px(f, similar, V) < 0.8 * handle_px(f, follow, V));
+}

@@ -2,7 +2,6 @@
 
 #include <cstdio>
 
-#include "base/timer.h"
 #include "engine/sketch_scan.h"
 #include "ui/cli/json_out.h"
 
@@ -27,11 +26,9 @@ bool infer_scan_sketch(const engine::FaceInfer& fi, const engine::Image& picture
 bool infer_fit_face(const engine::FaceInfer& fi, const engine::FaceFit& fit, const engine::Image& sketch,
                     const geom::SketchLines& snapped, engine::FaceInferResult& r, std::string& fit_json,
                     std::string& error) {
-  const Timer t;
   engine::FaceFitReport rep;
   Eigen::MatrixXd U;
   if (!engine::face_fit(fit, fi.handles, sketch, snapped, r.V, U, rep, error)) return false;
-  const double ms = t.ms();
   const double before = r.sketch_px;
   r.V = std::move(U);
   if (!engine::face_sketch_distance(fi.handles, r.V, sketch, r.sketch_px, error)) return false;
@@ -39,7 +36,7 @@ bool infer_fit_face(const engine::FaceInfer& fi, const engine::FaceFit& fit, con
   std::snprintf(b, sizeof b,
                 "\"fit\": {\"points\": %d, \"on_ink\": %d, \"trusted\": %d, \"vertices_moved\": %d, "
                 "\"mean_move_px\": %.3f, \"max_move_px\": %.3f, \"sketch_distance_px_before\": %.3f, \"ms\": %.3f}, ",
-                rep.points, rep.on_ink, rep.trusted, rep.vertices_moved, rep.mean_move_px, rep.max_move_px, before, ms);
+                rep.points, rep.on_ink, rep.trusted, rep.vertices_moved, rep.mean_move_px, rep.max_move_px, before, rep.ms);
   fit_json = b;
   return true;
 }
