@@ -131,6 +131,8 @@ bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::str
     return false;
   }
   ev.metric = face_metric(fi.model.V_template, fi.handles);
+  FaceFit fit;
+  if (!face_fit_precompute(fi, fit, error)) return false;
   const Eigen::MatrixXd mean_face =
       geom::ict_synthesize(ict, Eigen::VectorXd::Zero(ict.n_identity), Eigen::VectorXd::Zero(ict.n_expression));
 
@@ -149,24 +151,33 @@ bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::str
       Image sketch;
       std::string note;
       FaceInferResult r;
+      FaceInferStages stages;
+      geom::SketchLines snapped;
+      Eigen::MatrixXd fitted;
+      FaceFitReport fr;
       if (!read_image(path, 1, sketch, error)) return false;
-      if (!sketch_check_plausible(sketch, note, error) || !face_infer(fi, sketch, r, error)) {
+      if (!sketch_check_plausible(sketch, note, error) ||
+          !face_infer_staged(fi, sketch, true, r, stages, &snapped, error) ||
+          !face_fit(fit, fi.handles, sketch, snapped, r.V, fitted, fr, error)) {
         error = path + ": " + error;
         return false;
       }
-      ev.faces[i].infer.push_back(mesh_error(ev.metric, r.V, truth[i]));
+      ev.faces[i].no_fit.push_back(mesh_error(ev.metric, r.V, truth[i]));
+      ev.faces[i].infer.push_back(mesh_error(ev.metric, fitted, truth[i]));
       ev.faces[i].sketch_px.push_back(r.sketch_px);
     }
   out = std::move(ev);
   return true;
 }
 
-MeshError drawings_mean(const DrawingsEval& e, int which, int group, int* count) {
+MeshError drawings_mean(const DrawingsEval& e, int which, int group, int* count, bool no_fit) {
   MeshError m;
   int n = 0;
   for (const DrawingsFace& f : e.faces) {
     if (group >= 0 && int(f.strong) != group) continue;
-    const MeshError& x = which == kMeanFace ? f.mean_face : which == kFloor ? f.floor : f.infer[size_t(which)];
+    const MeshError& x = which == kMeanFace ? f.mean_face
+                         : which == kFloor  ? f.floor
+                                            : (no_fit ? f.no_fit : f.infer)[size_t(which)];
     m.mm += x.mm, m.face_mm += x.face_mm, m.ict_mm += x.ict_mm, ++n;
   }
   if (n) m.mm /= n, m.face_mm /= n, m.ict_mm /= n;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/face_fit.h"
 #include "engine/face_infer.h"
 #include "engine/offline/face_data.h"
 #include "engine/offline/face_sets.h"
@@ -31,7 +32,8 @@ struct DrawingsFace {
   std::string id;
   bool strong = false;          // identity sigma > 1
   MeshError mean_face, floor;   // ICT neutral; bilinear model with u, v fitted to the true mesh
-  std::vector<MeshError> infer;       // per style
+  std::vector<MeshError> infer;       // per style: infer's face (fitted to the drawing, its default)
+  std::vector<MeshError> no_fit;      // per style: the networks' face (infer --no-fit)
   std::vector<double> sketch_px;      // per style: the face's curves to the drawn lines (face_infer)
 };
 
@@ -58,9 +60,10 @@ struct DrawingsEvalOptions {
 bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::string& error);
 
 // Mean over the faces (all: group -1; ordinary: 0; strong: 1) of the errors
-// `which` picks: style index s >= 0, kMeanFace or kFloor.
+// `which` picks: style index s >= 0 (infer's faces, or with `no_fit` the
+// networks' faces before the fit), kMeanFace or kFloor.
 constexpr int kMeanFace = -1, kFloor = -2;
-MeshError drawings_mean(const DrawingsEval& e, int which, int group, int* count = nullptr);
+MeshError drawings_mean(const DrawingsEval& e, int which, int group, int* count = nullptr, bool no_fit = false);
 double drawings_mean_sketch_px(const DrawingsEval& e, int style);
 
 }  // namespace s2f::engine

@@ -19,7 +19,8 @@ const char kHelp[] =
     "  DIR (default tests/data/faces_independent) holds faces.json (sketch2face faces\n"
     "  sample) and a folder per drawing style with <face id>.png for every face.\n"
     "  Each drawing goes through infer's path (PixelCNN, snapped shape code,\n"
-    "  PixelShapeCNN; weights/pixel_cnn.s2fw and pixel_shape_cnn.s2fw by default)\n"
+    "  PixelShapeCNN, the fit to the drawing; weights/pixel_cnn.s2fw and\n"
+    "  pixel_shape_cnn.s2fw by default; rows --no-fit: the face before the fit)\n"
     "  and is compared with the face's true mesh, rebuilt from its ICT weights:\n"
     "  mean vertex distance in eval millimetres (face 200 mm tall; all template\n"
     "  vertices and the face region, as eval reports) and in ICT millimetres over\n"
@@ -41,10 +42,11 @@ std::string error_json(const engine::MeshError& e) {
   return b;
 }
 
-std::string groups_json(const engine::DrawingsEval& ev, int which) {
+std::string groups_json(const engine::DrawingsEval& ev, int which, bool no_fit = false) {
   int n0 = 0, n1 = 0;
-  const engine::MeshError all = engine::drawings_mean(ev, which, -1), o = engine::drawings_mean(ev, which, 0, &n0),
-                          s = engine::drawings_mean(ev, which, 1, &n1);
+  const engine::MeshError all = engine::drawings_mean(ev, which, -1, nullptr, no_fit),
+                          o = engine::drawings_mean(ev, which, 0, &n0, no_fit),
+                          s = engine::drawings_mean(ev, which, 1, &n1, no_fit);
   return "\"all\": " + error_json(all) + ", \"ordinary\": " + error_json(o) + ", \"strong\": " + error_json(s);
 }
 
@@ -87,8 +89,9 @@ int cmd_eval_drawings(int argc, char** argv) {
                 ev.dir.c_str(), ev.faces.size(), n_ord, n_strong, ev.metric.face_height_cm, ev.metric.mm_per_unit,
                 ev.metric.region_count, engine::kIctFrontVertices, ev.landmark_check_px);
     for (size_t s = 0; s < ev.styles.size(); ++s) {
-      std::printf("%s{\"style\": \"%s\", %s, \"sketch_px\": %.3f, \"per_face_ict_mm\": [", s ? ", " : "",
-                  ev.styles[s].c_str(), groups_json(ev, int(s)).c_str(), engine::drawings_mean_sketch_px(ev, int(s)));
+      std::printf("%s{\"style\": \"%s\", %s, \"no_fit\": {%s}, \"sketch_px\": %.3f, \"per_face_ict_mm\": [",
+                  s ? ", " : "", ev.styles[s].c_str(), groups_json(ev, int(s)).c_str(),
+                  groups_json(ev, int(s), true).c_str(), engine::drawings_mean_sketch_px(ev, int(s)));
       for (size_t i = 0; i < ev.faces.size(); ++i) std::printf("%s%.3f", i ? ", " : "", ev.faces[i].infer[s].ict_mm);
       std::printf("]}");
     }
@@ -101,10 +104,14 @@ int cmd_eval_drawings(int argc, char** argv) {
               engine::kIctFrontVertices - 1);
   std::printf("%-20s %5s %9s %9s %9s %9s %9s %9s\n", "style", "faces", "all mm", "face mm", "ICT ord", "ICT strong",
               "ICT all", "lines px");
-  for (size_t s = 0; s < ev.styles.size(); ++s)
+  for (size_t s = 0; s < ev.styles.size(); ++s) {
     print_row(("infer: " + ev.styles[s]).c_str(), int(ev.faces.size()), engine::drawings_mean(ev, int(s), -1),
               engine::drawings_mean(ev, int(s), 0), engine::drawings_mean(ev, int(s), 1),
               engine::drawings_mean_sketch_px(ev, int(s)));
+    print_row(("  --no-fit: " + ev.styles[s]).c_str(), int(ev.faces.size()),
+              engine::drawings_mean(ev, int(s), -1, nullptr, true), engine::drawings_mean(ev, int(s), 0, nullptr, true),
+              engine::drawings_mean(ev, int(s), 1, nullptr, true), -1);
+  }
   for (int w : {engine::kMeanFace, engine::kFloor})
     print_row(w == engine::kMeanFace ? "mean face" : "bilinear floor", int(ev.faces.size()),
               engine::drawings_mean(ev, w, -1), engine::drawings_mean(ev, w, 0), engine::drawings_mean(ev, w, 1), -1);
