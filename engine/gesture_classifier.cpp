@@ -33,6 +33,8 @@ bool gesture_classifier_load(const std::string& path, GestureClassifier& c, std:
   c.threshold = kv->f;
   const nn::WeightsKv* kk = nn::weights_find_kv(f, "gesture.kind_threshold");
   c.kind_threshold = kk && kk->type == nn::KvType::f64 && kk->f >= 0 && kk->f <= 1 ? kk->f : kv->f;
+  const nn::WeightsKv* kc = nn::weights_find_kv(f, "gesture.clear_kind_threshold");
+  c.clear_kind_threshold = kc && kc->type == nn::KvType::f64 && kc->f >= 0 && kc->f <= 1 ? kc->f : c.kind_threshold;
   c.path = path;
   // One thread: a 10 ms-scale network is not worth waking a second core per layer.
   c.pool.reset();
@@ -91,7 +93,7 @@ bool gesture_classify_stroke(GestureClassifier& c, const Eigen::MatrixX2d& strok
   geom::Image img;
   if (!geom::gesture_image(stroke, img, error)) return false;
   if (!classify_normalized(c, img, r, error)) return false;
-  gesture_reading_combine(gesture_read(stroke), c.kind_threshold, r);
+  gesture_reading_combine(gesture_read(stroke), c.kind_threshold, c.clear_kind_threshold, r);
   return true;
 }
 

@@ -25,6 +25,9 @@ struct GestureClassifier {
   double threshold = 0;  // max probability below this: not a gesture (the CNN alone)
   double kind_threshold = 0;  // the same for a kind's probability (gesture_reading_combine);
                               // metadata gesture.kind_threshold, else `threshold`
+  double clear_kind_threshold = 0;  // the kind threshold when the reading is clear
+                                    // (gesture_reading_clear); gesture.clear_kind_threshold,
+                                    // else kind_threshold
   std::string path;
   std::unique_ptr<ThreadPool> pool;
 };
@@ -35,6 +38,7 @@ struct GestureResult {
   int cnn_best = -1;                  // the CNN's arg max alone
   float probs[kGestureClasses] = {};  // softmax output
   double confidence = 0;              // the probability of best's kind (line, region, arrow, roll)
+  bool clear = false;                 // the stroke's reading clearly shows that kind
   double ms = 0;                      // network time (forward pass only)
 };
 

@@ -84,6 +84,7 @@ GestureReading gesture_read(const Eigen::MatrixX2d& stroke) {
     mean_y /= std::max(w, 1e-9);
     const int by_ink = sign_of(mean_y - 0.5 * (a.y() + b.y()), 0.1 * g.extent);
     g.side = by_turning == 0 ? by_ink : (by_ink == 0 || by_ink == by_turning) ? by_turning : 0;
+    g.side_agreed = by_turning != 0 && by_ink == by_turning;
   }
   // Chevron apex: the point farthest from the chord.
   const double cl = chord.norm();
@@ -97,16 +98,35 @@ GestureReading gesture_read(const Eigen::MatrixX2d& stroke) {
     }
     g.apex_depth = best / cl;
     g.apex_side = sign_of(apex.x() - 0.5 * (a.x() + b.x()), 0.15 * g.extent);
+    if (g.apex_side != 0) g.apex_gap = (g.apex_side < 0 ? apex.x() - lo.x() : hi.x() - apex.x()) / g.extent;
   }
   g.valid = true;
   return g;
 }
 
+bool gesture_reading_clear(const GestureReading& g, int kind) {
+  if (!g.valid || g.extent < kGestureMinExtent) return false;
+  const double turns = std::abs(g.turning) / kTwoPi;
+  switch (kind) {
+    case 0: return g.loops == 0 && g.straightness >= 0.97;
+    case 1: return g.loops == 1 && std::abs(turns - 1) <= 0.2 && g.closure <= 0.25;
+    case 2: return g.loops == 0 && g.apex_depth >= 0.3 && g.apex_side != 0 && g.apex_gap <= 0.1;
+    case 3:
+      return g.loops >= 1 && g.loops <= 3 && std::abs(turns - g.loops) <= 0.2 && g.side_agreed && g.closure > 0.8;
+    default: return false;
+  }
+}
+
 void gesture_reading_combine(const GestureReading& g, double kind_threshold, GestureResult& r) {
+  gesture_reading_combine(g, kind_threshold, kind_threshold, r);
+}
+
+void gesture_reading_combine(const GestureReading& g, double kind_threshold, double clear_kind_threshold,
+                             GestureResult& r) {
   const float* p = r.probs;
   const double kind_p[4] = {p[0], p[1], double(p[2]) + p[3], double(p[4]) + p[5] + p[6] + p[7] + p[8] + p[9]};
   int kind = int(std::max_element(kind_p, kind_p + 4) - kind_p);
-  const double conf = kind_p[kind];
+  double conf = kind_p[kind];
   // The CNN's own choice inside a kind.
   const double up = double(p[4]) + p[5] + p[6], down = double(p[7]) + p[8] + p[9];
   int cnn_k = 1;
@@ -116,7 +136,14 @@ void gesture_reading_combine(const GestureReading& g, double kind_threshold, Ges
     // An open stroke (ends at its extremes) with loops on one side is a roll
     // whatever the picture looked like; lines and chevrons do not loop.
     const bool open_loops = g.loops >= 1 && g.loops <= 3 && g.side != 0 && g.closure > 0.8;
+    // One loop whose ends meet is a lasso, not a roll (a roll runs along its
+    // baseline). Between lasso and roll the reading decides, so the picture
+    // only has to show a loop: their probabilities pool.
+    const bool closed_loop = g.loops == 1 && g.closure <= 0.25;
+    const bool loop_picture = kind == 1 || kind == 3;
+    if (loop_picture && (open_loops || closed_loop)) conf = kind_p[1] + kind_p[3];
     if (kind != 3 && open_loops) kind = 3;
+    if (kind == 3 && closed_loop) kind = 1;
   }
   int cls = 0;
   switch (kind) {
@@ -136,7 +163,8 @@ void gesture_reading_combine(const GestureReading& g, double kind_threshold, Ges
   }
   r.best = cls;
   r.confidence = conf;
-  bool accept = conf >= kind_threshold;
+  r.clear = gesture_reading_clear(g, kind);
+  bool accept = conf >= (r.clear ? clear_kind_threshold : kind_threshold);
   if (g.valid) {
     // Not gestures whatever the picture: marks smaller than any gesture, and
     // strokes without their kind's geometry: a line that is not roughly
@@ -148,7 +176,7 @@ void gesture_reading_combine(const GestureReading& g, double kind_threshold, Ges
     if (g.extent < kGestureMinExtent) accept = false;
     if (kind == 0 && (g.loops != 0 || g.straightness < 0.9)) accept = false;
     if (kind == 1 && (g.loops != 1 || std::abs(turns - 1) > 0.35)) accept = false;
-    if (kind == 2 && (g.loops != 0 || g.apex_depth < 0.15)) accept = false;
+    if (kind == 2 && (g.loops != 0 || g.apex_depth < 0.15 || g.apex_side == 0)) accept = false;
     if (kind == 3 && (g.loops < 1 || g.loops > 3 || std::abs(turns - g.loops) > 0.35)) accept = false;
   }
   r.cls = accept ? cls : -1;

@@ -42,7 +42,7 @@ struct GestureData {
   GestureSet train, held_out, unseen, calibration, outliers, non_gesture_test, wander_test;
 };
 // Data version: bump when the sets change (checkpoints of other data are refused).
-constexpr int kGestureDataVersion = 3;
+constexpr int kGestureDataVersion = 4;
 // A wandering one-stroke scribble (random-walk heading, 40..200 samples):
 // the non-gestures geom's generator does not draw.
 Eigen::MatrixX2d gesture_wander_scribble(Rng& rng);

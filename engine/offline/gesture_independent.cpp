@@ -12,6 +12,10 @@ std::string gesture_independent_default_path() {
   return std::string(S2F_SOURCE_DIR) + "/tests/data/gestures_independent.json";
 }
 
+std::string gesture_validation_default_path() {
+  return std::string(S2F_SOURCE_DIR) + "/tests/data/gestures_validation.json";
+}
+
 bool gesture_stroke_set_read(const std::string& path, GestureStrokeSet& out, std::string& error) {
   std::string text;
   if (!read_whole_file(path, text, error)) return false;

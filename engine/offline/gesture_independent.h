@@ -15,8 +15,11 @@ struct GestureStrokeSet {
   std::vector<std::string> styles;        // the drawing style of each stroke
 };
 
-// The default file: <checkout>/tests/data/gestures_independent.json.
+// The default files: <checkout>/tests/data/gestures_independent.json and
+// gestures_validation.json (scripts/draw_gestures_validation.py, a second
+// outside drawer on which choices are checked; the independent set only measures).
 std::string gesture_independent_default_path();
+std::string gesture_validation_default_path();
 
 // Reads {"strokes": [{"class": NAME, "style": S, "points": [[x, y], ...]}, ...]};
 // NAME is a gesture_name or "none". False with `error` naming the file and

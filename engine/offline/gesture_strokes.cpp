@@ -14,7 +14,7 @@ const std::vector<GestureStyle>& gesture_training_styles() {
       {"quick", 80, 180, 0.7, 1.2, 0.0, 0.25, 15, 0.6, 0.03, 6, 12},
       {"shaky", 50, 130, 0.8, 1.3, -0.1, 0.1, 12, 1.6, 0.02, 1.5, 3},
       {"big_loose", 120, 220, 0.8, 1.4, -0.15, 0.15, 20, 1.0, 0.06, 3, 8},
-      {"small_tight", 40, 90, 0.8, 1.2, -0.1, 0.2, 10, 0.4, 0.02, 1.5, 3},
+      {"small_tight", 30, 90, 0.8, 1.2, -0.1, 0.2, 10, 0.4, 0.02, 1.5, 3},
   };
   return styles;
 }
@@ -169,7 +169,7 @@ std::vector<Eigen::Vector2d> unit_shape(Gesture g, Rng& r) {
     case Gesture::left_arrow:
     case Gesture::right_arrow: {
       const int fam = r.uniform_int(3);
-      const double half = r.uniform(20, 55) * kPi / 180, l1 = r.uniform(0.7, 1.2), l2 = r.uniform(0.7, 1.2);
+      const double half = r.uniform(15, 62) * kPi / 180, l1 = r.uniform(0.7, 1.2), l2 = r.uniform(0.7, 1.2);
       const double s = g == Gesture::left_arrow ? 1 : -1;  // apex on the left for "<"
       const double tilt = r.uniform(-0.15, 0.15);
       const Eigen::Vector2d apex(-s, 0), a = apex + l1 * 2 * Eigen::Vector2d(s * std::cos(half + tilt), std::sin(half + tilt)),
@@ -237,6 +237,31 @@ std::vector<Eigen::Vector2d> resample(const std::vector<Eigen::Vector2d>& p, dou
   return out;
 }
 
+// Resamples p as a pen of uneven speed: the spacing swings around `spacing`
+// by up to +-`swing` along the stroke (bursts and hesitations).
+std::vector<Eigen::Vector2d> resample_uneven(const std::vector<Eigen::Vector2d>& p, double spacing, double swing,
+                                             Rng& r) {
+  std::vector<Eigen::Vector2d> out;
+  if (p.empty()) return out;
+  double total = 0;
+  for (size_t i = 1; i < p.size(); ++i) total += (p[i] - p[i - 1]).norm();
+  const double f = r.uniform(0.5, 3), ph = r.uniform(0, 2 * kPi);
+  auto gap_at = [&](double s) { return spacing * (1 + swing * std::sin(2 * kPi * f * s / std::max(1e-9, total) + ph)); };
+  out.push_back(p[0]);
+  double walked = 0, next = gap_at(0);
+  for (size_t i = 1; i < p.size(); ++i) {
+    const Eigen::Vector2d d = p[i] - p[i - 1];
+    const double len = d.norm();
+    while (next <= walked + len && len > 0) {
+      out.push_back(p[i - 1] + d * ((next - walked) / len));
+      next += gap_at(next);
+    }
+    walked += len;
+  }
+  if ((out.back() - p.back()).norm() > 0.25 * spacing) out.push_back(p.back());
+  return out;
+}
+
 Eigen::MatrixX2d to_matrix(const std::vector<Eigen::Vector2d>& p) {
   Eigen::MatrixX2d M(long(p.size()), 2);
   for (size_t i = 0; i < p.size(); ++i) M.row(long(i)) = p[i].transpose();
@@ -294,7 +319,9 @@ static Eigen::MatrixX2d gesture_stroke_once(Gesture g, const GestureStyle& st, R
   for (auto& q : p) q += at;
   // Some people draw from the other end; the image must not care.
   if (rng.uniform() < 0.5) std::reverse(p.begin(), p.end());
-  p = resample(p, rng.uniform(st.spacing_lo, st.spacing_hi));
+  // Half the strokes come from a pen of uneven speed.
+  const double spacing = rng.uniform(st.spacing_lo, st.spacing_hi);
+  p = rng.uniform() < 0.5 ? resample(p, spacing) : resample_uneven(p, spacing, rng.uniform(0.2, 0.6), rng);
   // Pen noise grows with the hand's movement, not beyond 1.2% of the size.
   const double jitter = std::min(st.jitter, 0.012 * size);
   for (auto& q : p) q += jitter * Eigen::Vector2d(rng.normal(), rng.normal());
@@ -302,14 +329,18 @@ static Eigen::MatrixX2d gesture_stroke_once(Gesture g, const GestureStyle& st, R
 }
 
 Eigen::MatrixX2d gesture_stroke(Gesture g, const GestureStyle& st, Rng& rng) {
-  // A roll whose warps undid a loop (or made one) is not a roll of its class:
-  // drawn again, up to 20 times, until its shape turns k times (+-0.3).
+  // A roll whose warps undid a loop (or made one) is not a roll of its class,
+  // nor one whose ends meet (a roll runs along its baseline; one closed loop
+  // is a lasso): drawn again, up to 20 times, until its shape turns k times
+  // (+-0.3) with its ends at least 0.4 of its extent apart.
   Eigen::MatrixX2d s;
   for (int attempt = 0; attempt < 20; ++attempt) {
     s = gesture_stroke_once(g, st, rng);
     if (int(g) < int(Gesture::up_roll_1)) break;
     const int k = int(g) <= int(Gesture::up_roll_3) ? int(g) - 3 : int(g) - 6;
-    if (std::abs(net_turns(s, 4) - k) < 0.3) break;
+    const Eigen::Vector2d ext = s.colwise().maxCoeff() - s.colwise().minCoeff();
+    const double ends = (s.row(s.rows() - 1) - s.row(0)).norm() / std::max(1e-9, ext.maxCoeff());
+    if (std::abs(net_turns(s, 4) - k) < 0.3 && ends >= 0.4) break;
   }
   return s;
 }
@@ -383,6 +414,35 @@ Eigen::MatrixX2d non_gesture_stroke(NonGesture kind, Rng& rng) {
         const Eigen::Vector2d c = centre + Eigen::Vector2d(0, t < 0.5 ? -rad : rad);
         p.push_back(c + rad * Eigen::Vector2d(side * std::cos(a), -std::sin(a)));
       }
+      break;
+    }
+    case NonGesture::open_arc: {
+      // The curves of a face sketch that are no gesture: a "C" of 180-280
+      // degrees (an ear, a cheek, a letter), any way round, 40-220 px.
+      const double span = rng.uniform(180, 280) * kPi / 180, a0 = rng.uniform(0, 2 * kPi);
+      const double rad = 0.5 * rng.uniform(40, 220), sq = rng.uniform(0.6, 1.0);
+      for (int i = 0; i <= 200; ++i) {
+        const double a = a0 + span * i / 200;
+        p.push_back(centre + rad * Eigen::Vector2d(std::cos(a), sq * std::sin(a)));
+      }
+      break;
+    }
+    case NonGesture::jaw: {
+      // A face outline from ear to ear under the chin: a wide U, 120-230 px.
+      const double w = 0.5 * rng.uniform(120, 230), h = w * rng.uniform(0.8, 1.5), flat = rng.uniform(2, 4);
+      for (int i = 0; i <= 200; ++i) {
+        const double t = -1 + 2.0 * i / 200;  // across the face
+        p.push_back(centre + Eigen::Vector2d(w * t, h * (1 - std::pow(std::abs(t), flat)) - 0.5 * h));
+      }
+      break;
+    }
+    case NonGesture::hook: {
+      // A nose: down the bridge, round the tip and back to the nostril (a "J").
+      const double len = rng.uniform(40, 120), side = rng.uniform() < 0.5 ? 1 : -1, tip = len * rng.uniform(0.15, 0.3);
+      std::vector<Eigen::Vector2d> seg = {centre};
+      segment_to(seg, centre + Eigen::Vector2d(side * 0.15 * len, len), 40);
+      bezier_to(seg, seg.back() + Eigen::Vector2d(side * tip, tip), seg.back() + Eigen::Vector2d(-side * tip, 0.6 * tip), 30);
+      p = seg;
       break;
     }
     case NonGesture::short_mark: {

@@ -16,8 +16,9 @@ namespace s2f::engine {
 enum class NonGesture : int {
   scribble = 0, dot = 1, huge_loop = 2,  // hatching, dots, loops mostly off the canvas
   wave = 3, zigzag = 4, spiral = 5, s_curve = 6, short_mark = 7,  // waves, letters, spirals, ticks
+  open_arc = 8, jaw = 9, hook = 10,  // curves of a face sketch: C arcs, a jaw line, a nose
 };
-constexpr int kNonGestureKinds = 8;
+constexpr int kNonGestureKinds = 11;
 
 // How a person draws: each field is the range a stroke's value is drawn from.
 struct GestureStyle {

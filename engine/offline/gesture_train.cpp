@@ -81,32 +81,38 @@ std::vector<double> trainer_confidence(nn::train::TrainNet& t, const GestureSet&
 
 // Kind probabilities of a set through the trainer, combined with each
 // stroke's reading (gesture_reading_combine): what the product path
-// compares with the kind threshold. A stroke the reading refuses counts 0.
-std::vector<double> trainer_kind_confidence(nn::train::TrainNet& t, const GestureSet& s, bool gestures,
-                                            ThreadPool* pool) {
-  std::vector<double> v;
+// compares with the kind thresholds, split by whether the reading is clear.
+// A stroke the reading refuses counts 0.
+struct KindConfidence {
+  std::vector<double> clear, unclear;
+};
+KindConfidence trainer_kind_confidence(nn::train::TrainNet& t, const GestureSet& s, bool gestures, ThreadPool* pool) {
+  KindConfidence v;
   for_each_trainer_output(t, s, gestures, pool, [&](int k, const float* p) {
     GestureResult r;
     std::copy(p, p + kGestureClasses, r.probs);
     const GestureReading g = size_t(k) < s.strokes.size() ? gesture_read(s.strokes[size_t(k)]) : GestureReading{};
     gesture_reading_combine(g, 0.0, r);
-    v.push_back(r.cls >= 0 ? r.confidence : 0.0);
+    (r.clear ? v.clear : v.unclear).push_back(r.cls >= 0 ? r.confidence : 0.0);
   });
   return v;
 }
 
 }  // namespace
 
-double gesture_choose_threshold(const std::vector<double>& g, const std::vector<double>& o) {
+double gesture_choose_threshold(const std::vector<double>& g, const std::vector<double>& o, size_t g_total,
+                                size_t o_total) {
   // Minimise refused gestures + triggering non-gestures (equal weight per
-  // set, i.e. balanced error) over candidate cuts; ties go to the lower cut.
+  // set, i.e. balanced error, each counted against its whole set) over
+  // candidate cuts; ties go to the lower cut.
+  const size_t gn = std::max(g_total, g.size()), on = std::max(o_total, o.size());
   std::vector<double> cand = {0.0};
   for (double x : o) cand.push_back(std::min(1.0, x + 1e-6));
   double best_t = 0, best_err = 1e30;
   std::sort(cand.begin(), cand.end());
   for (double t : cand) {
-    const double rg = double(std::count_if(g.begin(), g.end(), [&](double x) { return x < t; })) / std::max<size_t>(1, g.size());
-    const double ro = double(std::count_if(o.begin(), o.end(), [&](double x) { return x >= t; })) / std::max<size_t>(1, o.size());
+    const double rg = double(std::count_if(g.begin(), g.end(), [&](double x) { return x < t; })) / std::max<size_t>(1, gn);
+    const double ro = double(std::count_if(o.begin(), o.end(), [&](double x) { return x >= t; })) / std::max<size_t>(1, on);
     const double err = rg + ro;
     if (err < best_err - 1e-12) best_err = err, best_t = t;
   }
@@ -226,12 +232,19 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   // Threshold from the calibration set, then the weights file.
   const double thr = gesture_choose_threshold(trainer_confidence(t, d.calibration, true, &pool),
                                               trainer_confidence(t, d.calibration, false, &pool));
-  const double kind_thr = gesture_choose_threshold(trainer_kind_confidence(t, d.calibration, true, &pool),
-                                                   trainer_kind_confidence(t, d.calibration, false, &pool));
+  // The two kind thresholds split the calibration set by the reading: each
+  // part's errors count against the whole set, so together they minimise
+  // the balanced error of the product path.
+  const KindConfidence kg = trainer_kind_confidence(t, d.calibration, true, &pool);
+  const KindConfidence ko = trainer_kind_confidence(t, d.calibration, false, &pool);
+  const size_t ng = kg.clear.size() + kg.unclear.size(), no = ko.clear.size() + ko.unclear.size();
+  const double kind_thr = gesture_choose_threshold(kg.unclear, ko.unclear, ng, no);
+  const double clear_thr = gesture_choose_threshold(kg.clear, ko.clear, ng, no);
   nn::WeightsBuilder b;
   tr::train_net_to_builder(t, b);
   nn::weights_builder_set_f64(b, "gesture.threshold", thr);
   nn::weights_builder_set_f64(b, "gesture.kind_threshold", kind_thr);
+  nn::weights_builder_set_f64(b, "gesture.clear_kind_threshold", clear_thr);
   nn::weights_builder_set_i64(b, "gesture.data_seed", int64_t(o.data_seed));
   nn::weights_builder_set_i64(b, "gesture.epochs", o.epochs);
   if (!nn::weights_write(b, o.out, error)) return false;
@@ -239,23 +252,26 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
   report.steps = st.step;
   report.seconds = t0.seconds();
   report.last_loss = loss_avg;
-  char e[200];
-  std::snprintf(e, sizeof e, "wrote %s (threshold %.3f, kind threshold %.3f); checkpoint %s kept", o.out.c_str(), thr,
-                kind_thr, ckpt.c_str());
+  char e[300];
+  std::snprintf(e, sizeof e,
+                "wrote %s (threshold %.3f, kind threshold %.3f, %.3f with a clear reading: %zu of %zu calibration "
+                "gestures, %zu of %zu non-gestures); checkpoint %s kept",
+                o.out.c_str(), thr, kind_thr, clear_thr, kg.clear.size(), ng, ko.clear.size(), no, ckpt.c_str());
   say(e, true);
   return true;
 }
 
 bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, std::string& error,
-                      const std::string& independent) {
+                      const std::string& independent, const std::string& validation) {
   GestureClassifier c;
   if (!gesture_classifier_load(weights, c, error)) return false;
   nn::WeightsFile f;
   if (!nn::weights_open(weights, f, error)) return false;
   int64_t data_seed = 1;
   if (!nn::weights_get_i64(f, "gesture.data_seed", data_seed, error)) return false;
-  GestureStrokeSet ind;
+  GestureStrokeSet ind, val;
   if (!independent.empty() && !gesture_stroke_set_read(independent, ind, error)) return false;
+  if (!validation.empty() && !gesture_stroke_set_read(validation, val, error)) return false;
   GestureDataOptions dopt;
   dopt.seed = uint64_t(data_seed);
   dopt.threads = threads;
@@ -264,6 +280,7 @@ bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, 
   ev = GestureEval{};
   ev.threshold = c.threshold;
   ev.kind_threshold = c.kind_threshold;
+  ev.clear_kind_threshold = c.clear_kind_threshold;
   std::vector<double> ms;
   // The product path: gesture_classify_stroke (picture, CNN, reading), timed whole.
   auto classify = [&](const Eigen::MatrixX2d& stroke, GestureResult& r) {
@@ -304,19 +321,23 @@ bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, 
   if (!trigger_rate(d.non_gesture_test, ev.non_gesture, ev.false_trigger) ||
       !trigger_rate(d.wander_test, ev.wander, ev.false_trigger_wander))
     return false;
-  // The independent set: right means accepted and right; row/column 10 is "none".
-  int ok = 0, none_trig = 0;
-  for (size_t i = 0; i < ind.strokes.size(); ++i) {
-    GestureResult r;
-    if (!classify(ind.strokes[i], r)) return false;
-    const int truth = ind.labels[i] < 0 ? kGestureClasses : ind.labels[i];
-    const int got = r.cls < 0 ? kGestureClasses : r.cls;
-    ev.confusion_independent[truth][got]++;
-    if (ind.labels[i] >= 0) ev.independent++, ok += got == truth;
-    else ev.independent_none++, none_trig += r.cls >= 0;
-  }
-  ev.independent_accuracy = ev.independent ? double(ok) / ev.independent : 0;
-  ev.independent_false_trigger = ev.independent_none ? double(none_trig) / ev.independent_none : 0;
+  // The outside sets: right means accepted and right; row/column 10 is "none".
+  auto outside = [&](const GestureStrokeSet& set, GestureOutsideEval& e) {
+    int ok = 0, none_trig = 0;
+    for (size_t i = 0; i < set.strokes.size(); ++i) {
+      GestureResult r;
+      if (!classify(set.strokes[i], r)) return false;
+      const int truth = set.labels[i] < 0 ? kGestureClasses : set.labels[i];
+      const int got = r.cls < 0 ? kGestureClasses : r.cls;
+      e.confusion[truth][got]++;
+      if (set.labels[i] >= 0) e.gestures++, ok += got == truth;
+      else e.none++, none_trig += r.cls >= 0;
+    }
+    e.accuracy = e.gestures ? double(ok) / e.gestures : 0;
+    e.false_trigger = e.none ? double(none_trig) / e.none : 0;
+    return true;
+  };
+  if (!outside(ind, ev.independent) || !outside(val, ev.validation)) return false;
   std::sort(ms.begin(), ms.end());
   double sum = 0;
   for (double m : ms) sum += m;

@@ -29,23 +29,31 @@ struct GestureTrainOptions {
   std::function<void(const std::string& line, bool final)> progress;  // progress line
 };
 
+// A set of strokes drawn outside the generator (gesture_stroke_set_read):
+// rows true, columns predicted, index kGestureClasses = "none" (refused or
+// not a gesture).
+struct GestureOutsideEval {
+  int confusion[kGestureClasses + 1][kGestureClasses + 1] = {};
+  int gestures = 0, none = 0;  // its gestures, its non-gestures
+  double accuracy = 0;         // gestures accepted with the right class
+  double false_trigger = 0;    // its non-gestures classified as a gesture
+};
+
 struct GestureEval {
   double held_out_accuracy = 0, unseen_accuracy = 0;
   int held_out = 0, unseen = 0;
   int confusion[kGestureClasses][kGestureClasses] = {};  // [true][predicted], held-out set
   int confusion_unseen[kGestureClasses][kGestureClasses] = {};
-  double threshold = 0, kind_threshold = 0;
+  double threshold = 0, kind_threshold = 0, clear_kind_threshold = 0;
   double false_trigger = 0;    // geom's non-gesture test strokes classified as a gesture
   int non_gesture = 0;
   double false_trigger_wander = 0;  // the same for wandering scribbles
   int wander = 0;
   double held_out_rejected = 0, unseen_rejected = 0;  // gestures refused by the threshold
-  // The independent set (tests/data/gestures_independent.json): rows true,
-  // columns predicted, index kGestureClasses = "none" (refused or not a gesture).
-  int confusion_independent[kGestureClasses + 1][kGestureClasses + 1] = {};
-  int independent = 0, independent_none = 0;  // gestures, non-gestures
-  double independent_accuracy = 0;            // gestures accepted with the right class
-  double independent_false_trigger = 0;       // its non-gestures classified as a gesture
+  // The outside sets: independent (tests/data/gestures_independent.json,
+  // measures only) and validation (tests/data/gestures_validation.json,
+  // where choices are checked).
+  GestureOutsideEval independent, validation;
   double ms_mean = 0, ms_median = 0, ms_max = 0;  // one gesture_classify_stroke (picture, CNN, reading)
 };
 
@@ -60,13 +68,17 @@ bool gesture_train(const GestureTrainOptions& opt, GestureTrainReport& report, s
 
 // Picks the threshold on the calibration set: the top probability that
 // best separates gestures (accepted) from non-gestures (refused).
-double gesture_choose_threshold(const std::vector<double>& gesture_conf, const std::vector<double>& other_conf);
+// The errors count against g_total gestures and o_total non-gestures when
+// these are larger (a part of the calibration set; 0: the vectors' sizes).
+double gesture_choose_threshold(const std::vector<double>& gesture_conf, const std::vector<double>& other_conf,
+                                size_t g_total = 0, size_t o_total = 0);
 
 // Evaluates a weights file on the sets made from its recorded data seed and
-// on the strokes of `independent` (a gesture_stroke_set_read file; empty:
-// none), through the product path (gesture_classify_stroke). Accuracy on the
-// generated sets counts the class (r.best) and reports refusals apart.
+// on the strokes of `independent` and `validation` (gesture_stroke_set_read
+// files; empty: none), through the product path (gesture_classify_stroke).
+// Accuracy on the generated sets counts the class (r.best) and reports
+// refusals apart.
 bool gesture_evaluate(const std::string& weights, int threads, GestureEval& out, std::string& error,
-                      const std::string& independent = "");
+                      const std::string& independent = "", const std::string& validation = "");
 
 }  // namespace s2f::engine

@@ -108,11 +108,14 @@ TEST_CASE("classifier runs the gesture CNN through net_build and applies its thr
   for (float p : r.probs) sum += p;
   CHECK(sum == Approx(1).epsilon(1e-5));
   CHECK(r.cls == r.best);  // threshold 0 accepts everything
-  // The confidence is the probability of best's kind (line, region, arrow, roll).
-  double kind_p = 0;
-  for (int i = 0; i < kGestureClasses; ++i)
-    if (gesture_kind(i) == gesture_kind(r.best)) kind_p += r.probs[i];
-  CHECK(r.confidence == Approx(kind_p).epsilon(1e-6));
+  // The confidence is the probability of best's kind (line, region, arrow,
+  // roll), or for a lasso or roll that the reading told apart, both pooled.
+  double kind_p[4] = {};
+  for (int i = 0; i < kGestureClasses; ++i) kind_p[gesture_kind(i)] += r.probs[i];
+  const int k = gesture_kind(r.best);
+  const bool loop = k == 1 || k == 3;
+  CHECK((r.confidence == Approx(kind_p[k]).epsilon(1e-6) ||
+         (loop && r.confidence == Approx(kind_p[1] + kind_p[3]).epsilon(1e-6))));
   CHECK(r.probs[r.cnn_best] == *std::max_element(r.probs, r.probs + kGestureClasses));
   GestureClassifier strict;
   REQUIRE(gesture_classifier_load(random_classifier(1.0, "t1.s2fw"), strict, error));
@@ -145,6 +148,13 @@ TEST_CASE("threshold choice separates gesture and non-gesture confidences", "[ge
   const double u = gesture_choose_threshold({0.9, 0.8, 0.4}, {0.1, 0.6});
   CHECK(u > 0.6);
   CHECK(u <= 0.8);
+  // A part of a set: its errors count against the whole set. One non-gesture
+  // of 100 at 0.55 among 10 gestures of 100 at 0.5-0.95: refusing 4 gestures
+  // (4%) to stop it (1%) does not pay, so the cut stays at the bottom.
+  const std::vector<double> part = {0.5, 0.55, 0.6, 0.62, 0.7, 0.8, 0.85, 0.9, 0.92, 0.95};
+  CHECK(gesture_choose_threshold(part, {0.56}, 100, 100) == 0.0);
+  // Counted against the part alone (1 of 1 non-gestures), it pays.
+  CHECK(gesture_choose_threshold(part, {0.56}) > 0.56);
 }
 
 TEST_CASE("shipped gesture weights classify fresh generated gestures", "[gesture]") {

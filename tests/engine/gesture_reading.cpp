@@ -125,7 +125,8 @@ TEST_CASE("gesture reading decides the roll: k loops are up_roll_k whatever the 
   split.probs[int(Gesture::up_roll_3)] = 0.24f;
   gesture_reading_combine(gesture_read(square_loops(3, true, true)), 0.7, split);
   CHECK(split.cls == int(Gesture::down_roll_3));
-  CHECK(split.confidence == Approx(0.84 + 3 * 0.02).epsilon(1e-5));
+  // The reading tells lasso from roll, so the region's probability pools in.
+  CHECK(split.confidence == Approx(0.84 + 4 * 0.02).epsilon(1e-5));
   // An open stroke with loops is a roll even when the picture looked like a lasso.
   GestureResult reg = with_probs(int(Gesture::region), 0.95);
   gesture_reading_combine(gesture_read(square_loops(1, false, false)), 0.5, reg);
@@ -142,6 +143,59 @@ TEST_CASE("gesture reading decides the roll: k loops are up_roll_k whatever the 
   GestureResult tiny = with_probs(int(Gesture::line), 0.99);
   gesture_reading_combine(gesture_read(curve(20, [](double t) { return Eigen::Vector2d(50 + 12 * t, 50); })), 0.5, tiny);
   CHECK(tiny.cls == -1);
+}
+
+TEST_CASE("gesture reading: one loop whose ends meet is a lasso, a chevron points left or right", "[gesture]") {
+  const Eigen::MatrixX2d lasso = curve(100, [](double t) {
+    return Eigen::Vector2d(128 + 40 * std::cos(2.05 * kPi * t), 128 + 30 * std::sin(2.05 * kPi * t));
+  });
+  // The CNN calls the closed loop a one-loop roll (0.5) with some region (0.3):
+  // the reading makes it a region, held to the kind threshold with both pooled.
+  GestureResult r;
+  for (float& v : r.probs) v = 0.025f;
+  r.probs[int(Gesture::up_roll_1)] = 0.5f, r.probs[int(Gesture::region)] = 0.3f;
+  gesture_reading_combine(gesture_read(lasso), 0.75, r);
+  CHECK(r.cls == int(Gesture::region));
+  CHECK(r.confidence == Approx(0.3 + 0.5 + 5 * 0.025).epsilon(1e-5));
+  // A "V" (apex below the middle of its chord) is no arrow, however sure the CNN is.
+  GestureResult v = with_probs(int(Gesture::left_arrow), 0.99);
+  gesture_reading_combine(gesture_read(curve(41, [](double t) { return Eigen::Vector2d(80 + 80 * t, 100 + 70 * (1 - std::abs(2 * t - 1))); })), 0.5, v);
+  CHECK(v.cls == -1);
+  CHECK(v.best == int(Gesture::left_arrow));
+}
+
+TEST_CASE("a clear reading is held to the clear kind threshold, others to the kind threshold", "[gesture]") {
+  const Eigen::MatrixX2d chevron = curve(41, [](double t) { return Eigen::Vector2d(100 + 60 * std::abs(2 * t - 1), 100 + 80 * t); });
+  const Eigen::MatrixX2d lasso = curve(100, [](double t) {
+    return Eigen::Vector2d(128 + 40 * std::cos(2.02 * kPi * t), 128 + 30 * std::sin(2.02 * kPi * t));
+  });
+  const Eigen::MatrixX2d line = curve(30, [](double t) { return Eigen::Vector2d(50 + 120 * t, 80 + 40 * t); });
+  CHECK(gesture_reading_clear(gesture_read(chevron), 2));
+  CHECK(gesture_reading_clear(gesture_read(lasso), 1));
+  CHECK(gesture_reading_clear(gesture_read(line), 0));
+  CHECK(gesture_reading_clear(gesture_read(square_loops(2, false, true)), 3));
+  // Not clear: a reading of another kind, a tick whose apex is not its tip,
+  // a bowed line, a mark under the gesture size.
+  CHECK_FALSE(gesture_reading_clear(gesture_read(chevron), 1));
+  CHECK_FALSE(gesture_reading_clear(gesture_read(lasso), 3));
+  const Eigen::MatrixX2d tick = curve(41, [](double t) {
+    return t < 0.25 ? Eigen::Vector2d(60 + 120 * t, 100 + 160 * t) : Eigen::Vector2d(90 + 100 * (t - 0.25), 140 - 120 * (t - 0.25));
+  });
+  CHECK(gesture_read(tick).apex_side == -1);
+  CHECK_FALSE(gesture_reading_clear(gesture_read(tick), 2));
+  CHECK_FALSE(gesture_reading_clear(gesture_read(curve(30, [](double t) { return Eigen::Vector2d(50 + 120 * t, 80 + 30 * std::sin(kPi * t)); })), 0));
+  CHECK_FALSE(gesture_reading_clear(gesture_read(curve(30, [](double t) { return Eigen::Vector2d(50 + 20 * t, 80); })), 0));
+  // The same CNN output (arrow kind at 0.7): accepted on a clear chevron
+  // with a clear threshold of 0.6, refused on a shallow one (kind threshold 0.8).
+  GestureResult a = with_probs(int(Gesture::left_arrow), 0.7), b = a;
+  gesture_reading_combine(gesture_read(chevron), 0.8, 0.6, a);
+  CHECK(a.clear);
+  CHECK(a.cls == int(Gesture::left_arrow));
+  const Eigen::MatrixX2d shallow = curve(41, [](double t) { return Eigen::Vector2d(100 + 20 * std::abs(2 * t - 1), 100 + 80 * t); });
+  gesture_reading_combine(gesture_read(shallow), 0.8, 0.6, b);
+  CHECK_FALSE(b.clear);
+  CHECK(b.cls == -1);
+  CHECK(b.best == int(Gesture::left_arrow));
 }
 
 TEST_CASE("one input path: a stroke and its rasterised PNG give the same picture and class", "[gesture]") {
@@ -228,6 +282,45 @@ TEST_CASE("independent gesture set: the shipped classifier keeps its measured ac
   CHECK(double(ok) / total >= 0.88);
   CHECK(none_trig <= 0.16 * none);
   WARN("independent set: " << ok << " of " << total << " right; " << none_trig << " of " << none << " non-gestures trigger");
+}
+
+// The validation set (scripts/draw_gestures_validation.py) is where choices
+// are checked; this guards what the shipped weights reach on it (96.25%,
+// every class at least 36 of 40, 1 of 156 non-gestures triggering).
+TEST_CASE("validation gesture set: the shipped classifier keeps its measured accuracy", "[gesture]") {
+  GestureStrokeSet set;
+  std::string error;
+  REQUIRE(gesture_stroke_set_read(gesture_validation_default_path(), set, error));
+  REQUIRE(set.strokes.size() == 556);
+  GestureClassifier c;
+  if (!std::ifstream(shipped_weights())) {
+    WARN("weights/gesture_cnn.s2fw not present");
+    return;
+  }
+  REQUIRE(gesture_classifier_load(shipped_weights(), c, error));
+  int right[kGestureClasses] = {}, count[kGestureClasses] = {}, none = 0, none_trig = 0;
+  for (size_t i = 0; i < set.strokes.size(); ++i) {
+    GestureResult r;
+    REQUIRE(gesture_classify_stroke(c, set.strokes[i], r, error));
+    const int l = set.labels[i];
+    if (l < 0) {
+      ++none, none_trig += r.cls >= 0;
+      continue;
+    }
+    ++count[l], right[l] += r.cls == l;
+  }
+  int total = 0, ok = 0;
+  for (int g = 0; g < kGestureClasses; ++g) {
+    INFO(gesture_name(Gesture(g)) << ": " << right[g] << " of " << count[g]);
+    CHECK(count[g] == 40);
+    CHECK(right[g] >= 0.9 * count[g]);
+    total += count[g], ok += right[g];
+  }
+  INFO("non-gestures triggering: " << none_trig << " of " << none);
+  CHECK(none == 156);
+  CHECK(double(ok) / total >= 0.96);
+  CHECK(none_trig <= 0.02 * none);
+  WARN("validation set: " << ok << " of " << total << " right; " << none_trig << " of " << none << " non-gestures trigger");
 }
 
 TEST_CASE("independent set reader refuses malformed files", "[gesture]") {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "engine/gesture_classifier.h"
+#include "engine/gesture_reading.h"
 #include "engine/pictures.h"
 #include "engine/offline/gesture_independent.h"
 #include "engine/offline/gesture_train.h"
@@ -18,7 +19,8 @@ const char kHelp[] =
     "usage: sketch2face gesture GESTURE.png|STROKES.json [--weights FILE] [--json]\n"
     "       sketch2face gesture train [--out FILE] [--seed S] [--data-seed D] [--epochs N]\n"
     "                                 [--lr R] [--threads T] [--max-steps N] [--json]\n"
-    "       sketch2face gesture eval [--weights FILE] [--independent FILE] [--threads T] [--json]\n"
+    "       sketch2face gesture eval [--weights FILE] [--independent FILE] [--validation FILE]\n"
+    "                                [--threads T] [--json]\n"
     "  Classifies one pen stroke into the ten gestures (line, region, left/right arrow,\n"
     "  up/down roll 1-3) with the gesture CNN; below the confidence threshold stored in\n"
     "  the weights it prints \"none\" (not a gesture: no edit). GESTURE.png is a 256x256\n"
@@ -29,7 +31,8 @@ const char kHelp[] =
     "  held-out and unseen-style accuracy, the confusion matrix, the threshold and its\n"
     "  false-trigger rate on non-gesture strokes, the accuracy and confusion on the\n"
     "  independent set (--independent, default tests/data/gestures_independent.json;\n"
-    "  \"\" for none), and the classification time (picture, CNN and the stroke's\n"
+    "  \"\" for none) and on the validation set (--validation, default\n"
+    "  tests/data/gestures_validation.json), and the classification time (picture, CNN and the stroke's\n"
     "  geometric reading). A PNG is cropped to its ink and centred as strokes are.\n"
     "  Weights default to weights/gesture_cnn.s2fw of the checkout.\n";
 
@@ -92,6 +95,32 @@ int run_train(int argc, char** argv) {
   return 0;
 }
 
+// An outside set's JSON member: "NAME": {accuracy, counts, confusion with "none" last}.
+void print_outside_json(const char* name, const engine::GestureOutsideEval& e) {
+  const int K = engine::kGestureClasses;
+  std::printf(", \"%s\": {\"gestures\": %d, \"accuracy\": %.4f, \"none\": %d, \"false_trigger_rate\": %.4f, "
+              "\"confusion\": [", name, e.gestures, e.accuracy, e.none, e.false_trigger);
+  for (int i = 0; i <= K; ++i) {
+    std::printf("%s[", i ? ", " : "");
+    for (int j = 0; j <= K; ++j) std::printf("%s%d", j ? ", " : "", e.confusion[i][j]);
+    std::printf("]");
+  }
+  std::printf("]}");
+}
+
+void print_outside_text(const char* name, const engine::GestureOutsideEval& e) {
+  if (e.gestures + e.none == 0) return;
+  const int K = engine::kGestureClasses;
+  std::printf("%s set: %.2f%% of %d gestures right (accepted, right class); false triggers %.2f%% of %d non-gestures\n",
+              name, 100 * e.accuracy, e.gestures, 100 * e.false_trigger, e.none);
+  std::printf("confusion (%s; rows true, columns predicted, last none):\n", name);
+  for (int i = 0; i <= K; ++i) {
+    std::printf("  %-12s", i < K ? engine::gesture_name(engine::Gesture(i)) : "none");
+    for (int j = 0; j <= K; ++j) std::printf(" %4d", e.confusion[i][j]);
+    std::printf("\n");
+  }
+}
+
 void print_matrix(const int (*m)[engine::kGestureClasses]) {
   std::printf("[");
   for (int i = 0; i < engine::kGestureClasses; ++i) {
@@ -105,7 +134,7 @@ void print_matrix(const int (*m)[engine::kGestureClasses]) {
 int run_eval(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 2, {"--weights", "--threads", "--independent"}, {"--json", "--help"}, a, error, 0))
+  if (!parse_args(argc, argv, 2, {"--weights", "--threads", "--independent", "--validation"}, {"--json", "--help"}, a, error, 0))
     return fail("gesture eval", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   long threads = 2;
@@ -114,30 +143,24 @@ int run_eval(int argc, char** argv) {
   const std::string w = a.get("--weights", default_weights());
   engine::GestureEval ev;
   const std::string ind = a.values.count("--independent") ? a.get("--independent") : engine::gesture_independent_default_path();
-  if (!engine::gesture_evaluate(w, int(threads), ev, error, ind)) return fail("gesture eval", error);
-  const int K = engine::kGestureClasses;
+  const std::string val = a.values.count("--validation") ? a.get("--validation") : engine::gesture_validation_default_path();
+  if (!engine::gesture_evaluate(w, int(threads), ev, error, ind, val)) return fail("gesture eval", error);
   if (a.has("--json")) {
     std::printf("{\"weights\": \"%s\", \"held_out_accuracy\": %.4f, \"held_out\": %d, \"unseen_style_accuracy\": %.4f, "
                 "\"unseen\": %d, \"threshold\": %.4f, \"false_trigger_rate\": %.4f, \"non_gesture\": %d, "
                 "\"false_trigger_rate_wander\": %.4f, \"wander\": %d, \"held_out_rejected\": %.4f, \"unseen_rejected\": %.4f, \"ms_mean\": %.3f, \"ms_median\": %.3f, "
-                "\"ms_max\": %.3f, \"kind_threshold\": %.4f, \"independent\": %d, \"independent_accuracy\": %.4f, "
-                "\"independent_none\": %d, \"independent_false_trigger_rate\": %.4f, \"classes\": [",
+                "\"ms_max\": %.3f, \"kind_threshold\": %.4f, \"clear_kind_threshold\": %.4f, \"classes\": [",
                 w.c_str(), ev.held_out_accuracy, ev.held_out, ev.unseen_accuracy, ev.unseen, ev.threshold,
                 ev.false_trigger, ev.non_gesture, ev.false_trigger_wander, ev.wander, ev.held_out_rejected, ev.unseen_rejected, ev.ms_mean, ev.ms_median,
-                ev.ms_max, ev.kind_threshold, ev.independent, ev.independent_accuracy, ev.independent_none,
-                ev.independent_false_trigger);
+                ev.ms_max, ev.kind_threshold, ev.clear_kind_threshold);
     for (int i = 0; i < engine::kGestureClasses; ++i) std::printf("%s\"%s\"", i ? ", " : "", engine::gesture_name(engine::Gesture(i)));
     std::printf("], \"confusion_held_out\": ");
     print_matrix(ev.confusion);
     std::printf(", \"confusion_unseen\": ");
     print_matrix(ev.confusion_unseen);
-    std::printf(", \"confusion_independent\": [");  // rows true, columns predicted; the last is "none"
-    for (int i = 0; i <= K; ++i) {
-      std::printf("%s[", i ? ", " : "");
-      for (int j = 0; j <= K; ++j) std::printf("%s%d", j ? ", " : "", ev.confusion_independent[i][j]);
-      std::printf("]");
-    }
-    std::printf("]}\n");
+    print_outside_json("independent", ev.independent);
+    print_outside_json("validation", ev.validation);
+    std::printf("}\n");
     return 0;
   }
   std::printf("held-out accuracy    %.2f%% (%d images)\n", 100 * ev.held_out_accuracy, ev.held_out);
@@ -146,17 +169,10 @@ int run_eval(int argc, char** argv) {
               ev.threshold, 100 * ev.false_trigger, ev.non_gesture, 100 * ev.held_out_rejected, 100 * ev.unseen_rejected);
   std::printf("wandering scribbles: false triggers %.2f%% of %d\n", 100 * ev.false_trigger_wander, ev.wander);
   std::printf("classification %.3f ms mean, %.3f median, %.3f max\n", ev.ms_mean, ev.ms_median, ev.ms_max);
-  if (ev.independent + ev.independent_none > 0) {
-    std::printf("independent set: %.2f%% of %d gestures right (accepted, right class); false triggers %.2f%% of %d non-gestures\n",
-                100 * ev.independent_accuracy, ev.independent, 100 * ev.independent_false_trigger, ev.independent_none);
-    std::printf("confusion (independent; rows true, columns predicted, last none):\n");
-    for (int i = 0; i <= K; ++i) {
-      std::printf("  %-12s", i < K ? engine::gesture_name(engine::Gesture(i)) : "none");
-      for (int j = 0; j <= K; ++j) std::printf(" %4d", ev.confusion_independent[i][j]);
-      std::printf("\n");
-    }
-  }
-  std::printf("kind threshold %.3f (line, region, arrow, roll: the CNN with the stroke's reading)\n", ev.kind_threshold);
+  print_outside_text("independent", ev.independent);
+  print_outside_text("validation", ev.validation);
+  std::printf("kind threshold %.3f, %.3f with a clear reading (line, region, arrow, roll: the CNN with the stroke's reading)\n",
+              ev.kind_threshold, ev.clear_kind_threshold);
   std::printf("confusion (held out; rows true, columns predicted):\n");
   for (int i = 0; i < engine::kGestureClasses; ++i) {
     std::printf("  %-12s", engine::gesture_name(engine::Gesture(i)));
@@ -180,10 +196,12 @@ int cmd_gesture(int argc, char** argv) {
   engine::GestureClassifier c;
   if (!engine::gesture_classifier_load(a.get("--weights", default_weights()), c, error)) return fail("gesture", error);
   engine::GestureResult r;
+  engine::GestureReading g;  // a picture has none (valid false)
   if (ends_with(in, ".json")) {
     Eigen::MatrixX2d stroke;
     if (!engine::gesture_read_stroke_json(in, stroke, error) || !engine::gesture_classify_stroke(c, stroke, r, error))
       return fail("gesture", error, kExitBadInput);
+    g = engine::gesture_read(stroke);
   } else {
     engine::Image img;
     if (!engine::read_image(in, 1, img, error) || !engine::gesture_classify_image(c, img, r, error))
@@ -191,10 +209,19 @@ int cmd_gesture(int argc, char** argv) {
   }
   const char* name = r.cls >= 0 ? engine::gesture_name(engine::Gesture(r.cls)) : "none";
   if (a.has("--json")) {
-    std::printf("{\"class\": \"%s\", \"best\": \"%s\", \"confidence\": %.4f, \"threshold\": %.4f, \"kind_threshold\": %.4f, \"ms\": %.3f, \"probabilities\": {",
-                name, engine::gesture_name(engine::Gesture(r.best)), r.confidence, c.threshold, c.kind_threshold, r.ms);
+    std::printf("{\"class\": \"%s\", \"best\": \"%s\", \"confidence\": %.4f, \"threshold\": %.4f, \"kind_threshold\": %.4f, "
+                "\"clear_kind_threshold\": %.4f, \"clear_reading\": %s, \"ms\": %.3f, \"probabilities\": {",
+                name, engine::gesture_name(engine::Gesture(r.best)), r.confidence, c.threshold, c.kind_threshold,
+                c.clear_kind_threshold, r.clear ? "true" : "false", r.ms);
     for (int i = 0; i < engine::kGestureClasses; ++i) std::printf("%s\"%s\": %.4f", i ? ", " : "", engine::gesture_name(engine::Gesture(i)), r.probs[i]);
-    std::printf("}}\n");
+    std::printf("}");
+    if (g.valid)
+      std::printf(", \"reading\": {\"extent\": %.1f, \"straightness\": %.3f, \"closure\": %.3f, \"turning\": %.3f, "
+                  "\"loops\": %d, \"side\": %d, \"side_agreed\": %s, \"apex_side\": %d, \"apex_depth\": %.3f, "
+                  "\"apex_gap\": %.3f}",
+                  g.extent, g.straightness, g.closure, g.turning, g.loops, g.side, g.side_agreed ? "true" : "false",
+                  g.apex_side, g.apex_depth, g.apex_gap);
+    std::printf("}\n");
   } else {
     std::printf("%s (kind confidence %.3f, kind threshold %.3f, %.2f ms)\n", name, r.confidence, c.kind_threshold, r.ms);
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <vector>
 
 #include "geom/sketch/rasterize_sketch.h"
 #include "test_util.h"
@@ -23,6 +24,27 @@ double turns(const Eigen::MatrixX2d& P) {
     total += std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
   }
   return std::abs(total) / (2 * M_PI);
+}
+
+// Mean height of the points over the line through the stroke's ends
+// (canvas rows grow downwards, so above is positive).
+double height_over_chord(const Eigen::MatrixX2d& P) {
+  const Eigen::RowVector2d a = P.row(0), b = P.row(P.rows() - 1);
+  const double slope = (b.y() - a.y()) / (std::abs(b.x() - a.x()) > 1e-9 ? b.x() - a.x() : 1e-9);
+  double sum = 0;
+  for (long i = 0; i < P.rows(); ++i) sum += a.y() + slope * (P(i, 0) - a.x()) - P(i, 1);
+  return sum / double(P.rows());
+}
+
+// The same on points at least `gap` px apart (pen noise on dense points
+// would add turns of its own).
+double turns_spaced(const Eigen::MatrixX2d& P, double gap) {
+  std::vector<Eigen::RowVector2d> q;
+  for (long i = 0; i < P.rows(); ++i)
+    if (q.empty() || (P.row(i) - q.back()).norm() >= gap) q.push_back(P.row(i));
+  Eigen::MatrixX2d m(long(q.size()), 2);
+  for (size_t i = 0; i < q.size(); ++i) m.row(long(i)) = q[i];
+  return turns(m);
 }
 
 }  // namespace
@@ -55,11 +77,11 @@ TEST_CASE("gesture classes have their defining shapes in every style", "[gesture
       }
       CHECK(turns(gesture_stroke(Gesture::line, st, rng)) < 0.25);
       CHECK(std::abs(turns(gesture_stroke(Gesture::region, st, rng)) - 1) < 0.3);
-      // Up rolls have their loops above the stroke's ends (smaller rows), down rolls below.
+      // Up rolls have their loops above the line through the stroke's ends
+      // (smaller rows; the baseline may be tilted), down rolls below.
       const auto up = gesture_stroke(Gesture::up_roll_2, st, rng), dn = gesture_stroke(Gesture::down_roll_2, st, rng);
-      const double up_mid = up.col(1).minCoeff() + up.col(1).maxCoeff(), dn_mid = dn.col(1).minCoeff() + dn.col(1).maxCoeff();
-      CHECK(0.5 * (up(0, 1) + up(up.rows() - 1, 1)) > 0.5 * up_mid);
-      CHECK(0.5 * (dn(0, 1) + dn(dn.rows() - 1, 1)) < 0.5 * dn_mid);
+      CHECK(height_over_chord(up) > 0);
+      CHECK(height_over_chord(dn) < 0);
       // Arrows: "<" has its apex (leftmost point) inside, ">" its rightmost point.
       const auto la = gesture_stroke(Gesture::left_arrow, st, rng);
       Eigen::Index apex;
@@ -67,6 +89,30 @@ TEST_CASE("gesture classes have their defining shapes in every style", "[gesture
       CHECK(apex > 0);
       CHECK(apex < la.rows() - 1);
     }
+  }
+}
+
+TEST_CASE("rolls run along their baseline; the face-sketch non-gestures have no gesture's shape", "[gesture]") {
+  Rng rng(5);
+  for (const GestureStyle& st : gesture_training_styles())
+    for (int rep = 0; rep < 10; ++rep)
+      for (int g = int(Gesture::up_roll_1); g <= int(Gesture::down_roll_3); ++g) {
+        const Eigen::MatrixX2d s = gesture_stroke(Gesture(g), st, rng);
+        const Eigen::RowVector2d ext = s.colwise().maxCoeff() - s.colwise().minCoeff();
+        INFO(st.name << " " << gesture_name(Gesture(g)));
+        CHECK((s.row(s.rows() - 1) - s.row(0)).norm() >= 0.35 * ext.maxCoeff());
+      }
+  for (int rep = 0; rep < 30; ++rep) {
+    // A C arc turns more than half a turn and less than one, a jaw line and a
+    // nose less than a loop; each is at least a gesture's size.
+    const double arc = turns_spaced(non_gesture_stroke(NonGesture::open_arc, rng), 4);
+    CHECK(arc > 0.45);
+    CHECK(arc < 0.95);
+    const Eigen::MatrixX2d jaw = non_gesture_stroke(NonGesture::jaw, rng), nose = non_gesture_stroke(NonGesture::hook, rng);
+    CHECK(turns_spaced(jaw, 4) < 0.75);
+    CHECK(turns_spaced(nose, 4) < 0.9);
+    CHECK((jaw.colwise().maxCoeff() - jaw.colwise().minCoeff()).maxCoeff() >= 100);
+    CHECK((nose.colwise().maxCoeff() - nose.colwise().minCoeff()).maxCoeff() >= 30);
   }
 }
 
@@ -100,13 +146,16 @@ TEST_CASE("gesture images are centred, keep size, refuse bad strokes", "[gesture
   CHECK_FALSE(gesture_image(bad, im, error));
   CHECK(error.find("non-finite") != std::string::npos);
   if (const char* out = std::getenv("S2F_GESTURE_GALLERY")) {
-    // Developer aid: one row per style (training styles, then the unseen one), one column per class.
+    // Developer aid: one row per style (training styles, then the unseen one),
+    // one column per class; the last row: ten of the non-gesture kinds (no dot).
     std::vector<GestureStyle> styles = gesture_training_styles();
     styles.push_back(gesture_unseen_style());
-    Image gallery(kGestureClasses * 128, int(styles.size()) * 128, 3, 255);
-    for (size_t r = 0; r < styles.size(); ++r)
+    Image gallery(kGestureClasses * 128, int(styles.size() + 1) * 128, 3, 255);
+    for (size_t r = 0; r <= styles.size(); ++r)
       for (int g = 0; g < kGestureClasses; ++g) {
-        REQUIRE(gesture_image(gesture_stroke(Gesture(g), styles[r], rng), im, error));
+        const NonGesture kind = g == 0 ? NonGesture::scribble : NonGesture(g + 1);
+        REQUIRE(gesture_image(r < styles.size() ? gesture_stroke(Gesture(g), styles[r], rng) : non_gesture_stroke(kind, rng),
+                              im, error));
         Image half(128, 128, 1, 255);
         for (int y = 0; y < 128; ++y)
           for (int x = 0; x < 128; ++x)
