@@ -121,65 +121,74 @@ void gesture_reading_combine(const GestureReading& g, double kind_threshold, Ges
   gesture_reading_combine(g, kind_threshold, kind_threshold, r);
 }
 
+namespace {
+
+// Where the reading decides the kind over the picture: an open stroke (ends
+// at its extremes) with loops on one side is a roll, one loop whose ends
+// meet a lasso (a roll runs along its baseline). Between lasso and roll the
+// reading decides, so the picture only has to show a loop: their
+// probabilities pool into the confidence.
+void reading_decides_kind(const GestureReading& g, const double kind_p[4], int& kind, double& conf) {
+  const bool open_loops = g.loops >= 1 && g.loops <= 3 && g.side != 0 && g.closure > 0.8;
+  const bool closed_loop = g.loops == 1 && g.closure <= 0.25;
+  const bool loop_picture = kind == 1 || kind == 3;
+  if (loop_picture && (open_loops || closed_loop)) conf = kind_p[1] + kind_p[3];
+  if (kind != 3 && open_loops) kind = 3;
+  if (kind == 3 && closed_loop) kind = 1;
+}
+
+// Whether the stroke has its kind's geometry. Not gestures whatever the
+// picture: marks smaller than any gesture, a line that is not roughly
+// straight or loops, a lasso that is not one loop, a chevron that loops,
+// has no apex or points neither left nor right, a roll without 1-3 loops
+// (waves; spirals and coils). A loop is a full turn: a roll or lasso whose
+// turning lies more than 0.35 turns from its loop count is not one.
+bool has_kind_geometry(const GestureReading& g, int kind) {
+  const double turns = std::abs(g.turning) / kTwoPi;
+  if (g.extent < kGestureMinExtent) return false;
+  switch (kind) {
+    case 0: return g.loops == 0 && g.straightness >= 0.9;
+    case 1: return g.loops == 1 && std::abs(turns - 1) <= 0.35;
+    case 2: return g.loops == 0 && g.apex_depth >= 0.15 && g.apex_side != 0;
+    default: return g.loops >= 1 && g.loops <= 3 && std::abs(turns - g.loops) <= 0.35;
+  }
+}
+
+// The class inside a kind: the reading's apex side or loops and side, else the CNN's.
+int class_of_kind(const GestureReading& g, const float* p, int kind) {
+  switch (kind) {
+    case 0: return int(Gesture::line);
+    case 1: return int(Gesture::region);
+    case 2: {
+      const int side = g.valid && g.apex_depth > 0.15 ? g.apex_side : 0;
+      return side < 0 ? int(Gesture::left_arrow) : side > 0 ? int(Gesture::right_arrow) : p[2] >= p[3] ? 2 : 3;
+    }
+    default: {
+      const double up = double(p[4]) + p[5] + p[6], down = double(p[7]) + p[8] + p[9];
+      int cnn_k = 1;
+      for (int k = 2; k <= 3; ++k)
+        if (p[3 + k] + p[6 + k] > p[3 + cnn_k] + p[6 + cnn_k]) cnn_k = k;
+      const int k = g.valid && g.loops >= 1 && g.loops <= 3 ? g.loops : cnn_k;
+      const int side = g.valid && g.side != 0 ? g.side : up >= down ? 1 : -1;
+      return side > 0 ? 3 + k : 6 + k;
+    }
+  }
+}
+
+}  // namespace
+
 void gesture_reading_combine(const GestureReading& g, double kind_threshold, double clear_kind_threshold,
                              GestureResult& r) {
   const float* p = r.probs;
   const double kind_p[4] = {p[0], p[1], double(p[2]) + p[3], double(p[4]) + p[5] + p[6] + p[7] + p[8] + p[9]};
   int kind = int(std::max_element(kind_p, kind_p + 4) - kind_p);
   double conf = kind_p[kind];
-  // The CNN's own choice inside a kind.
-  const double up = double(p[4]) + p[5] + p[6], down = double(p[7]) + p[8] + p[9];
-  int cnn_k = 1;
-  for (int k = 2; k <= 3; ++k)
-    if (p[3 + k] + p[6 + k] > p[3 + cnn_k] + p[6 + cnn_k]) cnn_k = k;
-  if (g.valid) {
-    // An open stroke (ends at its extremes) with loops on one side is a roll
-    // whatever the picture looked like; lines and chevrons do not loop.
-    const bool open_loops = g.loops >= 1 && g.loops <= 3 && g.side != 0 && g.closure > 0.8;
-    // One loop whose ends meet is a lasso, not a roll (a roll runs along its
-    // baseline). Between lasso and roll the reading decides, so the picture
-    // only has to show a loop: their probabilities pool.
-    const bool closed_loop = g.loops == 1 && g.closure <= 0.25;
-    const bool loop_picture = kind == 1 || kind == 3;
-    if (loop_picture && (open_loops || closed_loop)) conf = kind_p[1] + kind_p[3];
-    if (kind != 3 && open_loops) kind = 3;
-    if (kind == 3 && closed_loop) kind = 1;
-  }
-  int cls = 0;
-  switch (kind) {
-    case 0: cls = int(Gesture::line); break;
-    case 1: cls = int(Gesture::region); break;
-    case 2: {
-      const int side = g.valid && g.apex_depth > 0.15 ? g.apex_side : 0;
-      cls = side < 0 ? int(Gesture::left_arrow) : side > 0 ? int(Gesture::right_arrow) : p[2] >= p[3] ? 2 : 3;
-      break;
-    }
-    default: {
-      const int k = g.valid && g.loops >= 1 && g.loops <= 3 ? g.loops : cnn_k;
-      const int side = g.valid && g.side != 0 ? g.side : up >= down ? 1 : -1;
-      cls = side > 0 ? 3 + k : 6 + k;
-      break;
-    }
-  }
-  r.best = cls;
+  if (g.valid) reading_decides_kind(g, kind_p, kind, conf);
+  r.best = class_of_kind(g, p, kind);
   r.confidence = conf;
   r.clear = gesture_reading_clear(g, kind);
-  bool accept = conf >= (r.clear ? clear_kind_threshold : kind_threshold);
-  if (g.valid) {
-    // Not gestures whatever the picture: marks smaller than any gesture, and
-    // strokes without their kind's geometry: a line that is not roughly
-    // straight or loops, a lasso that is not one loop, a chevron that loops
-    // or has no apex, a roll without 1-3 loops (waves; spirals and coils).
-    // A loop is a full turn: a roll or lasso whose turning lies more than
-    // 0.35 turns from its loop count is not one.
-    const double turns = std::abs(g.turning) / kTwoPi;
-    if (g.extent < kGestureMinExtent) accept = false;
-    if (kind == 0 && (g.loops != 0 || g.straightness < 0.9)) accept = false;
-    if (kind == 1 && (g.loops != 1 || std::abs(turns - 1) > 0.35)) accept = false;
-    if (kind == 2 && (g.loops != 0 || g.apex_depth < 0.15 || g.apex_side == 0)) accept = false;
-    if (kind == 3 && (g.loops < 1 || g.loops > 3 || std::abs(turns - g.loops) > 0.35)) accept = false;
-  }
-  r.cls = accept ? cls : -1;
+  const bool confident = conf >= (r.clear ? clear_kind_threshold : kind_threshold);
+  r.cls = confident && (!g.valid || has_kind_geometry(g, kind)) ? r.best : -1;
 }
 
 }  // namespace s2f::engine
