@@ -84,7 +84,6 @@ GestureReading gesture_read(const Eigen::MatrixX2d& stroke) {
     mean_y /= std::max(w, 1e-9);
     const int by_ink = sign_of(mean_y - 0.5 * (a.y() + b.y()), 0.1 * g.extent);
     g.side = by_turning == 0 ? by_ink : (by_ink == 0 || by_ink == by_turning) ? by_turning : 0;
-    g.side_agreed = by_turning != 0 && by_ink == by_turning;
   }
   // Chevron apex: the point farthest from the chord.
   const double cl = chord.norm();
@@ -112,7 +111,7 @@ bool gesture_reading_clear(const GestureReading& g, int kind) {
     case 1: return g.loops == 1 && std::abs(turns - 1) <= 0.2 && g.closure <= 0.25;
     case 2: return g.loops == 0 && g.apex_depth >= 0.3 && g.apex_side != 0 && g.apex_gap <= 0.1;
     case 3:
-      return g.loops >= 1 && g.loops <= 3 && std::abs(turns - g.loops) <= 0.2 && g.side_agreed && g.closure > 0.8;
+      return g.loops >= 1 && g.loops <= 3 && std::abs(turns - g.loops) <= 0.2 && g.side != 0 && g.closure > 0.8;
     default: return false;
   }
 }

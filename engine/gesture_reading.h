@@ -24,7 +24,6 @@ struct GestureReading {
   int loops = 0;            // round(|turning| / 2 pi): k for a roll of k loops
   int side = 0;             // loops above (+1) or below (-1) the direction of travel;
                             // 0 without loops or when turning and ink disagree
-  bool side_agreed = false; // the turning and the ink both name that side
   int apex_side = 0;        // chevron: the point farthest from the chord lies left (-1, "<")
                             // or right (+1, ">") of the chord's middle; 0 when flat
   double apex_depth = 0;    // that point's distance from the chord / chord length
@@ -65,8 +64,8 @@ void gesture_reading_combine(const GestureReading& g, double kind_threshold, dou
 // nearly straight (straightness >= 0.97); a lasso of one full turn
 // (+-0.2) that closes (closure <= 0.25); a chevron without loops whose apex
 // lies deep (apex depth >= 0.3), to one side and at the stroke's tip (apex
-// gap <= 0.1); a roll of 1-3 loops, each a full turn (+-0.2), on a side that
-// turning and ink agree on, with its ends apart (closure > 0.8). Never for
+// gap <= 0.1); a roll of 1-3 loops, each a full turn (+-0.2), with a side
+// (the ink does not contradict the turning) and its ends apart (closure > 0.8). Never for
 // marks under kGestureMinExtent.
 bool gesture_reading_clear(const GestureReading& g, int kind);
 

@@ -23,7 +23,7 @@ struct GestureSet {
 
 // Every set gesture training and evaluation need, made deterministically from `seed`.
 //  train + held_out: 10 classes x 5 training styles x per_class_style
-//    (200: 10,000 images), randomly split off held_out (1,000) from the rest;
+//    (300: 15,000 images), randomly split off held_out (1,000) from the rest;
 //  unseen: the style never used in training, `unseen_per_class` per class;
 //  calibration: fresh training-style gestures and non-gestures for choosing
 //    the confidence threshold (never trained on);
@@ -33,16 +33,16 @@ struct GestureSet {
 //    wandering scribbles, for the false-trigger rates.
 struct GestureDataOptions {
   uint64_t seed = 1;
-  int per_class_style = 200, held_out = 1000, unseen_per_class = 100;
+  int per_class_style = 300, held_out = 1000, unseen_per_class = 100;
   int calibration_per_class = 50, calibration_non_gesture = 300;
-  int outliers = 600, non_gesture_test = 600, wander_test = 300;
+  int outliers = 900, non_gesture_test = 600, wander_test = 300;
   int threads = 2;
 };
 struct GestureData {
   GestureSet train, held_out, unseen, calibration, outliers, non_gesture_test, wander_test;
 };
 // Data version: bump when the sets change (checkpoints of other data are refused).
-constexpr int kGestureDataVersion = 4;
+constexpr int kGestureDataVersion = 5;
 // A wandering one-stroke scribble (random-walk heading, 40..200 samples):
 // the non-gestures geom's generator does not draw.
 Eigen::MatrixX2d gesture_wander_scribble(Rng& rng);

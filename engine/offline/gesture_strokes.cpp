@@ -157,7 +157,7 @@ std::vector<Eigen::Vector2d> unit_shape(Gesture g, Rng& r) {
       } else {
         // A lasso that closes by crossing its start and runs on a little.
         const double shrink = r.uniform(0.0, 0.15);
-        const double s2 = 2 * kPi * r.uniform(1.08, 1.22);
+        const double s2 = 2 * kPi * r.uniform(1.08, 1.3);
         for (int i = 0; i <= n; ++i) {
           const double t = s2 * i / n;
           const double rad = 1 - shrink * t / s2;
@@ -385,8 +385,9 @@ Eigen::MatrixX2d non_gesture_stroke(NonGesture kind, Rng& rng) {
       break;
     }
     case NonGesture::zigzag: {
-      // Letters and hatching: 2-7 straight strokes with sharp turns (Z, N, M, W, zigzags).
-      const int m = 3 + rng.uniform_int(6);
+      // Letters and hatching: 3-7 straight strokes with sharp turns (Z, N, M, W,
+      // zigzags); two would be a chevron, an arrow.
+      const int m = 4 + rng.uniform_int(5);
       const double reach = rng.uniform(25, 90);
       p.push_back(centre + reach * Eigen::Vector2d(rng.uniform(-1, 1), rng.uniform(-1, 1)));
       for (int k = 1; k < m; ++k) {

@@ -164,7 +164,7 @@ TEST_CASE("gesture reading: one loop whose ends meet is a lasso, a chevron point
   CHECK(v.best == int(Gesture::left_arrow));
 }
 
-TEST_CASE("a clear reading is held to the clear kind threshold, others to the kind threshold", "[gesture]") {
+TEST_CASE("gesture reading: a clear reading is held to the clear kind threshold, others to the kind threshold", "[gesture]") {
   const Eigen::MatrixX2d chevron = curve(41, [](double t) { return Eigen::Vector2d(100 + 60 * std::abs(2 * t - 1), 100 + 80 * t); });
   const Eigen::MatrixX2d lasso = curve(100, [](double t) {
     return Eigen::Vector2d(128 + 40 * std::cos(2.02 * kPi * t), 128 + 30 * std::sin(2.02 * kPi * t));
@@ -247,8 +247,8 @@ TEST_CASE("a whole face sketch through the gesture path is not a gesture", "[ges
 }
 
 // The targets are 95% overall and 90% per class; the shipped weights reach
-// 88.75% (355 of 400, region 31 of 40 the lowest). Until they do, this guards
-// what they reach: a change that loses accuracy on the independent set fails.
+// 96.75% (387 of 400, every class at least 38 of 40) with 17 of 120
+// non-gestures triggering. A change that loses them fails.
 TEST_CASE("independent gesture set: the shipped classifier keeps its measured accuracy", "[gesture]") {
   GestureStrokeSet set;
   std::string error;
@@ -275,18 +275,18 @@ TEST_CASE("independent gesture set: the shipped classifier keeps its measured ac
   for (int g = 0; g < kGestureClasses; ++g) {
     INFO(gesture_name(Gesture(g)) << ": " << right[g] << " of " << count[g]);
     CHECK(count[g] == 40);
-    CHECK(right[g] >= 0.75 * count[g]);
+    CHECK(right[g] >= 0.9 * count[g]);
     total += count[g], ok += right[g];
   }
   INFO("non-gestures triggering: " << none_trig << " of " << none);
-  CHECK(double(ok) / total >= 0.88);
-  CHECK(none_trig <= 0.16 * none);
+  CHECK(double(ok) / total >= 0.95);
+  CHECK(none_trig <= 0.15 * none);
   WARN("independent set: " << ok << " of " << total << " right; " << none_trig << " of " << none << " non-gestures trigger");
 }
 
 // The validation set (scripts/draw_gestures_validation.py) is where choices
-// are checked; this guards what the shipped weights reach on it (96.25%,
-// every class at least 36 of 40, 1 of 156 non-gestures triggering).
+// are checked; this guards what the shipped weights reach on it (99.0%,
+// every class at least 38 of 40, 4 of 156 non-gestures triggering).
 TEST_CASE("validation gesture set: the shipped classifier keeps its measured accuracy", "[gesture]") {
   GestureStrokeSet set;
   std::string error;
@@ -318,8 +318,8 @@ TEST_CASE("validation gesture set: the shipped classifier keeps its measured acc
   }
   INFO("non-gestures triggering: " << none_trig << " of " << none);
   CHECK(none == 156);
-  CHECK(double(ok) / total >= 0.96);
-  CHECK(none_trig <= 0.02 * none);
+  CHECK(double(ok) / total >= 0.98);
+  CHECK(none_trig <= 0.03 * none);
   WARN("validation set: " << ok << " of " << total << " right; " << none_trig << " of " << none << " non-gestures trigger");
 }
 

@@ -25,7 +25,7 @@ const char kHelp[] =
     "  up/down roll 1-3) with the gesture CNN; below the confidence threshold stored in\n"
     "  the weights it prints \"none\" (not a gesture: no edit). GESTURE.png is a 256x256\n"
     "  image, dark lines on white; STROKES.json is {\"points\": [[x, y], ...]} in canvas\n"
-    "  pixels. `train` trains on generated strokes (10,000 images: 9,000 train, 1,000\n"
+    "  pixels. `train` trains on generated strokes (15,000 images: 14,000 train, 1,000\n"
     "  held out) with the project's trainer, checkpointing to FILE.ckpt and resuming from\n"
     "  it; --max-steps stops early (resume later with the same command). `eval` reports\n"
     "  held-out and unseen-style accuracy, the confusion matrix, the threshold and its\n"
@@ -217,10 +217,9 @@ int cmd_gesture(int argc, char** argv) {
     std::printf("}");
     if (g.valid)
       std::printf(", \"reading\": {\"extent\": %.1f, \"straightness\": %.3f, \"closure\": %.3f, \"turning\": %.3f, "
-                  "\"loops\": %d, \"side\": %d, \"side_agreed\": %s, \"apex_side\": %d, \"apex_depth\": %.3f, "
+                  "\"loops\": %d, \"side\": %d, \"apex_side\": %d, \"apex_depth\": %.3f, "
                   "\"apex_gap\": %.3f}",
-                  g.extent, g.straightness, g.closure, g.turning, g.loops, g.side, g.side_agreed ? "true" : "false",
-                  g.apex_side, g.apex_depth, g.apex_gap);
+                  g.extent, g.straightness, g.closure, g.turning, g.loops, g.side, g.apex_side, g.apex_depth, g.apex_gap);
     std::printf("}\n");
   } else {
     std::printf("%s (kind confidence %.3f, kind threshold %.3f, %.2f ms)\n", name, r.confidence, c.kind_threshold, r.ms);

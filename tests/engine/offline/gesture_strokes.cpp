@@ -76,7 +76,8 @@ TEST_CASE("gesture classes have their defining shapes in every style", "[gesture
         CHECK(std::abs(down - k) < 0.5);
       }
       CHECK(turns(gesture_stroke(Gesture::line, st, rng)) < 0.25);
-      CHECK(std::abs(turns(gesture_stroke(Gesture::region, st, rng)) - 1) < 0.3);
+      // A lasso is one turn; one that crosses its start runs on to 1.3.
+      CHECK(std::abs(turns(gesture_stroke(Gesture::region, st, rng)) - 1) < 0.4);
       // Up rolls have their loops above the line through the stroke's ends
       // (smaller rows; the baseline may be tilted), down rolls below.
       const auto up = gesture_stroke(Gesture::up_roll_2, st, rng), dn = gesture_stroke(Gesture::down_roll_2, st, rng);
