@@ -14,7 +14,7 @@ std::string gesture_independent_default_path() {
 }
 
 std::string gesture_validation_default_path() {
-  return std::string(S2F_SOURCE_DIR) + "/tests/data/gestures_validation.json";
+  return s2f::source_dir() + "/tests/data/gestures_validation.json";
 }
 
 bool gesture_stroke_set_read(const std::string& path, GestureStrokeSet& out, std::string& error) {
