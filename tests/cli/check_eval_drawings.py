@@ -16,9 +16,10 @@ import subprocess
 import sys
 
 STYLES = ["cartoon", "clean", "detailed", "render", "sketchy"]
-# ICT mm (vertices 0-9408, all 60 faces) measured with the shipped weights when
-# the set was committed; a retrained network may beat them, not lose 5% on one.
-MEASURED_ICT_MM = {"cartoon": 6.324, "clean": 6.592, "detailed": 7.067, "render": 5.899, "sketchy": 6.317}
+# ICT mm (vertices 0-9408, all 60 faces) of infer (fitted, its default) with the
+# shipped weights (PixelShapeCNN of data version 2); a retrained network may
+# beat them, not lose 5% on one.
+MEASURED_ICT_MM = {"cartoon": 5.324, "clean": 4.913, "detailed": 8.002, "render": 4.186, "sketchy": 5.319}
 
 
 def main():

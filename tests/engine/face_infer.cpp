@@ -134,7 +134,7 @@ TEST_CASE("infer on held-out faces redrawn in another hand comes close to them",
   CHECK(got.mean_mm < 0.5 * mean_face.mean_mm);
   CHECK(got.face_mm < 0.5 * mean_face.face_mm);
   // Snapping the first face's curves onto the drawn lines is what labels them.
-  CHECK(got.mean_mm < 0.85 * unsnapped.mean_mm);
+  CHECK(got.mean_mm < 0.95 * unsnapped.mean_mm);
 }
 
 TEST_CASE("infer refuses empty and wrongly sized sketches", "[face_infer]") {

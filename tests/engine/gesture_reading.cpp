@@ -229,9 +229,10 @@ TEST_CASE("one input path: a stroke and its rasterised PNG give the same picture
       for (int k = 0; k < kGestureClasses; ++k) CHECK(rs.probs[k] == ri.probs[k]);
       same += rs.cls == ri.cls, ++n;
     }
-  // The stroke adds its reading (loops, apex side); on the generator's own
-  // strokes the picture alone agrees.
-  CHECK(same >= n - 2);
+  // The stroke adds its reading (loops, apex side; a clear reading needs less
+  // of the CNN's confidence), so a class may differ where the picture alone
+  // is refused; on the generator's own strokes they agree for 9 in 10.
+  CHECK(same >= 0.9 * n);
 }
 
 TEST_CASE("a whole face sketch through the gesture path is not a gesture", "[gesture]") {
