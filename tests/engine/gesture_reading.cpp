@@ -4,6 +4,7 @@
 #include "engine/gesture_reading.h"
 
 #include <catch2/catch.hpp>
+#include <numeric>
 
 #include <cmath>
 #include <fstream>
@@ -248,81 +249,68 @@ TEST_CASE("a whole face sketch through the gesture path is not a gesture", "[ges
   CHECK(r.cls == -1);
 }
 
-// The targets are 95% overall and 90% per class; the shipped weights reach
-// 96.75% (387 of 400, every class at least 38 of 40) with 17 of 120
-// non-gestures triggering. A change that loses them fails.
-TEST_CASE("independent gesture set: the shipped classifier keeps its measured accuracy", "[gesture]") {
+namespace {
+
+// The shipped classifier on a stroke set: right answers per class, and the
+// non-gestures that trigger.
+struct SetScore {
+  int right[kGestureClasses] = {}, count[kGestureClasses] = {}, none = 0, none_trig = 0;
+  int total() const { return std::accumulate(count, count + kGestureClasses, 0); }
+  int ok() const { return std::accumulate(right, right + kGestureClasses, 0); }
+};
+
+bool score_set(const std::string& path, size_t strokes, SetScore& out) {
   GestureStrokeSet set;
   std::string error;
-  REQUIRE(gesture_stroke_set_read(gesture_independent_default_path(), set, error));
-  REQUIRE(set.strokes.size() == 520);
+  REQUIRE(gesture_stroke_set_read(path, set, error));
+  REQUIRE(set.strokes.size() == strokes);
   GestureClassifier c;
   if (!std::ifstream(shipped_weights())) {
     WARN("weights/gesture_cnn.s2fw not present");
-    return;
+    return false;
   }
   REQUIRE(gesture_classifier_load(shipped_weights(), c, error));
-  int right[kGestureClasses] = {}, count[kGestureClasses] = {}, none = 0, none_trig = 0;
   for (size_t i = 0; i < set.strokes.size(); ++i) {
     GestureResult r;
     REQUIRE(gesture_classify_stroke(c, set.strokes[i], r, error));
     const int l = set.labels[i];
     if (l < 0) {
-      ++none, none_trig += r.cls >= 0;
+      ++out.none, out.none_trig += r.cls >= 0;
       continue;
     }
-    ++count[l], right[l] += r.cls == l;
+    ++out.count[l], out.right[l] += r.cls == l;
   }
-  int total = 0, ok = 0;
   for (int g = 0; g < kGestureClasses; ++g) {
-    INFO(gesture_name(Gesture(g)) << ": " << right[g] << " of " << count[g]);
-    CHECK(count[g] == 40);
-    CHECK(right[g] >= 0.9 * count[g]);
-    total += count[g], ok += right[g];
+    INFO(gesture_name(Gesture(g)) << ": " << out.right[g] << " of " << out.count[g]);
+    CHECK(out.count[g] == 40);
+    CHECK(out.right[g] >= 0.9 * out.count[g]);
   }
-  INFO("non-gestures triggering: " << none_trig << " of " << none);
-  CHECK(double(ok) / total >= 0.95);
-  CHECK(none_trig <= 0.15 * none);
-  WARN("independent set: " << ok << " of " << total << " right; " << none_trig << " of " << none << " non-gestures trigger");
+  WARN(path << ": " << out.ok() << " of " << out.total() << " right; " << out.none_trig << " of " << out.none
+            << " non-gestures trigger");
+  return true;
+}
+
+}  // namespace
+
+// The targets are 95% overall and 90% per class; the shipped weights reach
+// 96.75% (387 of 400, every class at least 38 of 40) with 17 of 120
+// non-gestures triggering. A change that loses them fails.
+TEST_CASE("independent gesture set: the shipped classifier keeps its measured accuracy", "[gesture]") {
+  SetScore s;
+  if (!score_set(gesture_independent_default_path(), 520, s)) return;
+  CHECK(double(s.ok()) / s.total() >= 0.95);
+  CHECK(s.none_trig <= 0.15 * s.none);
 }
 
 // The validation set (scripts/draw_gestures_validation.py) is where choices
 // are checked; this guards what the shipped weights reach on it (99.0%,
 // every class at least 38 of 40, 4 of 156 non-gestures triggering).
 TEST_CASE("validation gesture set: the shipped classifier keeps its measured accuracy", "[gesture]") {
-  GestureStrokeSet set;
-  std::string error;
-  REQUIRE(gesture_stroke_set_read(gesture_validation_default_path(), set, error));
-  REQUIRE(set.strokes.size() == 556);
-  GestureClassifier c;
-  if (!std::ifstream(shipped_weights())) {
-    WARN("weights/gesture_cnn.s2fw not present");
-    return;
-  }
-  REQUIRE(gesture_classifier_load(shipped_weights(), c, error));
-  int right[kGestureClasses] = {}, count[kGestureClasses] = {}, none = 0, none_trig = 0;
-  for (size_t i = 0; i < set.strokes.size(); ++i) {
-    GestureResult r;
-    REQUIRE(gesture_classify_stroke(c, set.strokes[i], r, error));
-    const int l = set.labels[i];
-    if (l < 0) {
-      ++none, none_trig += r.cls >= 0;
-      continue;
-    }
-    ++count[l], right[l] += r.cls == l;
-  }
-  int total = 0, ok = 0;
-  for (int g = 0; g < kGestureClasses; ++g) {
-    INFO(gesture_name(Gesture(g)) << ": " << right[g] << " of " << count[g]);
-    CHECK(count[g] == 40);
-    CHECK(right[g] >= 0.9 * count[g]);
-    total += count[g], ok += right[g];
-  }
-  INFO("non-gestures triggering: " << none_trig << " of " << none);
-  CHECK(none == 156);
-  CHECK(double(ok) / total >= 0.98);
-  CHECK(none_trig <= 0.03 * none);
-  WARN("validation set: " << ok << " of " << total << " right; " << none_trig << " of " << none << " non-gestures trigger");
+  SetScore s;
+  if (!score_set(gesture_validation_default_path(), 556, s)) return;
+  CHECK(s.none == 156);
+  CHECK(double(s.ok()) / s.total() >= 0.98);
+  CHECK(s.none_trig <= 0.03 * s.none);
 }
 
 TEST_CASE("independent set reader refuses malformed files", "[gesture]") {
