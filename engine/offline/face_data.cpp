@@ -113,11 +113,9 @@ bool make_fresh_faces(const geom::FaceSampleSpec& spec, int count, const geom::I
   return finite;
 }
 
-}  // namespace
-
 // Adds the fresh faces (training stream, then the new-face split) after the
 // database's models, with the codes that fit them best as their targets.
-static bool face_data_add_fresh(const FaceDataOptions& o, FaceData& d, std::string& error) {
+bool face_data_add_fresh(const FaceDataOptions& o, FaceData& d, std::string& error) {
   const int n_train = std::max(0, o.fresh_train), n_new = std::max(0, o.new_faces);
   if (n_train + n_new == 0) return true;
   auto say = [&](const std::string& s) {
@@ -157,6 +155,8 @@ static bool face_data_add_fresh(const FaceDataOptions& o, FaceData& d, std::stri
   d.test_new.assign(fresh.begin() + n_train, fresh.end());
   return true;
 }
+
+}  // namespace
 
 bool face_data_load(const FaceDataOptions& o, FaceData& d, std::string& error) {
   auto say = [&](const std::string& s) {
