@@ -31,9 +31,8 @@ if(S2F_FUZZ)
   target_include_directories(fuzz_weights PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_compile_options(fuzz_weights PRIVATE -fsanitize=fuzzer,address,undefined -g)
   target_link_options(fuzz_weights PRIVATE -fsanitize=fuzzer,address,undefined)
-  file(GLOB S2F_FUZZ_BASE CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/base/*.cpp)
-  target_sources(fuzz_weights PRIVATE ${S2F_FUZZ_BASE})
-  target_link_libraries(fuzz_weights PRIVATE Threads::Threads)
+  # s2f_base, not its sources: base/source_dirs.cpp's definitions are set in base/ only.
+  target_link_libraries(fuzz_weights PRIVATE s2f_base)
 endif()
 if(TARGET fuzz_weights AND S2F_BUILD_TESTS AND S2F_FUZZ)
   # Bounded fuzzing as a test of the sanitizer build (scripts/test_sanitized.sh).
