@@ -23,14 +23,14 @@ endforeach()
 
 # Session-file fuzz target (libFuzzer needs clang): the JSON reader alone.
 if(S2F_FUZZ)
-  file(GLOB S2F_FUZZ_SESSION_BASE CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/base/*.cpp)
   add_executable(fuzz_session_file ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_session_file.cpp
                  ${CMAKE_CURRENT_SOURCE_DIR}/session_file_json.cpp ${CMAKE_CURRENT_SOURCE_DIR}/session_names.cpp
-                 ${CMAKE_CURRENT_SOURCE_DIR}/gesture_classes.cpp ${S2F_FUZZ_SESSION_BASE})
+                 ${CMAKE_CURRENT_SOURCE_DIR}/gesture_classes.cpp)
   target_include_directories(fuzz_session_file PRIVATE ${CMAKE_SOURCE_DIR})
   target_compile_options(fuzz_session_file PRIVATE -fsanitize=fuzzer,address,undefined -g)
   target_link_options(fuzz_session_file PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_session_file PRIVATE Eigen3::Eigen Threads::Threads)
+  # s2f_base, not its sources: base/source_dirs.cpp's definitions are set in base/ only.
+  target_link_libraries(fuzz_session_file PRIVATE s2f_base Eigen3::Eigen)
 endif()
 if(TARGET fuzz_session_file AND S2F_BUILD_TESTS AND S2F_FUZZ)
   # Bounded fuzzing in the sanitizer build's suite, seeded with the recorded

@@ -38,13 +38,15 @@ bool face_model_load(const std::string& dir, FaceModel& model, std::string& erro
     error = dir + ": face_model.bin and template.obj disagree on the vertex count";
     return false;
   }
+  geom::bilinear_factor_half(m.factor, m.factor_half);
   model = std::move(m);
   return true;
 }
 
 Eigen::MatrixXd face_model_vertices(const FaceModel& m, const Eigen::VectorXf& u, const Eigen::VectorXf& v,
                                     int threads) {
-  const Eigen::VectorXf x = geom::bilinear_factor_eval(m.factor, geom::bilinear_factor_code(m.factor, u, v), threads);
+  const Eigen::VectorXf x =
+      geom::bilinear_factor_half_eval(m.factor_half, geom::bilinear_factor_code(m.factor, u, v), threads);
   return vertices_from_coords(x.data(), m.V_template.rows());
 }
 

@@ -13,13 +13,15 @@
 #include <vector>
 
 #include "geom/face/bilinear_factor.h"
+#include "geom/face/bilinear_factor_half.h"
 #include "geom/face/bilinear_model.h"
 
 namespace s2f::engine {
 
 struct FaceModel {
   geom::BilinearModel bilinear;
-  geom::BilinearFactor factor;  // the run time's faces: B (K (v kron u))
+  geom::BilinearFactor factor;  // B (K (v kron u)): K, and B for the handle rows and offline work
+  geom::BilinearFactorHalf factor_half;  // B in half precision: the run time's faces (made at load)
   Eigen::MatrixXd V_template;  // #V by 3 neutral template (cm)
   Eigen::MatrixXi F;           // #F by 3 template triangles
 };
@@ -37,7 +39,8 @@ bool face_model_load(const std::string& model_dir, FaceModel& model, std::string
 // database mesh).
 Eigen::MatrixXd vertices_from_coords(const float* xyz, long n_vertices);
 // The face of codes u (r_id) and v (r_ex): #V by 3 template-order vertices,
-// from the factored core on `threads` threads (the same face for any count).
+// from the factored core's half-precision basis on `threads` threads (the
+// same face for any count and any SIMD level).
 Eigen::MatrixXd face_model_vertices(const FaceModel& m, const Eigen::VectorXf& u, const Eigen::VectorXf& v,
                                     int threads = 1);
 

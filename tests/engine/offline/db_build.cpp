@@ -81,6 +81,26 @@ TEST_CASE("the run time's factored core stays within a hundredth of a millimetre
   for (long i = 0; i < V1.rows(); ++i)
     worst = std::max(worst, 10 * (Eigen::Vector3d(exact(3 * i), exact(3 * i + 1), exact(3 * i + 2)) - V1.row(i).transpose()).norm());
   CHECK(worst < 0.5);
+  // The half-precision basis those faces come from, against the float one,
+  // over database codes spread over the grid.
+  double half_mean = 0, half_max = 0;
+  long count = 0;
+  for (int s = 0; s < 60; ++s) {
+    const int i = int((long(s) * 7919) % m.bilinear.mode_id.rows()), e = s % int(m.bilinear.mode_ex.rows());
+    const Eigen::VectorXf ui = m.bilinear.mode_id.row(i).transpose().cast<float>();
+    const Eigen::VectorXf ve = m.bilinear.mode_ex.row(e).transpose().cast<float>();
+    const Eigen::VectorXf full = bilinear_factor_eval(m.factor, bilinear_factor_code(m.factor, ui, ve));
+    const Eigen::MatrixXd Vh = engine::face_model_vertices(m, ui, ve);
+    for (long k = 0; k < Vh.rows(); ++k, ++count) {
+      const double d = 10 * (Eigen::Vector3d(full(3 * k), full(3 * k + 1), full(3 * k + 2)) - Vh.row(k).transpose()).norm();
+      half_mean += d;
+      half_max = std::max(half_max, d);
+    }
+  }
+  half_mean /= double(count);
+  WARN("half basis against float: mean " << half_mean << " mm, max " << half_max << " mm");
+  CHECK(half_mean < 0.003);  // measured 0.0011 mm (0.022 mm with no columns split)
+  CHECK(half_max < 0.03);    // measured 0.014 mm
 }
 
 TEST_CASE("a corrupt model folder is refused with a message", "[model]") {
