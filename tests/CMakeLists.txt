@@ -45,6 +45,12 @@ if(S2F_GUI)
               $<TARGET_FILE:check_window> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ui_window/${name})
     set_tests_properties(ui/window_${name} PROPERTIES TIMEOUT 900)
   endforeach()
+  # The recovery offer: a drawing run killed (SIGKILL), the next start recovers
+  # the autosave (or declines it) through recorded keys (window/run_recover_test.sh).
+  add_test(NAME ui/window_recover
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/desktop/window/run_recover_test.sh $<TARGET_FILE:sketch2face>
+            $<TARGET_FILE:check_window> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ui_window/recover)
+  set_tests_properties(ui/window_recover PROPERTIES TIMEOUT 900)
   # No model folder: the window says why (a layout file with the error, a screenshot), exit 1, no crash.
   add_test(NAME ui/window_missing_model
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/desktop/window/run_missing_model.sh $<TARGET_FILE:sketch2face>

@@ -17,7 +17,7 @@ namespace {
 
 const char kHelp[] =
     "usage: sketch2face ui [--model DIR] [--open SESSION.json] [--kiosk [--idle-reset S] [--export-dir DIR]]\n"
-    "                      [--record EVENTS.json | --replay EVENTS.json] [--screenshot OUT.png] [--layout OUT.json]\n"
+    "                      [--record EVENTS.json | --replay EVENTS.json [--hold]] [--screenshot OUT.png] [--layout OUT.json]\n"
     "                      [--save-session OUT.json] [--export FACE.obj|ply|glb] [--frame-stats]\n"
     "                      [--autosave FILE | --no-autosave] [--no-live] [--size WxH] [--timeout S]\n"
     "  Opens the sketching window: the canvas and the 3D face side by side (Tab: one of them full size),\n"
@@ -29,7 +29,11 @@ const char kHelp[] =
     "  --replay FILE     drives the window by a recording instead of the mouse and keyboard, waiting for\n"
     "                    the engine between events, then ends: --screenshot, --layout (the window's\n"
     "                    rectangles and state as JSON), --save-session and --export write what it made\n"
-    "  --frame-stats     prints the frame-time median and 99th percentile at the end\n"
+    "  --hold            after the replay the window stays open for the mouse and keyboard (the screenshot\n"
+    "                    is taken when the replay ends, the other files when the window closes)\n"
+    "  --frame-stats     prints frame times at the end, one line of key=value pairs: every frame's median,\n"
+    "                    p99 and max, the start-up frames' max (until the engine is loaded and its first\n"
+    "                    face drawn) and the frames' while the engine ran commands\n"
     "  --autosave FILE   rewritten after every operation (default $XDG_STATE_HOME or\n"
     "                    ~/.local/state/sketch2face/autosave.json; none in replays unless given); a file\n"
     "                    left by a session that was not closed is offered for recovery at the next start\n"
@@ -44,7 +48,7 @@ int cmd_ui(int argc, char** argv) {
   if (!parse_args(argc, argv, 1,
                   {"--model", "--open", "--idle-reset", "--export-dir", "--record", "--replay", "--screenshot", "--layout",
                    "--save-session", "--export", "--autosave", "--size", "--timeout"},
-                  {"--kiosk", "--frame-stats", "--no-autosave", "--no-live", "--help"}, a, error, 0))
+                  {"--kiosk", "--frame-stats", "--hold", "--no-autosave", "--no-live", "--help"}, a, error, 0))
     return fail("ui", error, kExitUsage);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
 #if !S2F_HAVE_GUI
@@ -82,6 +86,8 @@ int cmd_ui(int argc, char** argv) {
     return fail("ui", "--screenshot, --layout, --save-session and --export are written at the end of a --replay",
                 kExitUsage);
   o.frame_stats = a.has("--frame-stats");
+  o.hold = a.has("--hold");
+  if (o.hold && o.replay_path.empty()) return fail("ui", "--hold keeps the window open after a --replay (add one)", kExitUsage);
   if (a.values.count("--size")) {
     const std::string s = a.get("--size");
     int w = 0, h = 0;

@@ -108,6 +108,15 @@ void app_request_close(App& app) {
   app.should_close = true;
 }
 
+void app_recover(App& app, bool accept) {
+  if (app.dialog != Dialog::recover) return;
+  UiCommand c;
+  c.kind = accept ? UiCommand::recover : UiCommand::discard_autosave;
+  c.path = app.opt.recover_path;
+  app_post(app, c);
+  app.dialog = Dialog::none;
+}
+
 void app_action(App& app, Action a) {
   UiCommand c;
   switch (a) {
@@ -237,8 +246,14 @@ void apply_event(App& app, const Event& e) {
         io.KeyAlt = io.KeysDown[342] || io.KeysDown[346];
       }
       if (e.action == 0) break;
+      if (app.dialog == Dialog::recover) {
+        // Escape does not answer it: the decline removes the autosave.
+        if (e.key == 257 || e.key == 335 /* Enter */) app_recover(app, true);
+        else if (e.key == 78 /* N */) app_recover(app, false);
+        break;
+      }
       if (app.dialog != Dialog::none) {
-        if (e.key == 256 /* Escape */ && app.dialog != Dialog::recover) app.dialog = Dialog::none;
+        if (e.key == 256 /* Escape */) app.dialog = Dialog::none;
         break;
       }
       // No dialog open means no text field: ImGui's WantTextInput may still be
@@ -404,7 +419,9 @@ std::string app_layout_json(const App& app) {
             {"message", app.view.message},
             {"load_error", app.view.load_error},
             {"kiosk_resets", app.kiosk_resets},
-            {"mesh_uploads", app.mesh_uploads}};
+            {"mesh_uploads", app.mesh_uploads},
+            {"canvas_face", app.canvas_face_shown},
+            {"yaw", app.view.state.yaw}};
   return o.dump(1) + "\n";
 }
 

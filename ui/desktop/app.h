@@ -27,7 +27,10 @@ struct AppOptions {
   bool kiosk = false;
   double idle_reset_s = 90;       // kiosk: back to a blank canvas after this long without input
   std::string export_dir;         // kiosk: exports go here only (empty: exporting is off)
-  bool replay = false;            // driven by a recording: no recovery offer, deterministic clock
+  bool replay = false;            // driven by a recording: deterministic clock, closing never asks
+  // The autosave file a session that was not closed left behind: the app
+  // opens with the recovery offer (Enter recovers it, N starts blank).
+  std::string recover_path;
   bool live = true;               // live faces while a stroke is drawn
 };
 
@@ -74,6 +77,7 @@ struct App {
   double last_live_post = -1;
   Eigen::Index live_points = 0;
   long mesh_uploads = 0;              // tests: how often the renderer got a mesh
+  bool canvas_face_shown = false;     // refinement: the canvas shows the face in its view (tests, layout file)
   // Frame times (ms) the window measured, newest last; the readout shows them.
   std::vector<float> frame_ms;
   // Rectangles of named controls from the last frame (layout file, tests).
@@ -95,6 +99,9 @@ void app_frame(App& app, const std::vector<Event>& events, double now, double dt
 // work is unsaved; never in kiosk mode.
 void app_request_close(App& app);
 void app_action(App& app, Action a);
+// The recovery offer's two answers (its buttons and keys): recover the
+// autosave as unsaved work, or start blank and remove the autosave file.
+void app_recover(App& app, bool accept);
 void app_post(App& app, const UiCommand& c);
 // The layout and controls as JSON (what the window tests read with a screenshot).
 std::string app_layout_json(const App& app);

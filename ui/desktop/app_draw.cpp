@@ -82,6 +82,8 @@ void begin_fixed(const char* name, const Rect& r, ImGuiWindowFlags extra = 0) {
 }
 
 bool ready(const App& app) { return !app.view.loading && app.view.load_error.empty(); }
+// The renderer holds the view's face (app_sync_mesh ran), not a live preview's.
+bool engine_ready_view(const App& app) { return ready(app) && app.uploaded_version == app.view.version && !app.preview_shown; }
 
 // ---- toolbar
 
@@ -199,10 +201,18 @@ void draw_canvas(App& app) {
   dl->AddRectFilled(ImVec2(a.x, c.y + c.h), ImVec2(a.x + a.w, a.y + a.h), margin);
   dl->AddRectFilled(ImVec2(a.x, c.y), ImVec2(c.x, c.y + c.h), margin);
   dl->AddRectFilled(ImVec2(c.x + c.w, c.y), ImVec2(a.x + a.w, c.y + c.h), margin);
-  dl->AddRectFilled(ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), IM_COL32(252, 252, 248, 255));
+  const engine::SessionState& st = app.view.state;
+  // Refinement edits the face as the current view shows it (front, or the
+  // side for silhouette editing): that view of the face, pale on the paper,
+  // under the strokes and handles. It replaces the paper fill.
+  const uintptr_t face = st.mode == SessionMode::refine && st.V.rows() > 0 && app.renderer && engine_ready_view(app)
+                             ? app.renderer->draw_canvas_view(int(c.w), int(c.h), st.yaw)
+                             : 0;
+  if (face) dl->AddImage(ImTextureID(face), ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), ImVec2(0, 1), ImVec2(1, 0));
+  else dl->AddRectFilled(ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), IM_COL32(252, 252, 248, 255));
+  app.canvas_face_shown = face != 0;
   if (opaque) dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
   dl->PushClipRect(ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), true);
-  const engine::SessionState& st = app.view.state;
   const float thick = float(std::max(2.0, 1.2 * l.scale));
   const bool segments = !st.curves.empty() && st.mode != SessionMode::initial;
   if (!segments) {
@@ -337,7 +347,10 @@ void draw_status(App& app) {
   if (!app.view.session_path.empty() && !app.opt.kiosk) line += "   " + app.view.session_path;
   ImGui::TextUnformatted(line.c_str());
   ImGui::SameLine();
-  if (app.worker && !worker_idle(*app.worker) && !app.view.loading) {
+  if (app.view.loading) {
+    ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "  loading the face engine ...");
+    ImGui::SameLine();
+  } else if (app.worker && !worker_idle(*app.worker)) {
     ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "  working ...");
     ImGui::SameLine();
   }
@@ -456,19 +469,11 @@ void draw_dialogs(App& app) {
       break;
     case Dialog::recover:
       ImGui::TextUnformatted("The last session was not closed. Recover it from the autosave?");
-      if (button(app, "Recover", "dialog_recover")) {
-        UiCommand c;
-        c.kind = UiCommand::open, c.path = app.worker ? app.worker->config.autosave_path : "";
-        app_post(app, c);
-        app.dialog = Dialog::none;
-      }
+      ImGui::TextDisabled("%s", app.opt.recover_path.c_str());
+      if (app.view.loading) ImGui::TextDisabled("(the face engine is still loading; the session opens once it is ready)");
+      if (button(app, "Recover (Enter)", "dialog_recover")) app_recover(app, true);
       ImGui::SameLine();
-      if (button(app, "Start blank", "dialog_discard")) {
-        UiCommand c;
-        c.kind = UiCommand::discard_autosave;
-        app_post(app, c);
-        app.dialog = Dialog::none;
-      }
+      if (button(app, "Start blank (N)", "dialog_discard")) app_recover(app, false);
       break;
     case Dialog::none: break;
   }

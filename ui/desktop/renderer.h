@@ -41,6 +41,12 @@ class FaceRenderer {
   virtual void set_points(const std::vector<int>& vertices) = 0;
   // Renders into an offscreen image of w x h; returns its texture (ImTextureID), 0 for none.
   virtual uintptr_t draw(int w, int h, const Camera& c, const DrawOptions& o) = 0;
+  // The face as the canvas sees it in refinement (what the strokes edit): the
+  // orthographic view at `yaw` (degrees, ortho_view's convention) with the
+  // canvas's mapping (project_to_canvas: canvas point = 128 + 9 x, 128 - 9 (y - 2)
+  // on 256 x 256), shaded pale on the paper's colour, into a w x h image whose
+  // first row is the canvas's bottom (like draw's). Returns its texture, 0 for none.
+  virtual uintptr_t draw_canvas_view(int w, int h, double yaw) = 0;
   // A Dear ImGui draw callback (ImDrawCallback) that turns blending off for
   // the opaque quads after it (the canvas paper, the 3D image): software GL
   // pays for every blended pixel. Null: none.

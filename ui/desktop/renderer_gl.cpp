@@ -1,11 +1,14 @@
 // The GL 3.3 core face renderer: one vertex buffer (position, normal, colour
 // map scalar), the triangles, the curve handles as lines and the marked
 // handles as points, drawn into an offscreen texture that the window shows
-// as an image in the 3D pane. Core functions come straight from the GL
-// library (libOpenGL exports them), so no extension loader is needed.
+// as an image in the 3D pane; in refinement a second target holds the face
+// as the canvas sees it (orthographic, pale) under the handles. Core functions
+// come straight from the GL library (libOpenGL exports them), so no extension
+// loader is needed.
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>
 
+#include <cmath>
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -39,6 +42,7 @@ in float s;
 uniform int mode;        // 0 shaded, 1 flat colour
 uniform int colour_map;  // 1: colour by the scalar
 uniform vec3 flat_colour;
+uniform float fade;      // towards the canvas paper (0: none)
 out vec4 colour;
 vec3 ramp(float t) {
   t = clamp(t, 0.0, 1.0);
@@ -51,7 +55,7 @@ void main() {
   if (!gl_FrontFacing) n = -n;
   float d = max(dot(n, normalize(vec3(0.3, 0.4, 1.0))), 0.0) * 0.75 + max(dot(n, normalize(vec3(-0.6, 0.2, 0.5))), 0.0) * 0.25;
   vec3 base = colour_map == 1 ? ramp(s) : vec3(0.86, 0.78, 0.72);
-  colour = vec4(base * (0.22 + 0.78 * d), 1.0);
+  colour = vec4(mix(base * (0.22 + 0.78 * d), vec3(0.988, 0.988, 0.973), fade), 1.0);
 })";
 
 GLuint compile(GLenum type, const char* src, std::string& error) {
@@ -106,23 +110,36 @@ class GlRenderer final : public FaceRenderer {
   // (about 100 ms each under llvmpipe): every pass drawn once at start-up, on
   // a one-triangle mesh into a tiny target, moves that out of the frames.
   void warm_up() {
-    Eigen::MatrixXd V(3, 3), N = Eigen::MatrixXd::Zero(3, 3);
-    V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+    // A grid of about the face's size (106 x 106 vertices), drawn at about a
+    // pane's size: llvmpipe's first draw of that many vertices into a large
+    // target costs as much as a new state.
+    const int g = 106;
+    Eigen::MatrixXd V(g * g, 3), N = Eigen::MatrixXd::Zero(g * g, 3);
+    for (int i = 0; i < g * g; ++i) V.row(i) << (i % g) * 0.2 - 10.6, (i / g) * 0.2 - 8.6, 0;
     N.col(2).setOnes();
-    Eigen::MatrixXi F(1, 3);
-    F << 0, 1, 2;
+    Eigen::MatrixXi F(2 * (g - 1) * (g - 1), 3);
+    for (int y = 0, f = 0; y + 1 < g; ++y)
+      for (int x = 0; x + 1 < g; ++x) {
+        const int a = y * g + x;
+        F.row(f++) << a, a + 1, a + g;
+        F.row(f++) << a + 1, a + g + 1, a + g;
+      }
     set_mesh(V, N, F);
-    set_lines({{0, 1, 2}});
-    set_points({0});
+    std::vector<int> mid(static_cast<size_t>(g));
+    for (int x = 0; x < g; ++x) mid[size_t(x)] = g * (g / 2) + x;
+    set_lines({mid});
+    set_points(mid);
     DrawOptions all;
     all.wireframe = all.colour_map = all.handles = true;
-    draw(8, 8, Camera(), all);
-    draw(8, 8, Camera(), DrawOptions());
+    draw(768, 768, Camera(), all);
+    draw(800, 800, Camera(), DrawOptions());
+    draw_canvas_view(768, 768, 90);
     glFinish();
     // Forget the dummy: the first real face sets the orbit centre and uploads its triangles.
     has_target_ = has_face_target_ = false;
     tris_ = -1;
     last_ = Key{};
+    canvas_.key = CanvasKey{};
   }
 
   ~GlRenderer() override {
@@ -130,9 +147,11 @@ class GlRenderer final : public FaceRenderer {
     glDeleteVertexArrays(1, &vao_);
     GLuint b[] = {vbo_, tri_, lines_, points_};
     glDeleteBuffers(4, b);
-    glDeleteFramebuffers(1, &fbo_);
-    glDeleteTextures(1, &tex_);
-    glDeleteRenderbuffers(1, &depth_);
+    for (Target* t : {&view_, &canvas_.target}) {
+      glDeleteFramebuffers(1, &t->fbo);
+      glDeleteTextures(1, &t->tex);
+      glDeleteRenderbuffers(1, &t->depth);
+    }
   }
 
   void set_mesh(const Eigen::MatrixXd& V, const Eigen::MatrixXd& N, const Eigen::MatrixXi& F) override {
@@ -203,13 +222,13 @@ class GlRenderer final : public FaceRenderer {
     if (w <= 0 || h <= 0) return 0;
     // Nothing changed since the last frame: the image is still in the texture.
     const Key key{w, h, c.yaw, c.pitch, c.distance, c.pan_x, c.pan_y, o.wireframe, o.colour_map, o.handles, revision_};
-    if (fbo_ && key == last_) return uintptr_t(tex_);
+    if (view_.fbo && key == last_) return uintptr_t(view_.tex);
     last_ = key;
-    resize(w, h);
+    resize(view_, w, h);
     GLint old_fbo = 0, old_vp[4];
     glGetIntegerv(GL_FRAMEBUFFER_BINDING, &old_fbo);
     glGetIntegerv(GL_VIEWPORT, old_vp);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    glBindFramebuffer(GL_FRAMEBUFFER, view_.fbo);
     glViewport(0, 0, w, h);
     glClearColor(0.16f, 0.17f, 0.20f, 1.f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -229,6 +248,7 @@ class GlRenderer final : public FaceRenderer {
       glUniformMatrix4fv(glGetUniformLocation(program_, "mv"), 1, GL_FALSE, glm::value_ptr(view));
       const GLint mode = glGetUniformLocation(program_, "mode"), flat = glGetUniformLocation(program_, "flat_colour");
       glUniform1i(glGetUniformLocation(program_, "colour_map"), o.colour_map ? 1 : 0);
+      glUniform1f(glGetUniformLocation(program_, "fade"), 0.f);
       glBindVertexArray(vao_);
       // Surface pushed back a little so lines on it win the depth test.
       glEnable(GL_POLYGON_OFFSET_FILL);
@@ -261,7 +281,51 @@ class GlRenderer final : public FaceRenderer {
     }
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(old_fbo));
     glViewport(old_vp[0], old_vp[1], old_vp[2], old_vp[3]);
-    return uintptr_t(tex_);
+    return uintptr_t(view_.tex);
+  }
+
+  uintptr_t draw_canvas_view(int w, int h, double yaw) override {
+    if (w <= 0 || h <= 0 || n_ <= 0 || tris_ <= 0) return 0;
+    const CanvasKey key{w, h, yaw, revision_};
+    if (canvas_.target.fbo && key == canvas_.key) return uintptr_t(canvas_.target.tex);
+    canvas_.key = key;
+    resize(canvas_.target, w, h);
+    GLint old_fbo = 0, old_vp[4];
+    glGetIntegerv(GL_FRAMEBUFFER_BINDING, &old_fbo);
+    glGetIntegerv(GL_VIEWPORT, old_vp);
+    glBindFramebuffer(GL_FRAMEBUFFER, canvas_.target.fbo);
+    glViewport(0, 0, w, h);
+    glClearColor(0.988f, 0.988f, 0.973f, 1.f);  // the paper
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glDisable(GL_SCISSOR_TEST);
+    // ortho_view(yaw)'s rows (right, up, towards the viewer) as the eye frame;
+    // canvas point 128 + 9 x is NDC 9 x / 128, and 128 - 9 (y - 2) is NDC 9 (y - 2) / 128
+    // (the image's first row is the canvas's bottom); depth: 100 cm either way.
+    const float a = float(yaw * M_PI / 180.0), c = std::cos(a), s = std::sin(a), k = 9.f / 128.f;
+    glm::mat4 mv(1.f), mvp(0.f);  // column-major: m[column][row]
+    mv[0][0] = c, mv[2][0] = s, mv[0][2] = -s, mv[2][2] = c;
+    mvp[0][0] = k * c, mvp[2][0] = k * s;
+    mvp[1][1] = k, mvp[3][1] = -2.f * k;
+    mvp[0][2] = s / 100.f, mvp[2][2] = -c / 100.f;  // NDC z = -(towards the viewer) / 100
+    mvp[3][3] = 1.f;
+    glUseProgram(program_);
+    glUniformMatrix4fv(glGetUniformLocation(program_, "mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+    glUniformMatrix4fv(glGetUniformLocation(program_, "mv"), 1, GL_FALSE, glm::value_ptr(mv));
+    glUniform1i(glGetUniformLocation(program_, "mode"), 0);
+    glUniform1i(glGetUniformLocation(program_, "colour_map"), 0);
+    glUniform1f(glGetUniformLocation(program_, "fade"), 0.55f);
+    glBindVertexArray(vao_);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, tri_);
+    glDrawElements(GL_TRIANGLES, tris_ * 3, GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+    glUseProgram(0);
+    glDisable(GL_DEPTH_TEST);
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(old_fbo));
+    glViewport(old_vp[0], old_vp[1], old_vp[2], old_vp[3]);
+    return uintptr_t(canvas_.target.tex);
   }
 
  private:
@@ -283,27 +347,40 @@ class GlRenderer final : public FaceRenderer {
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data_.size() * sizeof(float)), data_.data(), GL_DYNAMIC_DRAW);
   }
 
-  void resize(int w, int h) {
-    if (w == w_ && h == h_ && fbo_) return;
-    if (!fbo_) glGenFramebuffers(1, &fbo_), glGenTextures(1, &tex_), glGenRenderbuffers(1, &depth_);
-    glBindTexture(GL_TEXTURE_2D, tex_);
+  // An offscreen colour texture with a depth buffer.
+  struct Target {
+    GLuint fbo = 0, tex = 0, depth = 0;
+    int w = 0, h = 0;
+  };
+  struct CanvasKey {
+    int w = 0, h = 0;
+    double yaw = 0;
+    long revision = -1;
+    bool operator==(const CanvasKey& k) const { return w == k.w && h == k.h && yaw == k.yaw && revision == k.revision; }
+  };
+
+  void resize(Target& t, int w, int h) {
+    if (w == t.w && h == t.h && t.fbo) return;
+    if (!t.fbo) glGenFramebuffers(1, &t.fbo), glGenTextures(1, &t.tex), glGenRenderbuffers(1, &t.depth);
+    glBindTexture(GL_TEXTURE_2D, t.tex);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // shown 1:1
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glBindRenderbuffer(GL_RENDERBUFFER, depth_);
+    glBindRenderbuffer(GL_RENDERBUFFER, t.depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
     GLint old = 0;
     glGetIntegerv(GL_FRAMEBUFFER_BINDING, &old);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex_, 0);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
+    glBindFramebuffer(GL_FRAMEBUFFER, t.fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, t.tex, 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
     glBindFramebuffer(GL_FRAMEBUFFER, GLuint(old));
-    w_ = w, h_ = h;
+    t.w = w, t.h = h;
   }
 
   GLuint program_ = 0, vao_ = 0, vbo_ = 0, tri_ = 0, lines_ = 0, points_ = 0;
-  GLuint fbo_ = 0, tex_ = 0, depth_ = 0;
-  int w_ = 0, h_ = 0, n_ = 0, tris_ = 0, n_lines_ = 0, n_points_ = 0;
+  Target view_;                                  // the 3D pane
+  struct { Target target; CanvasKey key; } canvas_;  // the canvas's view in refinement
+  int n_ = 0, tris_ = 0, n_lines_ = 0, n_points_ = 0;
   std::vector<float> data_;  // #V by 7: position, normal, scalar
   glm::vec3 target_{0, 0, 0};
   long revision_ = 0;  // bumps with every change of what is drawn

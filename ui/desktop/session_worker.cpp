@@ -20,7 +20,8 @@ using engine::Session;
 using engine::SessionMode;
 
 const char* const kKindNames[] = {"draw", "erase", "brush", "lasso", "bulge", "mode", "view", "undo", "redo",
-                                  "clear", "template", "new", "open", "save", "export", "discard autosave"};
+                                  "clear", "template", "new", "open", "save", "export", "discard autosave",
+                                  "recover"};
 
 // The gesture the last session_draw in refinement applied, from its log entry.
 std::string applied_gesture(const Session& s, size_t ops_before) {
@@ -92,6 +93,9 @@ void run(SessionWorker* w) {
         w->saved_ops = w->session.log.size();
       if ((c.kind == UiCommand::open || c.kind == UiCommand::save) && !is_error) w->session_path = c.path;
       if (c.kind == UiCommand::new_session || c.kind == UiCommand::from_template) w->session_path.clear();
+      // Recovered work was never saved: no file name (Save asks for one, and
+      // never writes over the autosave), and closing asks first.
+      if (c.kind == UiCommand::recover && !is_error) w->saved_ops = 0, w->session_path.clear();
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       const bool moved = before.rows() != w->session.state.V.rows() || before != w->session.state.V;
       publish(*w, moved ? &before : nullptr, message, is_error, gesture, ms);
@@ -166,6 +170,13 @@ bool run_ui_command(Session& s, const UiCommand& c, const std::string& autosave_
     case UiCommand::export_mesh:
       ok = engine::write_face_mesh(c.path, s.state.V, s.engine->infer.model.F, error);
       if (ok) message = "exported " + c.path;
+      break;
+    case UiCommand::recover:
+      ok = engine::session_load(*s.engine, c.path, s, error);
+      if (ok)
+        message = "recovered " + std::to_string(s.log.size()) + (s.log.size() == 1 ? " operation" : " operations") +
+                  " from " + c.path + " (not saved yet)";
+      else error = "could not recover " + c.path + ": " + error + " (a blank canvas instead)";
       break;
     case UiCommand::discard_autosave:
       if (!autosave_path.empty()) std::remove(autosave_path.c_str());

@@ -29,6 +29,7 @@ struct UiCommand {
     from_template,  // a new session on the template face, in follow-up mode
     new_session, open, save, export_mesh,
     discard_autosave,  // removes the autosave file (a clean close, or recovery declined)
+    recover,           // opens the autosave file `path` as unsaved work: no file name, dirty when it has ops
   };
   Kind kind = draw;
   engine::Stroke stroke;
@@ -37,7 +38,7 @@ struct UiCommand {
   int strength = 0;               // bulge: -3..3
   engine::SessionMode mode = engine::SessionMode::initial;
   double yaw = 0;
-  std::string path;               // open, save, export_mesh
+  std::string path;               // open, save, export_mesh, recover
 };
 const char* ui_command_name(UiCommand::Kind k);
 

@@ -15,6 +15,7 @@ struct UiOptions {
   std::string record_path, replay_path;
   std::string screenshot_path, layout_path, save_session_path, export_path;
   bool frame_stats = false;
+  bool hold = false;               // after the replay the window stays open for the mouse and keyboard
   int width = 1600, height = 900;
   double replay_timeout_s = 600;
 };

@@ -3,6 +3,11 @@
 // replays push recorded events into the same queue (events.h).
 //
 // Sections: callbacks | replay driver | screenshot and stats | main loop.
+//
+// Start-up keeps every frame short too: the engine loads on the worker thread
+// while the window draws its loading state, the renderer's shader variants
+// are built before the first frame, and --frame-stats reports the start-up
+// frames (until the engine is loaded and its first face drawn) apart.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #define GL_GLEXT_PROTOTYPES 1
@@ -105,7 +110,9 @@ void replay_step(Replay& r, Input& in, App& app) {
   if (r.done() || !in.queue.empty() || !worker_idle(*app.worker)) return;
   {
     std::lock_guard<std::mutex> lock(app.worker->mutex);
-    if (app.worker->view.version != app.view.version) return;  // the frame has not drawn the newest view yet
+    // The frame has not drawn the newest view yet (nor seen the engine loaded):
+    // recorded input waits for the engine rather than meeting a loading window.
+    if (app.worker->view.version != app.view.version || app.worker->view.loading != app.view.loading) return;
   }
   const long frame = r.rec.events[r.next].frame;
   while (!r.done() && r.rec.events[r.next].frame == frame) {
@@ -128,6 +135,16 @@ bool save_screenshot(int w, int h, const std::string& path, std::string& error) 
     std::copy_n(rows.data() + size_t(h - 1 - y) * w * 3, size_t(w) * 3, img.at(0, y));
   return engine::write_image(path, img, error);
 }
+
+// Frame times (ms), every frame from the first. Start-up: the frames until the
+// engine has loaded and its first face is drawn (the first mesh upload and
+// draw included); engine busy: later frames drawn while the worker ran a command.
+struct FrameStats {
+  std::vector<float> all, startup, busy, ui;  // ui: building the frame (app_frame), without ImGui's GL drawing and the swap
+  double first_frame_ms = 0;  // from the window's creation to the first frame shown (GL set-up, shader variants)
+  double ready_ms = 0;        // from the window's creation to the end of the start-up frames
+  long worst_frame = -1;
+};
 
 double percentile(std::vector<float> v, double q) {
   if (v.empty()) return 0;
@@ -164,7 +181,7 @@ int ui_run(const UiOptions& o) {
     std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str());
     return 3;
   }
-  const bool replaying = !o.replay_path.empty();
+  bool replaying = !o.replay_path.empty();
   Input in;
   in.replaying = replaying;
   glfwSetErrorCallback([](int, const char* d) { std::fprintf(stderr, "sketch2face ui: GLFW: %s\n", d); });
@@ -177,12 +194,16 @@ int ui_run(const UiOptions& o) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  // Hidden until the GL set-up below is done, so the window never shows a
+  // frame that takes long: it appears with its first frame.
+  glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
   int width = replaying ? replay.rec.width : o.width, height = replaying ? replay.rec.height : o.height;
   GLFWmonitor* monitor = nullptr;
   if (o.app.kiosk && (monitor = glfwGetPrimaryMonitor())) {
     const GLFWvidmode* mode = glfwGetVideoMode(monitor);
     width = mode->width, height = mode->height;
   }
+  const auto t_window = Clock::now();
   GLFWwindow* win = glfwCreateWindow(width, height, "sketch2face", monitor, nullptr);
   if (!win) {
     std::fprintf(stderr, "sketch2face ui: cannot create an OpenGL 3.3 core window\n");
@@ -206,15 +227,20 @@ int ui_run(const UiOptions& o) {
   app.opt.replay = replaying;
   glfwGetWindowSize(win, &app.width, &app.height);
   app_init(app);
+  // The engine loads on the worker thread from now on, beside the GL set-up.
+  SessionWorker worker;
+  app.worker = &worker;
+  worker_start(worker, {o.model_dir, o.weights_dir, o.autosave_path, o.app.live ? &app.live : nullptr});
+  // An autosave file at start is a session that was not closed (a clean close
+  // removes it): offered for recovery. Replays have none unless --autosave is given.
+  if (file_exists(o.autosave_path)) app.opt.recover_path = o.autosave_path, app.dialog = Dialog::recover;
+  // GL set-up while the window is hidden: Dear ImGui's program and font
+  // texture, the renderer's passes drawn once (renderer_gl.cpp, warm_up).
   ImGui_ImplOpenGL3_Init("#version 330 core");
+  ImGui_ImplOpenGL3_CreateDeviceObjects();
   std::unique_ptr<FaceRenderer> renderer = make_gl_renderer(error);
   if (!renderer) std::fprintf(stderr, "sketch2face ui: no 3D view: %s\n", error.c_str());
   app.renderer = renderer.get();
-  SessionWorker worker;
-  app.worker = &worker;
-  const bool recover = !replaying && file_exists(o.autosave_path);
-  worker_start(worker, {o.model_dir, o.weights_dir, o.autosave_path, o.app.live ? &app.live : nullptr});
-  if (recover) app.dialog = Dialog::recover;
   if (!o.open_path.empty()) {
     UiCommand c;
     c.kind = UiCommand::open, c.path = o.open_path;
@@ -223,7 +249,8 @@ int ui_run(const UiOptions& o) {
 
   Recording record;
   record.width = app.width, record.height = app.height;
-  std::vector<float> frame_ms, busy_ms, loading_ms, ui_ms;  // ui: building the frame, without GL drawing and the swap
+  FrameStats stats;
+  bool started = false;  // the start-up frames are over
   const auto t0 = Clock::now();
   auto last = t0, last_drawn = t0;
   int settle = 0;
@@ -265,8 +292,7 @@ int ui_run(const UiOptions& o) {
     const std::vector<Event> events = event_queue_take_frame(in.queue);
     if (!o.record_path.empty())
       for (const Event& e : events) record.events.push_back(e);
-    const bool engine_busy = !worker_idle(worker);
-    const bool engine_loading = app.view.loading;
+    const bool engine_busy = !worker_idle(worker) || !live_idle(app.live);  // a command, or a live face
     ImGui_ImplOpenGL3_NewFrame();  // builds the font texture on the first frame
     const auto ui_start = Clock::now();
     app_frame(app, events, in.now, std::chrono::duration<double>(start - last).count());
@@ -277,8 +303,12 @@ int ui_run(const UiOptions& o) {
     glViewport(0, 0, fw, fh);
     glClearColor(0.1f, 0.1f, 0.12f, 1.f);
     glClear(GL_COLOR_BUFFER_BIT);
+    const auto render_start = Clock::now();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    const double render = std::chrono::duration<double, std::milli>(Clock::now() - render_start).count();
+    bool saved_shot = false;
     if (!app.screenshot_path.empty() && app.screenshot_wait-- <= 0) {  // after the dialog has gone
+      saved_shot = true;
       if (save_screenshot(fw, fh, app.screenshot_path, error)) app.local_message = "saved " + app.screenshot_path, app.local_is_error = false;
       else app.local_message = error, app.local_is_error = true;
       app.local_until = app.now + 4;
@@ -293,10 +323,24 @@ int ui_run(const UiOptions& o) {
       settle = drawn ? settle + 1 : 0;
       finished = settle >= 2;
     }
+    saved_shot = saved_shot || (finished && !o.screenshot_path.empty());
+    if (finished && o.hold) {
+      // The recording has run; the mouse and keyboard take over (a close is a normal close).
+      if (!o.screenshot_path.empty() && !save_screenshot(fw, fh, o.screenshot_path, error))
+        std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str()), rc = 1;
+      std::printf("sketch2face ui: the replay ended, the window stays open (--hold)\n");
+      std::fflush(stdout);
+      finished = false, replaying = in.replaying = app.opt.replay = false;
+      replay.rec.events.clear(), replay.next = 0;
+    }
     if (finished && !o.screenshot_path.empty() && !save_screenshot(fw, fh, o.screenshot_path, error)) {
       std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str());
       rc = 1;
     }
+    // The first frame is drawn while the window is hidden (Dear ImGui's and
+    // the 3D pane's first draws); the window appears with it (the first swap
+    // of a shown window is slow too, so that swap goes with it).
+    if (in.frame == 0) glfwShowWindow(win);
     static const bool split = std::getenv("S2F_FRAME_SPLIT") != nullptr;  // development: GL work and swap apart
     if (split) {
       const auto g0 = Clock::now();
@@ -305,9 +349,9 @@ int ui_run(const UiOptions& o) {
       glfwSwapBuffers(win);
       const auto g2 = Clock::now();
       if (in.frame % 60 == 0 || std::chrono::duration<double, std::milli>(g2 - start).count() > 40)
-        std::fprintf(stderr, "frame %ld: total %.2f ms, before ui %.2f ms, ui %.2f ms, gl %.2f ms, swap %.2f ms, mesh uploads %ld%s\n",
+        std::fprintf(stderr, "frame %ld: total %.2f ms, before ui %.2f ms, ui %.2f ms, imgui draw calls %.2f ms, gl %.2f ms, swap %.2f ms, mesh uploads %ld%s\n",
                      in.frame, std::chrono::duration<double, std::milli>(g2 - start).count(),
-                     std::chrono::duration<double, std::milli>(ui_start - start).count(), ui,
+                     std::chrono::duration<double, std::milli>(ui_start - start).count(), ui, render,
                      std::chrono::duration<double, std::milli>(g1 - g0).count(),
                      std::chrono::duration<double, std::milli>(g2 - g1).count(), app.mesh_uploads,
                      engine_busy ? ", engine busy" : "");
@@ -315,11 +359,20 @@ int ui_run(const UiOptions& o) {
       glfwSwapBuffers(win);
     }
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-    if (in.frame > 10) {  // start-up frames (fonts, shaders) are not the steady state
-      frame_ms.push_back(float(ms));
-      ui_ms.push_back(float(ui));
-      if (engine_loading) loading_ms.push_back(float(ms));
-      else if (engine_busy) busy_ms.push_back(float(ms));
+    if (in.frame == 0) {
+      stats.first_frame_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_window).count();
+    } else if (!saved_shot) {  // a frame that wrote a PNG is not one the user waits on
+      if (stats.all.empty() || ms > *std::max_element(stats.all.begin(), stats.all.end())) stats.worst_frame = in.frame;
+      stats.all.push_back(float(ms));
+      stats.ui.push_back(float(ui));
+      if (!started) {
+        stats.startup.push_back(float(ms));
+        // Over once the engine has loaded and its first face has been uploaded and drawn (or it failed to load).
+        started = !app.view.loading && (app.uploaded_version == app.view.version || !app.view.load_error.empty() || !app.renderer);
+        if (started) stats.ready_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_window).count();
+      } else if (engine_busy) {
+        stats.busy.push_back(float(ms));
+      }
     }
     app.frame_ms.push_back(float(ms));
     if (app.frame_ms.size() > 600) app.frame_ms.erase(app.frame_ms.begin(), app.frame_ms.begin() + 300);
@@ -351,13 +404,15 @@ int ui_run(const UiOptions& o) {
   if (!o.record_path.empty() && !recording_write(o.record_path, record, error))
     std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str()), rc = 1;
   if (o.frame_stats) {
-    std::printf("frame-stats: %zu frames, median %.2f ms, p99 %.2f ms, max %.2f ms; while the engine ran commands: %zu frames, "
-                "median %.2f ms, p99 %.2f ms, max %.2f ms; while it loaded: %zu frames, median %.2f ms, max %.2f ms\n",
-                frame_ms.size(), percentile(frame_ms, 0.5), percentile(frame_ms, 0.99), percentile(frame_ms, 1.0),
-                busy_ms.size(), percentile(busy_ms, 0.5), percentile(busy_ms, 0.99), percentile(busy_ms, 1.0),
-                loading_ms.size(), percentile(loading_ms, 0.5), percentile(loading_ms, 1.0));
-    std::printf("frame-stats: of which building the UI (app_frame, incl. the 3D pass's GL calls): median %.2f ms, p99 %.2f ms\n",
-                percentile(ui_ms, 0.5), percentile(ui_ms, 0.99));
+    // One line of key=value pairs (ms), for people and scripts alike.
+    const auto& f = stats;
+    std::printf("frame-stats: frames=%zu median_ms=%.2f p99_ms=%.2f max_ms=%.2f worst_frame=%ld first_frame_ms=%.2f "
+                "startup_frames=%zu startup_max_ms=%.2f ready_ms=%.0f busy_frames=%zu busy_median_ms=%.2f "
+                "busy_p99_ms=%.2f busy_max_ms=%.2f ui_median_ms=%.2f ui_p99_ms=%.2f\n",
+                f.all.size(), percentile(f.all, 0.5), percentile(f.all, 0.99), percentile(f.all, 1.0), f.worst_frame,
+                f.first_frame_ms, f.startup.size(), percentile(f.startup, 1.0), f.ready_ms, f.busy.size(),
+                percentile(f.busy, 0.5), percentile(f.busy, 0.99), percentile(f.busy, 1.0), percentile(f.ui, 0.5),
+                percentile(f.ui, 0.99));
   }
   worker_stop(worker);
   engine::live_stop(app.live);

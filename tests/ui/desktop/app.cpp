@@ -27,6 +27,9 @@ struct MockRenderer final : FaceRenderer {
   void set_lines(const std::vector<std::vector<int>>&) override { ++lines; }
   void set_points(const std::vector<int>&) override {}
   uintptr_t draw(int, int, const Camera&, const DrawOptions&) override { return ++draws, 0; }
+  long canvas_views = 0;
+  double canvas_yaw = -1;
+  uintptr_t draw_canvas_view(int, int, double yaw) override { return ++canvas_views, canvas_yaw = yaw, 7; }
 };
 
 struct Headless {
@@ -200,6 +203,14 @@ TEST_CASE("events drive the session through the worker: the renderer gets each n
   settle(app, q);
   CHECK(app.view.state.yaw == 90);
   CHECK(app.camera.yaw == 90);
+  // Refinement in the side view: the canvas shows the face in that view under the handles.
+  CHECK(r.canvas_views == 0);
+  key(q, 51);   // 3: refine
+  settle(app, q);
+  REQUIRE(app.view.state.mode == s2f::engine::SessionMode::refine);
+  CHECK(r.canvas_views > 0);
+  CHECK(r.canvas_yaw == 90);
+  CHECK(app.canvas_face_shown);
 
   // Closing with unsaved work asks first; kiosk mode never closes.
   app_request_close(app);
@@ -249,4 +260,53 @@ TEST_CASE("the worker autosaves after each operation, a bad session file leaves 
   f = std::fopen(autosave.c_str(), "rb");
   CHECK(f == nullptr);
   if (f) std::fclose(f);
+}
+
+TEST_CASE("the recovery offer: Enter recovers the autosave as unsaved work with no file name, N starts blank and removes it") {
+  const std::string dir = s2f::binary_dir() + "/test_ui_recover";
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  const std::string autosave = dir + "/autosave.json";
+  {  // A session that draws one stroke and is never closed.
+    SessionWorker w;
+    worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", autosave});
+    UiCommand draw;
+    draw.kind = UiCommand::draw;
+    draw.stroke.points.resize(40, 2);
+    for (int k = 0; k < 40; ++k) draw.stroke.points.row(k) << 128 + 70 * std::cos(k * 0.161), 128 + 95 * std::sin(k * 0.161);
+    worker_post(w, draw);
+    worker_wait_idle(w);
+  }
+  for (const bool accept : {true, false}) {
+    Headless imgui;
+    MockRenderer r;
+    SessionWorker w;
+    App app;
+    app.worker = &w, app.renderer = &r;
+    app.opt.live = false;
+    app.opt.recover_path = autosave;
+    app.dialog = Dialog::recover;
+    app_init(app);
+    worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", autosave});
+    EventQueue q;
+    key(q, 256);  // Escape does not answer it
+    frames(app, q, 3);
+    CHECK(app.dialog == Dialog::recover);
+    key(q, accept ? 257 : 78);  // Enter or N
+    settle(app, q);
+    CHECK(app.dialog == Dialog::none);
+    std::FILE* f = std::fopen(autosave.c_str(), "rb");
+    if (accept) {
+      CHECK(app.view.state.strokes.size() == 1);
+      CHECK(app.view.ops == 1);
+      CHECK(app.view.dirty);                 // closing asks first
+      CHECK(app.view.session_path.empty());  // Save asks for a name, never writes over the autosave
+      CHECK(app.view.message.find("recovered 1 operation ") != std::string::npos);
+      CHECK(f != nullptr);                   // kept until a clean close
+    } else {
+      CHECK(app.view.state.strokes.empty());
+      CHECK(app.view.ops == 0);
+      CHECK(f == nullptr);
+    }
+    if (f) std::fclose(f);
+  }
 }

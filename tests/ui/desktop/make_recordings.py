@@ -22,7 +22,7 @@ W, H = 1600, 900
 
 # GLFW key codes and modifier bits.
 KEY = {"1": 49, "2": 50, "3": 51, "B": 66, "E": 69, "G": 71, "L": 76, "U": 85, "P": 80, "O": 79, "S": 83, "Z": 90, "M": 77, "F12": 301,
-       "Y": 89, "Q": 81, "[": 91, "]": 93, "=": 61, "-": 45, "ENTER": 257, "DELETE": 261, "TAB": 258}
+       "Y": 89, "Q": 81, "[": 91, "]": 93, "=": 61, "-": 45, "ENTER": 257, "N": 78, "DELETE": 261, "TAB": 258}
 SHIFT, CTRL = 1, 2
 
 
@@ -127,6 +127,8 @@ class Rec:
         with open(os.path.join(OUT, name + ".json"), "w") as f:
             json.dump(rec, f, indent=0)
             f.write("\n")
+        if expect is None:
+            return
         expect = dict(expect)
         expect.update({"kiosk": self.kiosk, "canvas": list(self.canvas), "canvas_scale": self.scale, "ops": self.ops})
         with open(os.path.join(OUT, name + ".expect.json"), "w") as f:
@@ -255,7 +257,26 @@ def kiosk():
                       "export_dir_files": ["face-001.glb"]})
 
 
+def recover():
+    """The recovery offer (window/run_recover_test.sh): recover_draw draws and is
+    killed after it; recover_accept answers the offer at the next start with
+    Enter, recover_decline with N. Only the answers have expect files."""
+    r = Rec()
+    strokes = strokes_of("refine", 4)
+    for s in strokes:
+        r.draw(s)
+    r.write("recover_draw", None)
+    a = Rec()
+    a.key("ENTER")
+    a.ops = r.ops                    # the session recovered is the one drawn
+    a.write("recover_accept", {"mode": "initial", "strokes": len(strokes), "ink": ink_of(strokes), "face": True,
+                               "message_contains": "recovered 4 operations"})
+    d = Rec()
+    d.key("N")
+    d.write("recover_decline", {"mode": "initial", "strokes": 0, "blank": True, "face": True})
+
+
 if __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
-    for make in (initial, follow_up, refine, undo_export, kiosk):
+    for make in (initial, follow_up, refine, undo_export, kiosk, recover):
         make()

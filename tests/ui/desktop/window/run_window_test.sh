@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # One window test: replays tests/ui/desktop/recordings/NAME.json in a real
 # window (Xvfb, Mesa's software OpenGL), then checks the screenshot, the
-# layout file and the saved session (check_window), and that the engine's
-# headless replay of that session gives the same face (sketch2face session check).
+# layout file and the saved session (check_window), that the engine's
+# headless replay of that session gives the same face (sketch2face session
+# check), and that --frame-stats printed its line (check_frame_stats.sh).
 #   run_window_test.sh NAME SKETCH2FACE CHECK_WINDOW SOURCE_DIR OUT_DIR
 set -euo pipefail
 name=$1 bin=$2 checker=$3 src=$4 out=$5
@@ -14,6 +15,7 @@ extra=()
 if grep -q '"kiosk": true' "$expect"; then extra=(--kiosk --idle-reset 5 --export-dir "$out/exports"); fi
 export LIBGL_ALWAYS_SOFTWARE=1
 xvfb-run -a -s "-screen 0 1600x900x24" "$bin" ui --replay "$rec" --screenshot "$name.png" --layout "$name.layout.json" \
-  --save-session "$name.session.json" --export "$name.obj" --frame-stats --timeout 600 "${extra[@]}"
+  --save-session "$name.session.json" --export "$name.obj" --frame-stats --timeout 600 "${extra[@]}" | tee stdout.txt
+bash "$src/tests/ui/desktop/window/check_frame_stats.sh" stdout.txt
 "$checker" "$expect" "$name.layout.json" "$name.png" "$name.session.json" --dir "$out" --export-dir "$out/exports"
 "$bin" session check "$name.session.json"
