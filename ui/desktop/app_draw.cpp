@@ -215,9 +215,13 @@ void draw_canvas(App& app) {
   dl->PushClipRect(ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), true);
   const float thick = float(std::max(2.0, 1.2 * l.scale));
   const bool segments = !st.curves.empty() && st.mode != SessionMode::initial;
-  if (!segments) {
+  // The sketch was drawn in the front view: in refinement's other views it
+  // would lie across the face the canvas shows, so only the face and its
+  // handles are drawn there.
+  const bool sketch = st.mode != SessionMode::refine || st.yaw == 0;
+  if (sketch && !segments) {
     for (const engine::Stroke& s : st.strokes) polyline(dl, l, s.points, label_colour(s.label), thick);
-  } else {
+  } else if (sketch) {
     for (size_t i = 0; i < st.curves.size(); ++i) {
       const engine::FollowUpCurve& fc = st.curves[i];
       polyline(dl, l, fc.erased_from, IM_COL32(200, 200, 200, 255), thick * 0.6f);
