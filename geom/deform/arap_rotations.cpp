@@ -49,19 +49,39 @@ Eigen::Matrix3d closest_rotation_fast(const Eigen::Matrix3d& M) {
 void arap_rotations(const Eigen::SparseMatrix<double>& L, const Eigen::MatrixXd& P,
                     const Eigen::MatrixXd& X, const std::vector<int>& vertices,
                     std::vector<Eigen::Matrix3d>& R) {
+  using RowMat3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const RowMat3 P3 = P, X3 = X;
+  arap_rotations(L, P3.data(), X3.data(), vertices, R);
+}
+
+void arap_rotations(const Eigen::SparseMatrix<double>& L, const double* P3, const double* X3,
+                    const std::vector<int>& vertices, std::vector<Eigen::Matrix3d>& R) {
+  const int* outer = L.outerIndexPtr();
+  const int* inner = L.innerIndexPtr();
+  const double* val = L.valuePtr();
+  const int* nnz = L.innerNonZeroPtr();  // null when compressed
   for (int i : vertices) {
-    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-    const Eigen::RowVector3d pi = P.row(i), xi = X.row(i);
+    // S^T = sum_j |w_ij| f e^T accumulated in plain doubles, row-major.
+    double s[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const double* pi = P3 + 3 * size_t(i);
+    const double* xi = X3 + 3 * size_t(i);
     // L is symmetric, so column i holds row i's neighbours.
-    for (Eigen::SparseMatrix<double>::InnerIterator it(L, i); it; ++it) {
-      const int j = int(it.row());
+    const int end = nnz ? outer[i] + nnz[i] : outer[i + 1];
+    for (int p = outer[i]; p < end; ++p) {
+      const int j = inner[p];
       if (j == i) continue;
-      const Eigen::Vector3d e = (P.row(j) - pi).transpose();
-      const Eigen::Vector3d f = (X.row(j) - xi).transpose();
-      S.noalias() += std::abs(it.value()) * e * f.transpose();
+      const double w = std::abs(val[p]);
+      const double* pj = P3 + 3 * size_t(j);
+      const double* xj = X3 + 3 * size_t(j);
+      const double e[3] = {w * (pj[0] - pi[0]), w * (pj[1] - pi[1]), w * (pj[2] - pi[2])};
+      const double f[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) s[3 * a + b] += f[a] * e[b];
     }
     // R maps rest edges e onto deformed edges f: maximise sum f^T R e = tr(R S).
-    R[size_t(i)] = closest_rotation_fast(S.transpose());
+    Eigen::Matrix3d St;
+    St << s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8];
+    R[size_t(i)] = closest_rotation_fast(St);
   }
 }
 

@@ -85,6 +85,35 @@ void build_supernodes(const Eigen::SparseMatrix<double>& Lf, LaplacianDeformData
   }
 }
 
+// H = -(A^T A)^{-1} A^T A_h into d.handle_basis, three handle columns per
+// pass through the factor solve (the same kernel as the edits).
+void build_handle_basis(LaplacianDeformData& d) {
+  const int nu = int(d.free_vertices.size()), nh = int(d.handles.size());
+  constexpr int kB = kHandleBasisBlock;
+  const int nb = (nu + kB - 1) / kB;
+  d.handle_basis.assign(size_t(nb) * size_t(nh) * kB, 0.0);
+  const Eigen::SparseMatrix<double> B = d.A.transpose() * d.A_h;  // #U by #H, column k's pull
+  RowMat3 x(nu, 3);
+  for (int k0 = 0; k0 < nh; k0 += 3) {
+    x.setZero();
+    const int kn = std::min(3, nh - k0);
+    for (int c = 0; c < kn; ++c)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(B, k0 + c); it; ++it) x(it.row(), c) = -it.value();
+    laplacian_deform_factor_solve(d, x.data());
+    for (int u = 0; u < nu; ++u) {
+      double* blk = d.handle_basis.data() + size_t(u / kB) * size_t(nh) * kB + size_t(u % kB);
+      for (int c = 0; c < kn; ++c) blk[size_t(k0 + c) * kB] = x(u, c);
+    }
+  }
+}
+
+// Whether streaming H (#U x #H values per coordinate) beats the forward and
+// backward solves (every stored factor value twice, with scattered rows).
+bool handle_basis_pays(const LaplacianDeformData& d) {
+  const double h = double(d.free_vertices.size()) * double(d.handles.size());
+  return h <= 2.0 * double(d.sn_val.size());
+}
+
 }  // namespace
 
 bool laplacian_deform_precompute(const Eigen::MatrixXd& V_ref, const Eigen::MatrixXi& F,
@@ -252,6 +281,7 @@ bool laplacian_deform_precompute(const Eigen::SparseMatrix<double>& L,
     const auto& P = ldlt.permutationP().indices();
     d.perm.assign(P.data(), P.data() + nu);
     build_supernodes(ldlt.matrixL().nestedExpression(), d);
+    if (handle_basis_pays(d)) build_handle_basis(d);
   }
   d.factor_ms =
       t0.ms();
@@ -261,13 +291,33 @@ bool laplacian_deform_precompute(const Eigen::SparseMatrix<double>& L,
 
 #if defined(__x86_64__) && defined(__GNUC__)
 void laplacian_deform_solve4_avx2(const LaplacianDeformData& d, double* Y);  // _avx2.cpp
+void laplacian_deform_basis_avx2(const LaplacianDeformData& d, const double* dh, double* xyz);
 #define S2F_DEFORM_SOLVE4 laplacian_deform_solve4_avx2
+#define S2F_DEFORM_BASIS laplacian_deform_basis_avx2
 #elif defined(__aarch64__)
 void laplacian_deform_solve4_neon(const LaplacianDeformData& d, double* Y);  // _neon.cpp
+void laplacian_deform_basis_neon(const LaplacianDeformData& d, const double* dh, double* xyz);
 #define S2F_DEFORM_SOLVE4 laplacian_deform_solve4_neon
+#define S2F_DEFORM_BASIS laplacian_deform_basis_neon
 #endif
 
 namespace {
+
+// Baseline build of xyz = H dh: per block, 3 x kHandleBasisBlock sums over
+// the handles in order (the SIMD builds keep the same order per lane).
+void basis_baseline(const LaplacianDeformData& d, const double* dh, double* xyz) {
+  constexpr int kB = kHandleBasisBlock;
+  const int nu = int(d.free_vertices.size()), nh = int(d.handles.size());
+  const double* m = d.handle_basis.data();
+  for (int u0 = 0; u0 < nu; u0 += kB) {
+    double acc[3][kB] = {};
+    for (int k = 0; k < nh; ++k, m += kB)
+      for (int c = 0; c < 3; ++c)
+        for (int t = 0; t < kB; ++t) acc[c][t] += m[t] * dh[3 * k + c];
+    for (int t = 0; t < kB && u0 + t < nu; ++t)
+      for (int c = 0; c < 3; ++c) xyz[3 * size_t(u0 + t) + size_t(c)] = acc[c][t];
+  }
+}
 
 // Baseline (portable) build: rows of 3 doubles, scalar multiply-adds.
 void solve3_baseline(const LaplacianDeformData& d, double* Y) {
@@ -388,6 +438,78 @@ void laplacian_deform_factor_solve(const LaplacianDeformData& d, double* x, bool
   }
 }
 
+namespace {
+
+// g_q = sum_j w_ij (p_j - p_i) for each energy row q (vertex i): base's
+// details, the Laplacian coordinates the rotation rounds turn.
+RowMat3 detail_sums(const LaplacianDeformData& d, const RowMat3& P3) {
+  const int nq = int(d.rows.size());
+  RowMat3 g(nq, 3);
+  for (int q = 0; q < nq; ++q) {
+    const int i = d.rows[size_t(q)];
+    double a = 0, b = 0, c = 0;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(d.L, i); it; ++it) {
+      const int j = int(it.row());
+      if (j == i) continue;
+      a += it.value() * (P3(j, 0) - P3(i, 0));
+      b += it.value() * (P3(j, 1) - P3(i, 1));
+      c += it.value() * (P3(j, 2) - P3(i, 2));
+    }
+    g.row(q) << a, b, c;
+  }
+  return g;
+}
+
+// r = r0 + the rotated details' change: row i gains
+// sum_j w_ij ((R_i + R_j)/2 - I) e_ij = R_i g_i / 2 + sum_j w_ij R_j e_ij / 2 - g_i,
+// e_ij = p_j - p_i: one 3 by 3 product per neighbour.
+void rotated_rows(const LaplacianDeformData& d, const RowMat3& P3, const RowMat3& g,
+                  const std::vector<Eigen::Matrix3d>& R, const RowMat3& r0, RowMat3& r) {
+  const int nq = int(d.rows.size());
+  r.resize(nq, 3);
+  for (int q = 0; q < nq; ++q) {
+    const int i = d.rows[size_t(q)];
+    Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+    for (Eigen::SparseMatrix<double>::InnerIterator it(d.L, i); it; ++it) {
+      const int j = int(it.row());
+      if (j == i) continue;
+      const Eigen::Vector3d e(it.value() * (P3(j, 0) - P3(i, 0)), it.value() * (P3(j, 1) - P3(i, 1)),
+                              it.value() * (P3(j, 2) - P3(i, 2)));
+      acc.noalias() += R[size_t(j)] * e;
+    }
+    const Eigen::Vector3d gi = g.row(q).transpose();
+    r.row(q) = r0.row(q) + (0.5 * (R[size_t(i)] * gi + acc) - gi).transpose();
+  }
+}
+
+// rhs = A^T r (column dot products), then rhs <- (A^T A)^{-1} rhs.
+void rhs_and_solve(const LaplacianDeformData& d, const RowMat3& r, RowMat3& rhs) {
+  const int nu = int(d.free_vertices.size());
+  for (int u = 0; u < nu; ++u) {
+    double a = 0, b = 0, c = 0;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(d.A, u); it; ++it) {
+      const double* rq = r.data() + 3 * it.row();
+      a += it.value() * rq[0];
+      b += it.value() * rq[1];
+      c += it.value() * rq[2];
+    }
+    rhs(u, 0) = a;
+    rhs(u, 1) = b;
+    rhs(u, 2) = c;
+  }
+  laplacian_deform_factor_solve(d, rhs.data());
+}
+
+}  // namespace
+
+void laplacian_deform_basis_apply(const LaplacianDeformData& d, const double* dh, double* xyz,
+                                  bool baseline) {
+#if defined(S2F_DEFORM_BASIS)
+  if (use_solve4() && !baseline) return S2F_DEFORM_BASIS(d, dh, xyz);
+#endif
+  basis_baseline(d, dh, xyz);
+}
+
 bool laplacian_deform_solve(const LaplacianDeformData& d, const Eigen::MatrixXd& base,
                             const Eigen::MatrixXd& targets, int rotation_iterations,
                             Eigen::MatrixXd& U, std::string& error) {
@@ -438,43 +560,30 @@ bool laplacian_deform_solve(const LaplacianDeformData& d, const Eigen::MatrixXd&
 
   RowMat3 r = r0, rhs(nu, 3);
   std::vector<Eigen::Matrix3d> R;
+  RowMat3 P3, X3, g;  // row-major base and result for the rotation rounds
+  if (rotation_iterations > 0) {
+    P3 = base;
+    X3 = X;
+    g = detail_sums(d, P3);
+  }
   for (int iter = 0; iter <= rotation_iterations; ++iter) {
     if (iter > 0) {
-      // Local step: rotations of base -> X; the rotated details differ from
-      // base's by sum_j w_ij ((R_i + R_j)/2 - I)(p_j - p_i).
+      // Local step: rotations of base -> X, then the rotated details.
       if (R.empty()) R.assign(size_t(d.n_vertices), Eigen::Matrix3d::Identity());
-      arap_rotations(d.L, base, X, d.rot_vertices, R);
-      r = r0;
-      for (int q = 0; q < nq; ++q) {
-        const int i = d.rows[size_t(q)];
-        Eigen::Vector3d acc = Eigen::Vector3d::Zero();
-        for (Eigen::SparseMatrix<double>::InnerIterator it(d.L, i); it; ++it) {
-          const int j = int(it.row());
-          if (j == i) continue;
-          const Eigen::Vector3d e = (base.row(j) - base.row(i)).transpose();
-          acc += it.value() * (0.5 * (R[size_t(i)] + R[size_t(j)]) * e - e);
-        }
-        r.row(q) += acc.transpose();
-      }
+      arap_rotations(d.L, P3.data(), X3.data(), d.rot_vertices, R);
+      rotated_rows(d, P3, g, R, r0, r);
     }
-    // rhs = A^T r (column dot products).
-    for (int u = 0; u < nu; ++u) {
-      double a = 0, b = 0, c = 0;
-      for (Eigen::SparseMatrix<double>::InnerIterator it(d.A, u); it; ++it) {
-        const double* rq = r.data() + 3 * it.row();
-        a += it.value() * rq[0];
-        b += it.value() * rq[1];
-        c += it.value() * rq[2];
-      }
-      rhs(u, 0) = a;
-      rhs(u, 1) = b;
-      rhs(u, 2) = c;
+    if (iter == 0 && !d.handle_basis.empty()) {
+      laplacian_deform_basis_apply(d, dh.data(), rhs.data());
+    } else {
+      rhs_and_solve(d, r, rhs);
     }
-    laplacian_deform_factor_solve(d, rhs.data());
     for (int u = 0; u < nu; ++u) {
       const int v = d.free_vertices[size_t(u)];
       X.row(v) = base.row(v) + rhs.row(u);
     }
+    if (rotation_iterations > 0)
+      for (int u = 0; u < nu; ++u) X3.row(d.free_vertices[size_t(u)]) = X.row(d.free_vertices[size_t(u)]);
   }
   if (!X.allFinite()) {
     error = "laplacian_deform_solve: the solve produced NaN (degenerate system)";

@@ -25,6 +25,9 @@
 
 namespace s2f::geom {
 
+// Free vertices per block of LaplacianDeformData::handle_basis.
+constexpr int kHandleBasisBlock = 8;
+
 struct LaplacianDeformData {
   int n_vertices = 0;               // #V of the meshes this data applies to
   std::vector<int> handles;         // #H handle vertex ids, in the order of the targets
@@ -50,6 +53,15 @@ struct LaplacianDeformData {
   // triangle packed by columns (w(w-1)/2), then the k by w block row-major.
   std::vector<double> sn_val;
   size_t factor_nonzeros = 0;       // strictly lower entries of Lf
+  // A plain edit (no rotation rounds) moves the free vertices by H dh, dh the
+  // #H by 3 handle displacements and H = -(A^T A)^{-1} A^T A_h (#U by #H) the
+  // handles' influence, so where few handles make H smaller than the factor,
+  // precompute keeps H and an edit streams it once instead of running two
+  // triangular solves. Empty when the solves are cheaper (many handles).
+  // Layout: ceil(#U / kHandleBasisBlock) blocks of kHandleBasisBlock free
+  // vertices (the last padded with zeros); inside a block, handle k's
+  // kHandleBasisBlock values are contiguous, handles in order.
+  std::vector<double> handle_basis;
   double factor_ms = 0;             // time spent factorising (for the bench)
 };
 
@@ -83,6 +95,12 @@ bool laplacian_deform_solve(const LaplacianDeformData& data, const Eigen::Matrix
 // build (tests compare both). Exposed for the bench and tests.
 void laplacian_deform_factor_solve(const LaplacianDeformData& data, double* xyz,
                                    bool baseline = false);
+
+// xyz (#U by 3 row-major) <- H dh for dh the #H by 3 row-major handle
+// displacements, through data.handle_basis (which must not be empty); one
+// pass over H. `baseline` forces the scalar build. Exposed for tests.
+void laplacian_deform_basis_apply(const LaplacianDeformData& data, const double* dh, double* xyz,
+                                  bool baseline = false);
 
 // Which build of the solve runs here: "avx2+fma" (x86-64), "neon" (aarch64)
 // or "baseline" (the latter also when S2F_ISA=scalar, to test the scalar path).

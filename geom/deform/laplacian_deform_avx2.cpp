@@ -66,5 +66,31 @@ __attribute__((target("avx2,fma"))) void laplacian_deform_solve4_avx2(const Lapl
   }
 }
 
+// xyz = H dh through the blocked handle_basis: per block of 8 free vertices,
+// six 4-wide sums (x, y, z for two halves) over the handles in order.
+__attribute__((target("avx2,fma"))) void laplacian_deform_basis_avx2(const LaplacianDeformData& d,
+                                                                    const double* dh, double* xyz) {
+  static_assert(kHandleBasisBlock == 8, "two 4-wide halves per block");
+  const int nu = int(d.free_vertices.size()), nh = int(d.handles.size());
+  const double* m = d.handle_basis.data();
+  for (int u0 = 0; u0 < nu; u0 += 8) {
+    __m256d x0 = _mm256_setzero_pd(), x1 = x0, y0 = x0, y1 = x0, z0 = x0, z1 = x0;
+    for (int k = 0; k < nh; ++k, m += 8) {
+      const __m256d m0 = _mm256_loadu_pd(m), m1 = _mm256_loadu_pd(m + 4);
+      const __m256d a = _mm256_broadcast_sd(dh + 3 * k), b = _mm256_broadcast_sd(dh + 3 * k + 1),
+                    c = _mm256_broadcast_sd(dh + 3 * k + 2);
+      x0 = _mm256_fmadd_pd(m0, a, x0), x1 = _mm256_fmadd_pd(m1, a, x1);
+      y0 = _mm256_fmadd_pd(m0, b, y0), y1 = _mm256_fmadd_pd(m1, b, y1);
+      z0 = _mm256_fmadd_pd(m0, c, z0), z1 = _mm256_fmadd_pd(m1, c, z1);
+    }
+    alignas(32) double s[3][8];
+    _mm256_store_pd(s[0], x0), _mm256_store_pd(s[0] + 4, x1);
+    _mm256_store_pd(s[1], y0), _mm256_store_pd(s[1] + 4, y1);
+    _mm256_store_pd(s[2], z0), _mm256_store_pd(s[2] + 4, z1);
+    for (int t = 0; t < 8 && u0 + t < nu; ++t)
+      for (int c = 0; c < 3; ++c) xyz[3 * size_t(u0 + t) + size_t(c)] = s[c][t];
+  }
+}
+
 }  // namespace s2f::geom
 #endif

@@ -85,5 +85,28 @@ void laplacian_deform_solve4_neon(const LaplacianDeformData& d, double* Y) {
   }
 }
 
+// xyz = H dh through the blocked handle_basis: per block of 8 free vertices,
+// twelve 2-wide sums (x, y, z for four quarters) over the handles in order.
+void laplacian_deform_basis_neon(const LaplacianDeformData& d, const double* dh, double* xyz) {
+  static_assert(kHandleBasisBlock == 8, "four 2-wide quarters per block");
+  const int nu = int(d.free_vertices.size()), nh = int(d.handles.size());
+  const double* m = d.handle_basis.data();
+  for (int u0 = 0; u0 < nu; u0 += 8) {
+    float64x2_t acc[3][4];
+    for (int c = 0; c < 3; ++c)
+      for (int q = 0; q < 4; ++q) acc[c][q] = vdupq_n_f64(0.0);
+    for (int k = 0; k < nh; ++k, m += 8) {
+      const float64x2_t mv[4] = {vld1q_f64(m), vld1q_f64(m + 2), vld1q_f64(m + 4), vld1q_f64(m + 6)};
+      for (int c = 0; c < 3; ++c)
+        for (int q = 0; q < 4; ++q) acc[c][q] = vfmaq_n_f64(acc[c][q], mv[q], dh[3 * k + c]);
+    }
+    double s[3][8];
+    for (int c = 0; c < 3; ++c)
+      for (int q = 0; q < 4; ++q) vst1q_f64(s[c] + 2 * q, acc[c][q]);
+    for (int t = 0; t < 8 && u0 + t < nu; ++t)
+      for (int c = 0; c < 3; ++c) xyz[3 * size_t(u0 + t) + size_t(c)] = s[c][t];
+  }
+}
+
 }  // namespace s2f::geom
 #endif

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <thread>
 
 #include "test_util.h"
 
@@ -279,4 +280,74 @@ TEST_CASE("laplacian deform: the SIMD solve in force is this architecture's", "[
 #else
   CHECK(k == "baseline");
 #endif
+}
+
+TEST_CASE("laplacian deform: few handles take the handle basis, which matches Eigen's LDLT solve",
+          "[deform]") {
+  const Template& t = tmpl();
+  LaplacianDeformData data;
+  std::string error;
+  REQUIRE(laplacian_deform_precompute(t.V, t.F, t.landmarks, {}, data, error));
+  REQUIRE(!data.handle_basis.empty());  // 68 handles: H is smaller than the factor
+  Eigen::MatrixXd T = handle_rows(t.V, t.landmarks);
+  T.col(0).array() += 0.3 * T.col(1).array().sin();
+  T.col(1).array() += 0.2;
+  // Reference: the double-precision SimplicialLDLT of A^T A, rhs -A^T A_h dh.
+  const Eigen::SparseMatrix<double> AtA = data.A.transpose() * data.A;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ref(AtA);
+  const Eigen::MatrixXd dh = T - handle_rows(t.V, t.landmarks);
+  const Eigen::MatrixXd x_ref = ref.solve(Eigen::MatrixXd(-(data.A.transpose() * (data.A_h * dh))));
+  Eigen::MatrixXd U;
+  REQUIRE(laplacian_deform_solve(data, t.V, T, 0, U, error));
+  double worst = 0;
+  for (size_t u = 0; u < data.free_vertices.size(); ++u)
+    worst = std::max(worst, (U.row(data.free_vertices[u]) - t.V.row(data.free_vertices[u]) -
+                             x_ref.row(Eigen::Index(u))).cwiseAbs().maxCoeff());
+  CHECK(worst <= 1e-10 * x_ref.cwiseAbs().maxCoeff());
+  CHECK((handle_rows(U, t.landmarks) - T).cwiseAbs().maxCoeff() == 0);
+  // The factor path (basis dropped) and the baseline kernel agree with it.
+  LaplacianDeformData solves = data;
+  solves.handle_basis.clear();
+  Eigen::MatrixXd U2;
+  REQUIRE(laplacian_deform_solve(solves, t.V, T, 0, U2, error));
+  CHECK((U2 - U).cwiseAbs().maxCoeff() <= 1e-10 * x_ref.cwiseAbs().maxCoeff());
+  const int nu = int(data.free_vertices.size());
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> dhr = dh, xs(nu, 3), xb(nu, 3);
+  laplacian_deform_basis_apply(data, dhr.data(), xs.data());
+  laplacian_deform_basis_apply(data, dhr.data(), xb.data(), true);
+  CHECK((xs - xb).cwiseAbs().maxCoeff() <= 1e-12 * x_ref.cwiseAbs().maxCoeff());
+  // Many handles: the solves are cheaper, no basis is kept.
+  LaplacianDeformData many;
+  REQUIRE(laplacian_deform_precompute(t.V, t.F, spread_handles(t), {}, many, error));
+  CHECK(many.handle_basis.empty());
+}
+
+TEST_CASE("laplacian deform: edits are bit-identical run to run and from concurrent threads",
+          "[deform]") {
+  const Template& t = tmpl();
+  LaplacianDeformData data;
+  std::string error;
+  REQUIRE(laplacian_deform_precompute(t.V, t.F, t.landmarks, {}, data, error));
+  Eigen::MatrixXd T = handle_rows(t.V, t.landmarks);
+  T.col(0).array() += 0.25 * T.col(2).array().cos();
+  for (int iters : {0, 1}) {
+    INFO("rotation_iterations " << iters);
+    Eigen::MatrixXd U0, U1;
+    REQUIRE(laplacian_deform_solve(data, t.V, T, iters, U0, error));
+    REQUIRE(laplacian_deform_solve(data, t.V, T, iters, U1, error));
+    CHECK(std::memcmp(U0.data(), U1.data(), sizeof(double) * size_t(U0.size())) == 0);
+    // Two threads at once on one shared data: nothing in the solve depends on
+    // the thread it runs on or on a shared scratch buffer.
+    Eigen::MatrixXd Ua, Ub;
+    bool oka = false, okb = false;
+    std::string ea, eb;
+    std::thread ta([&] { oka = laplacian_deform_solve(data, t.V, T, iters, Ua, ea); });
+    std::thread tb([&] { okb = laplacian_deform_solve(data, t.V, T, iters, Ub, eb); });
+    ta.join();
+    tb.join();
+    REQUIRE(oka);
+    REQUIRE(okb);
+    CHECK(std::memcmp(U0.data(), Ua.data(), sizeof(double) * size_t(U0.size())) == 0);
+    CHECK(std::memcmp(U0.data(), Ub.data(), sizeof(double) * size_t(U0.size())) == 0);
+  }
 }
