@@ -1,5 +1,6 @@
 // Timings of the prefactored Laplacian deformation (targets: per edit
-// under 2 ms on the full template, region factorisation under 30 ms), shared
+// under 1 ms on the full template, an ARAP round under 2 ms, region
+// factorisation under 30 ms), shared
 // by bench/deform_bench, bench/deform_peers and `sketch2face bench`.
 #pragma once
 #include <Eigen/Core>
@@ -31,6 +32,8 @@ struct DeformBenchResult {
   double factor_solve_ms = 0;      // full mesh: the 3-column triangular solves alone
   double eigen_solve_ms = 0;       // same right-hand sides through Eigen's SimplicialLDLT::solve
   double edit_ms = 0;              // full mesh: one edit (rhs + solve), median
+  double edit_solves_ms = 0;       // the same through the factor solves (handle basis dropped)
+  bool handle_basis = false;       // whether the full-mesh edits ran through the handle basis
   double edit_rot1_ms = 0, edit_rot3_ms = 0;  // with 1 and 3 ARAP rotation iterations
   double edits_total_ms = 0;       // all edits in a row, plain (wall clock)
   double edits_total_cpu_ms = 0;   // the same in this thread's CPU time (shared-machine noise)
