@@ -27,8 +27,31 @@ __attribute__((target("avx2,fma"))) void laplacian_deform_solve4_avx2(const Lapl
         _mm256_storeu_pd(y0 + 4 * t2,
                          _mm256_fnmadd_pd(_mm256_broadcast_sd(tri), a, _mm256_loadu_pd(y0 + 4 * t2)));
     }
-    for (int r = 0; r < k; ++r, B += w) {
-      __m256d a = _mm256_setzero_pd(), b = _mm256_setzero_pd();  // two chains hide FMA latency
+    // Below the block: row r -= B_r . y0, two chains per row (even and odd
+    // columns) to hide FMA latency; four rows at a time share each y0 load.
+    int r = 0;
+    for (; r + 4 <= k; r += 4, B += 4 * w) {
+      __m256d a[4], b[4];
+      for (int i = 0; i < 4; ++i) a[i] = b[i] = _mm256_setzero_pd();
+      int t = 0;
+      for (; t + 1 < w; t += 2) {
+        const __m256d ya = _mm256_loadu_pd(y0 + 4 * t), yb = _mm256_loadu_pd(y0 + 4 * t + 4);
+        for (int i = 0; i < 4; ++i) {
+          a[i] = _mm256_fmadd_pd(_mm256_broadcast_sd(B + i * w + t), ya, a[i]);
+          b[i] = _mm256_fmadd_pd(_mm256_broadcast_sd(B + i * w + t + 1), yb, b[i]);
+        }
+      }
+      if (t < w) {
+        const __m256d ya = _mm256_loadu_pd(y0 + 4 * t);
+        for (int i = 0; i < 4; ++i) a[i] = _mm256_fmadd_pd(_mm256_broadcast_sd(B + i * w + t), ya, a[i]);
+      }
+      for (int i = 0; i < 4; ++i) {
+        double* yr = Y + 4 * size_t(rows[r + i]);
+        _mm256_storeu_pd(yr, _mm256_sub_pd(_mm256_loadu_pd(yr), _mm256_add_pd(a[i], b[i])));
+      }
+    }
+    for (; r < k; ++r, B += w) {  // tail rows
+      __m256d a = _mm256_setzero_pd(), b = _mm256_setzero_pd();
       int t = 0;
       for (; t + 1 < w; t += 2) {
         a = _mm256_fmadd_pd(_mm256_broadcast_sd(B + t), _mm256_loadu_pd(y0 + 4 * t), a);
@@ -49,18 +72,42 @@ __attribute__((target("avx2,fma"))) void laplacian_deform_solve4_avx2(const Lapl
     const double* tri = d.sn_val.data() + d.sn_val_ptr[size_t(s)];
     const double* B = tri + size_t(w) * size_t(w - 1) / 2;
     double* y0 = Y + 4 * size_t(j0);
-    for (int t = 0; t < w; ++t) acc[t] = _mm256_setzero_pd();
-    for (int r = 0; r < k; ++r, B += w) {
-      const __m256d v = _mm256_loadu_pd(Y + 4 * size_t(rows[r]));
-      for (int t = 0; t < w; ++t) acc[t] = _mm256_fmadd_pd(_mm256_broadcast_sd(B + t), v, acc[t]);
+    // acc_t = sum_r B_rt y_r over the rows in order, for 8 columns at a time
+    // held in registers (one y_r load feeds 8 multiply-adds), then the rest.
+    int t0 = 0;
+    for (; t0 + 8 <= w; t0 += 8) {
+      __m256d a[8];
+      for (int i = 0; i < 8; ++i) a[i] = _mm256_setzero_pd();
+      const double* b = B + t0;
+      for (int r = 0; r < k; ++r, b += w) {
+        const __m256d v = _mm256_loadu_pd(Y + 4 * size_t(rows[r]));
+        for (int i = 0; i < 8; ++i) a[i] = _mm256_fmadd_pd(_mm256_broadcast_sd(b + i), v, a[i]);
+      }
+      for (int i = 0; i < 8; ++i) acc[t0 + i] = a[i];
+    }
+    for (int t = t0; t < w; ++t) acc[t] = _mm256_setzero_pd();
+    if (t0 < w) {
+      const double* b = B;
+      for (int r = 0; r < k; ++r, b += w) {
+        const __m256d v = _mm256_loadu_pd(Y + 4 * size_t(rows[r]));
+        for (int t = t0; t < w; ++t) acc[t] = _mm256_fmadd_pd(_mm256_broadcast_sd(b + t), v, acc[t]);
+      }
     }
     for (int t = 0; t < w; ++t) acc[t] = _mm256_sub_pd(_mm256_loadu_pd(y0 + 4 * t), acc[t]);
     // Triangle: column t's packed entries start at t*w - t(t+1)/2.
     for (int t = w - 1; t >= 0; --t) {
       const double* col = tri + size_t(t) * size_t(w) - size_t(t) * size_t(t + 1) / 2;
-      __m256d a = acc[t];
-      for (int t2 = t + 1; t2 < w; ++t2) a = _mm256_fnmadd_pd(_mm256_broadcast_sd(col + (t2 - t - 1)), acc[t2], a);
-      acc[t] = a;
+      // Four chains over t2 (a long column is otherwise one FMA latency per entry).
+      __m256d a0 = acc[t], a1 = _mm256_setzero_pd(), a2 = a1, a3 = a1;
+      int t2 = t + 1;
+      for (; t2 + 4 <= w; t2 += 4, col += 4) {
+        a0 = _mm256_fnmadd_pd(_mm256_broadcast_sd(col), acc[t2], a0);
+        a1 = _mm256_fnmadd_pd(_mm256_broadcast_sd(col + 1), acc[t2 + 1], a1);
+        a2 = _mm256_fnmadd_pd(_mm256_broadcast_sd(col + 2), acc[t2 + 2], a2);
+        a3 = _mm256_fnmadd_pd(_mm256_broadcast_sd(col + 3), acc[t2 + 3], a3);
+      }
+      for (; t2 < w; ++t2, ++col) a0 = _mm256_fnmadd_pd(_mm256_broadcast_sd(col), acc[t2], a0);
+      acc[t] = _mm256_add_pd(_mm256_add_pd(a0, a1), _mm256_add_pd(a2, a3));
     }
     for (int t = 0; t < w; ++t) _mm256_storeu_pd(y0 + 4 * t, acc[t]);
   }

@@ -43,14 +43,37 @@ void laplacian_deform_solve4_neon(const LaplacianDeformData& d, double* Y) {
       const R4 a = load4(y0 + 4 * t);
       for (int t2 = t + 1; t2 < w; ++t2, ++tri) store4(y0 + 4 * t2, fms4(load4(y0 + 4 * t2), *tri, a));
     }
-    for (int r = 0; r < k; ++r, B += w) {
-      R4 a = zero4(), b = zero4();  // two chains hide FMA latency
+    // Below the block: row r -= B_r . y0, two chains per row (even and odd
+    // columns) to hide FMA latency; four rows at a time share each y0 load.
+    int r = 0;
+    for (; r + 4 <= k; r += 4, B += 4 * w) {
+      R4 a[4], b[4];
+      for (int i = 0; i < 4; ++i) a[i] = b[i] = zero4();
+      int t = 0;
+      for (; t + 1 < w; t += 2) {
+        const R4 ya = load4(y0 + 4 * t), yb = load4(y0 + 4 * t + 4);
+        for (int i = 0; i < 4; ++i) {
+          a[i] = fma4(a[i], B[i * w + t], ya);
+          b[i] = fma4(b[i], B[i * w + t + 1], yb);
+        }
+      }
+      if (t < w) {
+        const R4 ya = load4(y0 + 4 * t);
+        for (int i = 0; i < 4; ++i) a[i] = fma4(a[i], B[i * w + t], ya);
+      }
+      for (int i = 0; i < 4; ++i) {
+        double* yr = Y + 4 * size_t(rows[r + i]);
+        store4(yr, sub4(load4(yr), add4(a[i], b[i])));
+      }
+    }
+    for (; r < k; ++r, B += w) {  // tail rows
+      R4 a = zero4(), b = zero4();
       int t = 0;
       for (; t + 1 < w; t += 2) {
         a = fma4(a, B[t], load4(y0 + 4 * t));
         b = fma4(b, B[t + 1], load4(y0 + 4 * t + 4));
       }
-      if (t < w) a = fma4(a, B[t], load4(y0 + 4 * t));  // tail
+      if (t < w) a = fma4(a, B[t], load4(y0 + 4 * t));
       double* yr = Y + 4 * size_t(rows[r]);
       store4(yr, sub4(load4(yr), add4(a, b)));
     }
@@ -68,18 +91,42 @@ void laplacian_deform_solve4_neon(const LaplacianDeformData& d, double* Y) {
     const double* tri = d.sn_val.data() + d.sn_val_ptr[size_t(s)];
     const double* B = tri + size_t(w) * size_t(w - 1) / 2;
     double* y0 = Y + 4 * size_t(j0);
-    for (int t = 0; t < w; ++t) acc[t] = zero4();
-    for (int r = 0; r < k; ++r, B += w) {
-      const R4 v = load4(Y + 4 * size_t(rows[r]));
-      for (int t = 0; t < w; ++t) acc[t] = fma4(acc[t], B[t], v);
+    // acc_t = sum_r B_rt y_r over the rows in order, for 8 columns at a time
+    // held in registers (one y_r load feeds 8 multiply-adds), then the rest.
+    int t0 = 0;
+    for (; t0 + 8 <= w; t0 += 8) {
+      R4 a[8];
+      for (int i = 0; i < 8; ++i) a[i] = zero4();
+      const double* b = B + t0;
+      for (int r = 0; r < k; ++r, b += w) {
+        const R4 v = load4(Y + 4 * size_t(rows[r]));
+        for (int i = 0; i < 8; ++i) a[i] = fma4(a[i], b[i], v);
+      }
+      for (int i = 0; i < 8; ++i) acc[t0 + i] = a[i];
+    }
+    for (int t = t0; t < w; ++t) acc[t] = zero4();
+    if (t0 < w) {
+      const double* b = B;
+      for (int r = 0; r < k; ++r, b += w) {
+        const R4 v = load4(Y + 4 * size_t(rows[r]));
+        for (int t = t0; t < w; ++t) acc[t] = fma4(acc[t], b[t], v);
+      }
     }
     for (int t = 0; t < w; ++t) acc[t] = sub4(load4(y0 + 4 * t), acc[t]);
     // Triangle: column t's packed entries start at t*w - t(t+1)/2.
     for (int t = w - 1; t >= 0; --t) {
       const double* col = tri + size_t(t) * size_t(w) - size_t(t) * size_t(t + 1) / 2;
-      R4 a = acc[t];
-      for (int t2 = t + 1; t2 < w; ++t2) a = fms4(a, col[t2 - t - 1], acc[t2]);
-      acc[t] = a;
+      // Four chains over t2 (a long column is otherwise one FMA latency per entry).
+      R4 a0 = acc[t], a1 = zero4(), a2 = zero4(), a3 = zero4();
+      int t2 = t + 1;
+      for (; t2 + 4 <= w; t2 += 4, col += 4) {
+        a0 = fms4(a0, col[0], acc[t2]);
+        a1 = fms4(a1, col[1], acc[t2 + 1]);
+        a2 = fms4(a2, col[2], acc[t2 + 2]);
+        a3 = fms4(a3, col[3], acc[t2 + 3]);
+      }
+      for (; t2 < w; ++t2, ++col) a0 = fms4(a0, col[0], acc[t2]);
+      acc[t] = add4(add4(a0, a1), add4(a2, a3));
     }
     for (int t = 0; t < w; ++t) store4(y0 + 4 * t, acc[t]);
   }
