@@ -116,6 +116,11 @@ bool deform_bench_run(const DeformBenchCase& c, int repeats, DeformBenchResult& 
   if (!time_edits(full, c.edits, 1, r.edit_rot1_ms)) return false;
   if (!time_edits(full, c.edits, 3, r.edit_rot3_ms)) return false;
   {
+    geom::LaplacianDeformData two = full;
+    two.threads = 2;
+    if (!time_edits(two, c.edits, 1, r.edit_rot1_2t_ms)) return false;
+  }
+  {
     const double t0 = now_ms(), c0 = cpu_ms();
     for (const Eigen::MatrixXd& T : c.edits)
       if (!geom::laplacian_deform_solve(full, c.V, T, 0, U, error)) return false;
@@ -166,13 +171,13 @@ std::string bench_deform_json(const DeformBenchResult& r) {
   std::snprintf(
       buf, sizeof buf,
       "{\"kernel\": \"%s\", \"vertices\": %d, \"handles\": %d, \"free\": %d, \"factor_nonzeros\": %zu, "
-      "\"factor_ms\": %.3f, \"edit_ms\": %.4f, \"edit_solves_ms\": %.4f, \"handle_basis\": %s, \"edit_rot1_ms\": %.4f, \"edit_rot3_ms\": %.4f, "
+      "\"factor_ms\": %.3f, \"edit_ms\": %.4f, \"edit_solves_ms\": %.4f, \"handle_basis\": %s, \"edit_rot1_ms\": %.4f, \"edit_rot3_ms\": %.4f, \"edit_rot1_2threads_ms\": %.4f, "
       "\"factor_solve_ms\": %.4f, \"eigen_solve_ms\": %.4f, \"edits\": %d, \"edits_total_ms\": %.3f, "
       "\"edits_total_cpu_ms\": %.3f, \"region_vertices\": %d, \"region_handles\": %d, \"region_factor_ms\": %.3f, "
       "\"region_edit_ms\": %.4f, \"region_edit_rot1_ms\": %.4f, \"max_handle_error_cm\": %.3g, "
       "\"target_edit_ms\": 1, \"target_region_factor_ms\": 30, \"edit_ok\": %s, \"region_factor_ok\": %s}",
       geom::laplacian_deform_kernel(), r.n_vertices, r.n_handles, r.n_free, r.factor_nonzeros,
-      r.factor_ms, r.edit_ms, r.edit_solves_ms, r.handle_basis ? "true" : "false", r.edit_rot1_ms, r.edit_rot3_ms, r.factor_solve_ms, r.eigen_solve_ms, r.n_edits, r.edits_total_ms,
+      r.factor_ms, r.edit_ms, r.edit_solves_ms, r.handle_basis ? "true" : "false", r.edit_rot1_ms, r.edit_rot3_ms, r.edit_rot1_2t_ms, r.factor_solve_ms, r.eigen_solve_ms, r.n_edits, r.edits_total_ms,
       r.edits_total_cpu_ms, r.region_vertices, r.region_handles, r.region_factor_ms, r.region_edit_ms,
       r.region_edit_rot1_ms, r.max_handle_error, r.edit_ms < 1 ? "true" : "false",
       r.region_factor_ms < 30 ? "true" : "false");
@@ -194,6 +199,8 @@ std::string bench_deform_text(const DeformBenchResult& r) {
   add("  edit through the solves    %8.3f ms   (the path of many handles)\n", r.edit_solves_ms);
   add("  edit + 1 ARAP iteration    %8.3f ms   (the round %.3f ms, target < 2 ms)\n", r.edit_rot1_ms,
       r.edit_rot1_ms - r.edit_ms);
+  add("  edit + 1, on 2 threads     %8.3f ms   (the round %.3f ms)\n", r.edit_rot1_2t_ms,
+      r.edit_rot1_2t_ms - r.edit_ms);
   add("  edit + 3 ARAP iterations   %8.3f ms\n", r.edit_rot3_ms);
   add("  3-column solve, ours       %8.3f ms\n", r.factor_solve_ms);
   add("  3-column solve, Eigen      %8.3f ms   (same factor, SimplicialLDLT::solve)\n",

@@ -35,6 +35,7 @@ struct DeformBenchResult {
   double edit_solves_ms = 0;       // the same through the factor solves (handle basis dropped)
   bool handle_basis = false;       // whether the full-mesh edits ran through the handle basis
   double edit_rot1_ms = 0, edit_rot3_ms = 0;  // with 1 and 3 ARAP rotation iterations
+  double edit_rot1_2t_ms = 0;      // 1 iteration, its local step on 2 threads
   double edits_total_ms = 0;       // all edits in a row, plain (wall clock)
   double edits_total_cpu_ms = 0;   // the same in this thread's CPU time (shared-machine noise)
   int n_edits = 0;

@@ -303,6 +303,8 @@ int main(int argc, char** argv) {
   row("full: per edit (1 solve)", ours.edit_ms, chol.edit_ms, cgal.edit_ms);
   row("full: per edit through the solves", ours.edit_solves_ms, chol.edit_ms, cgal.edit_ms);
   row("full: per edit, 1 rotation step", ours.edit_rot1_ms, 0, cgal.edit_rot1_ms);
+  row("full: 1 rotation step, 2 threads", ours.edit_rot1_2t_ms, 0, cgal.edit_rot1_ms);
+  row("full: edit + 1 ARAP round vs deform(1)", ours.edit_rot1_ms, 0, cgal.edit_ms);
   row("full: 3-column solve alone", ours.factor_solve_ms, chol.solve_ms, 0);
   row("full: 100 edits in a row", ours.edits_total_ms, chol.edits_total_ms, cgal.edits_total_ms);
   row("region: factorisation", ours.region_factor_ms, chol.region_factor_ms, cgal.region_factor_ms);

@@ -51,16 +51,17 @@ void arap_rotations(const Eigen::SparseMatrix<double>& L, const Eigen::MatrixXd&
                     std::vector<Eigen::Matrix3d>& R) {
   using RowMat3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
   const RowMat3 P3 = P, X3 = X;
-  arap_rotations(L, P3.data(), X3.data(), vertices, R);
+  arap_rotations(L, P3.data(), X3.data(), vertices.data(), int(vertices.size()), R);
 }
 
 void arap_rotations(const Eigen::SparseMatrix<double>& L, const double* P3, const double* X3,
-                    const std::vector<int>& vertices, std::vector<Eigen::Matrix3d>& R) {
+                    const int* vertices, int count, std::vector<Eigen::Matrix3d>& R) {
   const int* outer = L.outerIndexPtr();
   const int* inner = L.innerIndexPtr();
   const double* val = L.valuePtr();
   const int* nnz = L.innerNonZeroPtr();  // null when compressed
-  for (int i : vertices) {
+  for (int n = 0; n < count; ++n) {
+    const int i = vertices[n];
     // S^T = sum_j |w_ij| f e^T accumulated in plain doubles, row-major.
     double s[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     const double* pi = P3 + 3 * size_t(i);

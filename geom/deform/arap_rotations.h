@@ -16,10 +16,11 @@ void arap_rotations(const Eigen::SparseMatrix<double>& L, const Eigen::MatrixXd&
                     const Eigen::MatrixXd& X, const std::vector<int>& vertices,
                     std::vector<Eigen::Matrix3d>& R);
 
-// The same on row-major #V by 3 arrays P3, X3 (x y z per vertex): the path
-// laplacian_deform_solve takes, gathering a one-ring's rows from one cache line each.
+// The same on row-major #V by 3 arrays P3, X3 (x y z per vertex) for the
+// `count` vertices at `vertices`: the path laplacian_deform_solve takes
+// (a one-ring's rows from one cache line each; one slice per thread).
 void arap_rotations(const Eigen::SparseMatrix<double>& L, const double* P3, const double* X3,
-                    const std::vector<int>& vertices, std::vector<Eigen::Matrix3d>& R);
+                    const int* vertices, int count, std::vector<Eigen::Matrix3d>& R);
 
 // The rotation nearest to a 3 by 3 matrix M (polar factor, det +1): the R that
 // maximises tr(R^T M). Used by arap_rotations with M = S_i^T.

@@ -1,6 +1,7 @@
 #include "geom/deform/laplacian_deform.h"
 
 #include "base/cpu_features.h"
+#include "base/thread_pool.h"
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>
@@ -463,11 +464,11 @@ RowMat3 detail_sums(const LaplacianDeformData& d, const RowMat3& P3) {
 // r = r0 + the rotated details' change: row i gains
 // sum_j w_ij ((R_i + R_j)/2 - I) e_ij = R_i g_i / 2 + sum_j w_ij R_j e_ij / 2 - g_i,
 // e_ij = p_j - p_i: one 3 by 3 product per neighbour.
+// Rows q0..q1-1 of r (sized by the caller).
 void rotated_rows(const LaplacianDeformData& d, const RowMat3& P3, const RowMat3& g,
-                  const std::vector<Eigen::Matrix3d>& R, const RowMat3& r0, RowMat3& r) {
-  const int nq = int(d.rows.size());
-  r.resize(nq, 3);
-  for (int q = 0; q < nq; ++q) {
+                  const std::vector<Eigen::Matrix3d>& R, const RowMat3& r0, int q0, int q1,
+                  RowMat3& r) {
+  for (int q = q0; q < q1; ++q) {
     const int i = d.rows[size_t(q)];
     Eigen::Vector3d acc = Eigen::Vector3d::Zero();
     for (Eigen::SparseMatrix<double>::InnerIterator it(d.L, i); it; ++it) {
@@ -570,8 +571,16 @@ bool laplacian_deform_solve(const LaplacianDeformData& d, const Eigen::MatrixXd&
     if (iter > 0) {
       // Local step: rotations of base -> X, then the rotated details.
       if (R.empty()) R.assign(size_t(d.n_vertices), Eigen::Matrix3d::Identity());
-      arap_rotations(d.L, P3.data(), X3.data(), d.rot_vertices, R);
-      rotated_rows(d, P3, g, R, r0, r);
+      const int nt = std::max(1, std::min(d.threads, 64));
+      const int nr = int(d.rot_vertices.size());
+      run_threads(nt, [&](int t) {  // thread t: the t-th fixed share
+        const int a = int(int64_t(nr) * t / nt), b = int(int64_t(nr) * (t + 1) / nt);
+        arap_rotations(d.L, P3.data(), X3.data(), d.rot_vertices.data() + a, b - a, R);
+      });
+      r.resize(nq, 3);
+      run_threads(nt, [&](int t) {
+        rotated_rows(d, P3, g, R, r0, int(int64_t(nq) * t / nt), int(int64_t(nq) * (t + 1) / nt), r);
+      });
     }
     if (iter == 0 && !d.handle_basis.empty()) {
       laplacian_deform_basis_apply(d, dh.data(), rhs.data());

@@ -52,6 +52,10 @@ struct LaplacianDeformData {
   // Per supernode of width w with k rows below: the strictly lower w by w
   // triangle packed by columns (w(w-1)/2), then the k by w block row-major.
   std::vector<double> sn_val;
+  // Threads of the rotation rounds' local step and rotated rows (each vertex
+  // and row computed whole by one thread in fixed shares, so any count gives
+  // the same bits); the solves stay on the caller.
+  int threads = 1;
   size_t factor_nonzeros = 0;       // strictly lower entries of Lf
   // A plain edit (no rotation rounds) moves the free vertices by H dh, dh the
   // #H by 3 handle displacements and H = -(A^T A)^{-1} A^T A_h (#U by #H) the

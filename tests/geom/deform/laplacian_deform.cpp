@@ -322,7 +322,7 @@ TEST_CASE("laplacian deform: few handles take the handle basis, which matches Ei
   CHECK(many.handle_basis.empty());
 }
 
-TEST_CASE("laplacian deform: edits are bit-identical run to run and from concurrent threads",
+TEST_CASE("laplacian deform: edits are bit-identical run to run, from concurrent threads, at any thread count",
           "[deform]") {
   const Template& t = tmpl();
   LaplacianDeformData data;
@@ -349,5 +349,14 @@ TEST_CASE("laplacian deform: edits are bit-identical run to run and from concurr
     REQUIRE(okb);
     CHECK(std::memcmp(U0.data(), Ua.data(), sizeof(double) * size_t(U0.size())) == 0);
     CHECK(std::memcmp(U0.data(), Ub.data(), sizeof(double) * size_t(U0.size())) == 0);
+    // Any thread count for the rotation rounds: fixed shares, the same bits.
+    for (int threads : {2, 3, 8}) {
+      INFO("threads " << threads);
+      LaplacianDeformData dt = data;
+      dt.threads = threads;
+      Eigen::MatrixXd Ut;
+      REQUIRE(laplacian_deform_solve(dt, t.V, T, iters, Ut, error));
+      CHECK(std::memcmp(U0.data(), Ut.data(), sizeof(double) * size_t(U0.size())) == 0);
+    }
   }
 }
