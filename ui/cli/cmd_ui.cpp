@@ -29,6 +29,9 @@ const char kHelp[] =
     "  --replay FILE     drives the window by a recording instead of the mouse and keyboard, waiting for\n"
     "                    the engine between events, then ends: --screenshot, --layout (the window's\n"
     "                    rectangles and state as JSON), --save-session and --export write what it made\n"
+    "  --layout, --save-session and --export are written when the window closes (with --replay: when the\n"
+    "                    replay ends); --screenshot only with --replay. With --record and no --replay the\n"
+    "                    app prints `sketch2face ui: ready` once the engine has loaded and the canvas takes strokes\n"
     "  --hold            after the replay the window stays open for the mouse and keyboard (the screenshot\n"
     "                    is taken when the replay ends, the other files when the window closes)\n"
     "  --frame-stats     prints frame times at the end, one line of key=value pairs: every frame's median,\n"
@@ -81,10 +84,8 @@ int cmd_ui(int argc, char** argv) {
   o.export_path = a.get("--export");
   for (const std::string& p : {o.screenshot_path, o.layout_path, o.save_session_path, o.export_path, o.record_path})
     if (!p.empty() && !output_writable(p, error)) return fail("ui", error, kExitUsage);
-  if (o.replay_path.empty() && (!o.screenshot_path.empty() || !o.layout_path.empty() || !o.save_session_path.empty() ||
-                                !o.export_path.empty()))
-    return fail("ui", "--screenshot, --layout, --save-session and --export are written at the end of a --replay",
-                kExitUsage);
+  if (o.replay_path.empty() && !o.screenshot_path.empty())
+    return fail("ui", "--screenshot is written at the end of a --replay (F12 saves one by hand)", kExitUsage);
   o.frame_stats = a.has("--frame-stats");
   o.hold = a.has("--hold");
   if (o.hold && o.replay_path.empty()) return fail("ui", "--hold keeps the window open after a --replay (add one)", kExitUsage);

@@ -333,7 +333,9 @@ int ui_run(const UiOptions& o) {
       finished = false, replaying = in.replaying = app.opt.replay = false;
       replay.rec.events.clear(), replay.next = 0;
     }
-    if (finished && !o.screenshot_path.empty() && !save_screenshot(fw, fh, o.screenshot_path, error)) {
+    // A replay whose recording closes the window (Ctrl+Q) takes its screenshot at the close.
+    const bool closing = replaying && app.should_close && !finished;
+    if ((finished || closing) && !o.screenshot_path.empty() && !save_screenshot(fw, fh, o.screenshot_path, error)) {
       std::fprintf(stderr, "sketch2face ui: %s\n", error.c_str());
       rc = 1;
     }
@@ -370,6 +372,12 @@ int ui_run(const UiOptions& o) {
         // Over once the engine has loaded and its first face has been uploaded and drawn (or it failed to load).
         started = !app.view.loading && (app.uploaded_version == app.view.version || !app.view.load_error.empty() || !app.renderer);
         if (started) stats.ready_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_window).count();
+        // A recording run says when input starts to count: before this the
+        // canvas took no strokes, and a replay would meet the loaded engine.
+        if (started && !replaying && !o.record_path.empty()) {
+          std::printf("sketch2face ui: ready (the engine loaded in %.0f ms)\n", stats.ready_ms);
+          std::fflush(stdout);
+        }
       } else if (engine_busy) {
         stats.busy.push_back(float(ms));
       }
