@@ -1,5 +1,6 @@
 #include "engine/session_file.h"
 
+#include <cctype>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -44,6 +45,58 @@ bool session_load(SessionEngine& e, const std::string& path, Session& out, std::
 
 bool session_save(const Session& s, const std::string& path, std::string& error) {
   return session_file_write(path, s.log, session_mesh_hash(s.state.V), error);
+}
+
+namespace {
+
+bool is_hex16(const std::string& t, size_t at) {
+  if (at + 17 > t.size() || t[at + 16] != '"') return false;
+  for (size_t k = at; k < at + 16; ++k)
+    if (!((t[k] >= '0' && t[k] <= '9') || (t[k] >= 'a' && t[k] <= 'f'))) return false;
+  return true;
+}
+
+// Where the 16 digits of the one `"mesh_hash": "<hex>"` in `text` begin, or npos.
+size_t checksum_digits(const std::string& text) {
+  size_t found = std::string::npos, count = 0;
+  const std::string key = "\"mesh_hash\"";
+  for (size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+    size_t k = at + key.size();
+    while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+    if (k >= text.size() || text[k] != ':') continue;
+    ++k;
+    while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+    if (k < text.size() && text[k] == '"' && is_hex16(text, k + 1)) found = k + 1, ++count;
+  }
+  return count == 1 ? found : std::string::npos;
+}
+
+}  // namespace
+
+bool session_file_restamp(SessionEngine& e, const std::string& path, uint64_t& old_hash, uint64_t& new_hash,
+                          std::string& error) {
+  std::string text;
+  if (!read_whole_file(path, text, error)) return false;
+  std::vector<SessionOp> ops;
+  if (!session_file_parse(text, ops, old_hash, error)) {
+    error = path + ": " + error;
+    return false;
+  }
+  const size_t at = checksum_digits(text);
+  if (at == std::string::npos) {
+    error = path + ": the checksum is not one \"mesh_hash\": \"<16 hex digits>\" in the text";
+    return false;
+  }
+  Session s;
+  if (!session_replay(e, ops, nullptr, s, error)) {
+    error = path + ": " + error;
+    return false;
+  }
+  new_hash = session_mesh_hash(s.state.V);
+  char hex[24];
+  std::snprintf(hex, sizeof hex, "%016" PRIx64, new_hash);
+  text.replace(at, 16, hex);
+  return write_file_atomically(path, text, error);
 }
 
 }  // namespace s2f::engine

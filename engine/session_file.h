@@ -40,4 +40,13 @@ bool session_load(SessionEngine& e, const std::string& path, Session& out, std::
 // Writes s.log with the checksum of s.state.V.
 bool session_save(const Session& s, const std::string& path, std::string& error);
 
+// Re-stamps a session file's checksum after the engine's numerics changed
+// (docs/session_format.md, "Checksums"): the file is validated, its ops are
+// replayed without checking the old checksum, and only the 16 hex digits of
+// its "mesh_hash" value are rewritten (atomically); every other byte stays.
+// Refused, with the file unchanged: a file that does not parse, an op the
+// session refuses, a text whose checksum is not one `"mesh_hash": "<hex>"`.
+bool session_file_restamp(SessionEngine& e, const std::string& path, uint64_t& old_hash, uint64_t& new_hash,
+                          std::string& error);
+
 }  // namespace s2f::engine

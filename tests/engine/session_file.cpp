@@ -2,9 +2,14 @@
 // malformed files are refused with the open session unchanged, and the
 // autosave survives a killed process. Regenerate the recorded sessions with
 //   test_engine "[.generate-sessions]"
+// which rewrites the synthetic ones (initial, follow_up, refine) from their
+// drivers and re-stamps the checksums of those drawn in the app (app_*.json,
+// scripts/record_app_sessions.py) by replaying their own operations.
 #include "engine/session_file.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -34,6 +39,17 @@ struct Recorded {
 const Recorded kRecorded[] = {
     {"initial.json", drive_initial}, {"follow_up.json", drive_follow_up}, {"refine.json", drive_refine}};
 
+// Every session file in tests/data/sessions, by name: the synthetic ones and those drawn in the app.
+std::vector<std::string> recorded_files(const char* prefix = "") {
+  std::vector<std::string> out;
+  for (const auto& f : std::filesystem::directory_iterator(sessions_dir())) {
+    const std::string n = f.path().filename().string();
+    if (f.path().extension() == ".json" && n.rfind(prefix, 0) == 0) out.push_back(n);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("session files: the recorded sessions are regenerated", "[.generate-sessions]") {
@@ -43,15 +59,76 @@ TEST_CASE("session files: the recorded sessions are regenerated", "[.generate-se
     r.drive(s);
     REQUIRE(session_save(s, sessions_dir() + "/" + r.name, error));
   }
+  // The sessions drawn in the app keep their operations; only their checksums follow the engine.
+  for (const std::string& name : recorded_files("app_")) {
+    uint64_t was = 0, now = 0;
+    INFO(name);
+    REQUIRE(session_file_restamp(test_engine(), sessions_dir() + "/" + name, was, now, error));
+  }
 }
 
 TEST_CASE("session files: every recorded session replays to its checksum", "[session][file]") {
   std::string error;
-  for (const Recorded& r : kRecorded) {
-    INFO(r.name);
+  const std::vector<std::string> names = recorded_files();
+  for (const Recorded& r : kRecorded) CHECK(std::count(names.begin(), names.end(), r.name) == 1);
+  CHECK(recorded_files("app_").size() >= 4);  // drawn in the app (docs/session_format.md)
+  for (const std::string& name : names) {
+    INFO(name);
     Session s = fresh();
-    REQUIRE(session_load(test_engine(), sessions_dir() + "/" + r.name, s, error));
+    REQUIRE(session_load(test_engine(), sessions_dir() + "/" + name, s, error));
     CHECK(!s.log.empty());
+  }
+}
+
+TEST_CASE("session files: restamp rewrites only the checksum and refuses a malformed file", "[session][file]") {
+  std::string error, text;
+  const std::string dir = test_temp_dir("session_restamp");
+  const std::vector<std::string> app = recorded_files("app_");
+  const std::string src = sessions_dir() + "/" + (app.empty() ? std::string("initial.json") : app.front());
+  REQUIRE(read_whole_file(src, text, error));
+  uint64_t good = 0;
+  {
+    std::vector<SessionOp> ops;
+    REQUIRE(session_file_parse(text, ops, good, error));
+  }
+  // The checksum altered (as after a change of the kernels): the file no longer loads.
+  const size_t at = text.find("\"mesh_hash\"");
+  REQUIRE(at != std::string::npos);
+  const size_t digits = text.find('"', text.find(':', at)) + 1;
+  std::string altered = text;
+  altered.replace(digits, 16, "0123456789abcdef");
+  const std::string path = dir + "/restamped.json";
+  REQUIRE(write_file_atomically(path, altered, error));
+  Session s = fresh();
+  CHECK(!session_load(test_engine(), path, s, error));
+  uint64_t was = 0, now = 0;
+  REQUIRE(session_file_restamp(test_engine(), path, was, now, error));
+  CHECK(was == 0x0123456789abcdefull);
+  CHECK(now == good);
+  std::string back;
+  REQUIRE(read_whole_file(path, back, error));
+  CHECK(back == text);  // byte for byte: the ops as they were, the checksum the engine gives
+  REQUIRE(session_load(test_engine(), path, s, error));
+  // Restamping a good file changes nothing.
+  REQUIRE(session_file_restamp(test_engine(), path, was, now, error));
+  CHECK(was == now);
+  // Refused, the file left as it was: malformed JSON, an op the session refuses, no checksum to find.
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {text.substr(0, text.size() / 2), "not valid JSON"},
+      {R"({"format":"sketch2face-session","version":1,"canvas":256,"ops":[{"op":"undo"}],"mesh_hash":"0000000000000000"})",
+       "op 0"},
+      {R"({"format":"sketch2face-session","version":2,"canvas":256,"ops":[],"mesh_hash":"0000000000000000"})", "'version'"},
+      {R"({"format":"sketch2face-session","version":1,"canvas":256,"ops":[],"x":{"mesh_hash":"0000000000000000"},)"
+       R"("mesh_hash":"0000000000000000"})",
+       "checksum"},
+  };
+  for (const auto& [body, why] : bad) {
+    INFO(body.substr(0, 80));
+    REQUIRE(write_file_atomically(path, body, error));
+    CHECK(!session_file_restamp(test_engine(), path, was, now, error));
+    CHECK(error.find(why) != std::string::npos);
+    REQUIRE(read_whole_file(path, back, error));
+    CHECK(back == body);
   }
 }
 
