@@ -39,7 +39,9 @@ if(S2F_GUI)
   add_executable(check_window ui/desktop/window/check_window.cpp)
   target_link_libraries(check_window PRIVATE s2f_engine nlohmann_json::nlohmann_json)
   target_include_directories(check_window PRIVATE ${CMAKE_SOURCE_DIR})
-  foreach(name initial follow_up refine undo_export kiosk)
+  # app_*: recordings of the real window driven through the X server (scripts/record_app_sessions.py);
+  # their saved session must also carry the committed tests/data/sessions/app_*.json's checksum.
+  foreach(name initial follow_up refine undo_export kiosk app_initial app_follow_up app_refine app_mixed)
     add_test(NAME ui/window_${name}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/desktop/window/run_window_test.sh ${name} $<TARGET_FILE:sketch2face>
               $<TARGET_FILE:check_window> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ui_window/${name})
@@ -73,11 +75,17 @@ set_tests_properties(cli/train_refuses_bad_epochs PROPERTIES PASS_REGULAR_EXPRES
 
 # Sessions (docs/session_format.md): the recorded ones replay to their checksum
 # headlessly; infer writes a session's face as glTF binary; a malformed file is bad input.
-foreach(mode initial follow_up refine)
+# app_*: drawn in the real window (scripts/record_app_sessions.py, docs/session_format.md).
+foreach(mode initial follow_up refine app_initial app_follow_up app_refine app_mixed)
   add_test(NAME cli/session_check_${mode}
     COMMAND sketch2face session check ${CMAKE_SOURCE_DIR}/tests/data/sessions/${mode}.json --json)
   set_tests_properties(cli/session_check_${mode} PROPERTIES PASS_REGULAR_EXPRESSION "\"checksum\": \"ok\"")
 endforeach()
+# session restamp: a copy with its checksum altered is re-stamped and checks ok again, byte for byte
+# the file it was; a malformed file is refused and left as it was.
+add_test(NAME cli/session_restamp
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_session_restamp.sh $<TARGET_FILE:sketch2face> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/session_restamp)
 add_test(NAME cli/infer_session_glb
   COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/tests/data/sessions/follow_up.json -o ${CMAKE_BINARY_DIR}/test_session_face.glb --json)
 set_tests_properties(cli/infer_session_glb PROPERTIES PASS_REGULAR_EXPRESSION "\"mesh_hash\"")
