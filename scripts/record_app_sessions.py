@@ -394,7 +394,7 @@ def session_refine(app):
 
 def session_mixed(app):
     """A face with ears; follow-up wrinkles with undo and redo; refinement in the side view (a line
-    gesture on the profile) and back in the front view; back to follow-up, undo."""
+    gesture on the profile) and back in the front view; back to follow-up, and that undone."""
     f = EARS
     draw_face(app, f)
     app.key("ctrl+z", op=True)                                 # the last ear undone
@@ -413,8 +413,8 @@ def session_mixed(app):
     app.key("g")
     app.stroke(roll(140, 228, 1, 70, up=True, loop_h=26), speed=240)
     app.key("2", op=True)
-    app.key("ctrl+z", op=True)
-    return dict(mode="follow_up", face=True)
+    app.key("ctrl+z", op=True)                                 # the switch to follow-up undone: refine again
+    return dict(mode="refine", face=True)
 
 
 SESSIONS = {"app_initial": session_initial, "app_follow_up": session_follow_up,
