@@ -98,6 +98,22 @@ void stroke(EventQueue& q, const Layout& l, const std::vector<Eigen::RowVector2d
   q.push(b);
 }
 
+// A fresh folder for a test's files under the build folder.
+std::string fresh_dir(const std::string& name) {
+  const std::string dir = s2f::binary_dir() + "/" + name;
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  return dir;
+}
+
+// One closed oval stroke round the canvas centre, as a draw command.
+UiCommand oval_draw() {
+  UiCommand draw;
+  draw.kind = UiCommand::draw;
+  draw.stroke.points.resize(40, 2);
+  for (int k = 0; k < 40; ++k) draw.stroke.points.row(k) << 128 + 70 * std::cos(k * 0.161), 128 + 95 * std::sin(k * 0.161);
+  return draw;
+}
+
 }  // namespace
 
 TEST_CASE("a missing model folder gives a message in the window, and the canvas takes no strokes") {
@@ -225,8 +241,7 @@ TEST_CASE("events drive the session through the worker: the renderer gets each n
 }
 
 TEST_CASE("the worker autosaves after each operation, a bad session file leaves the work open, a clean close removes the autosave") {
-  const std::string dir = s2f::binary_dir() + "/test_ui_autosave";
-  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  const std::string dir = fresh_dir("test_ui_autosave");
   const std::string autosave = dir + "/autosave.json";
   SessionWorker w;
   worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", autosave});
@@ -234,11 +249,7 @@ TEST_CASE("the worker autosaves after each operation, a bad session file leaves 
   SessionView v;
   worker_take_view(w, v);
   REQUIRE(v.load_error.empty());
-  UiCommand draw;
-  draw.kind = UiCommand::draw;
-  draw.stroke.points.resize(40, 2);
-  for (int k = 0; k < 40; ++k) draw.stroke.points.row(k) << 128 + 70 * std::cos(k * 0.161), 128 + 95 * std::sin(k * 0.161);
-  worker_post(w, draw);
+  worker_post(w, oval_draw());
   worker_wait_idle(w);
   worker_take_view(w, v);
   REQUIRE(v.state.strokes.size() == 1);
@@ -263,17 +274,12 @@ TEST_CASE("the worker autosaves after each operation, a bad session file leaves 
 }
 
 TEST_CASE("the recovery offer: Enter recovers the autosave as unsaved work with no file name, N starts blank and removes it") {
-  const std::string dir = s2f::binary_dir() + "/test_ui_recover";
-  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  const std::string dir = fresh_dir("test_ui_recover");
   const std::string autosave = dir + "/autosave.json";
   {  // A session that draws one stroke and is never closed.
     SessionWorker w;
     worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", autosave});
-    UiCommand draw;
-    draw.kind = UiCommand::draw;
-    draw.stroke.points.resize(40, 2);
-    for (int k = 0; k < 40; ++k) draw.stroke.points.row(k) << 128 + 70 * std::cos(k * 0.161), 128 + 95 * std::sin(k * 0.161);
-    worker_post(w, draw);
+    worker_post(w, oval_draw());
     worker_wait_idle(w);
   }
   for (const bool accept : {true, false}) {
