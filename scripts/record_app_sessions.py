@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Records sessions by drawing in the real window: tests/data/sessions/app_*.json
-and tests/ui/desktop/recordings/app_*.json.
+and tests/ui/desktop/recordings/app_*.json; app_gestures also writes
+tests/data/gestures_app.json (the gesture pen's strokes as the window took them).
 
 For each session below this starts an X server (Xvfb, Mesa's software OpenGL),
 starts `sketch2face ui --record EVENTS.json --save-session SESSION.json` (no
@@ -417,8 +418,60 @@ def session_mixed(app):
     return dict(mode="refine", face=True)
 
 
+GESTURE_SET = os.path.join(ROOT, "tests", "data", "gestures_independent.json")
+NON_ARROWS = ["line", "region", "up_roll_1", "up_roll_2", "up_roll_3", "down_roll_1", "down_roll_2", "down_roll_3"]
+
+
+def independent_pick():
+    """Strokes of the independent gesture set (scripts/draw_gestures_independent.py, whose drawer shares no code
+    with the training generator): 4 of each class, taken so that a class's 4 differ in style and the rolls'
+    styles spread over all ten, and 20 non-gestures (two of each kind). Returns {class: [stroke, ...]}."""
+    with open(GESTURE_SET) as f:
+        strokes = json.load(f)["strokes"]
+    by = {}
+    for i, st in enumerate(strokes):
+        by.setdefault(st["class"], []).append(dict(st, index=i))
+    order = NON_ARROWS[:2] + ["left_arrow", "right_arrow"] + NON_ARROWS[2:]
+    pick = {c: [by[c][(m * 11 + i) % len(by[c])] for m in range(4)] for i, c in enumerate(order)}
+    pick["none"] = by["none"][:20]
+    return pick
+
+
+def session_gestures(app):
+    """Refinement by gestures only, on the template face: the independent set's strokes (independent_pick)
+    drawn with the gesture pen through the window, each where its drawer placed it. Each round draws the
+    eight gestures that are not arrows, a "<" and a ">" after the fourth (undo, redo: there is always
+    something to undo), and five non-gestures between them. The intended class of every stroke is kept
+    (app.intents) for tests/data/gestures_app.json."""
+    pick = independent_pick()
+    app.key("t", op=True)                                      # from the template face
+    app.key("3", op=True)
+    app.key("b")
+    app.stroke([(112, 150), (128, 156), (144, 150)], speed=80)  # handles marked: bulges and lines move them
+    app.key("g")
+    app.intents = []
+    nones = iter(pick["none"])
+
+    def draw(st):
+        app.intents.append((st["class"], st["style"], st["index"]))
+        pts = [tuple(p) for p in st["points"]]
+        app.stroke(pts, speed=260, timeout=4 if st["class"] == "none" else 20)
+
+    for m in range(4):
+        for i, c in enumerate(NON_ARROWS):
+            draw(pick[c][m])
+            if i == 3:
+                draw(pick["left_arrow"][m])
+                draw(pick["right_arrow"][m])
+            if i % 2 == 1:
+                draw(next(nones))
+        draw(next(nones))
+    return dict(mode="refine", face=True)
+
+
 SESSIONS = {"app_initial": session_initial, "app_follow_up": session_follow_up,
-            "app_refine": session_refine, "app_mixed": session_mixed}
+            "app_refine": session_refine, "app_mixed": session_mixed,
+            "app_gestures": session_gestures}
 
 
 def record(args, name, work):
@@ -446,6 +499,8 @@ def record(args, name, work):
     app.xdo("mousemove", W // 4, H // 2)
     time.sleep(0.3)
     expect = SESSIONS[name](app)
+    if hasattr(app, "intents"):
+        expect["intents"] = app.intents
     app.key("ctrl+s")                                          # save in the app: the dialog, a typed name
     time.sleep(0.4)
     app.xdo("type", "--delay", 70, name + ".saved.json")
@@ -498,7 +553,11 @@ def main():
             with open(os.path.join(ROOT, "tests", "ui", "desktop", "recordings", name + ".json"), "w") as f:
                 json.dump(rec, f, indent=0)
                 f.write("\n")
+            intents = expect.pop("intents", None)
             write_expect(name, sess, expect)
+            if intents is not None:
+                with open(os.path.join(work, "layout.json")) as f:
+                    write_gesture_set(rec, json.load(f), sess, intents)
             kinds = {}
             for o in sess["ops"]:
                 k = o["op"] if o["op"] != "gesture" else "gesture " + o["class"]
@@ -507,6 +566,67 @@ def main():
     finally:
         xvfb.terminate()
         xvfb.wait()
+
+
+def posted_strokes(events, layout):
+    """The strokes the canvas took from a recording, in canvas pixels, as ui/desktop/app.cpp (pointer_press,
+    pointer_move) and tools.cpp (tools_press, tools_move, tools_release) make them: a left press inside the
+    canvas rectangle and not over the bars starts one; every move adds the pointer's canvas position clamped
+    to [0, 256] unless it repeats the last point; the release ends it. One entry per press in the canvas
+    (the window sends on only those of two points or more)."""
+    cx, cy, cw, ch = layout["canvas"]
+    scale = layout["canvas_scale"]
+    bars = [layout["toolbar"], layout["status"]]
+
+    def inside(r, x, y):
+        return r[0] <= x < r[0] + r[2] and r[1] <= y < r[1] + r[3]
+
+    def to_canvas(x, y):
+        return [min(max((x - cx) / scale, 0.0), 256.0), min(max((y - cy) / scale, 0.0), 256.0)]
+
+    out, cur, mx, my = [], None, 0.0, 0.0
+    for e in events:
+        if e["type"] == "move":
+            mx, my = e["x"], e["y"]
+            if cur is not None:
+                q = to_canvas(mx, my)
+                if q != cur[-1]:
+                    cur.append(q)
+        elif e["type"] == "button" and e["button"] == 0:
+            if e["action"] and not any(inside(b, mx, my) for b in bars) and inside((cx, cy, cw, ch), mx, my):
+                cur = [to_canvas(mx, my)]
+            elif not e["action"] and cur is not None:
+                out.append(cur)
+                cur = None
+    return out
+
+
+def write_gesture_set(rec, layout, sess, intents):
+    """tests/data/gestures_app.json: the gesture pen's strokes as the window took them, with the class their
+    drawer meant and its index in the independent set; checked against the points of the gestures the app
+    applied."""
+    strokes = posted_strokes(rec["events"], layout)[1:]       # the first is the handle brush
+    if len(strokes) != len(intents):
+        sys.exit(f"app_gestures: {len(strokes)} strokes in the recording, {len(intents)} drawn")
+    kept = [(i, pts) for i, pts in zip(intents, strokes) if len(pts) >= 2]
+    if len(kept) < len(strokes):
+        print(f"  {len(strokes) - len(kept)} strokes of one point (a dot) never reached the engine: left out")
+    intents, strokes = [k[0] for k in kept], [k[1] for k in kept]
+    applied = [o for o in sess["ops"] if o["op"] == "gesture"]
+    rounded = [[[round(v, 4) for v in p] for p in st] for st in strokes]
+    for o in applied:
+        pts = [[round(v, 4) for v in p] for p in o["points"]]
+        if pts not in rounded:
+            sys.exit("app_gestures: a gesture the app applied is not among the strokes read from the recording")
+    out = {"version": 1, "generator": "scripts/record_app_sessions.py --only app_gestures",
+           "source": "the strokes of tests/data/gestures_independent.json drawn with the gesture pen in "
+                     "`sketch2face ui` through the X server (tests/ui/desktop/recordings/app_gestures.json)",
+           "strokes": [{"class": c, "style": "app_" + st, "index": i, "points": [[round(v, 4) for v in p] for p in pts]}
+                       for (c, st, i), pts in zip(intents, strokes)]}
+    with open(os.path.join(ROOT, "tests", "data", "gestures_app.json"), "w") as f:
+        json.dump(out, f, separators=(",", ":"))
+        f.write("\n")
+    print(f"  tests/data/gestures_app.json: {len(strokes)} strokes, {len(applied)} applied as gestures")
 
 
 def write_expect(name, sess, expect):

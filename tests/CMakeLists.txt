@@ -76,7 +76,7 @@ set_tests_properties(cli/train_refuses_bad_epochs PROPERTIES PASS_REGULAR_EXPRES
 # Sessions (docs/session_format.md): the recorded ones replay to their checksum
 # headlessly; infer writes a session's face as glTF binary; a malformed file is bad input.
 # app_*: drawn in the real window (scripts/record_app_sessions.py, docs/session_format.md).
-foreach(mode initial follow_up refine app_initial app_follow_up app_refine app_mixed)
+foreach(mode initial follow_up refine app_initial app_follow_up app_refine app_mixed app_gestures)
   add_test(NAME cli/session_check_${mode}
     COMMAND sketch2face session check ${CMAKE_SOURCE_DIR}/tests/data/sessions/${mode}.json --json)
   set_tests_properties(cli/session_check_${mode} PROPERTIES PASS_REGULAR_EXPRESSION "\"checksum\": \"ok\"")

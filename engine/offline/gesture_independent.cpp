@@ -17,6 +17,8 @@ std::string gesture_validation_default_path() {
   return s2f::source_dir() + "/tests/data/gestures_validation.json";
 }
 
+std::string gesture_recorded_default_path() { return s2f::source_dir() + "/tests/data/gestures_app.json"; }
+
 bool gesture_stroke_set_read(const std::string& path, GestureStrokeSet& out, std::string& error) {
   std::string text;
   if (!read_whole_file(path, text, error)) return false;

@@ -20,6 +20,10 @@ struct GestureStrokeSet {
 // outside drawer on which choices are checked; the independent set only measures).
 std::string gesture_independent_default_path();
 std::string gesture_validation_default_path();
+// tests/data/gestures_app.json: strokes of the independent set drawn with the
+// gesture pen in the desktop app, as the window took them
+// (scripts/record_app_sessions.py --only app_gestures).
+std::string gesture_recorded_default_path();
 
 // Reads {"strokes": [{"class": NAME, "style": S, "points": [[x, y], ...]}, ...]};
 // NAME is a gesture_name or "none". False with `error` naming the file and

@@ -262,16 +262,18 @@ bool gesture_train(const GestureTrainOptions& o, GestureTrainReport& report, std
 }
 
 bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, std::string& error,
-                      const std::string& independent, const std::string& validation) {
+                      const std::string& independent, const std::string& validation,
+                      const std::string& recorded) {
   GestureClassifier c;
   if (!gesture_classifier_load(weights, c, error)) return false;
   nn::WeightsFile f;
   if (!nn::weights_open(weights, f, error)) return false;
   int64_t data_seed = 1;
   if (!nn::weights_get_i64(f, "gesture.data_seed", data_seed, error)) return false;
-  GestureStrokeSet ind, val;
+  GestureStrokeSet ind, val, rec;
   if (!independent.empty() && !gesture_stroke_set_read(independent, ind, error)) return false;
   if (!validation.empty() && !gesture_stroke_set_read(validation, val, error)) return false;
+  if (!recorded.empty() && !gesture_stroke_set_read(recorded, rec, error)) return false;
   GestureDataOptions dopt;
   dopt.seed = uint64_t(data_seed);
   dopt.threads = threads;
@@ -337,7 +339,7 @@ bool gesture_evaluate(const std::string& weights, int threads, GestureEval& ev, 
     e.false_trigger = e.none ? double(none_trig) / e.none : 0;
     return true;
   };
-  if (!outside(ind, ev.independent) || !outside(val, ev.validation)) return false;
+  if (!outside(ind, ev.independent) || !outside(val, ev.validation) || !outside(rec, ev.recorded)) return false;
   std::sort(ms.begin(), ms.end());
   double sum = 0;
   for (double m : ms) sum += m;

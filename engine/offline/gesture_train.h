@@ -52,8 +52,9 @@ struct GestureEval {
   double held_out_rejected = 0, unseen_rejected = 0;  // gestures refused by the threshold
   // The outside sets: independent (tests/data/gestures_independent.json,
   // measures only) and validation (tests/data/gestures_validation.json,
-  // where choices are checked).
-  GestureOutsideEval independent, validation;
+  // where choices are checked), and recorded (tests/data/gestures_app.json:
+  // the independent drawer's strokes drawn in the app's window, measures only).
+  GestureOutsideEval independent, validation, recorded;
   double ms_mean = 0, ms_median = 0, ms_max = 0;  // one gesture_classify_stroke (picture, CNN, reading)
 };
 
@@ -74,11 +75,13 @@ double gesture_choose_threshold(const std::vector<double>& gesture_conf, const s
                                 size_t g_total = 0, size_t o_total = 0);
 
 // Evaluates a weights file on the sets made from its recorded data seed and
-// on the strokes of `independent` and `validation` (gesture_stroke_set_read
-// files; empty: none), through the product path (gesture_classify_stroke).
+// on the strokes of `independent`, `validation` and `recorded`
+// (gesture_stroke_set_read files; empty: none), through the product path
+// (gesture_classify_stroke).
 // Accuracy on the generated sets counts the class (r.best) and reports
 // refusals apart.
 bool gesture_evaluate(const std::string& weights, int threads, GestureEval& out, std::string& error,
-                      const std::string& independent = "", const std::string& validation = "");
+                      const std::string& independent = "", const std::string& validation = "",
+                      const std::string& recorded = "");
 
 }  // namespace s2f::engine

@@ -18,6 +18,8 @@
 #include "geom/sketch/rasterize_sketch.h"
 #include "test_util.h"
 #include "base/source_dirs.h"
+#include "base/file.h"
+#include <nlohmann/json.hpp>
 
 using namespace s2f;
 using namespace s2f::engine;
@@ -259,7 +261,7 @@ struct SetScore {
   int ok() const { return std::accumulate(right, right + kGestureClasses, 0); }
 };
 
-bool score_set(const std::string& path, size_t strokes, SetScore& out) {
+bool score_set(const std::string& path, size_t strokes, SetScore& out, int per_class = 40, double class_share = 0.9) {
   GestureStrokeSet set;
   std::string error;
   REQUIRE(gesture_stroke_set_read(path, set, error));
@@ -282,8 +284,8 @@ bool score_set(const std::string& path, size_t strokes, SetScore& out) {
   }
   for (int g = 0; g < kGestureClasses; ++g) {
     INFO(gesture_name(Gesture(g)) << ": " << out.right[g] << " of " << out.count[g]);
-    CHECK(out.count[g] == 40);
-    CHECK(out.right[g] >= 0.9 * out.count[g]);
+    CHECK(out.count[g] == per_class);
+    CHECK(out.right[g] >= class_share * out.count[g]);
   }
   WARN(path << ": " << out.ok() << " of " << out.total() << " right; " << out.none_trig << " of " << out.none
             << " non-gestures trigger");
@@ -311,6 +313,51 @@ TEST_CASE("validation gesture set: the shipped classifier keeps its measured acc
   CHECK(s.none == 156);
   CHECK(double(s.ok()) / s.total() >= 0.98);
   CHECK(s.none_trig <= 0.03 * s.none);
+}
+
+// The independent set's strokes drawn with the gesture pen in the app's
+// window (scripts/record_app_sessions.py --only app_gestures): 4 per class and
+// 19 non-gestures as the window took them. The shipped weights get 38 of 40
+// (an up_roll_1 read as a region, a down_roll_3 refused, as their source
+// strokes are) with 5 of 19 non-gestures triggering.
+TEST_CASE("gestures drawn in the app's window: the shipped classifier keeps its measured accuracy", "[gesture]") {
+  SetScore s;
+  if (!score_set(gesture_recorded_default_path(), 59, s, 4, 0.75)) return;
+  CHECK(s.none == 19);
+  CHECK(double(s.ok()) / s.total() >= 0.95);
+  CHECK(s.none_trig <= 5);
+}
+
+// The window's input path (X pointer positions at a third of a canvas pixel,
+// the app's sampling, clamping and repeat removal) must not change what a
+// stroke is read as: each recorded stroke against its source stroke.
+TEST_CASE("a stroke drawn in the app's window reads as its source stroke", "[gesture]") {
+  std::string text, error;
+  REQUIRE(read_whole_file(gesture_recorded_default_path(), text, error));
+  const nlohmann::json j = nlohmann::json::parse(text);
+  GestureStrokeSet rec, src;
+  REQUIRE(gesture_stroke_set_read(gesture_recorded_default_path(), rec, error));
+  REQUIRE(gesture_stroke_set_read(gesture_independent_default_path(), src, error));
+  GestureClassifier c;
+  if (!std::ifstream(shipped_weights())) {
+    WARN("weights/gesture_cnn.s2fw not present");
+    return;
+  }
+  REQUIRE(gesture_classifier_load(shipped_weights(), c, error));
+  int same = 0;
+  for (size_t i = 0; i < rec.strokes.size(); ++i) {
+    const size_t k = j["strokes"][i]["index"].get<size_t>();
+    REQUIRE(k < src.strokes.size());
+    REQUIRE(src.labels[k] == rec.labels[i]);
+    GestureResult a, b;
+    REQUIRE(gesture_classify_stroke(c, rec.strokes[i], a, error));
+    REQUIRE(gesture_classify_stroke(c, src.strokes[k], b, error));
+    same += a.cls == b.cls;
+    // The same path through the window: within a canvas pixel of the source.
+    CHECK((rec.strokes[i].row(0) - src.strokes[k].row(0)).norm() < 2.0);
+  }
+  WARN(same << " of " << rec.strokes.size() << " read as their source strokes");
+  CHECK(same >= int(rec.strokes.size()) - 2);
 }
 
 TEST_CASE("independent set reader refuses malformed files", "[gesture]") {

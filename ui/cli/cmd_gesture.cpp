@@ -1,6 +1,8 @@
 // sketch2face gesture: train, evaluate and run the pen-gesture classifier
 // (paper 6.2, docs/gestures.md).
+#include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "engine/model_folder.h"
@@ -21,7 +23,7 @@ const char kHelp[] =
     "       sketch2face gesture train [--out FILE] [--seed S] [--data-seed D] [--epochs N]\n"
     "                                 [--lr R] [--threads T] [--max-steps N] [--json]\n"
     "       sketch2face gesture eval [--weights FILE] [--independent FILE] [--validation FILE]\n"
-    "                                [--threads T] [--json]\n"
+    "                                [--recorded FILE] [--threads T] [--json]\n"
     "  Classifies one pen stroke into the ten gestures (line, region, left/right arrow,\n"
     "  up/down roll 1-3) with the gesture CNN; below the confidence threshold stored in\n"
     "  the weights it prints \"none\" (not a gesture: no edit). GESTURE.png is a 256x256\n"
@@ -33,7 +35,8 @@ const char kHelp[] =
     "  false-trigger rate on non-gesture strokes, the accuracy and confusion on the\n"
     "  independent set (--independent, default tests/data/gestures_independent.json;\n"
     "  \"\" for none) and on the validation set (--validation, default\n"
-    "  tests/data/gestures_validation.json), and the classification time (picture, CNN and the stroke's\n"
+    "  tests/data/gestures_validation.json), on the strokes drawn in the app's window (--recorded,\n"
+    "  default tests/data/gestures_app.json), and the classification time (picture, CNN and the stroke's\n"
     "  geometric reading). A PNG is cropped to its ink and centred as strokes are.\n"
     "  Weights default to weights/gesture_cnn.s2fw of the checkout.\n";
 
@@ -91,22 +94,20 @@ int run_train(int argc, char** argv) {
   engine::GestureTrainReport r;
   if (!engine::gesture_train(o, r, error)) return fail("gesture train", error);
   if (json)
-    std::printf("{\"finished\": %s, \"steps\": %lld, \"seconds\": %.1f, \"loss\": %.5f, \"out\": \"%s\"}\n",
-                r.finished ? "true" : "false", (long long)r.steps, r.seconds, r.last_loss, o.out.c_str());
+    std::printf("%s\n", nlohmann::ordered_json({{"finished", r.finished}, {"steps", r.steps}, {"seconds", r.seconds},
+                                         {"loss", r.last_loss}, {"out", o.out}})
+                             .dump()
+                             .c_str());
   return 0;
 }
 
-// An outside set's JSON member: "NAME": {accuracy, counts, confusion with "none" last}.
-void print_outside_json(const char* name, const engine::GestureOutsideEval& e) {
+// An outside set as JSON: accuracy, counts, confusion with "none" last.
+nlohmann::ordered_json outside_json(const engine::GestureOutsideEval& e) {
   const int K = engine::kGestureClasses;
-  std::printf(", \"%s\": {\"gestures\": %d, \"accuracy\": %.4f, \"none\": %d, \"false_trigger_rate\": %.4f, "
-              "\"confusion\": [", name, e.gestures, e.accuracy, e.none, e.false_trigger);
-  for (int i = 0; i <= K; ++i) {
-    std::printf("%s[", i ? ", " : "");
-    for (int j = 0; j <= K; ++j) std::printf("%s%d", j ? ", " : "", e.confusion[i][j]);
-    std::printf("]");
-  }
-  std::printf("]}");
+  nlohmann::ordered_json m = nlohmann::ordered_json::array();
+  for (int i = 0; i <= K; ++i) m.push_back(std::vector<int>(e.confusion[i], e.confusion[i] + K + 1));
+  return {{"gestures", e.gestures}, {"accuracy", e.accuracy}, {"none", e.none},
+          {"false_trigger_rate", e.false_trigger}, {"confusion", m}};
 }
 
 void print_outside_text(const char* name, const engine::GestureOutsideEval& e) {
@@ -122,20 +123,18 @@ void print_outside_text(const char* name, const engine::GestureOutsideEval& e) {
   }
 }
 
-void print_matrix(const int (*m)[engine::kGestureClasses]) {
-  std::printf("[");
-  for (int i = 0; i < engine::kGestureClasses; ++i) {
-    std::printf("%s[", i ? ", " : "");
-    for (int j = 0; j < engine::kGestureClasses; ++j) std::printf("%s%d", j ? ", " : "", m[i][j]);
-    std::printf("]");
-  }
-  std::printf("]");
+nlohmann::ordered_json matrix_json(const int (*m)[engine::kGestureClasses]) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (int i = 0; i < engine::kGestureClasses; ++i)
+    out.push_back(std::vector<int>(m[i], m[i] + engine::kGestureClasses));
+  return out;
 }
 
 int run_eval(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 2, {"--weights", "--threads", "--independent", "--validation"}, {"--json", "--help"}, a, error, 0))
+  if (!parse_args(argc, argv, 2, {"--weights", "--threads", "--independent", "--validation", "--recorded"}, {"--json", "--help"},
+                  a, error, 0))
     return fail("gesture eval", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   long threads = 2;
@@ -145,23 +144,26 @@ int run_eval(int argc, char** argv) {
   engine::GestureEval ev;
   const std::string ind = a.values.count("--independent") ? a.get("--independent") : engine::gesture_independent_default_path();
   const std::string val = a.values.count("--validation") ? a.get("--validation") : engine::gesture_validation_default_path();
-  if (!engine::gesture_evaluate(w, int(threads), ev, error, ind, val)) return fail("gesture eval", error);
+  const std::string rec = a.values.count("--recorded") ? a.get("--recorded") : engine::gesture_recorded_default_path();
+  if (!engine::gesture_evaluate(w, int(threads), ev, error, ind, val, rec)) return fail("gesture eval", error);
   if (a.has("--json")) {
-    std::printf("{\"weights\": \"%s\", \"held_out_accuracy\": %.4f, \"held_out\": %d, \"unseen_style_accuracy\": %.4f, "
-                "\"unseen\": %d, \"threshold\": %.4f, \"false_trigger_rate\": %.4f, \"non_gesture\": %d, "
-                "\"false_trigger_rate_wander\": %.4f, \"wander\": %d, \"held_out_rejected\": %.4f, \"unseen_rejected\": %.4f, \"ms_mean\": %.3f, \"ms_median\": %.3f, "
-                "\"ms_max\": %.3f, \"kind_threshold\": %.4f, \"clear_kind_threshold\": %.4f, \"classes\": [",
-                w.c_str(), ev.held_out_accuracy, ev.held_out, ev.unseen_accuracy, ev.unseen, ev.threshold,
-                ev.false_trigger, ev.non_gesture, ev.false_trigger_wander, ev.wander, ev.held_out_rejected, ev.unseen_rejected, ev.ms_mean, ev.ms_median,
-                ev.ms_max, ev.kind_threshold, ev.clear_kind_threshold);
-    for (int i = 0; i < engine::kGestureClasses; ++i) std::printf("%s\"%s\"", i ? ", " : "", engine::gesture_name(engine::Gesture(i)));
-    std::printf("], \"confusion_held_out\": ");
-    print_matrix(ev.confusion);
-    std::printf(", \"confusion_unseen\": ");
-    print_matrix(ev.confusion_unseen);
-    print_outside_json("independent", ev.independent);
-    print_outside_json("validation", ev.validation);
-    std::printf("}\n");
+    nlohmann::ordered_json j = {{"weights", w}, {"held_out_accuracy", ev.held_out_accuracy}, {"held_out", ev.held_out},
+                        {"unseen_style_accuracy", ev.unseen_accuracy}, {"unseen", ev.unseen},
+                        {"threshold", ev.threshold}, {"false_trigger_rate", ev.false_trigger},
+                        {"non_gesture", ev.non_gesture}, {"false_trigger_rate_wander", ev.false_trigger_wander},
+                        {"wander", ev.wander}, {"held_out_rejected", ev.held_out_rejected},
+                        {"unseen_rejected", ev.unseen_rejected}, {"ms_mean", ev.ms_mean},
+                        {"ms_median", ev.ms_median}, {"ms_max", ev.ms_max}, {"kind_threshold", ev.kind_threshold},
+                        {"clear_kind_threshold", ev.clear_kind_threshold}};
+    nlohmann::ordered_json classes = nlohmann::ordered_json::array();
+    for (int i = 0; i < engine::kGestureClasses; ++i) classes.push_back(engine::gesture_name(engine::Gesture(i)));
+    j["classes"] = classes;
+    j["confusion_held_out"] = matrix_json(ev.confusion);
+    j["confusion_unseen"] = matrix_json(ev.confusion_unseen);
+    j["independent"] = outside_json(ev.independent);
+    j["validation"] = outside_json(ev.validation);
+    j["recorded"] = outside_json(ev.recorded);
+    std::printf("%s\n", j.dump().c_str());
     return 0;
   }
   std::printf("held-out accuracy    %.2f%% (%d images)\n", 100 * ev.held_out_accuracy, ev.held_out);
@@ -172,6 +174,7 @@ int run_eval(int argc, char** argv) {
   std::printf("classification %.3f ms mean, %.3f median, %.3f max\n", ev.ms_mean, ev.ms_median, ev.ms_max);
   print_outside_text("independent", ev.independent);
   print_outside_text("validation", ev.validation);
+  print_outside_text("recorded", ev.recorded);
   std::printf("kind threshold %.3f, %.3f with a clear reading (line, region, arrow, roll: the CNN with the stroke's reading)\n",
               ev.kind_threshold, ev.clear_kind_threshold);
   std::printf("confusion (held out; rows true, columns predicted):\n");
@@ -210,18 +213,19 @@ int cmd_gesture(int argc, char** argv) {
   }
   const char* name = r.cls >= 0 ? engine::gesture_name(engine::Gesture(r.cls)) : "none";
   if (a.has("--json")) {
-    std::printf("{\"class\": \"%s\", \"best\": \"%s\", \"confidence\": %.4f, \"threshold\": %.4f, \"kind_threshold\": %.4f, "
-                "\"clear_kind_threshold\": %.4f, \"clear_reading\": %s, \"ms\": %.3f, \"probabilities\": {",
-                name, engine::gesture_name(engine::Gesture(r.best)), r.confidence, c.threshold, c.kind_threshold,
-                c.clear_kind_threshold, r.clear ? "true" : "false", r.ms);
-    for (int i = 0; i < engine::kGestureClasses; ++i) std::printf("%s\"%s\": %.4f", i ? ", " : "", engine::gesture_name(engine::Gesture(i)), r.probs[i]);
-    std::printf("}");
+    auto r4 = [](double x) { return std::round(x * 1e4) / 1e4; };  // the figures' printed precision
+    nlohmann::ordered_json j = {{"class", name}, {"best", engine::gesture_name(engine::Gesture(r.best))},
+                        {"confidence", r4(r.confidence)}, {"threshold", r4(c.threshold)},
+                        {"kind_threshold", r4(c.kind_threshold)}, {"clear_kind_threshold", r4(c.clear_kind_threshold)},
+                        {"clear_reading", r.clear}, {"ms", std::round(r.ms * 1e3) / 1e3}};
+    nlohmann::ordered_json probs = nlohmann::ordered_json::object();
+    for (int i = 0; i < engine::kGestureClasses; ++i) probs[engine::gesture_name(engine::Gesture(i))] = r4(r.probs[i]);
+    j["probabilities"] = probs;
     if (g.valid)
-      std::printf(", \"reading\": {\"extent\": %.1f, \"straightness\": %.3f, \"closure\": %.3f, \"turning\": %.3f, "
-                  "\"loops\": %d, \"side\": %d, \"apex_side\": %d, \"apex_depth\": %.3f, "
-                  "\"apex_gap\": %.3f}",
-                  g.extent, g.straightness, g.closure, g.turning, g.loops, g.side, g.apex_side, g.apex_depth, g.apex_gap);
-    std::printf("}\n");
+      j["reading"] = {{"extent", g.extent}, {"straightness", g.straightness}, {"closure", g.closure},
+                      {"turning", g.turning}, {"loops", g.loops}, {"side", g.side}, {"apex_side", g.apex_side},
+                      {"apex_depth", g.apex_depth}, {"apex_gap", g.apex_gap}};
+    std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("%s (kind confidence %.3f, kind threshold %.3f, %.2f ms)\n", name, r.confidence, c.kind_threshold, r.ms);
   }
