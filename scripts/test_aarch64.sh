@@ -15,9 +15,12 @@
 #                  split, the Gram-matrix loss): 100 to 700 s each natively,
 #                  hours under qemu; they exercise the same kernels as the
 #                  nn/ tests on more data. S2F_AARCH64_ALL=1 runs them too.
-#   the five checks of the recorded sessions' mesh checksums
+#   the checks of the recorded sessions' mesh checksums
 #                  (engine/...every recorded session replays to its checksum,
-#                  cli/session_check_*, cli/infer_session_glb): a checksum
+#                  engine/...restamp rewrites only the checksum,
+#                  cli/session_check_*, cli/infer_session_glb,
+#                  cli/session_restamp, whose bash driver also execs the
+#                  binary directly): a checksum
 #                  holds on the build and machine that recorded it only
 #                  (docs/session_format.md, "Determinism"), and the NEON
 #                  kernels round differently (measured: initial.json replays
@@ -57,7 +60,8 @@ cd "$build"
 start=$(date +%s)
 set +e
 skip='^(nn/fuzz_|engine/fuzz_|fuzz/|cli/bad_inputs$)'
-skip="$skip|^engine/session files: every recorded session replays to its checksum\$|^cli/(session_check_(initial|follow_up|refine)|infer_session_glb)\$"
+skip="$skip|^engine/session files: (every recorded session replays to its checksum|restamp rewrites only the checksum)"
+skip="$skip|^cli/(session_check_.*|infer_session_glb|session_restamp)\$"
 heavy='^engine/(face training stopped|infer on held-out faces|the committed face networks load|the split holds out|the Gram-matrix vertex loss)'
 [ "${S2F_AARCH64_ALL:-0}" = "1" ] || skip="$skip|$heavy"
 ctest --output-on-failure -j"${S2F_TEST_JOBS:-2}" --timeout 3000 -E "$skip" "${select[@]}"
