@@ -14,10 +14,19 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(${S2F_NN_AVX512} PROPERTIES COMPILE_OPTIONS
     "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mfma;-mf16c;-mavx2;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
   # (gcc 12 warns falsely inside its own _mm512_reduce_add_ps.)
+  # The VNNI int8 kernels add vpdpbusd; dispatch.cpp picks them only where the
+  # CPU has it.
+  file(GLOB S2F_NN_AVX512_VNNI CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/avx512/*_vnni.cpp)
+  set_source_files_properties(${S2F_NN_AVX512_VNNI} PROPERTIES COMPILE_OPTIONS
+    "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx512vnni;-mfma;-mf16c;-mavx2;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
   list(APPEND S2F_NN_ISA_SOURCES ${S2F_NN_AVX2} ${S2F_NN_AVX512})
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
   # Advanced SIMD is baseline ARMv8-A: no flags, the whole binary may use it.
   file(GLOB S2F_NN_NEON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neon/*.cpp)
+  # The dot-product int8 kernels (sdot, ARMv8.2): their file only, chosen at
+  # run time from HWCAP_ASIMDDP (dispatch.cpp).
+  file(GLOB S2F_NN_NEON_DOT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/neon/*_dot.cpp)
+  set_source_files_properties(${S2F_NN_NEON_DOT} PROPERTIES COMPILE_OPTIONS "-march=armv8.2-a+dotprod")
   list(APPEND S2F_NN_ISA_SOURCES ${S2F_NN_NEON})
 endif()
 add_library(s2f_nn STATIC ${S2F_NN_SOURCES} ${S2F_NN_ISA_SOURCES})

@@ -9,21 +9,39 @@
 #define S2F_NN_X86 1
 #elif defined(__aarch64__)
 #define S2F_NN_NEON 1
+#include <asm/hwcap.h>
+#include <sys/auxv.h>
 #endif
 
 namespace s2f::nn {
 
 const char* isa_name(Isa i) { return simd_level_name(SimdLevel(int(i))); }
 
-static const Kernels kScalar = {Isa::scalar, 1, ref::conv, ref::fc, ref::maxpool, ref::relu};
+static const Kernels kScalar = {Isa::scalar, 1, ref::conv, ref::fc, ref::maxpool, ref::relu,
+                                ref::conv_i8, ref::fc_i8, "scalar"};
 #if S2F_NN_X86
-static const Kernels kAvx2 = {Isa::avx2, 8, avx2::conv, avx2::fc, avx2::maxpool, avx2::relu};
+// int8: vpdpbusd where the CPU has AVX-512 VNNI, else vpmaddubsw + vpmaddwd
+// (same integers: ops_int8.h).
+static bool cpu_has_vnni() {
+  __builtin_cpu_init();  // static initialisation may run before the libc's
+  return __builtin_cpu_supports("avx512vnni");
+}
+static const Kernels kAvx2 = {Isa::avx2, 8, avx2::conv, avx2::fc, avx2::maxpool, avx2::relu,
+                              avx2::conv_i8, avx2::fc_i8, "avx2"};
 static const Kernels kAvx512 = {Isa::avx512, 16, avx512::conv, avx512::fc, avx512::maxpool,
-                                avx512::relu};
+                                avx512::relu,
+                                cpu_has_vnni() ? avx512_vnni::conv_i8 : avx512::conv_i8,
+                                cpu_has_vnni() ? avx512_vnni::fc_i8 : avx512::fc_i8,
+                                cpu_has_vnni() ? "vnni" : "avx512bw"};
 #endif
 #if S2F_NN_NEON
-// 4 lanes of float32x4_t: the channel block is 4.
-static const Kernels kNeon = {Isa::neon, 4, neon::conv, neon::fc, neon::maxpool, neon::relu};
+// 4 lanes of float32x4_t: the channel block is 4. int8: sdot where the CPU
+// has the ARMv8.2 dot product (HWCAP_ASIMDDP), else smull + pairwise adds.
+static bool cpu_has_dotprod() { return (getauxval(AT_HWCAP) & HWCAP_ASIMDDP) != 0; }
+static const Kernels kNeon = {Isa::neon, 4, neon::conv, neon::fc, neon::maxpool, neon::relu,
+                              cpu_has_dotprod() ? neon_dot::conv_i8 : neon::conv_i8,
+                              cpu_has_dotprod() ? neon_dot::fc_i8 : neon::fc_i8,
+                              cpu_has_dotprod() ? "dotprod" : "neon"};
 #endif
 
 static bool cpu_has(Isa i) { return cpu_supports(SimdLevel(int(i))); }

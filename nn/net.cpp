@@ -7,6 +7,7 @@
 #include <set>
 
 #include "nn/layout.h"
+#include "nn/layout_int8.h"
 
 namespace s2f::nn {
 
@@ -100,12 +101,26 @@ struct Builder {
     return int(n.nodes.size()) - 1;
   }
 
+  // The scales of int8 weight `<p>.weight` (weights_parse checked them).
+  bool int8_scales(const std::string& p, int out, std::vector<float>& weight_scale, float& input_scale) {
+    const WeightsTensor* ws = tensor(p + ".weight_scale", {out}, false);
+    const WeightsTensor* is = tensor(p + ".input_scale", {1}, false);
+    if (!ws || !is) return false;
+    weight_scale = f32(*ws);
+    input_scale = f32(*is)[0];
+    return true;
+  }
+
   // Conv (+ fused ReLU) reading node `in` (c, h x h), then an optional pool.
   bool conv(int idx, const ConvLayerConfig& l, int& in, int& c, int& h) {
     const std::string name = "conv" + std::to_string(idx + 1);
-    const WeightsTensor* w = tensor(name + ".weight", {l.channels, c / l.groups, l.kernel, l.kernel}, false);
+    const WeightsTensor* w = tensor(name + ".weight", {l.channels, c / l.groups, l.kernel, l.kernel}, true);
     const WeightsTensor* b = tensor(name + ".bias", {l.channels}, false);
     if (!w || !b) return false;
+    if (w->dtype != DType::f32 && w->dtype != DType::i8)
+      return fail("tensor '" + w->name + "' is " + dtype_name(w->dtype) + ", must be f32 or i8");
+    if (w->dtype == DType::i8 && in == kInputImage)
+      return fail("tensor '" + w->name + "' is i8: the first conv (one input channel) must stay f32");
     Node nd = make_node(NodeOp::conv, name, in);
     ConvDesc& d = nd.conv;
     d.ic = c, d.ih = h, d.iw = h, d.oc = l.channels;
@@ -114,8 +129,19 @@ struct Builder {
     d.in_cb = in == kInputImage ? 1 : k.cb;
     d.relu = l.relu;
     nd.conv_groups_file = l.groups;
-    std::vector<float> wv = f32(*w), bv = f32(*b);
-    conv_pack(wv.data(), bv.data(), l.groups, k.cb, d, nd.w_f32, nd.bias);
+    std::vector<float> bv = f32(*b);
+    if (w->dtype == DType::i8) {
+      float in_scale;
+      std::vector<float> ws;
+      if (!int8_scales(name, l.channels, ws, in_scale)) return false;
+      conv_pack_i8(static_cast<const int8_t*>(w->data), ws.data(), in_scale, bv.data(), l.groups, k.cb, d, nd.w_i8,
+                   nd.scale_i8, nd.bias);
+      nd.int8 = true;
+      nd.i8_inv_step = 1.0f / in_scale;
+    } else {
+      std::vector<float> wv = f32(*w);
+      conv_pack(wv.data(), bv.data(), l.groups, k.cb, d, nd.w_f32, nd.bias);
+    }
     nd.c = d.oc, nd.h = d.oh, nd.w = d.ow;
     if (in != kInputImage) nd.slices = conv_slices(d, k.cb);
     n.flops += 2.0 * d.oc * d.oh * d.ow * (c / l.groups) * l.kernel * l.kernel;
@@ -139,10 +165,11 @@ struct Builder {
     const WeightsTensor* b = tensor(name + ".bias", {out}, false);
     if (!w || !b) return false;
     Node nd = make_node(NodeOp::fc, name, in);
-    const DType t = opt.override_fc_dtype ? opt.fc_dtype : w->dtype;
+    const DType t = opt.override_fc_dtype && w->dtype != DType::i8 ? opt.fc_dtype : w->dtype;
     std::vector<long> cols;
     if (sc > 0) cols = fc_blocked_columns(sc, sh, sh, k.cb);
     const int in_k = sc > 0 ? int(cols.size()) : int(width);
+    if (t == DType::i8) return fc_i8(nd, *w, *b, cols, in, width, in_k, out, relu);
     nd.fc = {in_k, out, t, relu};
     // Packed row-major [out][in_k]; a padding column (-1) gets weight 0.
     const bool same = t == w->dtype;
@@ -163,6 +190,34 @@ struct Builder {
         }
       }
     nd.bias = f32(*b);
+    nd.c = out;
+    n.flops += 2.0 * double(out) * double(width);
+    in = add(std::move(nd));
+    return true;
+  }
+
+  // An int8 FC: rows padded to kFcI8Align columns (zero weights), columns
+  // permuted as the float path does.
+  bool fc_i8(Node& nd, const WeightsTensor& w, const WeightsTensor& b, const std::vector<long>& cols, int& in,
+             int64_t width, int in_k, int out, bool relu) {
+    float in_scale;
+    std::vector<float> ws;
+    if (!int8_scales(nd.name, out, ws, in_scale)) return false;
+    const int in_pad = (in_k + kFcI8Align - 1) / kFcI8Align * kFcI8Align;
+    nd.fc = {in_pad, out, DType::i8, relu};
+    nd.int8 = true;
+    nd.i8_in = in_k;
+    nd.i8_inv_step = 1.0f / in_scale;
+    nd.w_i8.assign(size_t(out) * in_pad, 0);
+    const int8_t* src = static_cast<const int8_t*>(w.data);
+    for (int o = 0; o < out; ++o)
+      for (int i = 0; i < in_k; ++i) {
+        const long c = cols.empty() ? i : cols[size_t(i)];
+        if (c >= 0) nd.w_i8[size_t(o) * in_pad + i] = src[size_t(o) * width + size_t(c)];
+      }
+    nd.scale_i8.resize(size_t(out));
+    for (int o = 0; o < out; ++o) nd.scale_i8[size_t(o)] = in_scale * ws[size_t(o)];
+    nd.bias = f32(b);
     nd.c = out;
     n.flops += 2.0 * double(out) * double(width);
     in = add(std::move(nd));
@@ -212,22 +267,34 @@ struct Builder {
     // Every tensor in the file must be one the network uses.
     std::set<std::string> expect;
     for (const ParamSpec& p : net_config_params(c)) expect.insert(p.name);
+    for (const WeightsTensor& t : f.tensors)  // an int8 weight's scales (paired by weights_parse)
+      if (t.dtype == DType::i8 && expect.count(t.name)) {
+        const std::string p = t.name.substr(0, t.name.size() - 7);
+        expect.insert(p + ".weight_scale");
+        expect.insert(p + ".input_scale");
+      }
     for (const WeightsTensor& t : f.tensors)
       if (!expect.count(t.name)) return fail("tensor '" + t.name + "' is not part of a " + c.kind);
     // Buffers: spatial outputs blocked, vectors plain; 64-byte aligned offsets.
-    size_t off = 0, scratch = 0;
+    size_t off = 0, scratch = 0, scratch_i8 = 0;
     for (Node& nd : n.nodes) {
       nd.size = nd.op == NodeOp::conv || nd.op == NodeOp::maxpool ? blocked_size(nd.c, nd.h, nd.w, k.cb)
                                                                      : size_t(nd.c);
       nd.offset = off;
       off += (nd.size + 15) / 16 * 16;
-      if (nd.op == NodeOp::conv && nd.conv.pad > 0) {
+      if (nd.op == NodeOp::conv && nd.conv.pad > 0 && !nd.int8) {
         const ConvDesc& d = nd.conv;
         scratch = std::max(scratch, blocked_size(d.ic, d.ih + 2 * d.pad, d.iw + 2 * d.pad, d.in_cb));
+      }
+      if (nd.int8) {
+        const ConvDesc& d = nd.conv;
+        scratch_i8 = std::max(scratch_i8, nd.op == NodeOp::fc ? size_t(nd.fc.in)
+                                                              : blocked_size(d.ic, d.ih + 2 * d.pad, d.iw + 2 * d.pad, d.in_cb));
       }
     }
     n.arena.assign(off, 0.0f);
     n.scratch.assign(scratch, 0.0f);
+    n.scratch_i8.assign(scratch_i8, 0);
     return true;
   }
 };
@@ -248,6 +315,37 @@ bool net_build(const WeightsFile& f, const Kernels& k, const NetBuildOptions& op
   return true;
 }
 
+// An int8 conv or FC: quantise the input (padded, for a conv), then the
+// kernel, split across threads as the float path is.
+static void forward_i8(Net& n, const Node& nd, const float* in, float* out, ThreadPool* pool) {
+  const Kernels& k = *n.k;
+  int8_t* q = n.scratch_i8.data();
+  if (nd.op == NodeOp::fc) {
+    const FcDesc& d = nd.fc;
+    quantize_acts(in, size_t(nd.i8_in), nd.i8_inv_step, q);
+    std::fill(q + nd.i8_in, q + d.in, int8_t(0));
+    parallel_for(pool, (d.out + 3) / 4, [&](int b, int e) {
+      k.fc_i8(d, q, nd.w_i8.data(), nd.scale_i8.data(), nd.bias.data(), out, b * 4, std::min(e * 4, d.out));
+    });
+    return;
+  }
+  const ConvDesc& d = nd.conv;
+  pad_quantize_blocked(in, d.ic, d.ih, d.iw, d.in_cb, d.pad, nd.i8_inv_step, q);
+  if (nd.slices.empty()) {
+    parallel_for(pool, d.oh, [&](int y0, int y1) {
+      k.conv_i8(d, q, nd.w_i8.data(), nd.scale_i8.data(), nd.bias.data(), out, y0, y1);
+    });
+    return;
+  }
+  parallel_for(pool, int(nd.slices.size()), [&](int b, int e) {
+    for (int i = b; i < e; ++i) {
+      const ConvSlice& s = nd.slices[size_t(i)];
+      k.conv_i8(s.d, q + s.in_off, nd.w_i8.data() + s.w_off, nd.scale_i8.data() + s.b_off, nd.bias.data() + s.b_off,
+                out + s.out_off, 0, s.d.oh);
+    }
+  });
+}
+
 void net_forward(Net& n, const float* image, const float* shape, ThreadPool* pool,
                  std::vector<double>* node_ms) {
   assert((image || n.config.convs.empty()) && (shape || n.config.shape_dim == 0));
@@ -262,7 +360,9 @@ void net_forward(Net& n, const float* image, const float* shape, ThreadPool* poo
     const auto t0 = node_ms ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
     float* out = arena + nd.offset;
     const float* in = src(nd.in0);
-    switch (nd.op) {
+    if (nd.int8) {
+      forward_i8(n, nd, in, out, pool);
+    } else switch (nd.op) {
       case NodeOp::conv: {
         const ConvDesc& d = nd.conv;
         if (d.pad > 0) {  // zero border so the kernels need no bounds tests

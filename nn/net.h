@@ -46,10 +46,17 @@ struct Node {
   std::vector<float> w_f32;     // conv: layout.h packing; fc f32: [out][in (blocked order)]
   std::vector<uint16_t> w_half; // fc f16/bf16: [out][in (blocked order)]
   std::vector<float> bias;      // [out, padded to the channel block]
+  // int8 weights (file dtype i8): conv packed by conv_pack_i8, fc [out][fc.in]
+  // with fc.in padded to kFcI8Align; the input is quantised with i8_inv_step.
+  bool int8 = false;
+  std::vector<int8_t> w_i8;
+  std::vector<float> scale_i8;  // input_scale x weight_scale, per output
+  float i8_inv_step = 0;
+  int i8_in = 0;                // fc: inputs actually read (fc.in minus padding)
 };
 
 struct NetBuildOptions {
-  bool override_fc_dtype = false;  // convert every FC weight to fc_dtype at load
+  bool override_fc_dtype = false;  // convert every float FC weight to fc_dtype at load (int8 ones stay)
   DType fc_dtype = DType::f32;
 };
 
@@ -60,6 +67,7 @@ struct Net {
   std::vector<int> outputs;       // per branch: node holding its final output
   std::vector<float> arena;       // every node's output
   std::vector<float> scratch;     // zero-padded conv input
+  std::vector<int8_t> scratch_i8; // quantised input of an int8 layer
   double flops = 0;               // multiply-adds x 2 of one forward pass
 };
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "nn/dtype.h"
+#include "nn/ops_int8.h"
 
 namespace s2f::nn {
 
@@ -54,6 +55,9 @@ struct Kernels {
   FcFn fc;
   PoolFn maxpool;
   ReluFn relu;
+  ConvI8Fn conv_i8;   // int8 weights (nn/ops_int8.h)
+  FcI8Fn fc_i8;
+  const char* i8_variant;  // which int8 instructions: "scalar", "avx2", "avx512bw", "vnni", "neon", "dotprod"
 };
 
 // The kernel set for this CPU, chosen once: the best the CPU supports, or the

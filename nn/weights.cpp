@@ -90,6 +90,50 @@ bool mul_overflows(uint64_t a, uint64_t b, uint64_t& out) {
   return false;
 }
 
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// One scale tensor of an int8 weight: f32 of shape `dims`, every value > 0
+// (finiteness was checked with the tensor).
+bool check_scale(const WeightsFile& f, const std::string& name, const std::vector<int64_t>& dims,
+                 const std::string& at, std::string& error) {
+  const WeightsTensor* s = nullptr;
+  for (const WeightsTensor& t : f.tensors)
+    if (t.name == name) s = &t;
+  if (!s) return fail(error, at, "int8 weight needs its scale tensor '" + name + "'");
+  if (s->dtype != DType::f32 || s->dims != dims)
+    return fail(error, at, "tensor '" + name + "' must be f32 of shape [" + std::to_string(dims[0]) + "]");
+  for (int64_t i = 0; i < s->numel(); ++i) {
+    float v;
+    std::memcpy(&v, static_cast<const uint8_t*>(s->data) + 4 * i, 4);
+    if (!(v > 0)) return fail(error, at, "tensor '" + name + "': value " + std::to_string(i) + " is not > 0");
+  }
+  return true;
+}
+
+// Every i8 tensor `<p>.weight` has `<p>.weight_scale` [out] and
+// `<p>.input_scale` [1]; a scale tensor belongs to an i8 weight.
+bool check_int8_scales(const WeightsFile& f, const std::string& at, std::string& error) {
+  for (const WeightsTensor& t : f.tensors) {
+    if (t.dtype == DType::i8) {
+      if (!ends_with(t.name, ".weight")) return fail(error, at, "int8 tensor '" + t.name + "' is not a .weight");
+      const std::string p = t.name.substr(0, t.name.size() - 7);
+      if (!check_scale(f, p + ".weight_scale", {t.dims[0]}, at, error) ||
+          !check_scale(f, p + ".input_scale", {1}, at, error))
+        return false;
+    }
+    for (const char* tail : {".weight_scale", ".input_scale"})
+      if (ends_with(t.name, tail)) {
+        const std::string w = t.name.substr(0, t.name.size() - std::strlen(tail)) + ".weight";
+        bool paired = false;
+        for (const WeightsTensor& u : f.tensors) paired = paired || (u.name == w && u.dtype == DType::i8);
+        if (!paired) return fail(error, at, "scale tensor '" + t.name + "' without an int8 '" + w + "'");
+      }
+  }
+  return true;
+}
+
 }  // namespace
 
 bool weights_parse(const uint8_t* data, size_t size, const WeightsParseOptions& opt,
@@ -111,9 +155,9 @@ bool weights_parse(const uint8_t* data, size_t size, const WeightsParseOptions& 
   c.u64(n_tensors);
   c.u64(data_offset);
   c.u64(checksum);
-  if (version != kWeightsVersion)
+  if (version < kWeightsVersionMin || version > kWeightsVersion)
     return fail(error, at, "unsupported version " + std::to_string(version) + " (reader knows " +
-                               std::to_string(kWeightsVersion) + ")");
+                               std::to_string(kWeightsVersionMin) + " to " + std::to_string(kWeightsVersion) + ")");
   if (file_size != size)
     return fail(error, at, "header says " + std::to_string(file_size) + " bytes but file has " +
                                std::to_string(size) + " (truncated or padded)");
@@ -196,6 +240,8 @@ bool weights_parse(const uint8_t* data, size_t size, const WeightsParseOptions& 
     if (!m.u32(type) || !m.u32(ndim)) return fail(error, at, where + ": truncated entry");
     if (!dtype_valid(type)) return fail(error, at, where + ": unknown dtype " + std::to_string(type));
     t.dtype = nn::DType(type);
+    if (t.dtype == DType::i8 && version < 2)
+      return fail(error, at, where + ": int8 tensor in a version " + std::to_string(version) + " file");
     if (ndim == 0 || ndim > kMaxDims)
       return fail(error, at, where + ": " + std::to_string(ndim) + " dimensions (1 to 4 allowed)");
     uint64_t count = 1;
@@ -227,6 +273,10 @@ bool weights_parse(const uint8_t* data, size_t size, const WeightsParseOptions& 
         std::memcpy(&u, td + 4 * i, 4);
         if ((u & 0x7f800000u) == 0x7f800000u) bad = int64_t(i);
       }
+    } else if (t.dtype == DType::i8) {
+      // Symmetric range: -128 is refused so |w| <= 127 holds for the kernels.
+      for (uint64_t i = 0; i < count && bad < 0; ++i)
+        if (td[i] == 0x80) return fail(error, at, where + ": value " + std::to_string(i) + " is -128 (int8 range is -127..127)");
     } else {
       const uint16_t mask = t.dtype == DType::f16 ? 0x7c00u : 0x7f80u;
       for (uint64_t i = 0; i < count && bad < 0; ++i) {
@@ -243,6 +293,7 @@ bool weights_parse(const uint8_t* data, size_t size, const WeightsParseOptions& 
   for (size_t i = 1; i < ranges.size(); ++i)
     if (ranges[i - 1].first + ranges[i - 1].second > ranges[i].first)
       return fail(error, at, "tensor data ranges overlap");
+  if (!check_int8_scales(out, at, error)) return false;
   out.version = version;
   return true;
 }
@@ -373,6 +424,21 @@ void weights_builder_add_f32(WeightsBuilder& b, const std::string& name, nn::DTy
   b.tensors.push_back(std::move(t));
 }
 
+void weights_builder_add_i8(WeightsBuilder& b, const std::string& prefix, const std::vector<int64_t>& dims,
+                            const int8_t* values, const std::vector<float>& weight_scale, float input_scale) {
+  WeightsBuilder::Tensor t{prefix + ".weight", DType::i8, dims, {}};
+  int64_t n = 1;
+  for (int64_t d : dims) n *= d;
+  t.bytes.resize(size_t(n));
+  std::memcpy(t.bytes.data(), values, size_t(n));
+  bool replaced = false;
+  for (auto& old : b.tensors)
+    if (old.name == t.name) old = t, replaced = true;
+  if (!replaced) b.tensors.push_back(std::move(t));
+  weights_builder_add_f32(b, prefix + ".weight_scale", DType::f32, {int64_t(weight_scale.size())}, weight_scale.data());
+  weights_builder_add_f32(b, prefix + ".input_scale", DType::f32, {1}, &input_scale);
+}
+
 namespace {
 struct Sink {
   std::vector<uint8_t>& v;
@@ -400,7 +466,9 @@ std::vector<uint8_t> weights_serialize(const WeightsBuilder& b) {
   Sink s{v};
   v.reserve(kWeightsHeaderSize);
   for (char ch : {'S', '2', 'F', 'W'}) v.push_back(uint8_t(ch));
-  s.u32(kWeightsVersion);
+  bool has_i8 = false;
+  for (const auto& t : b.tensors) has_i8 = has_i8 || t.dtype == DType::i8;
+  s.u32(has_i8 ? 2 : 1);
   for (int i = 0; i < 7; ++i) s.u64(0);  // sizes, offsets, checksum, reserved: patched below
   for (const WeightsKv& e : b.kv) {
     s.str(e.key);
@@ -459,6 +527,7 @@ float weights_tensor_get(const WeightsTensor& t, int64_t i) {
     std::memcpy(&f, p + 4 * i, 4);
     return f;
   }
+  if (t.dtype == DType::i8) return float(static_cast<const int8_t*>(t.data)[i]);
   uint16_t h;
   std::memcpy(&h, p + 2 * i, 2);
   return t.dtype == DType::f16 ? f16_to_f32(h) : bf16_to_f32(h);

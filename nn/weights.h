@@ -27,7 +27,10 @@
 
 namespace s2f::nn {
 
-constexpr uint32_t kWeightsVersion = 1;
+// Version 2 adds int8 tensors (dtype i8 with their scale tensors); a file
+// without them is still written as version 1, so older readers keep reading it.
+constexpr uint32_t kWeightsVersion = 2;
+constexpr uint32_t kWeightsVersionMin = 1;
 constexpr size_t kWeightsAlign = 64;
 constexpr size_t kWeightsHeaderSize = 64;
 constexpr size_t kWeightsChecksumOffset = 40;
@@ -123,7 +126,14 @@ void weights_builder_add_f32(WeightsBuilder& b, const std::string& name, nn::DTy
 std::vector<uint8_t> weights_serialize(const WeightsBuilder& b);
 bool weights_write(const WeightsBuilder& b, const std::string& path, std::string& error);
 
-// Reads element `i` of a tensor as fp32 whatever its dtype.
+// Reads element `i` of a tensor as fp32 whatever its dtype (i8: the stored
+// integer, not multiplied by its scale).
 float weights_tensor_get(const WeightsTensor& t, int64_t i);
+
+// An int8 weight `<p>.weight` comes with `<p>.weight_scale` (f32 [dims[0]],
+// one per output channel) and `<p>.input_scale` (f32 [1], the activation
+// step); weights_parse checks the pairing. Adds all three from int8 values.
+void weights_builder_add_i8(WeightsBuilder& b, const std::string& prefix, const std::vector<int64_t>& dims,
+                            const int8_t* values, const std::vector<float>& weight_scale, float input_scale);
 
 }  // namespace s2f::nn

@@ -99,6 +99,7 @@ void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float
     case DType::f32: fc_rows<DType::f32>(d, x, w, bias, y, o0, o1); break;
     case DType::f16: fc_rows<DType::f16>(d, x, w, bias, y, o0, o1); break;
     case DType::bf16: fc_rows<DType::bf16>(d, x, w, bias, y, o0, o1); break;
+    case DType::i8: break;  // int8 FCs run fc_i8 (ops_int8.h)
   }
 }
 

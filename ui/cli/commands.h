@@ -24,5 +24,6 @@ int cmd_faces(int argc, char** argv);
 int cmd_infer(int argc, char** argv);
 int cmd_session(int argc, char** argv);
 int cmd_ui(int argc, char** argv);
+int cmd_weights(int argc, char** argv);
 
 }  // namespace s2f::cli

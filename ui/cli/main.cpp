@@ -24,6 +24,7 @@ const Command kCommands[] = {
     {"faces", "new ICT faces with their landmarks and outline, for independent drawings", s2f::cli::cmd_faces},
     {"infer", "sketch PNG (or labelled strokes) to a face mesh", s2f::cli::cmd_infer},
     {"session", "replay or check a sketching session file (docs/session_format.md)", s2f::cli::cmd_session},
+    {"weights", "look into a weights file; make its int8 version (quantize)", s2f::cli::cmd_weights},
     {"ui", "the desktop app: canvas, 3D face, modes and tools (--kiosk, --replay)", s2f::cli::cmd_ui},
 };
 

@@ -1,0 +1,61 @@
+#include "engine/offline/face_quantize.h"
+
+#include <algorithm>
+
+#include "engine/face_regressor.h"
+#include "engine/offline/face_data.h"
+#include "geom/sketch/shape_code.h"
+
+namespace s2f::engine {
+
+bool face_quantize(const std::string& in_path, const FaceQuantizeOptions& o, nn::WeightsBuilder& out,
+                   std::vector<nn::QuantizeLayer>& report, std::string& error) {
+  if (o.calibration < 1) return error = "face_quantize: the calibration set needs at least one sketch", false;
+  nn::WeightsFile f;
+  if (!nn::weights_open(in_path, f, error)) return false;
+  FaceRegressor r;  // checks that it is a face network with its metadata
+  if (!face_regressor_load(in_path, 1, r, error)) return false;
+  int64_t conventions = 0;
+  if (const nn::WeightsKv* kv = nn::weights_find_kv(f, "face.conventions"); kv && kv->type == nn::KvType::i64)
+    conventions = kv->i;
+
+  FaceDataOptions dopt;
+  dopt.model_dir = o.model_dir;
+  dopt.seed = uint64_t(r.data_seed);
+  dopt.threads = o.threads;
+  dopt.progress = o.progress;
+  FaceData d;
+  if (!face_data_load(dopt, d, error)) return false;
+  if (d.train.empty()) return error = "face_quantize: the training split is empty", false;
+  // Evenly spread over the (seeded, shuffled) training split.
+  std::vector<int> models;
+  const size_t n = std::min(d.train.size(), size_t(o.calibration));
+  for (size_t i = 0; i < n; ++i) models.push_back(d.train[i * d.train.size() / n]);
+  SketchSetOptions so;  // as face_train makes its training sketches (variant 0)
+  so.wrinkles = r.wrinkles;
+  so.augment = true;
+  so.conventions = conventions != 0;
+  so.seed = uint64_t(r.data_seed);
+  so.threads = o.threads;
+  SketchSet set;
+  if (!sketch_set_make(d, models, so, set, error)) return false;
+
+  std::vector<nn::QuantizeSample> cal(size_t(set.count()));
+  for (int e = 0; e < set.count(); ++e) {
+    nn::QuantizeSample& s = cal[size_t(e)];
+    if (r.image()) {
+      s.image.resize(size_t(r.net.config.input_size) * r.net.config.input_size);
+      set.image(e, s.image.data());
+    }
+    if (r.shape()) s.shape.assign(set.code(e), set.code(e) + geom::kShapeCodeSize);
+  }
+  nn::QuantizeOptions qo;
+  qo.keep = o.keep;
+  qo.calibration = std::to_string(cal.size()) + " training sketches (data seed " + std::to_string(r.data_seed) +
+                   ", grid-split training models, variant 0" + (r.wrinkles ? "" : ", no wrinkles") +
+                   (conventions ? ", drawing conventions" : "") + ")";
+  ThreadPool pool(std::max(1, o.threads));
+  return nn::net_quantize(f, cal, qo, o.threads > 1 ? &pool : nullptr, out, report, error);
+}
+
+}  // namespace s2f::engine

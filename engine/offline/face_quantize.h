@@ -1,0 +1,27 @@
+// int8 versions of the face networks (nn/quantize.h), calibrated on the
+// training split: the training sketches (variant 0, augmented as trained, with
+// or without wrinkles as the network was) of N grid-split training models of
+// the network's own data seed, spread evenly over the split. No test model
+// (grid or new-face split) is ever used.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "nn/quantize.h"
+#include "nn/weights.h"
+
+namespace s2f::engine {
+
+struct FaceQuantizeOptions {
+  std::string model_dir;
+  int calibration = 64;            // training sketches
+  int threads = 2;
+  std::vector<std::string> keep;   // layers left as they are (nn::QuantizeOptions::keep)
+  std::function<void(const std::string&, bool)> progress;
+};
+
+bool face_quantize(const std::string& in_path, const FaceQuantizeOptions& o, nn::WeightsBuilder& out,
+                   std::vector<nn::QuantizeLayer>& report, std::string& error);
+
+}  // namespace s2f::engine

@@ -1,0 +1,81 @@
+#include "nn/quantize.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "nn/layout_int8.h"
+
+namespace s2f::nn {
+
+namespace {
+
+// Max and min of each conv / FC node's input over the calibration set.
+void calibrate(Net& n, const std::vector<QuantizeSample>& cal, ThreadPool* pool, std::vector<float>& hi,
+               std::vector<float>& lo) {
+  hi.assign(n.nodes.size(), 0.0f);
+  lo.assign(n.nodes.size(), 0.0f);
+  for (const QuantizeSample& s : cal) {
+    net_forward(n, s.image.empty() ? nullptr : s.image.data(), s.shape.empty() ? nullptr : s.shape.data(), pool);
+    for (size_t i = 0; i < n.nodes.size(); ++i) {
+      const Node& nd = n.nodes[i];
+      if ((nd.op != NodeOp::conv && nd.op != NodeOp::fc) || nd.in0 < 0) continue;
+      const Node& src = n.nodes[size_t(nd.in0)];
+      const float* x = n.arena.data() + src.offset;
+      for (size_t j = 0; j < src.size; ++j) hi[i] = std::max(hi[i], x[j]), lo[i] = std::min(lo[i], x[j]);
+    }
+  }
+}
+
+}  // namespace
+
+bool net_quantize(const WeightsFile& f, const std::vector<QuantizeSample>& calibration, const QuantizeOptions& opt,
+                  ThreadPool* pool, WeightsBuilder& out, std::vector<QuantizeLayer>& report, std::string& error) {
+  const std::string fn = "net_quantize: ";
+  for (const WeightsTensor& t : f.tensors)
+    if (t.dtype == DType::i8) return error = fn + "'" + t.name + "' is int8 already", false;
+  if (calibration.empty()) return error = fn + "no calibration samples", false;
+  Net n;
+  if (!net_build(f, kernels_best(), {}, n, error)) return error = fn + error, false;
+  for (const QuantizeSample& s : calibration)
+    if (s.image.size() != size_t(n.config.input_size) * n.config.input_size ||
+        s.shape.size() != size_t(n.config.shape_dim))
+      return error = fn + "a calibration sample does not fit the network's inputs", false;
+  std::vector<float> hi, lo;
+  calibrate(n, calibration, pool, hi, lo);
+
+  out = WeightsBuilder();
+  out.kv = f.kv;
+  for (const WeightsTensor& t : f.tensors) {
+    const uint8_t* p = static_cast<const uint8_t*>(t.data);
+    out.tensors.push_back({t.name, t.dtype, t.dims, std::vector<uint8_t>(p, p + t.nbytes)});
+  }
+  report.clear();
+  for (size_t i = 0; i < n.nodes.size(); ++i) {
+    const Node& nd = n.nodes[i];
+    if (nd.op != NodeOp::conv && nd.op != NodeOp::fc) continue;
+    QuantizeLayer l;
+    l.name = nd.name;
+    l.input_max = hi[i];
+    if (nd.in0 == kInputImage) l.why = "reads the image (one channel)";
+    else if (nd.in0 == kInputShape) l.why = "reads the shape code (signed)";
+    else if (lo[i] < 0) l.why = "input below zero";
+    else if (std::find(opt.keep.begin(), opt.keep.end(), nd.name) != opt.keep.end()) l.why = "kept (--keep)";
+    if (l.why.empty()) {
+      const WeightsTensor* w = weights_find_tensor(f, nd.name + ".weight");
+      std::vector<float> v(size_t(w->numel()));
+      for (size_t j = 0; j < v.size(); ++j) v[j] = weights_tensor_get(*w, int64_t(j));
+      std::vector<int8_t> q;
+      std::vector<float> scale;
+      quantize_rows(v.data(), w->dims[0], w->numel() / w->dims[0], q, scale);
+      const float step = hi[i] > 0 ? hi[i] / 127.0f : 1.0f;
+      weights_builder_add_i8(out, nd.name, w->dims, q.data(), scale, step);
+      l.int8 = true;
+    }
+    report.push_back(l);
+  }
+  weights_builder_set_str(out, "quant.calibration", opt.calibration);
+  weights_builder_set_i64(out, "quant.calibration_count", int64_t(calibration.size()));
+  return true;
+}
+
+}  // namespace s2f::nn

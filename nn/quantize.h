@@ -1,0 +1,40 @@
+// int8 quantisation of a trained network (post-training, no retraining):
+// per-output-channel symmetric weights (scale = max |row| / 127) and one
+// activation step per layer input (its maximum over a calibration set / 127).
+// A layer becomes int8 when its input is a feature map or vector the
+// calibration saw only >= 0 (ReLU outputs); the first conv (the one-channel
+// image) and the FCs reading the shape code stay as they were.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "base/thread_pool.h"
+#include "nn/net.h"
+#include "nn/weights.h"
+
+namespace s2f::nn {
+
+struct QuantizeOptions {
+  std::vector<std::string> keep;   // layers (parameter prefixes: "u.out") to leave as they are
+  std::string calibration;         // recorded in the file (quant.calibration)
+};
+
+struct QuantizeLayer {
+  std::string name;
+  bool int8 = false;
+  float input_max = 0;  // over the calibration set
+  std::string why;      // when not int8
+};
+
+// One calibration input: a network image (input_size^2, or empty) and a shape code (or empty).
+struct QuantizeSample {
+  std::vector<float> image, shape;
+};
+
+// The quantised file of `f` (metadata and untouched tensors copied) in `out`.
+// False with "net_quantize: ..." for a file that does not build, is already
+// int8, or no calibration sample.
+bool net_quantize(const WeightsFile& f, const std::vector<QuantizeSample>& calibration, const QuantizeOptions& opt,
+                  ThreadPool* pool, WeightsBuilder& out, std::vector<QuantizeLayer>& report, std::string& error);
+
+}  // namespace s2f::nn

@@ -1,0 +1,98 @@
+// sketch2face weights: look into a .s2fw file; make its int8 version.
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "engine/model_folder.h"
+#include "engine/offline/face_quantize.h"
+#include "nn/net.h"
+#include "nn/weights.h"
+#include "ui/cli/args.h"
+#include "ui/cli/commands.h"
+
+namespace s2f::cli {
+
+namespace {
+
+const char kHelp[] =
+    "usage: sketch2face weights info FILE.s2fw\n"
+    "       sketch2face weights quantize IN.s2fw -o OUT.s2fw [--calibration N] [--keep A,B]\n"
+    "                                    [--model DIR] [--threads T]\n"
+    "  info: version, network kind, and every tensor with its dtype and shape.\n"
+    "  quantize: the int8 version of a face network (docs/weights_format.md, int8\n"
+    "  weights): conv and FC weights to int8 with one scale per output channel, and\n"
+    "  one activation step per layer from the largest input the layer sees on N\n"
+    "  training sketches (default 64; variant 0 of grid-split training models of the\n"
+    "  network's data seed, never a test model). Layers reading the image (conv1)\n"
+    "  or the shape code stay as they were; --keep names more (e.g. u.out,v.out).\n"
+    "  Cost: sketch2face eval --weights IN.s2fw,OUT.s2fw; speed: sketch2face bench --only nn.\n";
+
+int info(const std::string& path) {
+  nn::WeightsFile f;
+  std::string error;
+  if (!nn::weights_open(path, f, error)) return fail("weights", error, kExitBadInput);
+  std::string kind = "?";
+  nn::weights_get_str(f, "net.kind", kind, error);
+  std::printf("%s: version %u, %s, %zu tensors\n", path.c_str(), f.version, kind.c_str(), f.tensors.size());
+  for (const nn::WeightsTensor& t : f.tensors) {
+    std::string dims;
+    for (int64_t d : t.dims) dims += (dims.empty() ? "" : "x") + std::to_string(d);
+    std::printf("  %-22s %-4s %s\n", t.name.c_str(), nn::dtype_name(t.dtype), dims.c_str());
+  }
+  if (const nn::WeightsKv* kv = nn::weights_find_kv(f, "quant.calibration"); kv && kv->type == nn::KvType::str)
+    std::printf("  quantised, calibration: %s\n", kv->s.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int cmd_weights(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 1, {"-o", "--calibration", "--keep", "--model", "--threads"}, {"--help", "-h"}, a,
+                  error, 2))
+    return fail("weights", error, kExitUsage);
+  if (a.has("--help") || a.has("-h")) return std::printf("%s", kHelp), 0;
+  if (a.positional.size() != 2 || (a.positional[0] != "info" && a.positional[0] != "quantize"))
+    return fail("weights", "expected 'info FILE' or 'quantize IN -o OUT' (see --help)", kExitUsage);
+  if (a.positional[0] == "info") return info(a.positional[1]);
+
+  const std::string out_path = a.get("-o");
+  if (out_path.empty()) return fail("weights", "quantize needs -o OUT.s2fw", kExitUsage);
+  engine::FaceQuantizeOptions o;
+  long n = 64, threads = 2;
+  if (a.values.count("--calibration") && !parse_int("--calibration", a.get("--calibration"), n, error, 1, 100000))
+    return fail("weights", error, kExitUsage);
+  if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
+    return fail("weights", error, kExitUsage);
+  if (!output_writable(out_path, error)) return fail("weights", error);
+  std::stringstream ss(a.get("--keep"));
+  for (std::string k; std::getline(ss, k, ',');)
+    if (!k.empty()) o.keep.push_back(k);
+  o.calibration = int(n);
+  o.threads = int(threads);
+  o.model_dir = engine::model_folder(a.get("--model"));
+  o.progress = [](const std::string& s, bool final) {
+    if (final) std::fprintf(stderr, "%s\n", s.c_str());
+  };
+  nn::WeightsBuilder b;
+  std::vector<nn::QuantizeLayer> report;
+  if (!engine::face_quantize(a.positional[1], o, b, report, error)) return fail("weights", error);
+  for (const std::string& k : o.keep) {
+    bool known = false;
+    for (const auto& l : report) known = known || l.name == k;
+    if (!known) return fail("weights", "--keep: no layer '" + k + "' in " + a.positional[1], kExitUsage);
+  }
+  if (!nn::weights_write(b, out_path, error)) return fail("weights", error);
+  int int8 = 0;
+  for (const auto& l : report) {
+    std::printf("  %-12s %-4s input max %8.3f%s%s\n", l.name.c_str(), l.int8 ? "int8" : "kept", l.input_max,
+                l.why.empty() ? "" : "  ", l.why.c_str());
+    int8 += l.int8;
+  }
+  std::printf("%s: %d of %zu layers int8, calibrated on %d training sketches\n", out_path.c_str(), int8, report.size(),
+              o.calibration);
+  return 0;
+}
+
+}  // namespace s2f::cli
