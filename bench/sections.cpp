@@ -23,6 +23,7 @@
 #include "nn/bench_cases.h"
 #include "nn/net.h"
 #include "nn/peak.h"
+#include "nn/quantize.h"
 #include "base/source_dirs.h"
 
 namespace s2f::bench {
@@ -73,6 +74,74 @@ std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+// A and B alternating run by run, so a change of machine load hits both alike.
+std::pair<Latency, Latency> measure_ab(const std::function<void()>& a, const std::function<void()>& b, long runs) {
+  std::vector<double> ta, tb;
+  auto one = [](const std::function<void()>& fn) {
+    auto t0 = std::chrono::steady_clock::now();
+    fn();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+  for (int i = 0; i < 5; ++i) a(), b();
+  for (long i = 0; i < runs; ++i) ta.push_back(one(a)), tb.push_back(one(b));
+  auto lat = [](std::vector<double>& v) {
+    std::sort(v.begin(), v.end());
+    return Latency{v[v.size() / 2], v[std::min(v.size() - 1, size_t(double(v.size()) * 0.99))], v[0], 0};
+  };
+  return {lat(ta), lat(tb)};
+}
+
+// int8 against f32, the same network (random seeded weights, quantised by
+// nn::net_quantize on the bench input: speed only, the accuracy is `eval`'s),
+// alternating runs. Appends a JSON array and text lines.
+bool bench_nn_int8(const nn::Kernels& k, long runs, std::ostringstream& js, std::ostringstream& tx, std::string& error) {
+  using namespace s2f::nn;
+  auto img = bench_image(256);
+  auto shape = bench_shape_code(66);
+  tx << "  int8 weights vs f32 (" << k.i8_variant << "; same network, runs alternating):\n"
+     << "  network                     threads   f32 ms   int8 ms  speedup  output nMSE\n";
+  js << ",\"int8\":{\"variant\":\"" << k.i8_variant << "\",\"cases\":[";
+  bool first = true;
+  for (const BenchCase& c : bench_cases()) {
+    if (c.fc_type != DType::f32 || c.name == "pixel_shape_cnn_full_dense") continue;
+    WeightsBuilder b;
+    net_config_random_weights(c.config, kBenchSeed, DType::f32, b);
+    const std::vector<uint8_t> fimg = weights_serialize(b);
+    WeightsFile ff, qf;
+    Net nf, nq;
+    if (!weights_parse(fimg.data(), fimg.size(), {}, ff, error) || !net_build(ff, k, {}, nf, error)) return false;
+    QuantizeSample cal{img, std::vector<float>(shape.begin(), shape.begin() + c.config.shape_dim)};
+    std::vector<QuantizeLayer> report;
+    WeightsBuilder qb;
+    if (!net_quantize(ff, {cal}, {}, nullptr, qb, report, error)) return false;
+    const std::vector<uint8_t> qimg = weights_serialize(qb);
+    if (!weights_parse(qimg.data(), qimg.size(), {}, qf, error) || !net_build(qf, k, {}, nq, error)) return false;
+    std::unique_ptr<ThreadPool> pool;
+    if (c.threads > 1) pool = std::make_unique<ThreadPool>(c.threads);
+    auto [lf, lq] = measure_ab([&] { net_forward(nf, img.data(), shape.data(), pool.get()); },
+                               [&] { net_forward(nq, img.data(), shape.data(), pool.get()); }, runs);
+    double num = 0, den = 0;
+    for (auto& br : nf.config.branches) {
+      int cnt = 0;
+      const float* a = net_output(nf, br.name, &cnt);
+      const float* q = net_output(nq, br.name, &cnt);
+      for (int i = 0; i < cnt; ++i) num += double(q[i] - a[i]) * (q[i] - a[i]), den += double(a[i]) * a[i];
+    }
+    const double err = den > 0 ? num / den : num;
+    js << (first ? "" : ",") << "{\"name\":\"" << c.name << "\",\"threads\":" << c.threads
+       << ",\"f32_median_ms\":" << fmt("%.3f", lf.median_ms) << ",\"int8_median_ms\":" << fmt("%.3f", lq.median_ms)
+       << ",\"speedup\":" << fmt("%.2f", lf.median_ms / lq.median_ms) << ",\"output_nmse_vs_f32\":" << fmt("%.3g", err)
+       << "}";
+    first = false;
+    char line[200];
+    std::snprintf(line, sizeof line, "  %-27s %7d %8.3f %9.3f %7.2fx %12.3g\n", c.name.c_str(), c.threads, lf.median_ms,
+                  lq.median_ms, lf.median_ms / lq.median_ms, err);
+    tx << line;
+  }
+  js << "]}";
+  return true;
 }
 
 // nn: batch-1 Latency of the benchmark networks on random seeded weights.
@@ -159,7 +228,9 @@ bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
     tx << line;
     if (err >= 0) tx << "    bf16 FC weights: output nMSE vs f32 " << fmt("%.3g", err) << "\n";
   }
-  js << "]}";
+  js << "]";
+  if (!bench_nn_int8(*k, opt.runs, js, tx, error)) return false;
+  js << "}";
   out.json = js.str();
   out.text = tx.str();
   return true;

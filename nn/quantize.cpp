@@ -9,11 +9,14 @@ namespace s2f::nn {
 
 namespace {
 
-// Max and min of each conv / FC node's input over the calibration set.
+// Max and min of each conv / FC node's input over the calibration set, and
+// its positive values (every `stride`-th, at most ~kKeep per sample).
+constexpr size_t kKeep = 1 << 15;
 void calibrate(Net& n, const std::vector<QuantizeSample>& cal, ThreadPool* pool, std::vector<float>& hi,
-               std::vector<float>& lo) {
+               std::vector<float>& lo, std::vector<std::vector<float>>& values) {
   hi.assign(n.nodes.size(), 0.0f);
   lo.assign(n.nodes.size(), 0.0f);
+  values.assign(n.nodes.size(), {});
   for (const QuantizeSample& s : cal) {
     net_forward(n, s.image.empty() ? nullptr : s.image.data(), s.shape.empty() ? nullptr : s.shape.data(), pool);
     for (size_t i = 0; i < n.nodes.size(); ++i) {
@@ -22,8 +25,36 @@ void calibrate(Net& n, const std::vector<QuantizeSample>& cal, ThreadPool* pool,
       const Node& src = n.nodes[size_t(nd.in0)];
       const float* x = n.arena.data() + src.offset;
       for (size_t j = 0; j < src.size; ++j) hi[i] = std::max(hi[i], x[j]), lo[i] = std::min(lo[i], x[j]);
+      const size_t stride = std::max<size_t>(1, src.size / kKeep);
+      for (size_t j = 0; j < src.size; j += stride)
+        if (x[j] > 0) values[i].push_back(x[j]);
     }
   }
+}
+
+// Squared error of quantising `v` with `step` (0..127 steps, clamped).
+double quant_error(const std::vector<float>& v, float step) {
+  const float inv = 1.0f / step;
+  double e = 0;
+  for (float x : v) {
+    const double d = double(x) - double(quantize_act(x, inv)) * step;
+    e += d * d;
+  }
+  return e;
+}
+
+// The activation step of a layer whose inputs reach `hi`.
+float choose_step(const std::vector<float>& v, float hi, QuantizeClip clip) {
+  if (!(hi > 0)) return 1.0f;
+  float best = hi / 127.0f;
+  if (clip == QuantizeClip::max || v.empty()) return best;
+  double best_e = quant_error(v, best);
+  for (int k = 1; k <= 80; ++k) {  // clip levels hi x (1 - 0.01 k)
+    const float step = hi * (1.0f - 0.01f * float(k)) / 127.0f;
+    const double e = quant_error(v, step);
+    if (e < best_e) best_e = e, best = step;
+  }
+  return best;
 }
 
 }  // namespace
@@ -41,7 +72,8 @@ bool net_quantize(const WeightsFile& f, const std::vector<QuantizeSample>& calib
         s.shape.size() != size_t(n.config.shape_dim))
       return error = fn + "a calibration sample does not fit the network's inputs", false;
   std::vector<float> hi, lo;
-  calibrate(n, calibration, pool, hi, lo);
+  std::vector<std::vector<float>> values;
+  calibrate(n, calibration, pool, hi, lo, values);
 
   out = WeightsBuilder();
   out.kv = f.kv;
@@ -67,13 +99,14 @@ bool net_quantize(const WeightsFile& f, const std::vector<QuantizeSample>& calib
       std::vector<int8_t> q;
       std::vector<float> scale;
       quantize_rows(v.data(), w->dims[0], w->numel() / w->dims[0], q, scale);
-      const float step = hi[i] > 0 ? hi[i] / 127.0f : 1.0f;
-      weights_builder_add_i8(out, nd.name, w->dims, q.data(), scale, step);
+      l.step = choose_step(values[i], hi[i], opt.clip);
+      weights_builder_add_i8(out, nd.name, w->dims, q.data(), scale, l.step);
       l.int8 = true;
     }
     report.push_back(l);
   }
   weights_builder_set_str(out, "quant.calibration", opt.calibration);
+  weights_builder_set_str(out, "quant.clip", opt.clip == QuantizeClip::max ? "max" : "mse");
   weights_builder_set_i64(out, "quant.calibration_count", int64_t(calibration.size()));
   return true;
 }

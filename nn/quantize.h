@@ -14,8 +14,14 @@
 
 namespace s2f::nn {
 
+enum class QuantizeClip {
+  max,  // step = largest calibration input / 127: nothing clips
+  mse,  // the clip level (0.2 to 1 x the largest) with the least squared error over the calibration inputs
+};
+
 struct QuantizeOptions {
   std::vector<std::string> keep;   // layers (parameter prefixes: "u.out") to leave as they are
+  QuantizeClip clip = QuantizeClip::mse;
   std::string calibration;         // recorded in the file (quant.calibration)
 };
 
@@ -23,6 +29,7 @@ struct QuantizeLayer {
   std::string name;
   bool int8 = false;
   float input_max = 0;  // over the calibration set
+  float step = 0;       // the activation step chosen (int8 layers)
   std::string why;      // when not int8
 };
 

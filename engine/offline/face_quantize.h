@@ -18,6 +18,7 @@ struct FaceQuantizeOptions {
   int calibration = 64;            // training sketches
   int threads = 2;
   std::vector<std::string> keep;   // layers left as they are (nn::QuantizeOptions::keep)
+  nn::QuantizeClip clip = nn::QuantizeClip::mse;
   std::function<void(const std::string&, bool)> progress;
 };
 

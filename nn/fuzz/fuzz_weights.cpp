@@ -9,6 +9,7 @@
 #include <string>
 
 #include "nn/net.h"
+#include "nn/quantize.h"
 #include "nn/weights.h"
 
 using namespace s2f::nn;
@@ -25,12 +26,23 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   NetConfig shape = net_config_shape_nn(false);
   shape.fc = {4};
   shape.branches = {{"u", {3}, 0, 2, false}, {"v", {}, 0, 2, false}};
+  NetConfig deep = tiny;  // two convs and an FC: int8 conv, FC and the f32 conv1
+  deep.convs = {{4, 3, 2, 1, 1, true, true}, {4, 3, 1, 1, 1, true, false}};
   int i = 0;
-  for (const NetConfig* c : {&tiny, &shape})
-    for (DType t : {DType::f32, DType::bf16}) {
+  for (const NetConfig* c : {&tiny, &shape, &deep})
+    for (DType t : {DType::f32, DType::bf16, DType::i8}) {
       WeightsBuilder b;
-      net_config_random_weights(*c, 1, t, b);
       std::string error;
+      net_config_random_weights(*c, 1, t == DType::i8 ? DType::f32 : t, b);
+      if (t == DType::i8) {  // its int8 version (version 2, scale tensors)
+        std::vector<uint8_t> image = weights_serialize(b);
+        WeightsFile f;
+        QuantizeSample s{std::vector<float>(size_t(c->input_size) * c->input_size, 1.0f),
+                         std::vector<float>(size_t(c->shape_dim), 0.5f)};
+        std::vector<QuantizeLayer> report;
+        if (!weights_parse(image.data(), image.size(), {}, f, error) || !net_quantize(f, {s}, {}, nullptr, b, report, error))
+          continue;
+      }
       weights_write(b, std::string(dir) + "/seed" + std::to_string(i++) + ".s2fw", error);
     }
   return 0;

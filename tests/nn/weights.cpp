@@ -98,7 +98,7 @@ TEST_CASE("weights round trip: metadata and tensors", "[weights]") {
   REQUIRE(weights_write(b, path, error));
   WeightsFile f;
   REQUIRE(weights_open(path, f, error));
-  CHECK(f.version == kWeightsVersion);
+  CHECK(f.version == 1);  // no int8 tensor: still written as version 1
   int64_t i;
   std::string s;
   std::vector<int64_t> a;
@@ -197,9 +197,12 @@ TEST_CASE("weights: corrupt files are refused with a message", "[weights]") {
   }
   SECTION("bad version") {
     auto v = good;
-    v[4] = 2;
+    v[4] = uint8_t(kWeightsVersion + 1);
     reseal(v);
-    CHECK(load_error(v).find("unsupported version 2") != std::string::npos);
+    CHECK(load_error(v).find("unsupported version " + std::to_string(kWeightsVersion + 1)) != std::string::npos);
+    v[4] = 0;
+    reseal(v);
+    CHECK(load_error(v).find("unsupported version 0") != std::string::npos);
   }
   SECTION("bad checksum") {
     auto v = good;

@@ -17,7 +17,7 @@ namespace {
 const char kHelp[] =
     "usage: sketch2face weights info FILE.s2fw\n"
     "       sketch2face weights quantize IN.s2fw -o OUT.s2fw [--calibration N] [--keep A,B]\n"
-    "                                    [--model DIR] [--threads T]\n"
+    "                                    [--clip mse|max] [--model DIR] [--threads T]\n"
     "  info: version, network kind, and every tensor with its dtype and shape.\n"
     "  quantize: the int8 version of a face network (docs/weights_format.md, int8\n"
     "  weights): conv and FC weights to int8 with one scale per output channel, and\n"
@@ -25,6 +25,9 @@ const char kHelp[] =
     "  training sketches (default 64; variant 0 of grid-split training models of the\n"
     "  network's data seed, never a test model). Layers reading the image (conv1)\n"
     "  or the shape code stay as they were; --keep names more (e.g. u.out,v.out).\n"
+    "  --clip: the activation step is the one (clip level 0.2 to 1 x the largest input)\n"
+    "  with the least squared error on the calibration inputs (mse, default), or\n"
+    "  largest / 127 (max: nothing clips).\n"
     "  Cost: sketch2face eval --weights IN.s2fw,OUT.s2fw; speed: sketch2face bench --only nn.\n";
 
 int info(const std::string& path) {
@@ -49,7 +52,7 @@ int info(const std::string& path) {
 int cmd_weights(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 1, {"-o", "--calibration", "--keep", "--model", "--threads"}, {"--help", "-h"}, a,
+  if (!parse_args(argc, argv, 1, {"-o", "--calibration", "--keep", "--clip", "--model", "--threads"}, {"--help", "-h"}, a,
                   error, 2))
     return fail("weights", error, kExitUsage);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kHelp), 0;
@@ -69,6 +72,9 @@ int cmd_weights(int argc, char** argv) {
   std::stringstream ss(a.get("--keep"));
   for (std::string k; std::getline(ss, k, ',');)
     if (!k.empty()) o.keep.push_back(k);
+  const std::string clip = a.get("--clip", "mse");
+  if (clip != "mse" && clip != "max") return fail("weights", "--clip must be mse or max", kExitUsage);
+  o.clip = clip == "max" ? nn::QuantizeClip::max : nn::QuantizeClip::mse;
   o.calibration = int(n);
   o.threads = int(threads);
   o.model_dir = engine::model_folder(a.get("--model"));
@@ -86,8 +92,11 @@ int cmd_weights(int argc, char** argv) {
   if (!nn::weights_write(b, out_path, error)) return fail("weights", error);
   int int8 = 0;
   for (const auto& l : report) {
-    std::printf("  %-12s %-4s input max %8.3f%s%s\n", l.name.c_str(), l.int8 ? "int8" : "kept", l.input_max,
-                l.why.empty() ? "" : "  ", l.why.c_str());
+    if (l.int8)
+      std::printf("  %-12s int8  input max %7.3f, step %.5f (clip at %.3f)\n", l.name.c_str(), l.input_max, l.step,
+                  127 * l.step);
+    else
+      std::printf("  %-12s kept  %s\n", l.name.c_str(), l.why.c_str());
     int8 += l.int8;
   }
   std::printf("%s: %d of %zu layers int8, calibrated on %d training sketches\n", out_path.c_str(), int8, report.size(),
