@@ -92,6 +92,7 @@ bool net_quantize(const WeightsFile& f, const std::vector<QuantizeSample>& calib
     else if (nd.in0 == kInputShape) l.why = "reads the shape code (signed)";
     else if (lo[i] < 0) l.why = "input below zero";
     else if (std::find(opt.keep.begin(), opt.keep.end(), nd.name) != opt.keep.end()) l.why = "kept (--keep)";
+    else if (!opt.shape_path && nd.name.find(".shape") != std::string::npos) l.why = "on the shape-code path";
     if (l.why.empty()) {
       const WeightsTensor* w = weights_find_tensor(f, nd.name + ".weight");
       std::vector<float> v(size_t(w->numel()));

@@ -3,7 +3,10 @@
 // activation step per layer input (its maximum over a calibration set / 127).
 // A layer becomes int8 when its input is a feature map or vector the
 // calibration saw only >= 0 (ReLU outputs); the first conv (the one-channel
-// image) and the FCs reading the shape code stay as they were.
+// image) and the FCs reading the shape code stay as they were, and by default
+// so do the later FCs of the shape-code path (`<b>.shape<d>`): measured on
+// the shipped PixelShapeCNN, their 7-bit inputs cost 0.05-0.07 mm of the
+// eval's p95 column, every other layer together about 0.01 (nn/README.md).
 #pragma once
 #include <string>
 #include <vector>
@@ -22,6 +25,7 @@ enum class QuantizeClip {
 struct QuantizeOptions {
   std::vector<std::string> keep;   // layers (parameter prefixes: "u.out") to leave as they are
   QuantizeClip clip = QuantizeClip::mse;
+  bool shape_path = false;         // quantise the shape-code path's later FCs too
   std::string calibration;         // recorded in the file (quant.calibration)
 };
 

@@ -52,6 +52,7 @@ bool face_quantize(const std::string& in_path, const FaceQuantizeOptions& o, nn:
   nn::QuantizeOptions qo;
   qo.keep = o.keep;
   qo.clip = o.clip;
+  qo.shape_path = o.shape_path;
   qo.calibration = std::to_string(cal.size()) + " training sketches (data seed " + std::to_string(r.data_seed) +
                    ", grid-split training models, variant 0" + (r.wrinkles ? "" : ", no wrinkles") +
                    (conventions ? ", drawing conventions" : "") + ")";

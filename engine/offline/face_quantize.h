@@ -19,6 +19,7 @@ struct FaceQuantizeOptions {
   int threads = 2;
   std::vector<std::string> keep;   // layers left as they are (nn::QuantizeOptions::keep)
   nn::QuantizeClip clip = nn::QuantizeClip::mse;
+  bool shape_path = false;         // nn::QuantizeOptions::shape_path
   std::function<void(const std::string&, bool)> progress;
 };
 

@@ -234,7 +234,7 @@ uint32_t get_u64_version(const std::vector<uint8_t>& v) {
 
 // Random-weight network `c` and its int8 version, quantised on bench-like images.
 void quantised_pair(const NetConfig& c, std::vector<uint8_t>& f32_image, std::vector<uint8_t>& i8_image,
-                    std::vector<QuantizeLayer>& report, WeightsBuilder* builder = nullptr) {
+                    std::vector<QuantizeLayer>& report, WeightsBuilder* builder = nullptr, bool shape_path = true) {
   WeightsBuilder b;
   net_config_random_weights(c, 3, DType::f32, b);
   f32_image = weights_serialize(b);
@@ -252,6 +252,7 @@ void quantised_pair(const NetConfig& c, std::vector<uint8_t>& f32_image, std::ve
   WeightsBuilder q;
   QuantizeOptions opt;
   opt.calibration = "test";
+  opt.shape_path = shape_path;
   REQUIRE(net_quantize(f, cal, opt, nullptr, q, report, error));
   i8_image = weights_serialize(q);
   if (builder) *builder = q;
@@ -289,7 +290,15 @@ TEST_CASE("a quantised PixelShapeCNN: int8 where the input is >= 0, close to f32
     if (l.name == "conv1" || l.name == "u.shape" || l.name == "v.shape") CHECK(!l.int8);
     else CHECK(l.int8);
   }
-  CHECK(int8 > 10);
+  CHECK(int8 == 15);  // every conv and FC but conv1 and the two that read the shape code
+  // By default the shape-code path stays as it was.
+  std::vector<uint8_t> fimg2, qimg2;
+  std::vector<QuantizeLayer> report2;
+  quantised_pair(c, fimg2, qimg2, report2, nullptr, false);
+  for (const QuantizeLayer& l : report2) {
+    INFO(l.name << " " << l.why);
+    CHECK(l.int8 == (l.name != "conv1" && l.name.find(".shape") == std::string::npos));
+  }
   CHECK(get_u64_version(qimg) == 2);
   CHECK(get_u64_version(fimg) == 1);
   WeightsFile ff, qf;

@@ -17,14 +17,16 @@ namespace {
 const char kHelp[] =
     "usage: sketch2face weights info FILE.s2fw\n"
     "       sketch2face weights quantize IN.s2fw -o OUT.s2fw [--calibration N] [--keep A,B]\n"
-    "                                    [--clip mse|max] [--model DIR] [--threads T]\n"
+    "                                    [--clip mse|max] [--shape-path] [--model DIR] [--threads T]\n"
     "  info: version, network kind, and every tensor with its dtype and shape.\n"
     "  quantize: the int8 version of a face network (docs/weights_format.md, int8\n"
     "  weights): conv and FC weights to int8 with one scale per output channel, and\n"
     "  one activation step per layer from the largest input the layer sees on N\n"
     "  training sketches (default 64; variant 0 of grid-split training models of the\n"
     "  network's data seed, never a test model). Layers reading the image (conv1)\n"
-    "  or the shape code stay as they were; --keep names more (e.g. u.out,v.out).\n"
+    "  or the shape code stay as they were, and so do the later FCs of the shape-code\n"
+    "  path (u.shape2, ...: their 7-bit inputs cost the most accuracy) unless\n"
+    "  --shape-path; --keep names more (e.g. u.out,v.out).\n"
     "  --clip: the activation step is the one (clip level 0.2 to 1 x the largest input)\n"
     "  with the least squared error on the calibration inputs (mse, default), or\n"
     "  largest / 127 (max: nothing clips).\n"
@@ -52,7 +54,7 @@ int info(const std::string& path) {
 int cmd_weights(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 1, {"-o", "--calibration", "--keep", "--clip", "--model", "--threads"}, {"--help", "-h"}, a,
+  if (!parse_args(argc, argv, 1, {"-o", "--calibration", "--keep", "--clip", "--model", "--threads"}, {"--shape-path", "--help", "-h"}, a,
                   error, 2))
     return fail("weights", error, kExitUsage);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kHelp), 0;
@@ -68,6 +70,10 @@ int cmd_weights(int argc, char** argv) {
     return fail("weights", error, kExitUsage);
   if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
     return fail("weights", error, kExitUsage);
+  {
+    nn::WeightsFile in;  // a refused input file is exit 3, like every command's
+    if (!nn::weights_open(a.positional[1], in, error)) return fail("weights", error, kExitBadInput);
+  }
   if (!output_writable(out_path, error)) return fail("weights", error);
   std::stringstream ss(a.get("--keep"));
   for (std::string k; std::getline(ss, k, ',');)
@@ -75,6 +81,7 @@ int cmd_weights(int argc, char** argv) {
   const std::string clip = a.get("--clip", "mse");
   if (clip != "mse" && clip != "max") return fail("weights", "--clip must be mse or max", kExitUsage);
   o.clip = clip == "max" ? nn::QuantizeClip::max : nn::QuantizeClip::mse;
+  o.shape_path = a.has("--shape-path");
   o.calibration = int(n);
   o.threads = int(threads);
   o.model_dir = engine::model_folder(a.get("--model"));
