@@ -8,17 +8,17 @@
 
 namespace s2f::engine {
 
+std::vector<int> face_calibration_models(const FaceData& d, int n) {
+  std::vector<int> models;
+  const size_t k = std::min(d.train.size(), size_t(std::max(n, 0)));
+  for (size_t i = 0; i < k; ++i) models.push_back(d.train[i * d.train.size() / k]);
+  return models;
+}
+
 bool face_quantize(const std::string& in_path, const FaceQuantizeOptions& o, nn::WeightsBuilder& out,
                    std::vector<nn::QuantizeLayer>& report, std::string& error) {
-  if (o.calibration < 1) return error = "face_quantize: the calibration set needs at least one sketch", false;
-  nn::WeightsFile f;
-  if (!nn::weights_open(in_path, f, error)) return false;
-  FaceRegressor r;  // checks that it is a face network with its metadata
+  FaceRegressor r;  // checks that it is a face network with its metadata, before the data loads
   if (!face_regressor_load(in_path, 1, r, error)) return false;
-  int64_t conventions = 0;
-  if (const nn::WeightsKv* kv = nn::weights_find_kv(f, "face.conventions"); kv && kv->type == nn::KvType::i64)
-    conventions = kv->i;
-
   FaceDataOptions dopt;
   dopt.model_dir = o.model_dir;
   dopt.seed = uint64_t(r.data_seed);
@@ -26,11 +26,23 @@ bool face_quantize(const std::string& in_path, const FaceQuantizeOptions& o, nn:
   dopt.progress = o.progress;
   FaceData d;
   if (!face_data_load(dopt, d, error)) return false;
-  if (d.train.empty()) return error = "face_quantize: the training split is empty", false;
-  // Evenly spread over the (seeded, shuffled) training split.
-  std::vector<int> models;
-  const size_t n = std::min(d.train.size(), size_t(o.calibration));
-  for (size_t i = 0; i < n; ++i) models.push_back(d.train[i * d.train.size() / n]);
+  return face_quantize_data(d, in_path, o, out, report, error);
+}
+
+bool face_quantize_data(const FaceData& d, const std::string& in_path, const FaceQuantizeOptions& o,
+                        nn::WeightsBuilder& out, std::vector<nn::QuantizeLayer>& report, std::string& error) {
+  if (o.calibration < 1) return error = "face_quantize: the calibration set needs at least one sketch", false;
+  nn::WeightsFile f;
+  if (!nn::weights_open(in_path, f, error)) return false;
+  FaceRegressor r;
+  if (!face_regressor_load(in_path, 1, r, error)) return false;
+  if (d.seed != uint64_t(r.data_seed))
+    return error = "face_quantize: " + in_path + " was trained on another split (data seed)", false;
+  int64_t conventions = 0;
+  if (const nn::WeightsKv* kv = nn::weights_find_kv(f, "face.conventions"); kv && kv->type == nn::KvType::i64)
+    conventions = kv->i;
+  const std::vector<int> models = face_calibration_models(d, o.calibration);
+  if (models.empty()) return error = "face_quantize: the training split is empty", false;
   SketchSetOptions so;  // as face_train makes its training sketches (variant 0)
   so.wrinkles = r.wrinkles;
   so.augment = true;

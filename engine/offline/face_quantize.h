@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/offline/face_data.h"
 #include "nn/quantize.h"
 #include "nn/weights.h"
 
@@ -23,7 +24,14 @@ struct FaceQuantizeOptions {
   std::function<void(const std::string&, bool)> progress;
 };
 
+// Loads the face data of the network's data seed, then face_quantize_data.
 bool face_quantize(const std::string& in_path, const FaceQuantizeOptions& o, nn::WeightsBuilder& out,
                    std::vector<nn::QuantizeLayer>& report, std::string& error);
+// With the face data already loaded (its seed must be the network's).
+bool face_quantize_data(const FaceData& d, const std::string& in_path, const FaceQuantizeOptions& o,
+                        nn::WeightsBuilder& out, std::vector<nn::QuantizeLayer>& report, std::string& error);
+
+// The calibration models: n of d.train spread evenly over it (all of it when shorter).
+std::vector<int> face_calibration_models(const FaceData& d, int n);
 
 }  // namespace s2f::engine
