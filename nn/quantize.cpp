@@ -106,6 +106,9 @@ bool net_quantize(const WeightsFile& f, const std::vector<QuantizeSample>& calib
     }
     report.push_back(l);
   }
+  for (const std::string& k : opt.keep)
+    if (std::none_of(report.begin(), report.end(), [&](const QuantizeLayer& l) { return l.name == k; }))
+      return error = fn + "no conv or FC layer '" + k + "' to keep", false;
   weights_builder_set_str(out, "quant.calibration", opt.calibration);
   weights_builder_set_str(out, "quant.clip", opt.clip == QuantizeClip::max ? "max" : "mse");
   weights_builder_set_i64(out, "quant.calibration_count", int64_t(calibration.size()));

@@ -1,12 +1,39 @@
 #include "engine/offline/face_quantize.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "engine/face_regressor.h"
 #include "engine/offline/face_data.h"
 #include "geom/sketch/shape_code.h"
 
 namespace s2f::engine {
+
+bool face_quantize_to_file(const std::string& in_path, const std::string& out_path, const FaceQuantizeOptions& o,
+                           std::vector<nn::QuantizeLayer>& report, std::string& error) {
+  nn::WeightsBuilder b;
+  return face_quantize(in_path, o, b, report, error) && nn::weights_write(b, out_path, error);
+}
+
+bool weights_describe(const std::string& path, std::string& text, std::string& error) {
+  nn::WeightsFile f;
+  if (!nn::weights_open(path, f, error)) return false;
+  std::string kind = "?", why;
+  nn::weights_get_str(f, "net.kind", kind, why);
+  char line[256];
+  std::snprintf(line, sizeof line, "%s: version %u, %s, %zu tensors\n", path.c_str(), f.version, kind.c_str(),
+                f.tensors.size());
+  text = line;
+  for (const nn::WeightsTensor& t : f.tensors) {
+    std::string dims;
+    for (int64_t d : t.dims) dims += (dims.empty() ? "" : "x") + std::to_string(d);
+    std::snprintf(line, sizeof line, "  %-22s %-4s %s\n", t.name.c_str(), nn::dtype_name(t.dtype), dims.c_str());
+    text += line;
+  }
+  if (const nn::WeightsKv* kv = nn::weights_find_kv(f, "quant.calibration"); kv && kv->type == nn::KvType::str)
+    text += "  quantised, calibration: " + kv->s + "\n";
+  return true;
+}
 
 std::vector<int> face_calibration_models(const FaceData& d, int n) {
   std::vector<int> models;

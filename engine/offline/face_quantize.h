@@ -31,6 +31,15 @@ bool face_quantize(const std::string& in_path, const FaceQuantizeOptions& o, nn:
 bool face_quantize_data(const FaceData& d, const std::string& in_path, const FaceQuantizeOptions& o,
                         nn::WeightsBuilder& out, std::vector<nn::QuantizeLayer>& report, std::string& error);
 
+// face_quantize, then the file written to `out_path`.
+bool face_quantize_to_file(const std::string& in_path, const std::string& out_path, const FaceQuantizeOptions& o,
+                           std::vector<nn::QuantizeLayer>& report, std::string& error);
+
+// A weights file described for people: version, kind, every tensor's dtype
+// and shape, the quantisation's calibration. False with `error` when the file
+// is refused (weights_open).
+bool weights_describe(const std::string& path, std::string& text, std::string& error);
+
 // The calibration models: n of d.train spread evenly over it (all of it when shorter).
 std::vector<int> face_calibration_models(const FaceData& d, int n);
 

@@ -5,8 +5,6 @@
 
 #include "engine/model_folder.h"
 #include "engine/offline/face_quantize.h"
-#include "nn/net.h"
-#include "nn/weights.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
 
@@ -33,19 +31,9 @@ const char kHelp[] =
     "  Cost: sketch2face eval --weights IN.s2fw,OUT.s2fw; speed: sketch2face bench --only nn.\n";
 
 int info(const std::string& path) {
-  nn::WeightsFile f;
-  std::string error;
-  if (!nn::weights_open(path, f, error)) return fail("weights", error, kExitBadInput);
-  std::string kind = "?";
-  nn::weights_get_str(f, "net.kind", kind, error);
-  std::printf("%s: version %u, %s, %zu tensors\n", path.c_str(), f.version, kind.c_str(), f.tensors.size());
-  for (const nn::WeightsTensor& t : f.tensors) {
-    std::string dims;
-    for (int64_t d : t.dims) dims += (dims.empty() ? "" : "x") + std::to_string(d);
-    std::printf("  %-22s %-4s %s\n", t.name.c_str(), nn::dtype_name(t.dtype), dims.c_str());
-  }
-  if (const nn::WeightsKv* kv = nn::weights_find_kv(f, "quant.calibration"); kv && kv->type == nn::KvType::str)
-    std::printf("  quantised, calibration: %s\n", kv->s.c_str());
+  std::string text, error;
+  if (!engine::weights_describe(path, text, error)) return fail("weights", error, kExitBadInput);
+  std::printf("%s", text.c_str());
   return 0;
 }
 
@@ -71,8 +59,8 @@ int cmd_weights(int argc, char** argv) {
   if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
     return fail("weights", error, kExitUsage);
   {
-    nn::WeightsFile in;  // a refused input file is exit 3, like every command's
-    if (!nn::weights_open(a.positional[1], in, error)) return fail("weights", error, kExitBadInput);
+    std::string text;  // a refused input file is exit 3, like every command's
+    if (!engine::weights_describe(a.positional[1], text, error)) return fail("weights", error, kExitBadInput);
   }
   if (!output_writable(out_path, error)) return fail("weights", error);
   std::stringstream ss(a.get("--keep"));
@@ -88,15 +76,8 @@ int cmd_weights(int argc, char** argv) {
   o.progress = [](const std::string& s, bool final) {
     if (final) std::fprintf(stderr, "%s\n", s.c_str());
   };
-  nn::WeightsBuilder b;
   std::vector<nn::QuantizeLayer> report;
-  if (!engine::face_quantize(a.positional[1], o, b, report, error)) return fail("weights", error);
-  for (const std::string& k : o.keep) {
-    bool known = false;
-    for (const auto& l : report) known = known || l.name == k;
-    if (!known) return fail("weights", "--keep: no layer '" + k + "' in " + a.positional[1], kExitUsage);
-  }
-  if (!nn::weights_write(b, out_path, error)) return fail("weights", error);
+  if (!engine::face_quantize_to_file(a.positional[1], out_path, o, report, error)) return fail("weights", error);
   int int8 = 0;
   for (const auto& l : report) {
     if (l.int8)
