@@ -142,6 +142,10 @@ bool train_net_load_params(const WeightsFile& f, bool required, TrainNet& t, std
       error = "train_net_load_params: " + f.path + ": tensor '" + p.name + "' has another shape";
       return false;
     }
+    if (w->dtype == DType::i8) {  // trains from float weights only
+      error = "train_net_load_params: " + f.path + ": tensor '" + p.name + "' is int8 (train from the f32 file)";
+      return false;
+    }
     for (size_t i = 0; i < p.value.size(); ++i) p.value[i] = weights_tensor_get(*w, int64_t(i));
   }
   return true;
