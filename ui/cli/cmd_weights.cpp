@@ -1,0 +1,95 @@
+// sketch2face weights: look into a .s2fw file; make its int8 version.
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "engine/model_folder.h"
+#include "engine/offline/face_quantize.h"
+#include "ui/cli/args.h"
+#include "ui/cli/commands.h"
+
+namespace s2f::cli {
+
+namespace {
+
+const char kHelp[] =
+    "usage: sketch2face weights info FILE.s2fw\n"
+    "       sketch2face weights quantize IN.s2fw -o OUT.s2fw [--calibration N] [--keep A,B]\n"
+    "                                    [--clip mse|max] [--shape-path] [--model DIR] [--threads T]\n"
+    "  info: version, network kind, and every tensor with its dtype and shape.\n"
+    "  quantize: the int8 version of a face network (docs/weights_format.md, int8\n"
+    "  weights): conv and FC weights to int8 with one scale per output channel, and\n"
+    "  one activation step per layer from the largest input the layer sees on N\n"
+    "  training sketches (default 64; variant 0 of grid-split training models of the\n"
+    "  network's data seed, never a test model). Layers reading the image (conv1)\n"
+    "  or the shape code stay as they were, and so do the later FCs of the shape-code\n"
+    "  path (u.shape2, ...: their 7-bit inputs cost the most accuracy) unless\n"
+    "  --shape-path; --keep names more (e.g. u.out,v.out).\n"
+    "  --clip: the activation step is the one (clip level 0.2 to 1 x the largest input)\n"
+    "  with the least squared error on the calibration inputs (mse, default), or\n"
+    "  largest / 127 (max: nothing clips).\n"
+    "  Cost: sketch2face eval --weights IN.s2fw,OUT.s2fw; speed: sketch2face bench --only nn.\n";
+
+int info(const std::string& path) {
+  std::string text, error;
+  if (!engine::weights_describe(path, text, error)) return fail("weights", error, kExitBadInput);
+  std::printf("%s", text.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int cmd_weights(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 1, {"-o", "--calibration", "--keep", "--clip", "--model", "--threads"}, {"--shape-path", "--help", "-h"}, a,
+                  error, 2))
+    return fail("weights", error, kExitUsage);
+  if (a.has("--help") || a.has("-h")) return std::printf("%s", kHelp), 0;
+  if (a.positional.size() != 2 || (a.positional[0] != "info" && a.positional[0] != "quantize"))
+    return fail("weights", "expected 'info FILE' or 'quantize IN -o OUT' (see --help)", kExitUsage);
+  if (a.positional[0] == "info") return info(a.positional[1]);
+
+  const std::string out_path = a.get("-o");
+  if (out_path.empty()) return fail("weights", "quantize needs -o OUT.s2fw", kExitUsage);
+  engine::FaceQuantizeOptions o;
+  long n = 64, threads = 2;
+  if (a.values.count("--calibration") && !parse_int("--calibration", a.get("--calibration"), n, error, 1, 100000))
+    return fail("weights", error, kExitUsage);
+  if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
+    return fail("weights", error, kExitUsage);
+  {
+    std::string text;  // a refused input file is exit 3, like every command's
+    if (!engine::weights_describe(a.positional[1], text, error)) return fail("weights", error, kExitBadInput);
+  }
+  if (!output_writable(out_path, error)) return fail("weights", error);
+  std::stringstream ss(a.get("--keep"));
+  for (std::string k; std::getline(ss, k, ',');)
+    if (!k.empty()) o.keep.push_back(k);
+  const std::string clip = a.get("--clip", "mse");
+  if (clip != "mse" && clip != "max") return fail("weights", "--clip must be mse or max", kExitUsage);
+  o.clip = clip == "max" ? nn::QuantizeClip::max : nn::QuantizeClip::mse;
+  o.shape_path = a.has("--shape-path");
+  o.calibration = int(n);
+  o.threads = int(threads);
+  o.model_dir = engine::model_folder(a.get("--model"));
+  o.progress = [](const std::string& s, bool final) {
+    if (final) std::fprintf(stderr, "%s\n", s.c_str());
+  };
+  std::vector<nn::QuantizeLayer> report;
+  if (!engine::face_quantize_to_file(a.positional[1], out_path, o, report, error)) return fail("weights", error);
+  int int8 = 0;
+  for (const auto& l : report) {
+    if (l.int8)
+      std::printf("  %-12s int8  input max %7.3f, step %.5f (clip at %.3f)\n", l.name.c_str(), l.input_max, l.step,
+                  127 * l.step);
+    else
+      std::printf("  %-12s kept  %s\n", l.name.c_str(), l.why.c_str());
+    int8 += l.int8;
+  }
+  std::printf("%s: %d of %zu layers int8, calibrated on %d training sketches\n", out_path.c_str(), int8, report.size(),
+              o.calibration);
+  return 0;
+}
+
+}  // namespace s2f::cli
