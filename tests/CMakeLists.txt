@@ -79,7 +79,7 @@ set_tests_properties(cli/train_refuses_bad_epochs PROPERTIES PASS_REGULAR_EXPRES
 foreach(mode initial follow_up refine app_initial app_follow_up app_refine app_mixed app_gestures)
   add_test(NAME cli/session_check_${mode}
     COMMAND sketch2face session check ${CMAKE_SOURCE_DIR}/tests/data/sessions/${mode}.json --json)
-  set_tests_properties(cli/session_check_${mode} PROPERTIES PASS_REGULAR_EXPRESSION "\"checksum\": \"ok\"")
+  set_tests_properties(cli/session_check_${mode} PROPERTIES PASS_REGULAR_EXPRESSION "\"checksum\":\"ok\"")
 endforeach()
 # session restamp: a copy with its checksum altered is re-stamped and checks ok again, byte for byte
 # the file it was; a malformed file is refused and left as it was.
@@ -94,10 +94,14 @@ add_test(NAME cli/session_refuses_malformed
 set_tests_properties(cli/session_refuses_malformed PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli/infer_scan_json
   COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/docs/freehand/smile.png --scan -o ${CMAKE_BINARY_DIR}/test_infer_scan.glb --json)
-set_tests_properties(cli/infer_scan_json PROPERTIES PASS_REGULAR_EXPRESSION "\"labels_found\": \\[\"silhouette\"")
+set_tests_properties(cli/infer_scan_json PROPERTIES PASS_REGULAR_EXPRESSION "\"labels_found\":\\[\"silhouette\"")
 add_test(NAME cli/infer_fit_json
   COMMAND sketch2face infer ${CMAKE_SOURCE_DIR}/docs/freehand/smile.png --fit -o ${CMAKE_BINARY_DIR}/test_infer_fit.obj --json)
-set_tests_properties(cli/infer_fit_json PROPERTIES PASS_REGULAR_EXPRESSION "\"fit\": {\"points\": [1-9][0-9]*, \"on_ink\": [1-9]")
+set_tests_properties(cli/infer_fit_json PROPERTIES PASS_REGULAR_EXPRESSION "\"fit\":{\"points\":[1-9][0-9]*,\"on_ink\":[1-9]")
+# --json output stays JSON when a path holds a quote, a backslash or a byte that is not UTF-8.
+add_test(NAME cli/json_paths
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_json_paths.sh $<TARGET_FILE:sketch2face> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR}/json_paths)
 
 # The independent face drawings (docs/independent_faces.md): the set read whole,
 # figures finite, infer nearer than the mean face, each style within its guard.

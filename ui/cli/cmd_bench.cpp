@@ -11,6 +11,7 @@
 #include "bench/sections.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/json_out.h"
 
 namespace s2f::cli {
 
@@ -50,15 +51,15 @@ int cmd_bench(int argc, char** argv) {
   bool known = only.empty();
   for (const bench::Section& s : bench::bench_sections()) known = known || only == s.name;
   if (!known) return fail("bench", "unknown section '" + only + "' (see --help)", 2);
-  std::string js = "{";
+  Json js = Json::object();
   for (const bench::Section& s : bench::bench_sections()) {
     if (!only.empty() && only != s.name) continue;
     bench::SectionResult r;
     if (!s.run(opt, r, error)) return fail("bench", std::string(s.name) + ": " + error);
-    js += (js.size() > 1 ? "," : "") + std::string("\"") + s.name + "\":" + r.json;
+    js[s.name] = r.json;
     if (!opt.json) std::fputs(r.text.c_str(), stdout);
   }
-  if (opt.json) std::printf("%s}\n", js.c_str());
+  if (opt.json) print_json(js);
   return 0;
 }
 

@@ -10,6 +10,7 @@
 #include "engine/model_folder.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/json_out.h"
 
 namespace s2f::cli {
 
@@ -77,14 +78,14 @@ int db_build(int argc, char** argv) {
   }
   if (tty) std::fprintf(stderr, "\n");
   if (json) {
-    std::printf(
-        "{\"meshes\": %ld, \"interpolated\": %ld, \"identities\": %d, \"expressions\": %d, "
-        "\"identity_dim\": %d, \"expression_dim\": %d, \"seconds\": %.2f, \"seconds_meshes\": %.2f, "
-        "\"seconds_svd\": %.2f, \"seconds_core\": %.2f, \"seconds_shape\": %.2f, \"mean_error_mm\": %.4f, "
-        "\"p95_error_mm\": %.4f, \"max_error_mm\": %.4f, \"modes_recomputed\": %s, \"core_check_error\": %.3g, \"model\": \"%s\"}\n",
-        r.n_meshes, r.n_interpolated, r.n_rows, r.n_expressions, r.r_id, r.r_ex, r.seconds_total,
-        r.seconds_meshes, r.seconds_svd, r.seconds_core, r.seconds_shape, r.mean_error_mm, r.p95_error_mm,
-        r.max_error_mm, r.modes_recomputed ? "true" : "false", r.core_check_error, o.model_dir.c_str());
+    print_json({{"meshes", r.n_meshes}, {"interpolated", r.n_interpolated}, {"identities", r.n_rows},
+                {"expressions", r.n_expressions}, {"identity_dim", r.r_id}, {"expression_dim", r.r_ex},
+                {"seconds", json_fixed(r.seconds_total, 2)}, {"seconds_meshes", json_fixed(r.seconds_meshes, 2)},
+                {"seconds_svd", json_fixed(r.seconds_svd, 2)}, {"seconds_core", json_fixed(r.seconds_core, 2)},
+                {"seconds_shape", json_fixed(r.seconds_shape, 2)}, {"mean_error_mm", json_fixed(r.mean_error_mm, 4)},
+                {"p95_error_mm", json_fixed(r.p95_error_mm, 4)}, {"max_error_mm", json_fixed(r.max_error_mm, 4)},
+                {"modes_recomputed", r.modes_recomputed}, {"core_check_error", json_sig(r.core_check_error, 3)},
+                {"model", o.model_dir}});
   } else {
     std::printf("built %ld meshes (+%ld interpolated) in %.1f s into %s\n", r.n_meshes,
                 r.n_interpolated, r.seconds_total, o.model_dir.c_str());
@@ -111,7 +112,7 @@ int db_sample_interpolated(const Args& a) {
     return fail("db sample", error, error.rfind("--interpolated", 0) == 0 ? 2 : 1);
   if (!engine::write_face_mesh(a.get("-o"), V, F, error)) return fail("db sample", error);
   if (a.has("--json"))
-    std::printf("{\"output\": \"%s\", \"interpolated\": %ld, \"vertices\": %ld}\n", a.get("-o").c_str(), k, long(V.rows()));
+    print_json({{"output", a.get("-o")}, {"interpolated", k}, {"vertices", long(V.rows())}});
   return 0;
 }
 
@@ -147,8 +148,8 @@ int db_sample(int argc, char** argv) {
   const std::string out = a.get("-o");
   if (!engine::write_face_mesh(out, V, model.F, error)) return fail("db sample", error);
   if (a.has("--json"))
-    std::printf("{\"output\": \"%s\", \"identity\": %ld, \"expression\": \"%s\", \"level\": %ld, \"vertices\": %ld}\n",
-                out.c_str(), identity, engine::db_expressions()[size_t(expression)].name.c_str(), level, long(V.rows()));
+    print_json({{"output", out}, {"identity", identity}, {"expression", engine::db_expressions()[size_t(expression)].name},
+                {"level", level}, {"vertices", long(V.rows())}});
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include "engine/pictures.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/json_out.h"
 
 namespace s2f::cli {
 
@@ -51,8 +52,7 @@ int cmd_demo(int argc, char** argv) {
   if (!engine::write_face_mesh(mesh_path, V, model.F, error)) return fail("demo", error);
   if (!engine::write_image(png_path, engine::face_picture(V, model.F, 256), error)) return fail("demo", error);
   if (a.has("--json"))
-    std::printf("{\"mesh\": \"%s\", \"picture\": \"%s\", \"vertices\": %ld, \"triangles\": %ld}\n",
-                mesh_path.c_str(), png_path.c_str(), long(V.rows()), long(model.F.rows()));
+    print_json({{"mesh", mesh_path}, {"picture", png_path}, {"vertices", long(V.rows())}, {"triangles", long(model.F.rows())}});
   else
     std::printf("wrote %s and %s\n", mesh_path.c_str(), png_path.c_str());
   return 0;

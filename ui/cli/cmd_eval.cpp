@@ -11,6 +11,7 @@
 #include "engine/pictures.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/json_out.h"
 #include "engine/offline/plot_curves.h"
 
 namespace s2f::cli {
@@ -44,6 +45,13 @@ const char kHelp[] =
     "  fitted to the drawing (row infer+fit, `infer --fit`), on one thread.\n"
     "       sketch2face eval --drawings [DIR] [--styles A,B] [--json]: infer on drawings of new\n"
     "  faces made outside the project, per style (see eval --drawings --help).\n";
+
+// One row of the table: the errors (mm, 4 decimals) and the time per model (ms).
+Json eval_result_json(const engine::FaceEvalResult& r) {
+  return {{"net", r.name}, {"mean_mm", json_fixed(r.mean_mm, 4)}, {"face_mm", json_fixed(r.face_mm, 4)},
+          {"ict_face_mm", json_fixed(r.ict_face_mm, 4)}, {"median_model_mm", json_fixed(r.median_model_mm, 4)},
+          {"p95_model_mm", json_fixed(r.p95_model_mm, 4)}, {"ms", json_fixed(r.ms_mean, 3)}};
+}
 
 bool exists(const std::string& p) {
   struct stat st;
@@ -180,22 +188,15 @@ int cmd_eval(int argc, char** argv) {
       if (!engine::write_image(maps + "/error_" + r.name + ".png", img, error)) return fail("eval", error);
     }
   if (a.has("--json")) {
-    std::printf("{\"augmented\": %s, \"face_height_cm\": %.3f, \"mm_per_cm\": %.4f, \"face_region_vertices\": %ld, "
-                "\"splits\": [",
-                a.has("--clean") ? "false" : "true", d.metric.face_height_cm, d.metric.mm_per_unit, d.metric.region_count);
-    for (size_t k = 0; k < splits.size(); ++k) {
-      std::printf("%s{\"split\": \"%s\", \"test_models\": %zu, \"results\": [", k ? ", " : "", splits[k].name.c_str(),
-                  splits[k].models.size());
-      for (size_t i = 0; i < splits[k].results.size(); ++i) {
-        const auto& r = splits[k].results[i];
-        std::printf("%s{\"net\": \"%s\", \"mean_mm\": %.4f, \"face_mm\": %.4f, \"ict_face_mm\": %.4f, "
-                    "\"median_model_mm\": %.4f, \"p95_model_mm\": %.4f, \"ms\": %.3f}",
-                    i ? ", " : "", r.name.c_str(), r.mean_mm, r.face_mm, r.ict_face_mm, r.median_model_mm,
-                    r.p95_model_mm, r.ms_mean);
-      }
-      std::printf("]}");
+    Json js = Json::array();
+    for (const SplitResults& sp : splits) {
+      Json results = Json::array();
+      for (const auto& r : sp.results) results.push_back(eval_result_json(r));
+      js.push_back({{"split", sp.name}, {"test_models", sp.models.size()}, {"results", results}});
     }
-    std::printf("]}\n");
+    print_json({{"augmented", !a.has("--clean")}, {"face_height_cm", json_fixed(d.metric.face_height_cm, 3)},
+                {"mm_per_cm", json_fixed(d.metric.mm_per_unit, 4)}, {"face_region_vertices", d.metric.region_count},
+                {"splits", js}});
     return 0;
   }
   for (const SplitResults& sp : splits) {

@@ -8,6 +8,7 @@
 #include "engine/offline/face_drawings_eval.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/json_out.h"
 
 namespace s2f::cli {
 
@@ -36,18 +37,27 @@ void print_row(const char* name, int n, const engine::MeshError& all, const engi
   std::printf("\n");
 }
 
-std::string error_json(const engine::MeshError& e) {
-  char b[160];
-  std::snprintf(b, sizeof b, "{\"mm\": %.4f, \"face_mm\": %.4f, \"ict_mm\": %.4f}", e.mm, e.face_mm, e.ict_mm);
-  return b;
+Json error_json(const engine::MeshError& e) {
+  return {{"mm", json_fixed(e.mm, 4)}, {"face_mm", json_fixed(e.face_mm, 4)}, {"ict_mm", json_fixed(e.ict_mm, 4)}};
 }
 
-std::string groups_json(const engine::DrawingsEval& ev, int which, bool no_fit = false) {
-  int n0 = 0, n1 = 0;
-  const engine::MeshError all = engine::drawings_mean(ev, which, -1, nullptr, no_fit),
-                          o = engine::drawings_mean(ev, which, 0, &n0, no_fit),
-                          s = engine::drawings_mean(ev, which, 1, &n1, no_fit);
-  return "\"all\": " + error_json(all) + ", \"ordinary\": " + error_json(o) + ", \"strong\": " + error_json(s);
+// "all", "ordinary", "strong": the mean errors of row `which` over those faces.
+Json groups_json(const engine::DrawingsEval& ev, int which, bool no_fit = false) {
+  return {{"all", error_json(engine::drawings_mean(ev, which, -1, nullptr, no_fit))},
+          {"ordinary", error_json(engine::drawings_mean(ev, which, 0, nullptr, no_fit))},
+          {"strong", error_json(engine::drawings_mean(ev, which, 1, nullptr, no_fit))}};
+}
+
+// One style: its groups, the same before the fit, the lines' distance and each face's ICT mm.
+Json style_json(const engine::DrawingsEval& ev, size_t s) {
+  Json j = {{"style", ev.styles[s]}};
+  j.update(groups_json(ev, int(s)));
+  j["no_fit"] = groups_json(ev, int(s), true);
+  j["sketch_px"] = json_fixed(engine::drawings_mean_sketch_px(ev, int(s)), 3);
+  Json per_face = Json::array();
+  for (const auto& f : ev.faces) per_face.push_back(json_fixed(f.infer[s].ict_mm, 3));
+  j["per_face_ict_mm"] = per_face;
+  return j;
 }
 
 }  // namespace
@@ -83,20 +93,14 @@ int cmd_eval_drawings(int argc, char** argv) {
   engine::drawings_mean(ev, engine::kMeanFace, 0, &n_ord);
   engine::drawings_mean(ev, engine::kMeanFace, 1, &n_strong);
   if (a.has("--json")) {
-    std::printf("{\"drawings\": \"%s\", \"faces\": %zu, \"ordinary\": %d, \"strong\": %d, \"face_height_cm\": %.3f, "
-                "\"mm_per_cm\": %.4f, \"face_region_vertices\": %ld, \"ict_front_vertices\": %d, "
-                "\"landmark_check_px\": %.4f, \"styles\": [",
-                ev.dir.c_str(), ev.faces.size(), n_ord, n_strong, ev.metric.face_height_cm, ev.metric.mm_per_unit,
-                ev.metric.region_count, engine::kIctFrontVertices, ev.landmark_check_px);
-    for (size_t s = 0; s < ev.styles.size(); ++s) {
-      std::printf("%s{\"style\": \"%s\", %s, \"no_fit\": {%s}, \"sketch_px\": %.3f, \"per_face_ict_mm\": [",
-                  s ? ", " : "", ev.styles[s].c_str(), groups_json(ev, int(s)).c_str(),
-                  groups_json(ev, int(s), true).c_str(), engine::drawings_mean_sketch_px(ev, int(s)));
-      for (size_t i = 0; i < ev.faces.size(); ++i) std::printf("%s%.3f", i ? ", " : "", ev.faces[i].infer[s].ict_mm);
-      std::printf("]}");
-    }
-    std::printf("], \"mean_face\": {%s}, \"bilinear_floor\": {%s}}\n", groups_json(ev, engine::kMeanFace).c_str(),
-                groups_json(ev, engine::kFloor).c_str());
+    Json styles = Json::array();
+    for (size_t s = 0; s < ev.styles.size(); ++s) styles.push_back(style_json(ev, s));
+    print_json({{"drawings", ev.dir}, {"faces", ev.faces.size()}, {"ordinary", n_ord}, {"strong", n_strong},
+                {"face_height_cm", json_fixed(ev.metric.face_height_cm, 3)},
+                {"mm_per_cm", json_fixed(ev.metric.mm_per_unit, 4)}, {"face_region_vertices", ev.metric.region_count},
+                {"ict_front_vertices", engine::kIctFrontVertices},
+                {"landmark_check_px", json_fixed(ev.landmark_check_px, 4)}, {"styles", styles},
+                {"mean_face", groups_json(ev, engine::kMeanFace)}, {"bilinear_floor", groups_json(ev, engine::kFloor)}});
     return 0;
   }
   std::printf("%s: %zu faces (%d ordinary, %d strong); eval mm: face %.2f cm -> 200 mm; ICT mm over vertices 0-%d\n",

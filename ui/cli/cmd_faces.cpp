@@ -7,6 +7,7 @@
 #include "engine/offline/face_sets.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/json_out.h"
 
 namespace s2f::cli {
 
@@ -72,11 +73,11 @@ int cmd_faces(int argc, char** argv) {
     return fail("faces sample", error);
   int strong_n = 0, exaggerated = 0;
   for (const auto& f : set.faces) strong_n += f.sample.sigma != 1.0, exaggerated += f.sample.exaggeration != 1.0;
-  if (a.has("--json"))
-    return std::printf("{\"out\": \"%s\", \"seed\": %ld, \"first\": %ld, \"faces\": %zu, \"strong\": %d, "
-                       "\"exaggerated\": %d}\n",
-                       out.c_str(), seed, first, set.faces.size(), strong_n, exaggerated),
-           0;
+  if (a.has("--json")) {
+    print_json({{"out", out}, {"seed", seed}, {"first", first}, {"faces", set.faces.size()}, {"strong", strong_n},
+                {"exaggerated", exaggerated}});
+    return 0;
+  }
   std::printf("%s: %zu faces of stream %ld from %ld (%d strong, %d exaggerated)%s%s\n", out.c_str(), set.faces.size(),
               seed, first, strong_n, exaggerated, meshes.empty() ? "" : "; meshes in ", meshes.c_str());
   return 0;

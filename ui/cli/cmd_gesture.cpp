@@ -13,6 +13,7 @@
 #include "engine/offline/gesture_train.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/json_out.h"
 
 namespace s2f::cli {
 
@@ -94,10 +95,8 @@ int run_train(int argc, char** argv) {
   engine::GestureTrainReport r;
   if (!engine::gesture_train(o, r, error)) return fail("gesture train", error);
   if (json)
-    std::printf("%s\n", nlohmann::ordered_json({{"finished", r.finished}, {"steps", r.steps}, {"seconds", r.seconds},
-                                         {"loss", r.last_loss}, {"out", o.out}})
-                             .dump()
-                             .c_str());
+    print_json({{"finished", r.finished}, {"steps", r.steps}, {"seconds", r.seconds}, {"loss", r.last_loss},
+                {"out", o.out}});
   return 0;
 }
 
@@ -163,7 +162,7 @@ int run_eval(int argc, char** argv) {
     j["independent"] = outside_json(ev.independent);
     j["validation"] = outside_json(ev.validation);
     j["recorded"] = outside_json(ev.recorded);
-    std::printf("%s\n", j.dump().c_str());
+    print_json(j);
     return 0;
   }
   std::printf("held-out accuracy    %.2f%% (%d images)\n", 100 * ev.held_out_accuracy, ev.held_out);
@@ -225,7 +224,7 @@ int cmd_gesture(int argc, char** argv) {
       j["reading"] = {{"extent", g.extent}, {"straightness", g.straightness}, {"closure", g.closure},
                       {"turning", g.turning}, {"loops", g.loops}, {"side", g.side}, {"apex_side", g.apex_side},
                       {"apex_depth", g.apex_depth}, {"apex_gap", g.apex_gap}};
-    std::printf("%s\n", j.dump().c_str());
+    print_json(j);
   } else {
     std::printf("%s (kind confidence %.3f, kind threshold %.3f, %.2f ms)\n", name, r.confidence, c.kind_threshold, r.ms);
   }

@@ -89,7 +89,7 @@ int cmd_infer(int argc, char** argv) {
     return fail("infer", error);
   engine::FaceFit fit;
   if (fit_face && !engine::face_fit_precompute(fi, fit, error)) return fail("infer", error);
-  std::string scan_json;
+  Json scan_json;
   if (a.has("--scan")) {
     engine::Image picture = sketch;
     if (!infer_scan_sketch(fi, picture, sketch, scan_json, error) || !check_plausible())
@@ -100,7 +100,7 @@ int cmd_infer(int argc, char** argv) {
   geom::SketchLines snapped;
   if (!engine::face_infer_staged(fi, sketch, true, r, stages, &snapped, error))
     return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
-  std::string fit_json;
+  Json fit_json;
   if (fit_face && !infer_fit_face(fi, fit, sketch, snapped, r, fit_json, error))
     return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
   const Eigen::MatrixXd& V = r.V;
@@ -111,15 +111,20 @@ int cmd_infer(int argc, char** argv) {
                        !engine::write_image(pic, picture, error)))
     return fail("infer", error);
   if (!engine::write_face_mesh(out, V, model.F, error)) return fail("infer", error);
-  if (a.has("--json"))
-    std::printf("{\"out\": \"%s\", %s\"networks\": \"%s\", \"shape_fit_rms_px\": %.3f, "
-                "\"sketch_distance_px\": {\"face\": %.3f, \"template\": %.3f}%s}\n",
-                out.c_str(), (scan_json + fit_json).c_str(), two_pass ? "pixel_cnn -> shape code -> pixel_shape_cnn" : "pixel_cnn",
-                r.shape_fit_rms_px, r.sketch_px, r.template_px, infer_details_json(sketch, r, stages, snapped).c_str());
-  else
+  if (a.has("--json")) {
+    Json j = {{"out", out}};
+    if (!scan_json.is_null()) j["scan"] = scan_json;
+    if (!fit_json.is_null()) j["fit"] = fit_json;
+    j["networks"] = two_pass ? "pixel_cnn -> shape code -> pixel_shape_cnn" : "pixel_cnn";
+    j["shape_fit_rms_px"] = json_fixed(r.shape_fit_rms_px, 3);
+    j["sketch_distance_px"] = {{"face", json_fixed(r.sketch_px, 3)}, {"template", json_fixed(r.template_px, 3)}};
+    j.update(infer_details_json(sketch, r, stages, snapped));
+    print_json(j);
+  } else {
     std::printf("wrote %s (%s%s); its curve handles lie %.2f px from the sketch's lines (the template face's: %.2f)\n",
                 out.c_str(), two_pass ? "PixelCNN, then PixelShapeCNN with its shape code" : "PixelCNN",
                 fit_face ? ", fitted to the drawing" : "", r.sketch_px, r.template_px);
+  }
   return 0;
 }
 

@@ -11,6 +11,7 @@
 #include "engine/sketch_render.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/json_out.h"
 
 namespace s2f::cli {
 
@@ -49,7 +50,7 @@ int make_handles(const Args& a) {
   if (!engine::curve_handles_make(a.get("--ict"), out, a.get("--picture"), curves, vertices, error))
     return fail("render", error);
   if (a.has("--json"))
-    std::printf("{\"handles\": \"%s\", \"curves\": %ld, \"vertices\": %ld}\n", out.c_str(), curves, vertices);
+    print_json({{"handles", out}, {"curves", curves}, {"vertices", vertices}});
   else
     std::printf("wrote %s: %ld curves, %ld vertices\n", out.c_str(), curves, vertices);
   return 0;
@@ -82,10 +83,8 @@ int shape_model(const Args& a) {
   const std::string& out = o.model_dir;
   const std::string& modes = o.shape_modes_path;
   if (a.has("--json"))
-    std::printf(
-        "{\"shape_model\": \"%s/shape_model.bin\", \"modes\": \"%s\", \"coordinates\": %ld, "
-        "\"r_id\": %d, \"r_ex\": %d, \"seconds\": %.1f}\n",
-        out.c_str(), modes.c_str(), r.coordinates, r.r_id, r.r_ex, r.seconds);
+    print_json({{"shape_model", out + "/shape_model.bin"}, {"modes", modes}, {"coordinates", r.coordinates},
+                {"r_id", r.r_id}, {"r_ex", r.r_ex}, {"seconds", json_fixed(r.seconds, 1)}});
   else
     std::printf("wrote %s/shape_model.bin and %s: %ld coordinates, %d x %d modes, %.1f s\n", out.c_str(),
                 modes.c_str(), r.coordinates, r.r_id, r.r_ex, r.seconds);
@@ -134,10 +133,8 @@ int cmd_render(int argc, char** argv) {
     return fail("render", error, error.rfind(a.positional[0], 0) == 0 ? kExitBadInput : kExitFailed);
   if (!engine::write_image(out, sk.sketch, error)) return fail("render", error);
   if (a.has("--json"))
-    std::printf(
-        "{\"sketch\": \"%s\", \"width\": %d, \"height\": %d, \"lines\": %ld, "
-        "\"wrinkle_lines\": %ld, \"ink_pixels\": %ld, \"render_ms\": %.3f}\n",
-        out.c_str(), sk.sketch.width, sk.sketch.height, sk.lines, sk.wrinkle_lines, sk.ink_pixels, sk.ms);
+    print_json({{"sketch", out}, {"width", sk.sketch.width}, {"height", sk.sketch.height}, {"lines", sk.lines},
+                {"wrinkle_lines", sk.wrinkle_lines}, {"ink_pixels", sk.ink_pixels}, {"render_ms", json_fixed(sk.ms, 3)}});
   else
     std::printf("wrote %s: %ld lines (%ld wrinkle), %ld ink pixels, %.2f ms\n", out.c_str(), sk.lines,
                 sk.wrinkle_lines, sk.ink_pixels, sk.ms);

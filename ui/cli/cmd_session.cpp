@@ -9,6 +9,7 @@
 #include "engine/session_file.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/json_out.h"
 #include "ui/cli/session_report.h"
 
 namespace s2f::cli {
@@ -49,8 +50,7 @@ int session_restamp(const Args& a) {
     uint64_t was = 0, now = 0;
     if (!engine::session_file_restamp(e, path, was, now, error)) return fail("session restamp", error);
     if (a.has("--json"))
-      std::printf("{\"file\": \"%s\", \"was\": \"%016" PRIx64 "\", \"mesh_hash\": \"%016" PRIx64 "\", \"changed\": %s}\n",
-                  path.c_str(), was, now, was != now ? "true" : "false");
+      print_json({{"file", path}, {"was", json_hash(was)}, {"mesh_hash", json_hash(now)}, {"changed", was != now}});
     else if (was != now)
       std::printf("%s: checksum %016" PRIx64 " (was %016" PRIx64 ")\n", path.c_str(), now, was);
     else
@@ -80,7 +80,7 @@ int cmd_session(int argc, char** argv) {
   if (int rc = session_replay_file(cmd.c_str(), a.positional[1], a.get("--model"), true, e, s, ms)) return rc;
   if (!out.empty() && !engine::write_face_mesh(out, s.state.V, e.infer.model.F, error)) return fail(cmd, error);
   if (a.has("--json"))
-    std::printf("{\"file\": \"%s\", \"checksum\": \"ok\", %s}\n", a.positional[1].c_str(), session_json(s, ms).c_str());
+    print_json(session_json({{"file", a.positional[1]}, {"checksum", "ok"}}, s, ms));
   else
     std::printf("%s: %zu operations replayed in %.0f ms, mesh checksum %016" PRIx64 " matches%s%s\n",
                 a.positional[1].c_str(), s.log.size(), ms, engine::session_mesh_hash(s.state.V),

@@ -9,6 +9,7 @@
 #include "engine/pictures.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
+#include "ui/cli/json_out.h"
 #include "engine/offline/plot_curves.h"
 
 namespace s2f::cli {
@@ -174,10 +175,9 @@ int cmd_train(int argc, char** argv) {
   engine::FaceTrainReport r;
   if (!engine::face_train(o, r, error)) return fail("train", error);
   if (a.has("--json"))
-    std::printf("{\"net\": \"%s\", \"finished\": %s, \"steps\": %lld, \"seconds\": %.1f, \"seconds_data\": %.1f, "
-                "\"val_rms_mm\": %.4f, \"out\": \"%s\"}\n",
-                o.variant.c_str(), r.finished ? "true" : "false", (long long)r.steps, r.seconds, r.seconds_data,
-                r.val_rms_mm, o.out.c_str());
+    print_json({{"net", o.variant}, {"finished", r.finished}, {"steps", (long long)r.steps},
+                {"seconds", json_fixed(r.seconds, 1)}, {"seconds_data", json_fixed(r.seconds_data, 1)},
+                {"val_rms_mm", json_fixed(r.val_rms_mm, 4)}, {"out", o.out}});
   return 0;
 }
 

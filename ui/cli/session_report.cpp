@@ -1,7 +1,6 @@
 #include "ui/cli/session_report.h"
 
 #include <chrono>
-#include <cinttypes>
 #include <cstdio>
 
 #include "engine/model_folder.h"
@@ -25,32 +24,38 @@ int session_replay_file(const char* cmd, const std::string& path, const std::str
   return 0;
 }
 
-std::string session_json(const engine::Session& s, double replay_ms) {
+namespace {
+
+// The last face's stage times (ms, 3 decimals).
+Json timings_json(const engine::SessionTimings& t) {
+  return {{"rasterise", json_fixed(t.rasterise, 3)}, {"label_snap", json_fixed(t.label_snap, 3)},
+          {"shape_fit", json_fixed(t.shape_fit, 3)},  {"networks", json_fixed(t.networks, 3)},
+          {"bilinear", json_fixed(t.bilinear, 3)},    {"deform", json_fixed(t.deform, 3)},
+          {"normals", json_fixed(t.normals, 3)},      {"total", json_fixed(t.total, 3)}};
+}
+
+}  // namespace
+
+Json session_json(const engine::Session& s, double replay_ms) {
   const engine::SessionState& st = s.state;
-  char b[512];
-  std::snprintf(b, sizeof b, "\"mode\": \"%s\", \"yaw\": %.6g, \"ops\": %zu, \"mesh_hash\": \"%016" PRIx64 "\", \"replay_ms\": %.1f, ",
-                engine::session_mode_name(st.mode), st.yaw, s.log.size(), engine::session_mesh_hash(st.V), replay_ms);
-  std::string out = b;
-  out += "\"has_face\": " + std::string(st.has_face ? "true" : "false") + ", \"u\": " + json_floats(st.u) +
-         ", \"v\": " + json_floats(st.v) + ", \"labels\": [";
-  for (size_t k = 0; k < st.strokes.size(); ++k)
-    out += (k ? ", \"" : "\"") + engine::session_label_name(st.strokes[k].label) + "\"";
-  out += "], \"follow_up\": {\"wrinkles\": " + std::to_string(st.wrinkles.size()) + ", \"erased_vertices\": ";
+  Json labels = Json::array();
+  for (const auto& stroke : st.strokes) labels.push_back(engine::session_label_name(stroke.label));
   long erased = 0;
   for (const engine::FollowUpCurve& c : st.curves)
     for (uint8_t e : c.erased) erased += e;
-  out += std::to_string(erased) + "}, ";
-  const engine::SessionTimings& t = s.timings;
-  std::snprintf(b, sizeof b,
-                "\"last_face_ms\": {\"rasterise\": %.3f, \"label_snap\": %.3f, \"shape_fit\": %.3f, \"networks\": %.3f, "
-                "\"bilinear\": %.3f, \"deform\": %.3f, \"normals\": %.3f, \"total\": %.3f}, ",
-                t.rasterise, t.label_snap, t.shape_fit, t.networks, t.bilinear, t.deform, t.normals, t.total);
-  out += b;
   double px = -1;
   std::string error;
   if (s.engine && !engine::session_sketch_distance(s, px, error)) px = -1;
-  std::snprintf(b, sizeof b, "\"sketch_distance_px\": %.3f", px);
-  return out + b;
+  return {{"mode", engine::session_mode_name(st.mode)}, {"yaw", json_sig(st.yaw, 6)}, {"ops", s.log.size()},
+          {"mesh_hash", json_hash(engine::session_mesh_hash(st.V))}, {"replay_ms", json_fixed(replay_ms, 1)},
+          {"has_face", st.has_face}, {"u", json_floats(st.u)}, {"v", json_floats(st.v)}, {"labels", labels},
+          {"follow_up", {{"wrinkles", st.wrinkles.size()}, {"erased_vertices", erased}}},
+          {"last_face_ms", timings_json(s.timings)}, {"sketch_distance_px", json_fixed(px, 3)}};
+}
+
+Json session_json(Json head, const engine::Session& s, double replay_ms) {
+  head.update(session_json(s, replay_ms));
+  return head;
 }
 
 int infer_session(int argc, char** argv) {
@@ -66,8 +71,7 @@ int infer_session(int argc, char** argv) {
   if (int rc = session_replay_file("infer", a.positional[0], a.get("--model"), true, e, s, ms)) return rc;
   if (!engine::write_face_mesh(out, s.state.V, e.infer.model.F, error)) return fail("infer", error);
   if (a.has("--json"))
-    std::printf("{\"out\": \"%s\", \"session\": \"%s\", %s}\n", out.c_str(), a.positional[0].c_str(),
-                session_json(s, ms).c_str());
+    print_json(session_json({{"out", out}, {"session", a.positional[0]}}, s, ms));
   else
     std::printf("wrote %s: the face of %zu operations of %s (%s mode at the end)\n", out.c_str(), s.log.size(),
                 a.positional[0].c_str(), engine::session_mode_name(s.state.mode));

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "engine/session.h"
+#include "ui/cli/json_out.h"
 
 namespace s2f::cli {
 
@@ -14,10 +15,14 @@ namespace s2f::cli {
 int session_replay_file(const char* cmd, const std::string& path, const std::string& model_dir, bool verify,
                         engine::SessionEngine& e, engine::Session& s, double& replay_ms);
 
-// The JSON object body (without braces) describing the session's result:
-// mode, ops, checksum, u, v, the labels of the strokes, the last face's stage
-// times and the distance of the face's curves to the drawing.
-std::string session_json(const engine::Session& s, double replay_ms);
+// The JSON members describing the session's result: mode, ops, checksum, u,
+// v, the labels of the strokes, the last face's stage times and the distance
+// of the face's curves to the drawing.
+Json session_json(const engine::Session& s, double replay_ms);
+
+// `head` followed by the members of session_json (the output of `session
+// replay|check --json` and `infer SESSION.json --json`).
+Json session_json(Json head, const engine::Session& s, double replay_ms);
 
 inline bool is_session_file(const std::string& path) {
   return path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0;

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# --json echoes paths as they were given: one holding a quote and a backslash
+# (and one that is not UTF-8) still gives one valid JSON object, and the path
+# reads back as given.
+#   run_json_paths.sh SKETCH2FACE SOURCE_DIR OUT_DIR
+set -euo pipefail
+bin=$1 src=$2 out=$3
+rm -rf "$out" && mkdir -p "$out/with\"quote\\back" && cd "$out"
+# The JSON on stdin parses to one object whose KEY is VALUE.
+check() {
+  python3 -c '
+import json, os, sys
+j = json.loads(sys.stdin.buffer.read().decode("utf-8"))
+key, want = sys.argv[1], os.fsencode(sys.argv[2]).decode("utf-8")
+if j.get(key) != want: sys.exit("FAIL: %s is %r, not %r" % (key, j.get(key), want))
+' "$1" "$2"
+}
+mesh="$out/with\"quote\\back/face \"1\"\\.obj"
+"$bin" infer "$src/docs/freehand/smile.png" -o "$mesh" --json > infer.json
+[ -s "$mesh" ] || { echo "FAIL: infer wrote no $mesh"; exit 1; }
+check out "$mesh" < infer.json
+echo "ok   infer -o with a quote and a backslash: valid JSON, the path as given"
+session="$out/with\"quote\\back/session\\\"x\".json"
+cp "$src/tests/data/sessions/initial.json" "$session"
+"$bin" session check "$session" --json > check.json
+check file "$session" < check.json
+check checksum ok < check.json
+"$bin" session restamp "$session" --json > restamp.json
+check file "$session" < restamp.json
+echo "ok   session check and restamp of such a file: valid JSON, the path as given"
+# Not UTF-8: the byte becomes U+FFFD, the output stays JSON.
+odd=$(printf 'odd\xffname.json')
+cp "$src/tests/data/sessions/initial.json" "$odd"
+"$bin" session check "$odd" --json > odd.json
+check file "odd"$'\xef\xbf\xbd'"name.json" < odd.json
+echo "ok   a path that is not UTF-8: valid JSON, the odd byte replaced"
