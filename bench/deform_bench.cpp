@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (json) {
-    std::printf("%s\n", s2f::bench::bench_deform_json(r).c_str());
+    std::printf("%s\n", s2f::bench::json_line(s2f::bench::bench_deform_json(r)).c_str());
     return 0;
   }
   std::fputs(s2f::bench::bench_deform_text(r).c_str(), stdout);

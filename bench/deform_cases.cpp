@@ -166,22 +166,19 @@ bool deform_bench_run(const DeformBenchCase& c, int repeats, DeformBenchResult& 
   return true;
 }
 
-std::string bench_deform_json(const DeformBenchResult& r) {
-  char buf[2048];
-  std::snprintf(
-      buf, sizeof buf,
-      "{\"kernel\": \"%s\", \"vertices\": %d, \"handles\": %d, \"free\": %d, \"factor_nonzeros\": %zu, "
-      "\"factor_ms\": %.3f, \"edit_ms\": %.4f, \"edit_solves_ms\": %.4f, \"handle_basis\": %s, \"edit_rot1_ms\": %.4f, \"edit_rot3_ms\": %.4f, \"edit_rot1_2threads_ms\": %.4f, "
-      "\"factor_solve_ms\": %.4f, \"eigen_solve_ms\": %.4f, \"edits\": %d, \"edits_total_ms\": %.3f, "
-      "\"edits_total_cpu_ms\": %.3f, \"region_vertices\": %d, \"region_handles\": %d, \"region_factor_ms\": %.3f, "
-      "\"region_edit_ms\": %.4f, \"region_edit_rot1_ms\": %.4f, \"max_handle_error_cm\": %.3g, "
-      "\"target_edit_ms\": 1, \"target_region_factor_ms\": 30, \"edit_ok\": %s, \"region_factor_ok\": %s}",
-      geom::laplacian_deform_kernel(), r.n_vertices, r.n_handles, r.n_free, r.factor_nonzeros,
-      r.factor_ms, r.edit_ms, r.edit_solves_ms, r.handle_basis ? "true" : "false", r.edit_rot1_ms, r.edit_rot3_ms, r.edit_rot1_2t_ms, r.factor_solve_ms, r.eigen_solve_ms, r.n_edits, r.edits_total_ms,
-      r.edits_total_cpu_ms, r.region_vertices, r.region_handles, r.region_factor_ms, r.region_edit_ms,
-      r.region_edit_rot1_ms, r.max_handle_error, r.edit_ms < 1 ? "true" : "false",
-      r.region_factor_ms < 30 ? "true" : "false");
-  return buf;
+Json bench_deform_json(const DeformBenchResult& r) {
+  return {{"kernel", geom::laplacian_deform_kernel()}, {"vertices", r.n_vertices}, {"handles", r.n_handles},
+          {"free", r.n_free}, {"factor_nonzeros", r.factor_nonzeros}, {"factor_ms", fixed(r.factor_ms, 3)},
+          {"edit_ms", fixed(r.edit_ms, 4)}, {"edit_solves_ms", fixed(r.edit_solves_ms, 4)},
+          {"handle_basis", r.handle_basis}, {"edit_rot1_ms", fixed(r.edit_rot1_ms, 4)},
+          {"edit_rot3_ms", fixed(r.edit_rot3_ms, 4)}, {"edit_rot1_2threads_ms", fixed(r.edit_rot1_2t_ms, 4)},
+          {"factor_solve_ms", fixed(r.factor_solve_ms, 4)}, {"eigen_solve_ms", fixed(r.eigen_solve_ms, 4)},
+          {"edits", r.n_edits}, {"edits_total_ms", fixed(r.edits_total_ms, 3)},
+          {"edits_total_cpu_ms", fixed(r.edits_total_cpu_ms, 3)}, {"region_vertices", r.region_vertices},
+          {"region_handles", r.region_handles}, {"region_factor_ms", fixed(r.region_factor_ms, 3)},
+          {"region_edit_ms", fixed(r.region_edit_ms, 4)}, {"region_edit_rot1_ms", fixed(r.region_edit_rot1_ms, 4)},
+          {"max_handle_error_cm", sig(r.max_handle_error, 3)}, {"target_edit_ms", 1},
+          {"target_region_factor_ms", 30}, {"edit_ok", r.edit_ms < 1}, {"region_factor_ok", r.region_factor_ms < 30}};
 }
 
 std::string bench_deform_text(const DeformBenchResult& r) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/json_figures.h"
+
 namespace s2f::bench {
 
 struct DeformBenchCase {
@@ -49,7 +51,7 @@ struct DeformBenchResult {
 bool deform_bench_run(const DeformBenchCase& c, int repeats, DeformBenchResult& r, std::string& error);
 
 // One JSON object with the fields of r (ms figures and the targets).
-std::string bench_deform_json(const DeformBenchResult& r);
+Json bench_deform_json(const DeformBenchResult& r);
 
 // The same figures as a few human-readable lines (the `sketch2face bench` table).
 std::string bench_deform_text(const DeformBenchResult& r);

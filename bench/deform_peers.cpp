@@ -276,17 +276,20 @@ int main(int argc, char** argv) {
   cgal.note = "not built (bench/setup_deform.sh installs libcgal-dev)";
 #endif
   if (json) {
-    std::printf("{\"ours\": %s, \"cholmod\": {\"ran\": %s, \"factor_ms\": %.3f, \"edit_ms\": %.4f, "
-                "\"solve_ms\": %.4f, \"edits_total_ms\": %.3f, \"region_factor_ms\": %.3f, "
-                "\"region_edit_ms\": %.4f, \"max_diff_cm\": %.3g, \"note\": \"%s\"}, "
-                "\"cgal\": {\"ran\": %s, \"factor_ms\": %.3f, \"edit_1iter_ms\": %.4f, "
-                "\"edit_2iter_ms\": %.4f, \"edits_total_ms\": %.3f, \"region_factor_ms\": %.3f, "
-                "\"region_edit_1iter_ms\": %.4f, \"note\": \"%s\"}}\n",
-                s2f::bench::bench_deform_json(ours).c_str(), chol.ran ? "true" : "false", chol.factor_ms,
-                chol.edit_ms, chol.solve_ms, chol.edits_total_ms, chol.region_factor_ms,
-                chol.region_edit_ms, chol.max_diff, chol.note.c_str(), cgal.ran ? "true" : "false",
-                cgal.factor_ms, cgal.edit_ms, cgal.edit_rot1_ms, cgal.edits_total_ms,
-                cgal.region_factor_ms, cgal.region_edit_ms, cgal.note.c_str());
+    using s2f::bench::fixed;
+    const s2f::bench::Json j = {
+        {"ours", s2f::bench::bench_deform_json(ours)},
+        {"cholmod",
+         {{"ran", chol.ran}, {"factor_ms", fixed(chol.factor_ms, 3)}, {"edit_ms", fixed(chol.edit_ms, 4)},
+          {"solve_ms", fixed(chol.solve_ms, 4)}, {"edits_total_ms", fixed(chol.edits_total_ms, 3)},
+          {"region_factor_ms", fixed(chol.region_factor_ms, 3)}, {"region_edit_ms", fixed(chol.region_edit_ms, 4)},
+          {"max_diff_cm", s2f::bench::sig(chol.max_diff, 3)}, {"note", chol.note}}},
+        {"cgal",
+         {{"ran", cgal.ran}, {"factor_ms", fixed(cgal.factor_ms, 3)}, {"edit_1iter_ms", fixed(cgal.edit_ms, 4)},
+          {"edit_2iter_ms", fixed(cgal.edit_rot1_ms, 4)}, {"edits_total_ms", fixed(cgal.edits_total_ms, 3)},
+          {"region_factor_ms", fixed(cgal.region_factor_ms, 3)},
+          {"region_edit_1iter_ms", fixed(cgal.region_edit_ms, 4)}, {"note", cgal.note}}}};
+    std::printf("%s\n", s2f::bench::json_line(j).c_str());
     return 0;
   }
   auto ratio = [](double peer, double us) { return us > 0 && peer > 0 ? peer / us : 0.0; };

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/json_figures.h"
 #include "nn/bench_cases.h"
 #include "nn/net.h"
 
@@ -263,21 +264,22 @@ int main(int argc, char** argv) {
   const Kernels& k = kernels_best();
   auto img = bench_image(256);
   auto shape = bench_shape_code(66);
-  std::string js = "{\"isa\":\"" + std::string(isa_name(k.isa)) + "\",\"runs\":" + std::to_string(runs) + ",";
+  using s2f::bench::fixed;
+  s2f::bench::Json js = {{"isa", isa_name(k.isa)}, {"runs", runs}};
   double load = -1;
   if (FILE* lf = std::fopen("/proc/loadavg", "r")) {
     if (std::fscanf(lf, "%lf", &load) != 1) load = -1;
     std::fclose(lf);
   }
-  js += "\"load_average\":" + std::to_string(load) + ",";
+  js["load_average"] = fixed(load, 2);
   if (!json) {
     std::printf("nn peers (%s, %ld runs, load average %.2f; latency ms median/p99; ratio = peer / ours; nMSE vs ours)\n",
                 isa_name(k.isa), runs, load);
     std::printf("  %-26s %3s  %-15s %-15s %-15s %7s %7s %9s %9s   %s\n", "network", "thr", "ours", "libtorch", "opencv",
                 "t/ours", "cv/ours", "nmse_t", "nmse_cv", "1-thread cpu ms: ours/torch/cv");
   }
-  js += "\"cases\":[";
-  bool first = true, disagree = false;
+  js["cases"] = s2f::bench::Json::array();
+  bool disagree = false;
   const double kAgreeTol = 1e-6;
   for (const BenchCase& c : bench_cases()) {
     if (!only.empty() && c.name != only) continue;
@@ -343,21 +345,18 @@ int main(int argc, char** argv) {
                   c.threads == 1 ? (std::to_string(t_ours.cpu_ms).substr(0, 6) + "/" + std::to_string(t_torch.cpu_ms).substr(0, 6) +
                                     "/" + std::to_string(t_cv.cpu_ms).substr(0, 6)).c_str()
                                  : "-");
-    char buf[1000];
-    std::snprintf(buf, sizeof buf,
-                  "%s{\"name\":\"%s\",\"threads\":%d,\"fc_dtype\":\"%s\",\"ours_ms\":%.3f,\"ours_p99_ms\":%.3f,"
-                  "\"torch_ms\":%.3f,\"torch_p99_ms\":%.3f,\"opencv_ms\":%.3f,\"opencv_p99_ms\":%.3f,"
-                  "\"torch_ratio\":%.3f,\"opencv_ratio\":%.3f,\"torch_nmse\":%.3g,\"opencv_nmse\":%.3g,"
-                  "\"ours_cpu_ms\":%.3f,\"torch_cpu_ms\":%.3f,\"opencv_cpu_ms\":%.3f}",
-                  first ? "" : ",", c.name.c_str(), c.threads, dtype_name(c.fc_type), t_ours.median_ms,
-                  t_ours.p99_ms, t_torch.median_ms, t_torch.p99_ms, t_cv.median_ms, t_cv.p99_ms, ratio(t_torch),
-                  ratio(t_cv), e_t, e_cv, t_ours.cpu_ms, t_torch.cpu_ms, t_cv.cpu_ms);
-    js += buf;
-    first = false;
+    js["cases"].push_back({{"name", c.name}, {"threads", c.threads}, {"fc_dtype", dtype_name(c.fc_type)},
+                           {"ours_ms", fixed(t_ours.median_ms, 3)}, {"ours_p99_ms", fixed(t_ours.p99_ms, 3)},
+                           {"torch_ms", fixed(t_torch.median_ms, 3)}, {"torch_p99_ms", fixed(t_torch.p99_ms, 3)},
+                           {"opencv_ms", fixed(t_cv.median_ms, 3)}, {"opencv_p99_ms", fixed(t_cv.p99_ms, 3)},
+                           {"torch_ratio", fixed(ratio(t_torch), 3)}, {"opencv_ratio", fixed(ratio(t_cv), 3)},
+                           {"torch_nmse", s2f::bench::sig(e_t, 3)}, {"opencv_nmse", s2f::bench::sig(e_cv, 3)},
+                           {"ours_cpu_ms", fixed(t_ours.cpu_ms, 3)}, {"torch_cpu_ms", fixed(t_torch.cpu_ms, 3)},
+                           {"opencv_cpu_ms", fixed(t_cv.cpu_ms, 3)}});
     // Same weights, same input: any real disagreement is a bug in someone's graph.
     if (e_t > kAgreeTol || e_cv > kAgreeTol) disagree = true;
   }
-  if (json) std::printf("%s]}\n", js.c_str());
+  if (json) std::printf("%s\n", s2f::bench::json_line(js).c_str());
   else std::printf("  (* ours with bf16 FC weights; the peers run the same weights widened to f32)\n");
   if (disagree) {
     std::fprintf(stderr, "nn_peers: outputs disagree (nMSE above %g)\n", kAgreeTol);

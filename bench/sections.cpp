@@ -97,9 +97,8 @@ bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
   const Isa peak_isa = k->isa == Isa::scalar ? kernels_best().isa : k->isa;
   const double load = load_average();
   const double peak1 = fma_peak_gflops(peak_isa, 1), peak2 = fma_peak_gflops(peak_isa, 2);
-  std::ostringstream js, tx;
-  js << "{\"isa\":\"" << isa_name(k->isa) << "\",\"runs\":" << opt.runs << ",\"load_average\":" << fmt("%.2f", load)
-     << ",\"fma_peak_gflops\":{\"1\":" << fmt("%.1f", peak1) << ",\"2\":" << fmt("%.1f", peak2) << "},\"cases\":[";
+  std::ostringstream tx;
+  Json cases = Json::array();
   tx << "nn (" << isa_name(k->isa) << ", " << opt.runs << " runs, FMA peak " << fmt("%.1f", peak1)
      << " GFLOP/s on 1 thread, " << fmt("%.1f", peak2) << " on 2; load average " << fmt("%.2f", load) << ")\n";
   tx << "  network                     threads  fc     median ms   p99 ms   GFLOP/s  % peak   cpu ms\n";
@@ -108,7 +107,6 @@ bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
   std::vector<float> ref_out;  // f32 full-width outputs, to measure the bf16 loss
   std::unique_ptr<Net> n;
   std::string built;
-  bool first = true;
   for (const BenchCase& c : bench_cases()) {
     const std::string key = c.name + dtype_name(c.fc_type);
     if (key != built) {
@@ -142,15 +140,13 @@ bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
     }
     const double gflops = n->flops / (l.median_ms * 1e6);
     const double peak = c.threads > 1 ? peak2 : peak1;
-    js << (first ? "" : ",") << "{\"name\":\"" << c.name << "\",\"threads\":" << c.threads
-       << ",\"fc_dtype\":\"" << dtype_name(c.fc_type) << "\",\"gflop\":" << fmt("%.4f", n->flops * 1e-9)
-       << ",\"median_ms\":" << fmt("%.3f", l.median_ms) << ",\"p99_ms\":" << fmt("%.3f", l.p99_ms)
-       << ",\"min_ms\":" << fmt("%.3f", l.min_ms) << ",\"cpu_median_ms\":" << fmt("%.3f", l.cpu_median_ms)
-       << ",\"gflops\":" << fmt("%.2f", gflops)
-       << ",\"peak_share\":" << fmt("%.3f", peak > 0 ? gflops / peak : 0);
-    if (err >= 0) js << ",\"output_nmse_vs_f32\":" << fmt("%.3g", err);
-    js << "}";
-    first = false;
+    Json jc = {{"name", c.name}, {"threads", c.threads}, {"fc_dtype", dtype_name(c.fc_type)},
+               {"gflop", fixed(n->flops * 1e-9, 4)}, {"median_ms", fixed(l.median_ms, 3)},
+               {"p99_ms", fixed(l.p99_ms, 3)}, {"min_ms", fixed(l.min_ms, 3)},
+               {"cpu_median_ms", fixed(l.cpu_median_ms, 3)}, {"gflops", fixed(gflops, 2)},
+               {"peak_share", fixed(peak > 0 ? gflops / peak : 0, 3)}};
+    if (err >= 0) jc["output_nmse_vs_f32"] = sig(err, 3);
+    cases.push_back(jc);
     char line[200];
     std::snprintf(line, sizeof line, "  %-27s %7d  %-5s %10.3f %8.3f %9.1f %6.1f%% %8s\n", c.name.c_str(),
                   c.threads, dtype_name(c.fc_type), l.median_ms, l.p99_ms, gflops,
@@ -159,8 +155,8 @@ bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
     tx << line;
     if (err >= 0) tx << "    bf16 FC weights: output nMSE vs f32 " << fmt("%.3g", err) << "\n";
   }
-  js << "]}";
-  out.json = js.str();
+  out.json = {{"isa", isa_name(k->isa)}, {"runs", opt.runs}, {"load_average", fixed(load, 2)},
+              {"fma_peak_gflops", {{"1", fixed(peak1, 1)}, {"2", fixed(peak2, 1)}}}, {"cases", cases}};
   out.text = tx.str();
   return true;
 }
@@ -205,12 +201,11 @@ bool bench_gesture(const BenchOptions& opt, SectionResult& out, std::string& err
                      return Eigen::Vector2d(90 + 6 * (u - 2.2 * std::sin(u)), 120 - 6 * (2.2 * std::cos(u) - 1));
                    })});
   const double load = load_average();
-  std::ostringstream js, tx;
-  js << "{\"runs\":" << opt.runs << ",\"load_average\":" << fmt("%.2f", load) << ",\"target_ms\":2,\"cases\":[";
+  std::ostringstream tx;
+  Json js = {{"runs", opt.runs}, {"load_average", fixed(load, 2)}, {"target_ms", 2}, {"cases", Json::array()}};
   tx << "gesture (" << opt.runs << " runs, 1 thread, " << c.path << "; load average " << fmt("%.2f", load)
      << "; target < 2 ms)\n";
   tx << "  stroke        class         classify median ms   p99 ms   cpu ms   reading median ms\n";
-  bool first = true;
   for (const Case& k : cases) {
     engine::GestureResult r;
     std::string err;
@@ -219,17 +214,15 @@ bool bench_gesture(const BenchOptions& opt, SectionResult& out, std::string& err
     volatile int sink = 0;
     const Latency lr = measure([&] { sink = sink + engine::gesture_read(k.stroke).loops; }, opt.runs);
     const char* cls = r.cls >= 0 ? engine::gesture_name(engine::Gesture(r.cls)) : "none";
-    js << (first ? "" : ",") << "{\"stroke\":\"" << k.name << "\",\"class\":\"" << cls << "\",\"median_ms\":"
-       << fmt("%.3f", l.median_ms) << ",\"p99_ms\":" << fmt("%.3f", l.p99_ms) << ",\"cpu_median_ms\":"
-       << fmt("%.3f", l.cpu_median_ms) << ",\"reading_median_ms\":" << fmt("%.4f", lr.median_ms) << "}";
-    first = false;
+    js["cases"].push_back({{"stroke", k.name}, {"class", cls}, {"median_ms", fixed(l.median_ms, 3)},
+                           {"p99_ms", fixed(l.p99_ms, 3)}, {"cpu_median_ms", fixed(l.cpu_median_ms, 3)},
+                           {"reading_median_ms", fixed(lr.median_ms, 4)}});
     char line[200];
     std::snprintf(line, sizeof line, "  %-13s %-13s %18.3f %8.3f %8.3f %19.4f\n", k.name, cls, l.median_ms, l.p99_ms,
                   l.cpu_median_ms, lr.median_ms);
     tx << line;
   }
-  js << "]}";
-  out.json = js.str();
+  out.json = js;
   out.text = tx.str();
   return true;
 }
@@ -301,16 +294,14 @@ bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& erro
   engine::live_stop(live);
   const double rate = double(live.computed) / drawing_s;
 
-  std::ostringstream js, tx;
-  js << "{\"load_average\":" << fmt("%.2f", load) << ",\"rounds\":" << rounds << ",\"modes\":{";
+  std::ostringstream tx;
+  Json modes = Json::object();
   tx << "  stroke -> updated mesh, ms (recorded sessions, " << rounds - 1 << " timed replays; load "
      << fmt("%.2f", load) << ")\n";
   tx << "  mode        n   median    p99  | rasterise label/snap shape-fit networks bilinear deform normals (medians)\n";
-  bool first = true;
   for (const auto& [mode, st] : by_mode) {
     const double med = quantile(st.total, 0.5), p99 = quantile(st.total, 0.99);
-    js << (first ? "" : ",") << "\"" << mode << "\":{\"n\":" << st.total.size() << ",\"median_ms\":" << fmt("%.3f", med)
-       << ",\"p99_ms\":" << fmt("%.3f", p99) << ",\"stages_median_ms\":{";
+    Json stage_ms = Json::object();
     const std::pair<const char*, const std::vector<double>*> stages[] = {
         {"rasterise", &st.rasterise}, {"label_snap", &st.label_snap}, {"shape_fit", &st.shape_fit},
         {"networks", &st.networks},   {"bilinear", &st.bilinear},     {"deform", &st.deform},
@@ -318,22 +309,22 @@ bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& erro
     std::string row;
     for (size_t k = 0; k < 7; ++k) {
       const double m = quantile(*stages[k].second, 0.5);
-      js << (k ? "," : "") << "\"" << stages[k].first << "\":" << fmt("%.3f", m);
+      stage_ms[stages[k].first] = fixed(m, 3);
       row += fmt(k == 1 ? "%11.2f" : "%9.2f", m);
     }
-    js << "}}";
-    first = false;
+    modes[mode] = {{"n", st.total.size()}, {"median_ms", fixed(med, 3)}, {"p99_ms", fixed(p99, 3)},
+                   {"stages_median_ms", stage_ms}};
     char line[160];
     std::snprintf(line, sizeof line, "  %-10s %3zu %8.2f %7.2f  |", mode.c_str(), st.total.size(), med, p99);
     tx << line << row << "\n";
   }
-  js << "},\"targets_ms\":{\"initial_median\":8,\"initial_p99\":16,\"follow_up_median\":10}"
-     << ",\"live\":{\"posts\":" << live.posted << ",\"faces\":" << live.computed << ",\"dropped\":" << live.dropped
-     << ",\"drawing_s\":" << fmt("%.3f", drawing_s) << ",\"faces_per_s\":" << fmt("%.1f", rate) << "}}";
+  out.json = {{"load_average", fixed(load, 2)}, {"rounds", rounds}, {"modes", modes},
+              {"targets_ms", {{"initial_median", 8}, {"initial_p99", 16}, {"follow_up_median", 10}}},
+              {"live", {{"posts", live.posted}, {"faces", live.computed}, {"dropped", live.dropped},
+                        {"drawing_s", fixed(drawing_s, 3)}, {"faces_per_s", fixed(rate, 1)}}}};
   tx << "  targets: initial < 8 ms median, < 16 ms p99; follow-up < 10 ms median\n";
   tx << "  live: " << live.posted << " posts at 120 Hz over " << fmt("%.2f", drawing_s) << " s -> " << live.computed
      << " faces (" << fmt("%.1f", rate) << " per second), " << live.dropped << " stale requests dropped\n";
-  out.json = js.str();
   out.text = tx.str();
   return true;
 }
@@ -366,8 +357,8 @@ bool bench_infer(const BenchOptions& opt, SectionResult& out, std::string& error
     if (!geom::render_sketch(rd, r.V, geom::SketchOptions(), img, error)) return false;
     sketches.emplace_back(sketches[k].first + "_rendered", img);
   }
-  std::ostringstream js, tx;
-  js << "{\"load_average\":" << fmt("%.2f", load) << ",\"runs\":" << opt.runs << ",\"threads\":1,\"cases\":[";
+  std::ostringstream tx;
+  Json cases = Json::array();
   tx << "  one sketch -> face on one thread, ms (" << opt.runs << " runs each; load " << fmt("%.2f", load) << ")\n";
   tx << "  sketch                 infer median    p99   cpu |  +fit median    p99   cpu | fit alone  trusted/points\n";
   std::vector<double> all_plain, all_fit, cpu_plain, cpu_fit;
@@ -390,13 +381,12 @@ bool bench_infer(const BenchOptions& opt, SectionResult& out, std::string& error
     if (!ok) return error = sketches[k].first + ": " + err, false;
     all_plain.push_back(plain.median_ms), all_fit.push_back(fitted.median_ms);
     cpu_plain.push_back(plain.cpu_median_ms), cpu_fit.push_back(fitted.cpu_median_ms);
-    js << (k ? "," : "") << "{\"sketch\":\"" << sketches[k].first << "\",\"infer_median_ms\":" << fmt("%.3f", plain.median_ms)
-       << ",\"infer_p99_ms\":" << fmt("%.3f", plain.p99_ms) << ",\"infer_cpu_median_ms\":" << fmt("%.3f", plain.cpu_median_ms)
-       << ",\"infer_fit_median_ms\":" << fmt("%.3f", fitted.median_ms)
-       << ",\"infer_fit_p99_ms\":" << fmt("%.3f", fitted.p99_ms)
-       << ",\"infer_fit_cpu_median_ms\":" << fmt("%.3f", fitted.cpu_median_ms)
-       << ",\"fit_median_ms\":" << fmt("%.3f", alone.median_ms) << ",\"fit_trusted\":" << rep.trusted
-       << ",\"fit_points\":" << rep.points << "}";
+    cases.push_back({{"sketch", sketches[k].first}, {"infer_median_ms", fixed(plain.median_ms, 3)},
+                     {"infer_p99_ms", fixed(plain.p99_ms, 3)}, {"infer_cpu_median_ms", fixed(plain.cpu_median_ms, 3)},
+                     {"infer_fit_median_ms", fixed(fitted.median_ms, 3)}, {"infer_fit_p99_ms", fixed(fitted.p99_ms, 3)},
+                     {"infer_fit_cpu_median_ms", fixed(fitted.cpu_median_ms, 3)},
+                     {"fit_median_ms", fixed(alone.median_ms, 3)}, {"fit_trusted", rep.trusted},
+                     {"fit_points", rep.points}});
     char line[200];
     std::snprintf(line, sizeof line, "  %-22s %12.2f %6.2f %5.2f | %11.2f %6.2f %5.2f | %9.2f  %d/%d\n",
                   sketches[k].first.c_str(), plain.median_ms, plain.p99_ms, plain.cpu_median_ms, fitted.median_ms, fitted.p99_ms, fitted.cpu_median_ms, alone.median_ms,
@@ -405,11 +395,12 @@ bool bench_infer(const BenchOptions& opt, SectionResult& out, std::string& error
   }
   const double mp = quantile(all_plain, 0.5), mf = quantile(all_fit, 0.5);
   const double cp = quantile(cpu_plain, 0.5), cf = quantile(cpu_fit, 0.5);
-  js << "],\"median_of_medians_ms\":{\"infer\":" << fmt("%.3f", mp) << ",\"infer_fit\":" << fmt("%.3f", mf)
-     << ",\"infer_cpu\":" << fmt("%.3f", cp) << ",\"infer_fit_cpu\":" << fmt("%.3f", cf) << "},\"target_ms\":10}";
+  out.json = {{"load_average", fixed(load, 2)}, {"runs", opt.runs}, {"threads", 1}, {"cases", cases},
+              {"median_of_medians_ms",
+               {{"infer", fixed(mp, 3)}, {"infer_fit", fixed(mf, 3)}, {"infer_cpu", fixed(cp, 3)}, {"infer_fit_cpu", fixed(cf, 3)}}},
+              {"target_ms", 10}};
   tx << "  median over sketches: infer " << fmt("%.2f", mp) << " ms (cpu " << fmt("%.2f", cp) << "), infer + fit "
      << fmt("%.2f", mf) << " ms (cpu " << fmt("%.2f", cf) << "); target: under 10 ms with the fit\n";
-  out.json = js.str();
   out.text = tx.str();
   return true;
 }

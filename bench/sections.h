@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/json_figures.h"
+
 namespace s2f::bench {
 
 struct BenchOptions {
@@ -14,9 +16,9 @@ struct BenchOptions {
   std::string isa;  // empty: the dispatcher's choice
 };
 
-// One section's result: a JSON object body and human-readable lines.
+// One section's result: a JSON object and human-readable lines.
 struct SectionResult {
-  std::string json;
+  Json json;
   std::string text;
 };
 

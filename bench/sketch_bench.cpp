@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/json_figures.h"
 #include "geom/sketch/curve_handles.h"
 #include "geom/face/expressions.h"
 #include "geom/face/ict_model.h"
@@ -187,24 +188,25 @@ int main(int argc, char** argv) {
   }
 
   if (json) {
-    std::printf(
-        "{\"faces\": %d, \"runs\": %d, \"precompute_ms\": %.2f, "
-        "\"render_ms\": {\"plain_median\": %.3f, \"plain_p99\": %.3f, \"no_wrinkles_median\": "
-        "%.3f, "
-        "\"augmented_median\": %.3f, \"augmented_p99\": %.3f, \"peer_no_precompute_median\": %.3f, "
-        "\"peer_ratio\": %.2f}",
-        n_faces, runs, precompute_ms, r_plain.median, r_plain.p99, r_nowr.median, r_aug.median,
-        r_aug.p99, r_peer.median, r_peer.median / r_plain.median);
-    if (have_model)
-      std::printf(
-          ", \"fit_ms\": {\"median\": %.4f, \"p99\": %.4f, \"peer_bilinear_fit_median\": %.4f, "
-          "\"peer_ratio\": %.2f}, \"fit_rms_px\": {\"plain_mean\": %.3f, \"plain_p99\": %.3f, "
-          "\"augmented_mean\": %.3f, \"augmented_p99\": %.3f, \"peer_plain_mean\": %.3f}",
-          fit_t.median, fit_t.p99, peer_t.median, peer_t.median / fit_t.median, err_plain.mean,
-          err_plain.p99, err_aug.mean, err_aug.p99, err_peer.mean);
-    else
-      std::printf(", \"fit\": \"no shape model at %s\"", model_path.c_str());
-    std::printf("}\n");
+    using s2f::bench::fixed;
+    s2f::bench::Json j = {
+        {"faces", n_faces}, {"runs", runs}, {"precompute_ms", fixed(precompute_ms, 2)},
+        {"render_ms",
+         {{"plain_median", fixed(r_plain.median, 3)}, {"plain_p99", fixed(r_plain.p99, 3)},
+          {"no_wrinkles_median", fixed(r_nowr.median, 3)}, {"augmented_median", fixed(r_aug.median, 3)},
+          {"augmented_p99", fixed(r_aug.p99, 3)}, {"peer_no_precompute_median", fixed(r_peer.median, 3)},
+          {"peer_ratio", fixed(r_peer.median / r_plain.median, 2)}}}};
+    if (have_model) {
+      j["fit_ms"] = {{"median", fixed(fit_t.median, 4)}, {"p99", fixed(fit_t.p99, 4)},
+                     {"peer_bilinear_fit_median", fixed(peer_t.median, 4)},
+                     {"peer_ratio", fixed(peer_t.median / fit_t.median, 2)}};
+      j["fit_rms_px"] = {{"plain_mean", fixed(err_plain.mean, 3)}, {"plain_p99", fixed(err_plain.p99, 3)},
+                         {"augmented_mean", fixed(err_aug.mean, 3)}, {"augmented_p99", fixed(err_aug.p99, 3)},
+                         {"peer_plain_mean", fixed(err_peer.mean, 3)}};
+    } else {
+      j["fit"] = "no shape model at " + model_path;
+    }
+    std::printf("%s\n", s2f::bench::json_line(j).c_str());
     return 0;
   }
   std::printf("sketch_bench: %d held-out faces x %d runs, precompute %.1f ms\n", n_faces, runs,
