@@ -10,7 +10,11 @@ rm -rf "$out" && mkdir -p "$out/with\"quote\\back" && cd "$out"
 check() {
   python3 -c '
 import json, os, sys
-j = json.loads(sys.stdin.buffer.read().decode("utf-8"))
+text = sys.stdin.buffer.read()
+try:
+    j = json.loads(text.decode("utf-8"))
+except ValueError as e:
+    sys.exit("FAIL: not JSON (%s): %r" % (e, text[:200]))
 key, want = sys.argv[1], os.fsencode(sys.argv[2]).decode("utf-8")
 if j.get(key) != want: sys.exit("FAIL: %s is %r, not %r" % (key, j.get(key), want))
 ' "$1" "$2"
