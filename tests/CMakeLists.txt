@@ -102,6 +102,7 @@ set_tests_properties(cli/infer_fit_json PROPERTIES PASS_REGULAR_EXPRESSION "\"fi
 add_test(NAME cli/json_paths
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_json_paths.sh $<TARGET_FILE:sketch2face> ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/json_paths)
+set_tests_properties(cli/json_paths PROPERTIES TIMEOUT 900)
 
 # The independent face drawings (docs/independent_faces.md): the set read whole,
 # figures finite, infer nearer than the mean face, each style within its guard.
