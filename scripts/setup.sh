@@ -6,6 +6,7 @@ packages=(
   cmake ninja-build g++ pkg-config        # toolchain
   libeigen3-dev                           # dense and sparse linear algebra (geom)
   libglfw3-dev libglm-dev libimgui-dev    # window, maths and UI of the desktop app
+  libxi-dev                               # the desktop app's pen pressure on X11 (XInput 2; GLFW 3.3 has no pressure API)
   libstb-dev                              # PNG read/write
   nlohmann-json3-dev                      # strict JSON: session files, stroke files, ICT vertex_indices.json, the independent gesture set
   libtinygltf-dev                         # .glb face meshes (engine/mesh_glb.cpp)

@@ -31,13 +31,24 @@ if(S2F_GUI)
   # The app's logic: no GL, no window (the tests link this with a mock renderer).
   add_library(s2f_desktop_core STATIC
     desktop/events.cpp desktop/tools.cpp desktop/shortcuts.cpp desktop/session_worker.cpp
-    desktop/camera.cpp desktop/app.cpp desktop/app_draw.cpp)
+    desktop/camera.cpp desktop/app.cpp desktop/app_draw.cpp desktop/pen_pressure.cpp)
   target_link_libraries(s2f_desktop_core PUBLIC s2f_engine s2f_imgui nlohmann_json::nlohmann_json Threads::Threads)
   target_include_directories(s2f_desktop_core PUBLIC ${CMAKE_SOURCE_DIR})
   # The window and the GL renderer.
-  add_library(s2f_desktop STATIC desktop/window.cpp desktop/renderer_gl.cpp)
+  add_library(s2f_desktop STATIC desktop/window.cpp desktop/renderer_gl.cpp desktop/pen_pressure_x11.cpp)
   target_include_directories(s2f_desktop PRIVATE ${S2F_GLM_INCLUDE})
   target_link_libraries(s2f_desktop PUBLIC s2f_desktop_core glfw OpenGL::OpenGL)
+  # Pen pressure (GLFW 3.3 has none): XInput 2 on X11, where libXi is found
+  # (libxi-dev); without it the app builds and reports no pressure.
+  find_package(X11 QUIET)
+  if(X11_FOUND AND X11_Xi_FOUND)
+    target_link_libraries(s2f_desktop PRIVATE X11::X11 X11::Xi)
+    target_compile_definitions(s2f_desktop PRIVATE S2F_HAVE_XI=1)
+    message(STATUS "sketch2face ui: pen pressure through XInput 2 (libXi)")
+  else()
+    target_compile_definitions(s2f_desktop PRIVATE S2F_HAVE_XI=0)
+    message(STATUS "sketch2face ui: no libXi (libxi-dev): the app reports no pen pressure")
+  endif()
 endif()
 
 file(GLOB S2F_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -19,6 +19,12 @@ while read -r hit; do
   [ -n "$hit" ] && broken "ui/desktop logic includes GLFW or GL (only window.cpp and renderer_gl.cpp may): ${hit#$src/}"
 done < <(grep -En "^[[:space:]]*#[[:space:]]*include[[:space:]]*[<\"](GLFW|GL)/" "$src"/ui/desktop/*.cpp "$src"/ui/desktop/*.h 2>/dev/null |
          grep -Ev "/ui/desktop/(window|renderer_gl)\.cpp:")
+# X11 stays in the pen pressure reader (ui/desktop/pen_pressure_x11.cpp), so
+# the rest builds where there is no X11.
+while read -r hit; do
+  [ -n "$hit" ] && broken "ui/desktop includes X11 outside pen_pressure_x11.cpp: ${hit#$src/}"
+done < <(grep -En "^[[:space:]]*#[[:space:]]*include[[:space:]]*[<\"]X11/" "$src"/ui/desktop/*.cpp "$src"/ui/desktop/*.h 2>/dev/null |
+         grep -Ev "/ui/desktop/pen_pressure_x11\.cpp:")
 # nn/ and geom/ know nothing of each other, of engine/ or of ui/.
 while read -r hit; do [ -n "$hit" ] && broken "geom/ includes nn/, engine/, bench/ or ui/: ${hit#$src/}"; done < <(includes geom 'nn|engine|bench|ui')
 while read -r hit; do [ -n "$hit" ] && broken "nn/ includes geom/, engine/, bench/ or ui/: ${hit#$src/}"; done < <(includes nn 'geom|engine|bench|ui')
