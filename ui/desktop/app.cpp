@@ -183,7 +183,7 @@ void app_action(App& app, Action a) {
 
 namespace {
 
-void pointer_press(App& app, int button, int mods) {
+void pointer_press(App& app, int button, int mods, double pressure) {
   const bool over_ui = app.layout.toolbar.contains(app.mouse_x, app.mouse_y) ||
                        app.layout.status.contains(app.mouse_x, app.mouse_y) ||
                        (app.help && app.controls.count("help") && app.controls["help"].contains(app.mouse_x, app.mouse_y));
@@ -192,7 +192,7 @@ void pointer_press(App& app, int button, int mods) {
     if (button != 0 && !(button == 1 && app.tools.tool == Tool::brush)) return;
     app.drag = App::Drag::canvas;
     tools_press(app.tools, layout_to_canvas(app.layout, app.mouse_x, app.mouse_y), app.now,
-                button == 1 || (mods & kModShift));
+                button == 1 || (mods & kModShift), pressure);
     app.live_points = 0;
   } else if (app.panes != Panes::canvas && app.layout.view3d.contains(app.mouse_x, app.mouse_y)) {
     app.drag = button == 0 ? App::Drag::orbit : App::Drag::pan;
@@ -207,10 +207,10 @@ void pointer_release(App& app) {
   app.drag = App::Drag::none;
 }
 
-void pointer_move(App& app, double x, double y) {
+void pointer_move(App& app, double x, double y, double pressure) {
   const double dx = x - app.mouse_x, dy = y - app.mouse_y;
   app.mouse_x = x, app.mouse_y = y;
-  if (app.drag == App::Drag::canvas) tools_move(app.tools, layout_to_canvas(app.layout, x, y), app.now);
+  if (app.drag == App::Drag::canvas) tools_move(app.tools, layout_to_canvas(app.layout, x, y), app.now, pressure);
   else if (app.drag == App::Drag::orbit) camera_orbit(app.camera, float(dx), float(dy));
   else if (app.drag == App::Drag::pan) camera_pan(app.camera, float(dx), float(dy), app.layout.view3d.h);
 }
@@ -221,12 +221,12 @@ void apply_event(App& app, const Event& e) {
   switch (e.type) {
     case EventType::move:
       io.MousePos = ImVec2(float(e.x), float(e.y));
-      pointer_move(app, e.x, e.y);
+      pointer_move(app, e.x, e.y, e.pressure);
       break;
     case EventType::button:
       if (e.button < 5) io.MouseDown[e.button] = e.action != 0;
       io.KeyShift = e.mods & kModShift, io.KeyCtrl = e.mods & kModControl, io.KeyAlt = e.mods & kModAlt;
-      if (e.action) pointer_press(app, e.button, e.mods);
+      if (e.action) pointer_press(app, e.button, e.mods, e.pressure);
       else pointer_release(app);
       break;
     case EventType::scroll:
@@ -401,6 +401,7 @@ std::string app_layout_json(const App& app) {
             {"status", rect(app.layout.status)},
             {"canvas", rect(app.layout.canvas)},
             {"canvas_scale", app.layout.scale},
+            {"line_width", ink_line_width(app.layout)},
             {"view3d", rect(app.layout.view3d)},
             {"controls", controls},
             {"mode", engine::session_mode_name(app.view.state.mode)},

@@ -60,6 +60,22 @@ void polyline(ImDrawList* dl, const Layout& l, const Eigen::MatrixX2d& P, ImU32 
   dl->AddPolyline(pts.data(), int(pts.size()), col, closed ? ImDrawFlags_Closed : 0, thick);
 }
 
+// A stroke's ink: with pen pressure, each segment's width follows the mean
+// pressure of its ends (ink_width_factor), with round joins; else one polyline.
+void ink(ImDrawList* dl, const Layout& l, const engine::Stroke& s, ImU32 col, float thick) {
+  const Eigen::Index n = s.points.rows();
+  if (n < 2 || Eigen::Index(s.pressure.size()) != n) return polyline(dl, l, s.points, col, thick);
+  ImVec2 a = to_window(l, s.points(0, 0), s.points(0, 1));
+  for (Eigen::Index i = 0; i + 1 < n; ++i) {
+    const ImVec2 b = to_window(l, s.points(i + 1, 0), s.points(i + 1, 1));
+    const float w = thick * float(ink_width_factor(0.5 * (s.pressure[size_t(i)] + s.pressure[size_t(i + 1)])));
+    dl->AddLine(a, b, col, w);
+    dl->AddCircleFilled(b, 0.5f * w, col);
+    if (i == 0) dl->AddCircleFilled(a, 0.5f * w, col);
+    a = b;
+  }
+}
+
 // A button whose rectangle the layout file reports as controls[name].
 bool button(App& app, const char* label, const std::string& name, bool active = false, bool enabled = true,
             ImU32 active_col = IM_COL32(70, 90, 140, 255)) {
@@ -213,14 +229,14 @@ void draw_canvas(App& app) {
   app.canvas_face_shown = face != 0;
   if (opaque) dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
   dl->PushClipRect(ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), true);
-  const float thick = float(std::max(2.0, 1.2 * l.scale));
+  const float thick = float(ink_line_width(l));
   const bool segments = !st.curves.empty() && st.mode != SessionMode::initial;
   // The sketch was drawn in the front view: in refinement's other views it
   // would lie across the face the canvas shows, so only the face and its
   // handles are drawn there.
   const bool sketch = st.mode != SessionMode::refine || st.yaw == 0;
   if (sketch && !segments) {
-    for (const engine::Stroke& s : st.strokes) polyline(dl, l, s.points, label_colour(s.label), thick);
+    for (const engine::Stroke& s : st.strokes) ink(dl, l, s, label_colour(s.label), thick);
   } else if (sketch) {
     for (size_t i = 0; i < st.curves.size(); ++i) {
       const engine::FollowUpCurve& fc = st.curves[i];
@@ -236,7 +252,7 @@ void draw_canvas(App& app) {
         }
       }
     }
-    for (const engine::Stroke& s : st.wrinkles) polyline(dl, l, s.points, label_colour(engine::kLabelWrinkle), thick);
+    for (const engine::Stroke& s : st.wrinkles) ink(dl, l, s, label_colour(engine::kLabelWrinkle), thick);
   }
   if (st.mode == SessionMode::refine && st.V.rows() > 0 && app.worker) {
     // Refinement reads strokes in the current view: its curve handles as the face now has them.
@@ -257,7 +273,8 @@ void draw_canvas(App& app) {
   if (ts.drawing) {
     const bool wide = ts.tool == Tool::eraser || ts.tool == Tool::brush;
     const double r = ts.tool == Tool::brush ? ts.brush_radius : ts.eraser_radius;
-    polyline(dl, l, ts.partial.points, tool_col, wide ? float(2 * r * l.scale) : thick, ts.tool == Tool::lasso);
+    if (ts.tool == Tool::pen || ts.tool == Tool::gesture) ink(dl, l, ts.partial, tool_col, thick);
+    else polyline(dl, l, ts.partial.points, tool_col, wide ? float(2 * r * l.scale) : thick, ts.tool == Tool::lasso);
   }
   if ((ts.tool == Tool::eraser || ts.tool == Tool::brush) && c.contains(app.mouse_x, app.mouse_y)) {
     const double r = ts.tool == Tool::brush ? ts.brush_radius : ts.eraser_radius;

@@ -40,6 +40,14 @@ bool get_int(const json& o, const char* name, long lo, long hi, long& out, std::
   return true;
 }
 
+// The optional pen pressure of move and button events: absent is none.
+bool get_pressure(const json& o, Event& e, std::string& error) {
+  if (!o.contains("pressure")) return true;
+  if (!get_number(o, "pressure", e.pressure, error)) return false;
+  if (e.pressure < 0 || e.pressure > 1) return error = "\"pressure\" must be in [0, 1]", false;
+  return true;
+}
+
 bool event_parse(const json& o, Event& e, std::string& error) {
   if (!o.is_object()) return error = "not an object", false;
   auto ty = o.find("type");
@@ -50,7 +58,7 @@ bool event_parse(const json& o, Event& e, std::string& error) {
   if (e.t < 0) return error = "\"t\" is negative", false;
   switch (e.type) {
     case EventType::move:
-      return get_number(o, "x", e.x, error) && get_number(o, "y", e.y, error);
+      return get_number(o, "x", e.x, error) && get_number(o, "y", e.y, error) && get_pressure(o, e, error);
     case EventType::scroll:
       return get_number(o, "dx", e.x, error) && get_number(o, "dy", e.y, error);
     case EventType::button:
@@ -60,7 +68,7 @@ bool event_parse(const json& o, Event& e, std::string& error) {
       e.action = int(v);
       if (!get_int(o, "mods", 0, 255, v, error)) return false;
       e.mods = int(v);
-      return true;
+      return get_pressure(o, e, error);
     case EventType::key:
       if (!get_int(o, "key", -1, 511, v, error)) return false;
       e.key = int(v);
@@ -100,6 +108,7 @@ json event_json(const Event& e) {
     case EventType::close: break;
     case EventType::wait: o["seconds"] = e.seconds; break;
   }
+  if ((e.type == EventType::move || e.type == EventType::button) && e.pressure >= 0) o["pressure"] = e.pressure;
   return o;
 }
 

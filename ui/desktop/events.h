@@ -7,6 +7,8 @@
 //   {"format": "sketch2face-events", "version": 1, "window": [1600, 900],
 //    "events": [{"type": "move", "frame": 3, "t": 0.05, "x": 812, "y": 140}, ...]}
 // Types: move (x, y), button (button 0..2, action 1 press / 0 release, mods),
+// both with an optional "pressure" in [0, 1] when a pen reported it (absent:
+// a mouse, or recordings made before pressure was read),
 // key (key: GLFW key code, action 1 press / 0 release / 2 repeat, mods),
 // char (codepoint), scroll (dx, dy), resize (w, h), close, wait (seconds: the
 // replay clock moves on that far, e.g. to reach the kiosk's idle reset).
@@ -33,6 +35,7 @@ struct Event {
   uint32_t codepoint = 0;   // character
   int width = 0, height = 0;  // resize
   double seconds = 0;       // wait
+  double pressure = -1;     // move, button: pen pressure in [0, 1]; -1 when the device reports none
 };
 
 constexpr int kModShift = 1, kModControl = 2, kModAlt = 4;

@@ -103,16 +103,18 @@ static Eigen::RowVector2d clamp_canvas(const Eigen::RowVector2d& p) {
   return {std::clamp(p.x(), 0.0, kCanvasPx), std::clamp(p.y(), 0.0, kCanvasPx)};
 }
 
-void tools_press(ToolState& ts, const Eigen::RowVector2d& p, double t, bool unmark) {
+void tools_press(ToolState& ts, const Eigen::RowVector2d& p, double t, bool unmark, double pressure) {
   ts.drawing = true;
   ts.unmark = unmark;
   ts.partial = engine::Stroke();
   ts.partial.points.resize(1, 2);
   ts.partial.points.row(0) = clamp_canvas(p);
   ts.partial.times = {t};
+  ts.pressure = pressure >= 0;
+  if (ts.pressure) ts.partial.pressure = {std::min(pressure, 1.0)};
 }
 
-void tools_move(ToolState& ts, const Eigen::RowVector2d& p, double t) {
+void tools_move(ToolState& ts, const Eigen::RowVector2d& p, double t, double pressure) {
   if (!ts.drawing) return;
   const Eigen::RowVector2d q = clamp_canvas(p);
   const Eigen::Index n = ts.partial.points.rows();
@@ -120,6 +122,9 @@ void tools_move(ToolState& ts, const Eigen::RowVector2d& p, double t) {
   ts.partial.points.conservativeResize(n + 1, 2);
   ts.partial.points.row(n) = q;
   ts.partial.times.push_back(t);
+  // The session takes one pressure per point or none: a point without drops them all.
+  if (ts.pressure && pressure >= 0) ts.partial.pressure.push_back(std::min(pressure, 1.0));
+  else ts.pressure = false, ts.partial.pressure.clear();
 }
 
 bool tools_release(ToolState& ts, SessionMode m, UiCommand& out) {
@@ -153,7 +158,12 @@ bool tools_release(ToolState& ts, SessionMode m, UiCommand& out) {
 
 void tools_cancel(ToolState& ts) {
   ts.drawing = false;
+  ts.pressure = false;
   ts.partial = engine::Stroke();
 }
+
+double ink_line_width(const Layout& l) { return std::max(2.0, 1.2 * l.scale); }
+
+double ink_width_factor(double pressure) { return pressure < 0 ? 1.0 : 0.5 + std::min(pressure, 1.0); }
 
 }  // namespace s2f::desktop

@@ -6,7 +6,9 @@
 // pixels, so replayed window points map back to canvas points exactly) and
 // the 3D view side by side, or one of them full size (Tab cycles).
 // Tools: a pointer press on the canvas starts a stroke, moves extend it, the
-// release turns it into one UiCommand for the session worker.
+// release turns it into one UiCommand for the session worker. A stroke whose
+// every point came with pen pressure carries it (engine::Stroke::pressure);
+// one point without (a mouse) leaves the whole stroke without.
 #pragma once
 #include <Eigen/Core>
 #include <string>
@@ -46,6 +48,7 @@ struct ToolState {
   bool drawing = false;
   bool unmark = false;    // brush with the right button or shift: remove from the selection
   engine::Stroke partial; // the stroke being drawn, canvas pixels
+  bool pressure = false;  // every point of `partial` so far had a pressure
 };
 constexpr double kMinRadius = 1, kMaxRadius = 40;
 
@@ -56,13 +59,21 @@ void tools_mode_changed(ToolState& ts, engine::SessionMode m);
 void tools_radius_step(ToolState& ts, double factor);
 void tools_strength_step(ToolState& ts, int delta);
 
-// Pointer on the canvas (canvas pixels, clamped to the canvas), time in seconds.
-void tools_press(ToolState& ts, const Eigen::RowVector2d& p, double t, bool unmark);
-void tools_move(ToolState& ts, const Eigen::RowVector2d& p, double t);
+// Pointer on the canvas (canvas pixels, clamped to the canvas), time in
+// seconds, pen pressure in [0, 1] or -1 for none (Event::pressure).
+void tools_press(ToolState& ts, const Eigen::RowVector2d& p, double t, bool unmark, double pressure = -1);
+void tools_move(ToolState& ts, const Eigen::RowVector2d& p, double t, double pressure = -1);
 // Ends the stroke: true with the command to send (pen and gesture strokes
 // need 2 points, eraser and brush 1, lasso 3).
 bool tools_release(ToolState& ts, engine::SessionMode m, UiCommand& out);
 // Drops a stroke in progress (mode change, dialog, idle reset).
 void tools_cancel(ToolState& ts);
+
+// The canvas's line width in window pixels (1.2 canvas pixels, at least 2).
+double ink_line_width(const Layout& l);
+// The canvas draws ink of pressure p (in [0, 1]) at (0.5 + p) times the line
+// width: 0.5x for the lightest touch, 1.5x pressed hard, 1x at p = 0.5 and for
+// strokes without pressure (p < 0).
+double ink_width_factor(double pressure);
 
 }  // namespace s2f::desktop

@@ -4,6 +4,11 @@
 //
 // Sections: callbacks | replay driver | screenshot and stats | main loop.
 //
+// Pen pressure: GLFW 3.3 has none, so a PenSource (pen_pressure.h; X11:
+// XInput 2 raw events on a second connection) is drained before each pointer
+// event is pushed, and the event carries the pressure of the device that
+// moved last (none for a mouse).
+//
 // Start-up keeps every frame short too: the engine loads on the worker thread
 // while the window draws its loading state, the renderer's shader variants
 // are built before the first frame, and --frame-stats reports the start-up
@@ -24,6 +29,7 @@
 #include <thread>
 
 #include "engine/pictures.h"
+#include "ui/desktop/pen_pressure.h"
 #include "ui/desktop/ui_main.h"
 
 namespace s2f::desktop {
@@ -40,6 +46,7 @@ struct Input {
   long frame = 0;
   double now = 0;
   std::string glfw_error;
+  PenSource* pen = nullptr;  // none: no pressure on this platform
 };
 
 Input* input_of(GLFWwindow* w) { return static_cast<Input*>(glfwGetWindowUserPointer(w)); }
@@ -51,14 +58,24 @@ void push(GLFWwindow* w, Event e, bool always = false) {
   in->queue.push(e);
 }
 
+// The pen's pressure for a pointer event GLFW just reported: the pen's own
+// events for it arrived before it (the server sends raw events first).
+double pen_pressure(GLFWwindow* w) {
+  PenSource* pen = input_of(w)->pen;
+  if (!pen) return -1;
+  pen->poll();
+  return pen->pressure();
+}
+
 void on_cursor(GLFWwindow* w, double x, double y) {
   Event e;
-  e.type = EventType::move, e.x = x, e.y = y;
+  e.type = EventType::move, e.x = x, e.y = y, e.pressure = pen_pressure(w);
   push(w, e);
 }
 void on_button(GLFWwindow* w, int button, int action, int mods) {
   Event e;
   e.type = EventType::button, e.button = button, e.action = action == GLFW_PRESS, e.mods = mods;
+  e.pressure = pen_pressure(w);
   push(w, e);
 }
 void on_scroll(GLFWwindow* w, double dx, double dy) {
@@ -211,6 +228,12 @@ int ui_run(const UiOptions& o) {
     return 1;
   }
   glfwSetWindowUserPointer(win, &in);
+  std::string why;
+  std::unique_ptr<PenSource> pen = pen_source_open(why);
+  in.pen = pen.get();
+  std::printf("sketch2face ui: pen pressure: %s\n", pen ? pen->summary().c_str() : ("none, " + why).c_str());
+  std::fflush(stdout);
+  std::string pen_summary = pen ? pen->summary() : "";
   glfwMakeContextCurrent(win);
   glfwSwapInterval(replaying || o.frame_stats ? 0 : 1);
   glfwSetCursorPosCallback(win, on_cursor);
@@ -259,6 +282,15 @@ int ui_run(const UiOptions& o) {
     const auto start = Clock::now();
     const double wall = std::chrono::duration<double>(start - t0).count();
     in.now = replaying ? replay.clock : wall;
+    if (pen) {
+      // Drained every frame, so devices plugged in or out are seen while idle too.
+      pen->poll();
+      if (pen->summary() != pen_summary) {
+        pen_summary = pen->summary();
+        std::printf("sketch2face ui: pen pressure: %s\n", pen_summary.c_str());
+        std::fflush(stdout);
+      }
+    }
     glfwPollEvents();
     if (replaying) {
       replay_step(replay, in, app);
@@ -427,6 +459,8 @@ int ui_run(const UiOptions& o) {
   renderer.reset();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui::DestroyContext();
+  in.pen = nullptr;
+  pen.reset();
   glfwDestroyWindow(win);
   glfwTerminate();
   return rc;

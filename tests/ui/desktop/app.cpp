@@ -82,18 +82,21 @@ void key(EventQueue& q, int k, int mods = 0) {
   q.push(e);
 }
 
-void stroke(EventQueue& q, const Layout& l, const std::vector<Eigen::RowVector2d>& pts) {
-  auto at = [&](const Eigen::RowVector2d& p) {
+// A stroke of pointer events; with `pressure`, one value per point (a pen).
+void stroke(EventQueue& q, const Layout& l, const std::vector<Eigen::RowVector2d>& pts, const std::vector<double>& pressure = {}) {
+  auto at = [&](size_t k) {
     Event e = ev(EventType::move);
-    const Eigen::RowVector2d w = layout_to_window(l, p.x(), p.y());
+    const Eigen::RowVector2d w = layout_to_window(l, pts[k].x(), pts[k].y());
     e.x = w.x(), e.y = w.y();
+    if (!pressure.empty()) e.pressure = pressure[k];
     q.push(e);
   };
-  at(pts[0]);
+  at(0);
   Event b = ev(EventType::button);
   b.action = 1;
+  if (!pressure.empty()) b.pressure = pressure[0];
   q.push(b);
-  for (size_t k = 1; k < pts.size(); ++k) at(pts[k]);
+  for (size_t k = 1; k < pts.size(); ++k) at(k);
   b.action = 0;
   q.push(b);
 }
@@ -156,13 +159,19 @@ TEST_CASE("events drive the session through the worker: the renderer gets each n
   CHECK(r.meshes == 1);  // nothing new: nothing uploaded
   CHECK(r.draws == draws + 3);
 
-  // A face outline on the canvas: one stroke, one new face.
+  // A face outline on the canvas, drawn with a pen: one stroke, one new face;
+  // the session's stroke holds the pen's pressure at each point.
   std::vector<Eigen::RowVector2d> ring;
-  for (int k = 0; k <= 60; ++k) ring.push_back({128 + 70 * std::cos(k * 0.1047), 128 + 95 * std::sin(k * 0.1047)});
-  stroke(q, app.layout, ring);
+  std::vector<double> pressure;
+  for (int k = 0; k <= 60; ++k) {
+    ring.push_back({128 + 70 * std::cos(k * 0.1047), 128 + 95 * std::sin(k * 0.1047)});
+    pressure.push_back(k / 64.0);
+  }
+  stroke(q, app.layout, ring, pressure);
   settle(app, q);
   REQUIRE(app.view.state.strokes.size() == 1);
   CHECK(app.view.state.strokes[0].points.rows() == 61);
+  CHECK(app.view.state.strokes[0].pressure == pressure);
   CHECK(r.meshes == 2);
   CHECK(app.view.dirty);
 

@@ -89,3 +89,41 @@ TEST_CASE("malformed recordings are refused with the reason") {
   CHECK_FALSE(recording_parse(head + R"([{"type": "move", "frame": 0, "t": 1e999, "x": 1, "y": 1}]})", r, error));
   CHECK(r.events.empty());  // nothing half-read
 }
+
+TEST_CASE("pen pressure on pointer events is recorded and replayed; recordings without it replay as before") {
+  Recording r;
+  Event m = move(10, 20);
+  m.pressure = 0.625;
+  r.events.push_back(m);
+  Event b;
+  b.type = EventType::button, b.action = 1, b.pressure = 0.25;
+  r.events.push_back(b);
+  r.events.push_back(move(11, 21));  // a mouse: no pressure
+  Event k = key(65, 1);
+  k.pressure = 0.5;                  // keys carry none: not written
+  r.events.push_back(k);
+  const std::string text = recording_dump(r);
+  CHECK(text.find("\"pressure\": 0.625") != std::string::npos);
+  CHECK(text.find("\"pressure\": 0.5") == std::string::npos);
+  Recording back;
+  std::string error;
+  REQUIRE(recording_parse(text, back, error));
+  REQUIRE(back.events.size() == 4);
+  CHECK(back.events[0].pressure == 0.625);
+  CHECK(back.events[1].pressure == 0.25);
+  CHECK(back.events[2].pressure == -1);
+  CHECK(back.events[3].pressure == -1);
+
+  // A recording made before pressure was read (no field) parses with none.
+  const std::string head = R"({"format": "sketch2face-events", "version": 1, "window": [1600, 900], "events": )";
+  REQUIRE(recording_parse(head + R"([{"type": "move", "frame": 0, "t": 0, "x": 1, "y": 2},
+      {"type": "button", "frame": 1, "t": 0, "button": 0, "action": 1, "mods": 0}]})", back, error));
+  CHECK(back.events[0].pressure == -1);
+  CHECK(back.events[1].pressure == -1);
+  // Out of range or not a number: refused with the reason.
+  for (const char* bad : {R"("pressure": 1.5)", R"("pressure": -0.1)", R"("pressure": "hard")", R"("pressure": null)"}) {
+    INFO(bad);
+    CHECK_FALSE(recording_parse(head + R"([{"type": "move", "frame": 0, "t": 0, "x": 1, "y": 2, )" + bad + "}]}", back, error));
+    CHECK(error.find("pressure") != std::string::npos);
+  }
+}

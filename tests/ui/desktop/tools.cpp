@@ -64,6 +64,36 @@ TEST_CASE("tools follow the mode: a stroke becomes one command on release") {
   CHECK(ts.strength == 3);
 }
 
+TEST_CASE("a pen stroke carries its points' pressure; a point without any leaves the stroke without") {
+  ToolState ts;
+  tools_press(ts, {10, 10}, 0, false, 0.2);
+  tools_move(ts, {20, 10}, 0.01, 0.4);
+  tools_move(ts, {20, 10}, 0.02, 0.9);  // a repeated point is dropped with its pressure
+  tools_move(ts, {30, 12}, 0.03, 0.6);
+  UiCommand c;
+  REQUIRE(tools_release(ts, SessionMode::initial, c));
+  CHECK(c.kind == UiCommand::draw);
+  CHECK(c.stroke.pressure == std::vector<double>{0.2, 0.4, 0.6});
+  // The mouse (no pressure) gives none, and so does a stroke where the pen's pressure stopped.
+  tools_press(ts, {10, 10}, 0, false);
+  tools_move(ts, {20, 10}, 0.01);
+  REQUIRE(tools_release(ts, SessionMode::initial, c));
+  CHECK(c.stroke.pressure.empty());
+  tools_press(ts, {10, 10}, 0, false, 0.3);
+  tools_move(ts, {20, 10}, 0.01, 0.5);
+  tools_move(ts, {30, 10}, 0.02);
+  tools_move(ts, {40, 10}, 0.03, 0.5);
+  REQUIRE(tools_release(ts, SessionMode::initial, c));
+  CHECK(c.stroke.points.rows() == 4);
+  CHECK(c.stroke.pressure.empty());
+  // The ink's width: 0.5x the line width at no pressure to 1.5x at full, 1x without pressure.
+  CHECK(ink_width_factor(0) == 0.5);
+  CHECK(ink_width_factor(0.5) == 1);
+  CHECK(ink_width_factor(1) == 1.5);
+  CHECK(ink_width_factor(-1) == 1);
+  CHECK(ink_width_factor(0.2) < ink_width_factor(0.8));
+}
+
 TEST_CASE("shortcuts come from one table and kiosk mode leaves out files and quitting") {
   CHECK(shortcut_action(90, kModControl, false) == Action::undo);
   CHECK(shortcut_action(90, kModControl | kModShift, false) == Action::redo);
