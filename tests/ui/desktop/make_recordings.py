@@ -84,25 +84,31 @@ class Rec:
         self.step()
         self.key("ENTER")
 
-    def stroke(self, points, button=0, mods=0):
-        """Pointer strokes in canvas pixels (already rounded)."""
+    def stroke(self, points, button=0, mods=0, pressure=None):
+        """Pointer strokes in canvas pixels (already rounded); with `pressure`
+        (one value per point) the events carry a pen's pressure, the press
+        that of the first point."""
+        at = (lambda k: {"pressure": pressure[k]}) if pressure else (lambda k: {})
         x, y = self.win(points[0])
-        self.ev(type="move", x=x, y=y)
+        self.ev(type="move", x=x, y=y, **at(0))
         self.step()
-        self.ev(type="button", button=button, action=1, mods=mods)
+        self.ev(type="button", button=button, action=1, mods=mods, **at(0))
         self.step()
         for k, p in enumerate(points[1:]):
             x, y = self.win(p)
-            self.ev(type="move", x=x, y=y)
+            self.ev(type="move", x=x, y=y, **at(k + 1))
             if k % 2 == 1:
                 self.step(dt=1 / 120)
         self.step()
-        self.ev(type="button", button=button, action=0, mods=mods)
+        self.ev(type="button", button=button, action=0, mods=mods, **at(len(points) - 1))
         self.step()
 
-    def draw(self, points):
-        self.stroke(points)
-        self.ops.append({"op": "stroke", "points": points})
+    def draw(self, points, pressure=None):
+        self.stroke(points, pressure=pressure)
+        op = {"op": "stroke", "points": points}
+        if pressure:
+            op["pressure"] = pressure
+        self.ops.append(op)
 
     def radius_to(self, want, tool):
         attr = "brush" if tool == "brush" else "eraser"
@@ -257,6 +263,34 @@ def kiosk():
                       "export_dir_files": ["face-001.glb"]})
 
 
+def pen_pressure():
+    """A face drawn with a pen: every pointer event carries a pressure (Xvfb
+    has no tablet, so the recording stands in for one). The outline's
+    pressure grows from its top (light) to the chin (hard), the other strokes
+    ramp from 0.3 to 0.7; values in 1/64 steps, exact in JSON. The saved
+    session must hold them, and the canvas's ink must be thicker at the chin
+    than at the top (ink_width: canvas points on horizontal runs of the
+    outline, with the pressure there)."""
+    r = Rec()
+    strokes = strokes_of("refine", 10)
+    q = lambda p: round(p * 64) / 64
+    for i, s in enumerate(strokes):
+        if i == 0:
+            top, chin = min(p[1] for p in s), max(p[1] for p in s)
+            pressure = [q(0.05 + 0.9 * (p[1] - top) / (chin - top)) for p in s]
+        else:
+            pressure = [q(0.3 + 0.4 * k / (len(s) - 1)) for k in range(len(s))]
+        r.draw(s, pressure)
+    outline = r.ops[0]
+    places = []
+    for want in ([133.0, 16.5], [127.0, 220.0]):  # the top and the chin, both running across
+        k = outline["points"].index(want)
+        places.append({"at": want, "pressure": outline["pressure"][k]})
+    r.write("pen_pressure", {"mode": "initial", "strokes": len(strokes), "ink": ink_of(strokes), "face": True,
+                             "ink_width": places, "stdout_contains": ["sketch2face ui: pen pressure: XInput 2.",
+                                                                      "no pressure device"]})
+
+
 def recover():
     """The recovery offer (window/run_recover_test.sh): recover_draw draws and is
     killed after it; recover_accept answers the offer at the next start with
@@ -278,5 +312,5 @@ def recover():
 
 if __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
-    for make in (initial, follow_up, refine, undo_export, kiosk, recover):
+    for make in (initial, follow_up, refine, undo_export, kiosk, pen_pressure, recover):
         make()

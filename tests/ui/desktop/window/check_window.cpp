@@ -4,8 +4,10 @@
 // the canvas, the mode chip in the mode's colour, a blank canvas and the hint
 // after a kiosk reset), the layout file (mode, counts, gesture, message) and
 // the session file the app saved (its operations are the recorded strokes,
-// exactly, and its checksum is the face the window showed).
-//   check_window EXPECT.json LAYOUT.json SHOT.png [SESSION.json] [--dir D] [--export-dir D]
+// exactly, and its checksum is the face the window showed), the ink's width
+// where a pen pressed lightly and hard, and lines the app printed.
+//   check_window EXPECT.json LAYOUT.json SHOT.png [SESSION.json] [--dir D] [--export-dir D] [--stdout F]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
+#include <vector>
 
 #include "engine/pictures.h"
 
@@ -63,14 +66,36 @@ bool file_size_over(const std::string& p, long bytes) {
 
 const int kPaper[3] = {252, 252, 248};
 
+double luminance(const uint8_t* p) { return (p[0] + p[1] + p[2]) / 3.0; }
+
+// The width of the ink crossing column x near row y (window pixels), for a
+// line running across: the column's darkness summed over +-10 rows, in units
+// of its darkest pixel's (anti-aliased edges count by their coverage).
+double ink_width_at(const s2f::engine::Image& img, int x, int y) {
+  const double paper = (kPaper[0] + kPaper[1] + kPaper[2]) / 3.0;
+  double darkest = paper, sum = 0;
+  for (int r = y - 10; r <= y + 10; ++r) darkest = std::min(darkest, luminance(img.at(x, r)));
+  if (paper - darkest < 60) return 0;  // no ink here
+  for (int r = y - 10; r <= y + 10; ++r) sum += std::max(0.0, paper - luminance(img.at(x, r))) / (paper - darkest);
+  return sum;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 4) return std::fprintf(stderr, "usage: check_window EXPECT.json LAYOUT.json SHOT.png [SESSION.json] [--dir D] [--export-dir D]\n"), 2;
-  std::string session_path, dir = ".", export_dir;
+  std::string session_path, dir = ".", export_dir, stdout_path;
   for (int k = 4; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--dir" && k + 1 < argc) dir = argv[++k];
+    else if (a == "--stdout" && k + 1 < argc) stdout_path = argv[++k];
     else if (a == "--export-dir" && k + 1 < argc) export_dir = argv[++k];
     else session_path = a;
   }
@@ -130,6 +155,24 @@ int main(int argc, char** argv) {
     }
     check(found == int(ex["ink"].size()), "ink at " + std::to_string(found) + " of " + std::to_string(ex["ink"].size()) + " stroke places");
   }
+  // Pen pressure: the ink is (0.5 + p) line widths wide (ui/desktop/tools.h,
+  // ink_width_factor); measured where the pen pressed lightly and hard.
+  if (ex.contains("ink_width")) {
+    const double line = lay["line_width"].get<double>();
+    std::vector<double> got, want;
+    for (const auto& w : ex["ink_width"]) {
+      const double px = w["at"][0].get<double>(), py = w["at"][1].get<double>(), p = w["pressure"].get<double>();
+      got.push_back(ink_width_at(img, int(std::lround(canvas.x + scale * px)), int(std::lround(canvas.y + scale * py))));
+      want.push_back(line * (0.5 + p));
+      char b[160];
+      std::snprintf(b, sizeof b, "ink at (%.1f, %.1f), pressure %.3f: %.2f px wide (the mapping says %.2f)", px, py, p,
+                    got.back(), want.back());
+      check(got.back() > 0 && std::abs(got.back() - want.back()) < 1.0, b);
+    }
+    for (size_t k = 1; k < got.size(); ++k)
+      if (want[k] > want[k - 1] + 1)
+        check(got[k] > got[k - 1] + 0.5 * (want[k] - want[k - 1]), "ink thicker where the pen pressed harder");
+  }
   if (ex.value("blank", false)) {
     const json& c = lay["controls"];
     const Box hint = c.contains("hint") ? box(c["hint"]) : Box{0, 0, 0, 0};
@@ -166,6 +209,12 @@ int main(int argc, char** argv) {
   if (ex.contains("export_dir_files"))
     for (const auto& f : ex["export_dir_files"])
       check(file_size_over(export_dir + "/" + f.get<std::string>(), 100), "kiosk export " + f.get<std::string>());
+
+  if (ex.contains("stdout_contains")) {
+    const std::string out = stdout_path.empty() ? "" : read_text(stdout_path);
+    for (const auto& line : ex["stdout_contains"])
+      check(out.find(line.get<std::string>()) != std::string::npos, "the app printed \"" + line.get<std::string>() + "\"");
+  }
 
   // The session the app saved: the recorded operations, exactly, and the face shown.
   if (!session_path.empty()) {

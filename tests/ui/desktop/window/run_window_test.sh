@@ -19,7 +19,8 @@ export LIBGL_ALWAYS_SOFTWARE=1
 xvfb-run -a -s "-screen 0 1600x900x24" "$bin" ui --replay "$rec" --screenshot "$name.png" --layout "$name.layout.json" \
   --save-session "$name.session.json" --export "$name.obj" --frame-stats --timeout 600 "${extra[@]}" | tee stdout.txt
 bash "$src/tests/ui/desktop/window/check_frame_stats.sh" stdout.txt
-"$checker" "$expect" "$name.layout.json" "$name.png" "$name.session.json" --dir "$out" --export-dir "$out/exports"
+"$checker" "$expect" "$name.layout.json" "$name.png" "$name.session.json" --dir "$out" --export-dir "$out/exports" \
+  --stdout stdout.txt
 "$bin" session check "$name.session.json"
 committed=$(sed -n 's/^ *"session_file": "\([^"]*\)".*/\1/p' "$expect")
 if [ -n "$committed" ]; then
