@@ -4,7 +4,11 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
+
+#include "geom/deform/arap_polar.h"
+#include "geom/deform/arap_rows.h"
 
 namespace s2f::geom {
 
@@ -46,43 +50,109 @@ Eigen::Matrix3d closest_rotation_fast(const Eigen::Matrix3d& M) {
   return U * V.transpose();
 }
 
+namespace {
+
+// S_i^T = sum_j |w_ij| (x_j - x_i)(p_j - p_i)^T, row-major, for vertex i.
+void covariance(const Eigen::SparseMatrix<double>& L, const double* P3, const double* X3, int i,
+                double s[9]) {
+  const int* outer = L.outerIndexPtr();
+  const int* inner = L.innerIndexPtr();
+  const double* val = L.valuePtr();
+  const int* nnz = L.innerNonZeroPtr();  // null when compressed
+  for (int e = 0; e < 9; ++e) s[e] = 0;
+  const double* pi = P3 + 3 * size_t(i);
+  const double* xi = X3 + 3 * size_t(i);
+  // L is symmetric, so column i holds row i's neighbours.
+  const int end = nnz ? outer[i] + nnz[i] : outer[i + 1];
+  for (int p = outer[i]; p < end; ++p) {
+    const int j = inner[p];
+    if (j == i) continue;
+    const double w = std::abs(val[p]);
+    const double* pj = P3 + 3 * size_t(j);
+    const double* xj = X3 + 3 * size_t(j);
+    const double e[3] = {w * (pj[0] - pi[0]), w * (pj[1] - pi[1]), w * (pj[2] - pi[2])};
+    const double f[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) s[3 * a + b] += f[a] * e[b];
+  }
+}
+
+Eigen::Matrix3d row_major(const double s[9]) {
+  Eigen::Matrix3d M;
+  M << s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8];
+  return M;
+}
+
+}  // namespace
+
 void arap_rotations(const Eigen::SparseMatrix<double>& L, const Eigen::MatrixXd& P,
                     const Eigen::MatrixXd& X, const std::vector<int>& vertices,
                     std::vector<Eigen::Matrix3d>& R) {
   using RowMat3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
   const RowMat3 P3 = P, X3 = X;
-  arap_rotations(L, P3.data(), X3.data(), vertices.data(), int(vertices.size()), R);
+  std::vector<double> R9(9 * size_t(P.rows()));
+  arap_rotations(L, P3.data(), X3.data(), vertices.data(), int(vertices.size()), R9.data());
+  for (int v : vertices) R[size_t(v)] = Eigen::Map<const Eigen::Matrix3d>(R9.data() + 9 * size_t(v));
 }
 
 void arap_rotations(const Eigen::SparseMatrix<double>& L, const double* P3, const double* X3,
-                    const int* vertices, int count, std::vector<Eigen::Matrix3d>& R) {
-  const int* outer = L.outerIndexPtr();
-  const int* inner = L.innerIndexPtr();
-  const double* val = L.valuePtr();
-  const int* nnz = L.innerNonZeroPtr();  // null when compressed
-  for (int n = 0; n < count; ++n) {
-    const int i = vertices[n];
-    // S^T = sum_j |w_ij| f e^T accumulated in plain doubles, row-major.
-    double s[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-    const double* pi = P3 + 3 * size_t(i);
-    const double* xi = X3 + 3 * size_t(i);
-    // L is symmetric, so column i holds row i's neighbours.
-    const int end = nnz ? outer[i] + nnz[i] : outer[i + 1];
-    for (int p = outer[i]; p < end; ++p) {
-      const int j = inner[p];
-      if (j == i) continue;
-      const double w = std::abs(val[p]);
-      const double* pj = P3 + 3 * size_t(j);
-      const double* xj = X3 + 3 * size_t(j);
-      const double e[3] = {w * (pj[0] - pi[0]), w * (pj[1] - pi[1]), w * (pj[2] - pi[2])};
-      const double f[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) s[3 * a + b] += f[a] * e[b];
+                    const int* vertices, int count, double* R9) {
+  constexpr int kL = kArapPolarLanes;
+  alignas(64) double M[9 * kL], R[9 * kL];
+  for (int n0 = 0; n0 < count; n0 += kL) {
+    const int m = std::min(kL, count - n0);
+    // R maps rest edges e onto deformed edges f: maximise sum f^T R e = tr(R S),
+    // i.e. tr(R^T M) for M = S^T. Unused lanes get the identity (not flagged).
+    arap_covariance_lanes(L, P3, X3, vertices + n0, m, M);
+    closest_rotation_lanes(M, R);
+    for (int l = 0; l < m; ++l) {
+      double* out = R9 + 9 * size_t(vertices[n0 + l]);  // column-major
+      for (int e = 0; e < 9; ++e) out[e] = R[(3 * (e % 3) + e / 3) * kL + l];
     }
-    // R maps rest edges e onto deformed edges f: maximise sum f^T R e = tr(R S).
-    Eigen::Matrix3d St;
-    St << s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8];
-    R[size_t(i)] = closest_rotation_fast(St);
+  }
+}
+
+void closest_rotation_lanes(const double* M, double* R) {
+  constexpr int kL = kArapPolarLanes;
+  uint32_t flagged = arap_polar_lanes(M, R);
+  for (int l = 0; flagged; ++l, flagged >>= 1) {
+    if (!(flagged & 1u)) continue;
+    double s[9];
+    for (int e = 0; e < 9; ++e) s[e] = M[e * kL + l];
+    const Eigen::Matrix3d Q = closest_rotation_fast(row_major(s));
+    for (int e = 0; e < 9; ++e) R[e * kL + l] = Q(e / 3, e % 3);
+  }
+}
+
+double arap_energy(const Eigen::SparseMatrix<double>& L, const Eigen::MatrixXd& P,
+                   const Eigen::MatrixXd& X) {
+  using RowMat3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  const RowMat3 P3 = P, X3 = X;
+  const int n = int(P.rows());
+  std::vector<int> all(static_cast<size_t>(n));
+  for (int v = 0; v < n; ++v) all[size_t(v)] = v;
+  std::vector<double> R9(9 * size_t(n));
+  arap_rotations(L, P3.data(), X3.data(), all.data(), n, R9.data());
+  double energy = 0;
+  for (int k = 0; k < L.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(L, k); it; ++it) {
+      const int i = int(it.col()), j = int(it.row());
+      if (i == j) continue;
+      const Eigen::Map<const Eigen::Matrix3d> R(R9.data() + 9 * size_t(i));
+      const Eigen::Vector3d f = (X3.row(j) - X3.row(i)).transpose();
+      const Eigen::Vector3d e = (P3.row(j) - P3.row(i)).transpose();
+      energy += std::abs(it.value()) * (f - R * e).squaredNorm();
+    }
+  return energy;
+}
+
+void arap_rotations_per_vertex(const Eigen::SparseMatrix<double>& L, const double* P3,
+                               const double* X3, const int* vertices, int count,
+                               std::vector<Eigen::Matrix3d>& R) {
+  for (int n = 0; n < count; ++n) {
+    double s[9];
+    covariance(L, P3, X3, vertices[n], s);
+    R[size_t(vertices[n])] = closest_rotation_fast(row_major(s));
   }
 }
 

@@ -8,8 +8,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 
 #include "geom/deform/arap_rotations.h"
+#include "geom/deform/arap_rows.h"
 #include "geom/mesh/cotmatrix.h"
 #include "base/timer.h"
 
@@ -209,6 +211,14 @@ bool laplacian_deform_precompute(const Eigen::SparseMatrix<double>& L,
   for (int h : handles) rot[size_t(h)] = 1;
   for (int v = 0; v < n; ++v)
     if (rot[size_t(v)]) d.rot_vertices.push_back(v);
+  // The rows' other neighbours keep R = I (the fixed part does not turn).
+  for (int v : d.rows)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(d.L, v); it; ++it)
+      if (!rot[size_t(it.row())]) {
+        rot[size_t(it.row())] = 2;
+        d.rot_fixed.push_back(int(it.row()));
+      }
+  std::sort(d.rot_fixed.begin(), d.rot_fixed.end());
 
   // Each connected part of the free vertices must touch a known vertex
   // (a handle or a fixed one), otherwise it could float anywhere.
@@ -417,6 +427,19 @@ const char* laplacian_deform_kernel() {
 #endif
 }
 
+namespace {
+
+// y (#U rows of m = 3 or 4 doubles, already permuted) <- the solves.
+void solve_permuted(const LaplacianDeformData& d, double* y, size_t m) {
+#if defined(S2F_DEFORM_SOLVE4)
+  if (m == 4) return S2F_DEFORM_SOLVE4(d, y);
+#endif
+  (void)m;
+  solve3_baseline(d, y);
+}
+
+}  // namespace
+
 void laplacian_deform_factor_solve(const LaplacianDeformData& d, double* x, bool baseline) {
   const int n = int(d.d.size());
   if (n == 0) return;
@@ -427,12 +450,7 @@ void laplacian_deform_factor_solve(const LaplacianDeformData& d, double* x, bool
     const size_t p = size_t(d.perm[size_t(i)]);
     for (size_t c = 0; c < 3; ++c) y[p * m + c] = x[size_t(i) * 3 + c];
   }
-#if defined(S2F_DEFORM_SOLVE4)
-  if (m == 4) S2F_DEFORM_SOLVE4(d, y.data());
-  else solve3_baseline(d, y.data());
-#else
-  solve3_baseline(d, y.data());
-#endif
+  solve_permuted(d, y.data(), m);
   for (int i = 0; i < n; ++i) {
     const size_t p = size_t(d.perm[size_t(i)]);
     for (size_t c = 0; c < 3; ++c) x[size_t(i) * 3 + c] = y[p * m + c];
@@ -441,8 +459,31 @@ void laplacian_deform_factor_solve(const LaplacianDeformData& d, double* x, bool
 
 namespace {
 
-// g_q = sum_j w_ij (p_j - p_i) for each energy row q (vertex i): base's
-// details, the Laplacian coordinates the rotation rounds turn.
+// y = P A^T r for free vertices u0..u1-1: column dot products written
+// straight into the solve's permuted rows of m doubles.
+void rhs_permuted(const LaplacianDeformData& d, const double* r, int u0, int u1, size_t m,
+                  double* y) {
+  const int* outer = d.A.outerIndexPtr();
+  const int* inner = d.A.innerIndexPtr();
+  const double* val = d.A.valuePtr();
+  const int* nnz = d.A.innerNonZeroPtr();
+  for (int u = u0; u < u1; ++u) {
+    double a = 0, b = 0, c = 0;
+    const int end = nnz ? outer[u] + nnz[u] : outer[u + 1];
+    for (int p = outer[u]; p < end; ++p) {
+      const double* rq = r + 3 * size_t(inner[p]);
+      a += val[p] * rq[0];
+      b += val[p] * rq[1];
+      c += val[p] * rq[2];
+    }
+    double* yu = y + size_t(d.perm[size_t(u)]) * m;
+    yu[0] = a, yu[1] = b, yu[2] = c;
+  }
+}
+
+// The previous local step, kept for the bench's old-against-new figures
+// (LaplacianDeformData::arap_previous): detail sums once, Eigen 3 by 3
+// products per neighbour, per-vertex rotations.
 RowMat3 detail_sums(const LaplacianDeformData& d, const RowMat3& P3) {
   const int nq = int(d.rows.size());
   RowMat3 g(nq, 3);
@@ -461,13 +502,9 @@ RowMat3 detail_sums(const LaplacianDeformData& d, const RowMat3& P3) {
   return g;
 }
 
-// r = r0 + the rotated details' change: row i gains
-// sum_j w_ij ((R_i + R_j)/2 - I) e_ij = R_i g_i / 2 + sum_j w_ij R_j e_ij / 2 - g_i,
-// e_ij = p_j - p_i: one 3 by 3 product per neighbour.
-// Rows q0..q1-1 of r (sized by the caller).
-void rotated_rows(const LaplacianDeformData& d, const RowMat3& P3, const RowMat3& g,
-                  const std::vector<Eigen::Matrix3d>& R, const RowMat3& r0, int q0, int q1,
-                  RowMat3& r) {
+void rotated_rows_previous(const LaplacianDeformData& d, const RowMat3& P3, const RowMat3& g,
+                           const std::vector<Eigen::Matrix3d>& R, const RowMat3& r0, int q0, int q1,
+                           RowMat3& r) {
   for (int q = q0; q < q1; ++q) {
     const int i = d.rows[size_t(q)];
     Eigen::Vector3d acc = Eigen::Vector3d::Zero();
@@ -499,6 +536,82 @@ void rhs_and_solve(const LaplacianDeformData& d, const RowMat3& r, RowMat3& rhs)
     rhs(u, 2) = c;
   }
   laplacian_deform_factor_solve(d, rhs.data());
+}
+
+}  // namespace
+
+namespace {
+
+int round_threads(const LaplacianDeformData& d) { return std::max(1, std::min(d.threads, 64)); }
+
+// `rounds` ARAP rounds on X (the plain solve's result), in place: rotations
+// of base -> X, the rotated rows, A^T r into the solve's permuted rows, the
+// solve, X from them. Each step on fixed shares (thread t: the t-th), every
+// vertex, row and column computed whole by one thread.
+void arap_rounds(const LaplacianDeformData& d, const Eigen::MatrixXd& base, const RowMat3& r0,
+                 int rounds, Eigen::MatrixXd& X) {
+  const int nu = int(d.free_vertices.size()), nq = int(d.rows.size());
+  const int nr = int(d.rot_vertices.size()), nt = round_threads(d);
+  const RowMat3 P3 = base;
+  RowMat3 X3 = X;
+  // Rotations, column-major, 9 per vertex: written for rot_vertices by the
+  // fit and for rot_fixed here, the only ones the rows read (so the rest of
+  // the buffer is never initialised, which matters for small regions).
+  std::unique_ptr<double[]> R9(new double[9 * size_t(d.n_vertices)]);
+  for (int v : d.rot_fixed) {
+    double* R = R9.get() + 9 * size_t(v);
+    for (int e = 0; e < 9; ++e) R[e] = e % 4 == 0 ? 1.0 : 0.0;
+  }
+  const size_t m = use_solve4() ? 4 : 3;
+  std::vector<double> r(3 * size_t(nq)), y(m * size_t(nu), 0.0);
+  auto share = [nt](int n, int t) { return int(int64_t(n) * t / nt); };
+  for (int round = 0; round < rounds; ++round) {
+    run_threads(nt, [&](int t) {
+      const int a = share(nr, t), b = share(nr, t + 1);
+      arap_rotations(d.L, P3.data(), X3.data(), d.rot_vertices.data() + a, b - a, R9.get());
+    });
+    run_threads(nt, [&](int t) {
+      arap_rotated_rows(d.L, d.rows.data(), share(nq, t), share(nq, t + 1), P3.data(), R9.get(),
+                        r0.data(), r.data());
+    });
+    run_threads(nt, [&](int t) { rhs_permuted(d, r.data(), share(nu, t), share(nu, t + 1), m, y.data()); });
+    solve_permuted(d, y.data(), m);
+    for (int u = 0; u < nu; ++u) {
+      const size_t v = size_t(d.free_vertices[size_t(u)]);
+      const double* yu = y.data() + size_t(d.perm[size_t(u)]) * m;
+      for (int c = 0; c < 3; ++c) X3(Eigen::Index(v), c) = base(Eigen::Index(v), c) + yu[c];
+    }
+  }
+  for (int u = 0; u < nu; ++u) {
+    const int v = d.free_vertices[size_t(u)];
+    X.row(v) = X3.row(v);
+  }
+}
+
+// The rounds as they were before arap_rounds (LaplacianDeformData::arap_previous).
+void arap_rounds_previous(const LaplacianDeformData& d, const Eigen::MatrixXd& base,
+                          const RowMat3& r0, int rounds, Eigen::MatrixXd& X) {
+  const int nu = int(d.free_vertices.size()), nq = int(d.rows.size());
+  const int nr = int(d.rot_vertices.size()), nt = round_threads(d);
+  std::vector<Eigen::Matrix3d> R(size_t(d.n_vertices), Eigen::Matrix3d::Identity());
+  const RowMat3 P3 = base;
+  RowMat3 X3 = X, r(nq, 3), rhs(nu, 3);
+  const RowMat3 g = detail_sums(d, P3);
+  for (int round = 0; round < rounds; ++round) {
+    run_threads(nt, [&](int t) {
+      const int a = int(int64_t(nr) * t / nt), b = int(int64_t(nr) * (t + 1) / nt);
+      arap_rotations_per_vertex(d.L, P3.data(), X3.data(), d.rot_vertices.data() + a, b - a, R);
+    });
+    run_threads(nt, [&](int t) {
+      rotated_rows_previous(d, P3, g, R, r0, int(int64_t(nq) * t / nt), int(int64_t(nq) * (t + 1) / nt), r);
+    });
+    rhs_and_solve(d, r, rhs);
+    for (int u = 0; u < nu; ++u) {
+      const int v = d.free_vertices[size_t(u)];
+      X.row(v) = base.row(v) + rhs.row(u);
+    }
+    for (int u = 0; u < nu; ++u) X3.row(d.free_vertices[size_t(u)]) = X.row(d.free_vertices[size_t(u)]);
+  }
 }
 
 }  // namespace
@@ -559,40 +672,16 @@ bool laplacian_deform_solve(const LaplacianDeformData& d, const Eigen::MatrixXd&
     return true;
   }
 
-  RowMat3 r = r0, rhs(nu, 3);
-  std::vector<Eigen::Matrix3d> R;
-  RowMat3 P3, X3, g;  // row-major base and result for the rotation rounds
-  if (rotation_iterations > 0) {
-    P3 = base;
-    X3 = X;
-    g = detail_sums(d, P3);
+  RowMat3 rhs(nu, 3);
+  if (!d.handle_basis.empty()) laplacian_deform_basis_apply(d, dh.data(), rhs.data());
+  else rhs_and_solve(d, r0, rhs);
+  for (int u = 0; u < nu; ++u) {
+    const int v = d.free_vertices[size_t(u)];
+    X.row(v) = base.row(v) + rhs.row(u);
   }
-  for (int iter = 0; iter <= rotation_iterations; ++iter) {
-    if (iter > 0) {
-      // Local step: rotations of base -> X, then the rotated details.
-      if (R.empty()) R.assign(size_t(d.n_vertices), Eigen::Matrix3d::Identity());
-      const int nt = std::max(1, std::min(d.threads, 64));
-      const int nr = int(d.rot_vertices.size());
-      run_threads(nt, [&](int t) {  // thread t: the t-th fixed share
-        const int a = int(int64_t(nr) * t / nt), b = int(int64_t(nr) * (t + 1) / nt);
-        arap_rotations(d.L, P3.data(), X3.data(), d.rot_vertices.data() + a, b - a, R);
-      });
-      r.resize(nq, 3);
-      run_threads(nt, [&](int t) {
-        rotated_rows(d, P3, g, R, r0, int(int64_t(nq) * t / nt), int(int64_t(nq) * (t + 1) / nt), r);
-      });
-    }
-    if (iter == 0 && !d.handle_basis.empty()) {
-      laplacian_deform_basis_apply(d, dh.data(), rhs.data());
-    } else {
-      rhs_and_solve(d, r, rhs);
-    }
-    for (int u = 0; u < nu; ++u) {
-      const int v = d.free_vertices[size_t(u)];
-      X.row(v) = base.row(v) + rhs.row(u);
-    }
-    if (rotation_iterations > 0)
-      for (int u = 0; u < nu; ++u) X3.row(d.free_vertices[size_t(u)]) = X.row(d.free_vertices[size_t(u)]);
+  if (rotation_iterations > 0) {
+    if (d.arap_previous) arap_rounds_previous(d, base, r0, rotation_iterations, X);
+    else arap_rounds(d, base, r0, rotation_iterations, X);
   }
   if (!X.allFinite()) {
     error = "laplacian_deform_solve: the solve produced NaN (degenerate system)";

@@ -35,6 +35,7 @@ struct LaplacianDeformData {
   std::vector<int> free_vertices;   // #U region vertices that are not handles, ascending
   std::vector<int> rows;            // #Q vertices whose Laplacian rows enter the energy
   std::vector<int> rot_vertices;    // vertices whose rotation is fitted (region + ring)
+  std::vector<int> rot_fixed;       // the rows' other neighbours, ascending: R = I there
   Eigen::VectorXi slot;             // #V: index into free_vertices, or -1 if fixed
   Eigen::SparseMatrix<double> L;    // #V by #V cotangent Laplacian of the reference
   Eigen::SparseMatrix<double> A;    // #Q by #U: L restricted to rows and free columns
@@ -56,6 +57,10 @@ struct LaplacianDeformData {
   // and row computed whole by one thread in fixed shares, so any count gives
   // the same bits); the solves stay on the caller.
   int threads = 1;
+  // Runs the rounds as they were before the lane-wise rotation fit (one
+  // vertex at a time, closest_rotation_fast, Eigen products per neighbour,
+  // copies per round): kept so the bench times old and new in one run.
+  bool arap_previous = false;
   size_t factor_nonzeros = 0;       // strictly lower entries of Lf
   // A plain edit (no rotation rounds) moves the free vertices by H dh, dh the
   // #H by 3 handle displacements and H = -(A^T A)^{-1} A^T A_h (#U by #H) the

@@ -10,6 +10,8 @@
 #include <limits>
 #include <thread>
 
+#include "geom/deform/arap_rotations.h"
+#include "geom/mesh/cotmatrix.h"
 #include "test_util.h"
 
 using namespace s2f;
@@ -357,6 +359,41 @@ TEST_CASE("laplacian deform: edits are bit-identical run to run, from concurrent
       Eigen::MatrixXd Ut;
       REQUIRE(laplacian_deform_solve(dt, t.V, T, iters, Ut, error));
       CHECK(std::memcmp(U0.data(), Ut.data(), sizeof(double) * size_t(U0.size())) == 0);
+    }
+  }
+}
+
+TEST_CASE("laplacian deform: the rotation rounds match the previous ones and lower the ARAP energy",
+          "[deform][arap]") {
+  const Template& t = tmpl();
+  const Eigen::SparseMatrix<double> L = cotmatrix(t.V, t.F);
+  std::string error;
+  // Whole mesh with the landmarks (the handle basis) and a region (R = I
+  // outside it), with an edit large enough to turn the details.
+  LaplacianDeformData full, region;
+  REQUIRE(laplacian_deform_precompute(L, t.landmarks, {}, full, error));
+  const int nose = t.landmarks[30];
+  REQUIRE(laplacian_deform_precompute(L, {nose}, ball(t.V, nose, 3.0), region, error));
+  for (LaplacianDeformData* d : {&full, &region}) {
+    Eigen::MatrixXd T = handle_rows(t.V, d->handles);
+    T.col(0).array() += 0.6 * T.col(2).array().cos();
+    T.col(1).array() += 0.4;
+    LaplacianDeformData prev = *d;
+    prev.arap_previous = true;
+    Eigen::MatrixXd U0;
+    REQUIRE(laplacian_deform_solve(*d, t.V, T, 0, U0, error));
+    const double e0 = arap_energy(L, t.V, U0);
+    for (int iters : {1, 3}) {
+      INFO("region " << (d == &region) << ", rounds " << iters);
+      Eigen::MatrixXd U, Up;
+      REQUIRE(laplacian_deform_solve(*d, t.V, T, iters, U, error));
+      REQUIRE(laplacian_deform_solve(prev, t.V, T, iters, Up, error));
+      const double e = arap_energy(L, t.V, U), ep = arap_energy(L, t.V, Up);
+      INFO("energy plain " << e0 << ", now " << e << ", previous " << ep << "; max distance "
+                           << (U - Up).rowwise().norm().maxCoeff() << " cm");
+      CHECK((U - Up).rowwise().norm().maxCoeff() < 1e-8);
+      CHECK(std::abs(e - ep) < 1e-9 * ep);
+      CHECK(e < e0);
     }
   }
 }
