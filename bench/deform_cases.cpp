@@ -8,6 +8,8 @@
 
 #include "geom/mesh/cotmatrix.h"
 #include "geom/face/ict_model.h"
+#include "geom/deform/arap_polar.h"
+#include "geom/deform/arap_rotations.h"
 #include "geom/deform/laplacian_deform.h"
 #include "geom/deform/region.h"
 
@@ -93,28 +95,76 @@ bool deform_bench_run(const DeformBenchCase& c, int repeats, DeformBenchResult& 
 
   Eigen::MatrixXd U;
   auto time_edits = [&](const geom::LaplacianDeformData& d, const std::vector<Eigen::MatrixXd>& edits,
-                        int iters, double& out) {
-    std::vector<double> ts;
+                        int iters, double& out, double* cpu_out = nullptr) {
+    std::vector<double> ts, cs;
     for (int k = 0; k < repeats; ++k) {
       const Eigen::MatrixXd& T = edits[size_t(k) % edits.size()];
-      const double t0 = now_ms();
+      const double t0 = now_ms(), c0 = cpu_ms();
       if (!geom::laplacian_deform_solve(d, c.V, T, iters, U, error)) return false;
       ts.push_back(now_ms() - t0);
+      cs.push_back(cpu_ms() - c0);
       for (size_t h = 0; h < d.handles.size(); ++h)
         r.max_handle_error = std::max(r.max_handle_error, (U.row(d.handles[h]) - T.row(Eigen::Index(h))).norm());
     }
     out = median(ts);
+    if (cpu_out) *cpu_out = median(cs);
     return true;
   };
-  if (!time_edits(full, c.edits, 0, r.edit_ms)) return false;
+  if (!time_edits(full, c.edits, 0, r.edit_ms, &r.edit_cpu_ms)) return false;
   r.handle_basis = !full.handle_basis.empty();
   {
     geom::LaplacianDeformData solves = full;  // many handles' path: the factor solves
     solves.handle_basis.clear();
     if (!time_edits(solves, c.edits, 0, r.edit_solves_ms)) return false;
   }
-  if (!time_edits(full, c.edits, 1, r.edit_rot1_ms)) return false;
-  if (!time_edits(full, c.edits, 3, r.edit_rot3_ms)) return false;
+  {
+    // Current and previous rounds alternated edit by edit (the same load).
+    geom::LaplacianDeformData prev = full;
+    prev.arap_previous = true;
+    for (int iters : {1, 3}) {
+      std::vector<double> now, before, now_cpu, before_cpu;
+      for (int k = 0; k < repeats; ++k) {
+        const Eigen::MatrixXd& T = c.edits[size_t(k) % c.edits.size()];
+        for (const geom::LaplacianDeformData* d : {&full, &prev}) {
+          const double t0 = now_ms(), c0 = cpu_ms();
+          if (!geom::laplacian_deform_solve(*d, c.V, T, iters, U, error)) return false;
+          (d == &full ? now : before).push_back(now_ms() - t0);
+          (d == &full ? now_cpu : before_cpu).push_back(cpu_ms() - c0);
+        }
+      }
+      (iters == 1 ? r.edit_rot1_ms : r.edit_rot3_ms) = median(now);
+      (iters == 1 ? r.edit_rot1_prev_ms : r.edit_rot3_prev_ms) = median(before);
+      if (iters == 1) r.edit_rot1_cpu_ms = median(now_cpu), r.edit_rot1_prev_cpu_ms = median(before_cpu);
+    }
+    const Eigen::MatrixXd& T = c.edits.front();
+    double* energy[] = {&r.energy_rot0, &r.energy_rot1, &r.energy_rot3};
+    int slot = 0;
+    for (int iters : {0, 1, 3}) {
+      if (!geom::laplacian_deform_solve(full, c.V, T, iters, U, error)) return false;
+      *energy[slot++] = geom::arap_energy(L, c.V, U);
+      if (iters == 0) continue;
+      if (!geom::laplacian_deform_solve(prev, c.V, T, iters, U, error)) return false;
+      (iters == 1 ? r.energy_rot1_prev : r.energy_rot3_prev) = geom::arap_energy(L, c.V, U);
+    }
+    // The rotation fit alone, on the plain edit's result, both builds in turn.
+    if (!geom::laplacian_deform_solve(full, c.V, T, 0, U, error)) return false;
+    using RowMat3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+    const RowMat3 P3 = c.V, X3 = U;
+    const std::vector<int>& vs = full.rot_vertices;
+    std::vector<double> R9(9 * size_t(c.V.rows()));
+    std::vector<Eigen::Matrix3d> R(size_t(c.V.rows()));
+    std::vector<double> now, before;
+    for (int k = 0; k < repeats; ++k) {
+      double t0 = now_ms();
+      geom::arap_rotations(L, P3.data(), X3.data(), vs.data(), int(vs.size()), R9.data());
+      now.push_back(now_ms() - t0);
+      t0 = now_ms();
+      geom::arap_rotations_per_vertex(L, P3.data(), X3.data(), vs.data(), int(vs.size()), R);
+      before.push_back(now_ms() - t0);
+    }
+    r.rotation_fit_ms = median(now);
+    r.rotation_fit_prev_ms = median(before);
+  }
   {
     geom::LaplacianDeformData two = full;
     two.threads = 2;
@@ -167,7 +217,7 @@ bool deform_bench_run(const DeformBenchCase& c, int repeats, DeformBenchResult& 
 }
 
 std::string bench_deform_json(const DeformBenchResult& r) {
-  char buf[2048];
+  char buf[4096];
   std::snprintf(
       buf, sizeof buf,
       "{\"kernel\": \"%s\", \"vertices\": %d, \"handles\": %d, \"free\": %d, \"factor_nonzeros\": %zu, "
@@ -175,11 +225,20 @@ std::string bench_deform_json(const DeformBenchResult& r) {
       "\"factor_solve_ms\": %.4f, \"eigen_solve_ms\": %.4f, \"edits\": %d, \"edits_total_ms\": %.3f, "
       "\"edits_total_cpu_ms\": %.3f, \"region_vertices\": %d, \"region_handles\": %d, \"region_factor_ms\": %.3f, "
       "\"region_edit_ms\": %.4f, \"region_edit_rot1_ms\": %.4f, \"max_handle_error_cm\": %.3g, "
+      "\"polar_kernel\": \"%s\", \"edit_rot1_previous_ms\": %.4f, \"edit_rot3_previous_ms\": %.4f, "
+      "\"rotation_fit_ms\": %.4f, \"rotation_fit_previous_ms\": %.4f, \"arap_energy_rot0\": %.9g, "
+      "\"arap_energy_rot1\": %.9g, \"arap_energy_rot3\": %.9g, \"arap_energy_rot1_previous\": %.9g, "
+      "\"arap_energy_rot3_previous\": %.9g, \"round_ms\": %.4f, \"target_round_ms\": 2, \"round_ok\": %s, "
+      "\"edit_cpu_ms\": %.4f, \"edit_rot1_cpu_ms\": %.4f, \"edit_rot1_previous_cpu_ms\": %.4f, "
       "\"target_edit_ms\": 1, \"target_region_factor_ms\": 30, \"edit_ok\": %s, \"region_factor_ok\": %s}",
       geom::laplacian_deform_kernel(), r.n_vertices, r.n_handles, r.n_free, r.factor_nonzeros,
       r.factor_ms, r.edit_ms, r.edit_solves_ms, r.handle_basis ? "true" : "false", r.edit_rot1_ms, r.edit_rot3_ms, r.edit_rot1_2t_ms, r.factor_solve_ms, r.eigen_solve_ms, r.n_edits, r.edits_total_ms,
       r.edits_total_cpu_ms, r.region_vertices, r.region_handles, r.region_factor_ms, r.region_edit_ms,
-      r.region_edit_rot1_ms, r.max_handle_error, r.edit_ms < 1 ? "true" : "false",
+      r.region_edit_rot1_ms, r.max_handle_error, geom::arap_polar_kernel(), r.edit_rot1_prev_ms,
+      r.edit_rot3_prev_ms, r.rotation_fit_ms, r.rotation_fit_prev_ms, r.energy_rot0, r.energy_rot1,
+      r.energy_rot3, r.energy_rot1_prev, r.energy_rot3_prev, r.edit_rot1_ms - r.edit_ms,
+      r.edit_rot1_ms - r.edit_ms < 2 ? "true" : "false", r.edit_cpu_ms, r.edit_rot1_cpu_ms,
+      r.edit_rot1_prev_cpu_ms, r.edit_ms < 1 ? "true" : "false",
       r.region_factor_ms < 30 ? "true" : "false");
   return buf;
 }
@@ -202,6 +261,15 @@ std::string bench_deform_text(const DeformBenchResult& r) {
   add("  edit + 1, on 2 threads     %8.3f ms   (the round %.3f ms)\n", r.edit_rot1_2t_ms,
       r.edit_rot1_2t_ms - r.edit_ms);
   add("  edit + 3 ARAP iterations   %8.3f ms\n", r.edit_rot3_ms);
+  add("  previous rounds: + 1       %8.3f ms   (the round %.3f ms), + 3 %.3f ms\n", r.edit_rot1_prev_ms,
+      r.edit_rot1_prev_ms - r.edit_ms, r.edit_rot3_prev_ms);
+  add("  thread CPU time: edit %.3f, + 1 round %.3f (the round %.3f), previous %.3f (the round %.3f) ms\n",
+      r.edit_cpu_ms, r.edit_rot1_cpu_ms, r.edit_rot1_cpu_ms - r.edit_cpu_ms, r.edit_rot1_prev_cpu_ms,
+      r.edit_rot1_prev_cpu_ms - r.edit_cpu_ms);
+  add("  rotation fit (%s)      %8.3f ms   (previous, per vertex: %.3f ms)\n", geom::arap_polar_kernel(),
+      r.rotation_fit_ms, r.rotation_fit_prev_ms);
+  add("  ARAP energy, 1st edit: plain %.6g, 1 round %.9g (previous %.9g), 3 rounds %.9g (previous %.9g)\n",
+      r.energy_rot0, r.energy_rot1, r.energy_rot1_prev, r.energy_rot3, r.energy_rot3_prev);
   add("  3-column solve, ours       %8.3f ms\n", r.factor_solve_ms);
   add("  3-column solve, Eigen      %8.3f ms   (same factor, SimplicialLDLT::solve)\n",
       r.eigen_solve_ms);

@@ -36,6 +36,19 @@ struct DeformBenchResult {
   bool handle_basis = false;       // whether the full-mesh edits ran through the handle basis
   double edit_rot1_ms = 0, edit_rot3_ms = 0;  // with 1 and 3 ARAP rotation iterations
   double edit_rot1_2t_ms = 0;      // 1 iteration, its local step on 2 threads
+  // The same with the previous rounds (LaplacianDeformData::arap_previous),
+  // timed in turn with the current ones so both see the same load.
+  double edit_rot1_prev_ms = 0, edit_rot3_prev_ms = 0;
+  // Thread CPU time (medians) of the plain edit and of the edit with one
+  // round, current and previous: less swayed by a shared machine's load.
+  double edit_cpu_ms = 0, edit_rot1_cpu_ms = 0, edit_rot1_prev_cpu_ms = 0;
+  // Where a round goes: the rotation fit of all rotation vertices (now and
+  // before: arap_rotations_per_vertex), the solve (factor_solve_ms); the rest
+  // is the rotated rows, A^T r and copies.
+  double rotation_fit_ms = 0, rotation_fit_prev_ms = 0;
+  // ARAP energy (arap_energy) of the first edit after 1 and 3 rounds, current
+  // and previous rounds, and of the plain edit.
+  double energy_rot0 = 0, energy_rot1 = 0, energy_rot3 = 0, energy_rot1_prev = 0, energy_rot3_prev = 0;
   double edits_total_ms = 0;       // all edits in a row, plain (wall clock)
   double edits_total_cpu_ms = 0;   // the same in this thread's CPU time (shared-machine noise)
   int n_edits = 0;

@@ -14,6 +14,7 @@
 
 #include "geom/mesh/cotmatrix.h"
 #include "bench/deform_cases.h"
+#include "geom/deform/arap_polar.h"
 #include "geom/face/ict_model.h"
 #include "geom/deform/laplacian_deform.h"
 
@@ -305,16 +306,20 @@ int main(int argc, char** argv) {
   row("full: per edit, 1 rotation step", ours.edit_rot1_ms, 0, cgal.edit_rot1_ms);
   row("full: 1 rotation step, 2 threads", ours.edit_rot1_2t_ms, 0, cgal.edit_rot1_ms);
   row("full: edit + 1 ARAP round vs deform(1)", ours.edit_rot1_ms, 0, cgal.edit_ms);
+  row("full: the same, previous rounds", ours.edit_rot1_prev_ms, 0, cgal.edit_ms);
   row("full: 3-column solve alone", ours.factor_solve_ms, chol.solve_ms, 0);
   row("full: 100 edits in a row", ours.edits_total_ms, chol.edits_total_ms, cgal.edits_total_ms);
   row("region: factorisation", ours.region_factor_ms, chol.region_factor_ms, cgal.region_factor_ms);
   row("region: per edit (1 solve)", ours.region_edit_ms, chol.region_edit_ms, cgal.region_edit_ms);
   std::printf("\nours: solve kernel %s, factor %zu nonzeros (AMD, relaxed supernodes); per edit %s; "
-              "an ARAP round %.3f ms (rotation step minus per edit); Eigen's own 3-column solve on "
+              "an ARAP round %.3f ms (rotation step minus per edit; previous rounds %.3f ms, rotation "
+              "fit %.3f against %.3f ms, polar kernel %s); Eigen's own 3-column solve on "
               "the factor %.3f ms; 100 edits %.2f ms CPU time\n",
               s2f::geom::laplacian_deform_kernel(), ours.factor_nonzeros,
               ours.handle_basis ? "through the handle basis" : "through the factor solves",
-              ours.edit_rot1_ms - ours.edit_ms, ours.eigen_solve_ms, ours.edits_total_cpu_ms);
+              ours.edit_rot1_ms - ours.edit_ms, ours.edit_rot1_prev_ms - ours.edit_ms,
+              ours.rotation_fit_ms, ours.rotation_fit_prev_ms, s2f::geom::arap_polar_kernel(),
+              ours.eigen_solve_ms, ours.edits_total_cpu_ms);
   std::printf("CHOLMOD: %s; |U - ours| %.2g cm\n", chol.note.c_str(), chol.max_diff);
   std::printf("CGAL: %s; its per edit is deform(1 iteration) = 1 solve + rotation fit, "
               "the rotation row deform(2)\n", cgal.note.c_str());

@@ -552,39 +552,50 @@ void arap_rounds(const LaplacianDeformData& d, const Eigen::MatrixXd& base, cons
                  int rounds, Eigen::MatrixXd& X) {
   const int nu = int(d.free_vertices.size()), nq = int(d.rows.size());
   const int nr = int(d.rot_vertices.size()), nt = round_threads(d);
-  const RowMat3 P3 = base;
-  RowMat3 X3 = X;
+  const size_t nv = size_t(d.n_vertices), m = use_solve4() ? 4 : 3;
+  // Buffers kept per calling thread and only grown: fresh megabytes per edit
+  // cost more in page faults than a round's arithmetic. Every entry read is
+  // written first in this call, so nothing carries over between calls.
+  struct Scratch {
+    std::vector<double> P3, X3, R9, r, y;
+  };
+  thread_local Scratch sc;
+  for (std::vector<double>* v : {&sc.P3, &sc.X3}) v->resize(std::max(v->size(), 3 * nv));
+  sc.R9.resize(std::max(sc.R9.size(), 9 * nv));
+  sc.r.resize(std::max(sc.r.size(), 3 * size_t(nq)));
+  sc.y.resize(std::max(sc.y.size(), m * size_t(nu)));
+  double *P3 = sc.P3.data(), *X3 = sc.X3.data(), *R9 = sc.R9.data(), *r = sc.r.data(), *y = sc.y.data();
+  for (size_t v = 0; v < nv; ++v)
+    for (size_t c = 0; c < 3; ++c) {
+      P3[3 * v + c] = base(Eigen::Index(v), Eigen::Index(c));
+      X3[3 * v + c] = X(Eigen::Index(v), Eigen::Index(c));
+    }
   // Rotations, column-major, 9 per vertex: written for rot_vertices by the
-  // fit and for rot_fixed here, the only ones the rows read (so the rest of
-  // the buffer is never initialised, which matters for small regions).
-  std::unique_ptr<double[]> R9(new double[9 * size_t(d.n_vertices)]);
-  for (int v : d.rot_fixed) {
-    double* R = R9.get() + 9 * size_t(v);
-    for (int e = 0; e < 9; ++e) R[e] = e % 4 == 0 ? 1.0 : 0.0;
-  }
-  const size_t m = use_solve4() ? 4 : 3;
-  std::vector<double> r(3 * size_t(nq)), y(m * size_t(nu), 0.0);
+  // fit and for rot_fixed (R = I) here, the only ones the rows read.
+  for (int v : d.rot_fixed)
+    for (int e = 0; e < 9; ++e) R9[9 * size_t(v) + size_t(e)] = e % 4 == 0 ? 1.0 : 0.0;
+  if (m == 4)  // the padding lane of the solve's rows: finite, never read back
+    for (int u = 0; u < nu; ++u) y[4 * size_t(u) + 3] = 0.0;
   auto share = [nt](int n, int t) { return int(int64_t(n) * t / nt); };
   for (int round = 0; round < rounds; ++round) {
     run_threads(nt, [&](int t) {
       const int a = share(nr, t), b = share(nr, t + 1);
-      arap_rotations(d.L, P3.data(), X3.data(), d.rot_vertices.data() + a, b - a, R9.get());
+      arap_rotations(d.L, P3, X3, d.rot_vertices.data() + a, b - a, R9);
     });
     run_threads(nt, [&](int t) {
-      arap_rotated_rows(d.L, d.rows.data(), share(nq, t), share(nq, t + 1), P3.data(), R9.get(),
-                        r0.data(), r.data());
+      arap_rotated_rows(d.L, d.rows.data(), share(nq, t), share(nq, t + 1), P3, R9, r0.data(), r);
     });
-    run_threads(nt, [&](int t) { rhs_permuted(d, r.data(), share(nu, t), share(nu, t + 1), m, y.data()); });
-    solve_permuted(d, y.data(), m);
+    run_threads(nt, [&](int t) { rhs_permuted(d, r, share(nu, t), share(nu, t + 1), m, y); });
+    solve_permuted(d, y, m);
     for (int u = 0; u < nu; ++u) {
       const size_t v = size_t(d.free_vertices[size_t(u)]);
-      const double* yu = y.data() + size_t(d.perm[size_t(u)]) * m;
-      for (int c = 0; c < 3; ++c) X3(Eigen::Index(v), c) = base(Eigen::Index(v), c) + yu[c];
+      const double* yu = y + size_t(d.perm[size_t(u)]) * m;
+      for (size_t c = 0; c < 3; ++c) X3[3 * v + c] = P3[3 * v + c] + yu[c];
     }
   }
   for (int u = 0; u < nu; ++u) {
-    const int v = d.free_vertices[size_t(u)];
-    X.row(v) = X3.row(v);
+    const Eigen::Index v = d.free_vertices[size_t(u)];
+    for (int c = 0; c < 3; ++c) X(v, c) = X3[3 * size_t(v) + size_t(c)];
   }
 }
 
