@@ -14,7 +14,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/deform/arap_polar_avx2.cpp PROPERTIES
                               COMPILE_OPTIONS "-ffp-contract=off;-mavx2;-mfma")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/deform/arap_polar_avx512.cpp PROPERTIES
-                              COMPILE_OPTIONS "-ffp-contract=off;-mavx512f;-mavx512dq;-mfma")
+                              COMPILE_OPTIONS "-ffp-contract=off;-mavx512f;-mavx512dq;-mfma;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized;-Wno-maybe-uninitialized>")
+  # (gcc 12 warns falsely inside its own _mm512_sqrt_pd.)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/deform/arap_rows_avx2.cpp PROPERTIES
                               COMPILE_OPTIONS "-mavx2;-mfma" SKIP_PRECOMPILE_HEADERS ON)
 endif()

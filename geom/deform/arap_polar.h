@@ -37,7 +37,8 @@ uint32_t arap_polar_lanes(const double* M, double* R, SimdLevel level);
 // The same with simd_level()'s build.
 uint32_t arap_polar_lanes(const double* M, double* R);
 
-// The build arap_polar_lanes(M, R) runs: "avx512", "avx2", "neon" or "scalar".
+// The build arap_polar_lanes(M, R) runs: "avx512", "avx2", "neon" or "scalar"
+// (with "scalar", arap_rotations fits every lane by closest_rotation_fast).
 const char* arap_polar_kernel();
 
 }  // namespace s2f::geom

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "base/cpu_features.h"
 #include "geom/deform/arap_polar.h"
 #include "geom/deform/arap_rows.h"
 
@@ -114,7 +115,11 @@ void arap_rotations(const Eigen::SparseMatrix<double>& L, const double* P3, cons
 
 void closest_rotation_lanes(const double* M, double* R) {
   constexpr int kL = kArapPolarLanes;
-  uint32_t flagged = arap_polar_lanes(M, R);
+  // Without a SIMD build every lane goes to closest_rotation_fast: the scalar
+  // reference's std::fma calls made the fit 4x slower there (12.5 against
+  // 3.3 ms on the template); the reference stays what the builds are tested
+  // against.
+  uint32_t flagged = simd_level() == SimdLevel::scalar ? 0xFFFFu : arap_polar_lanes(M, R);
   for (int l = 0; flagged; ++l, flagged >>= 1) {
     if (!(flagged & 1u)) continue;
     double s[9];
