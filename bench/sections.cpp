@@ -75,7 +75,57 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-// nn: batch-1 Latency of the benchmark networks on random seeded weights.
+// The conv trunk of a net: its conv FLOPs and which nodes (convs and pools) it is.
+double trunk_flops(const nn::Net& n) {
+  double f = 0;
+  for (const nn::Node& nd : n.nodes)
+    if (nd.op == nn::NodeOp::conv) {
+      const nn::ConvDesc& d = nd.conv;
+      f += 2.0 * d.oc * d.oh * d.ow * (d.ic / nd.conv_groups_file) * d.kh * d.kw;
+    }
+  return f;
+}
+
+struct NetTimes {
+  Latency total;
+  double trunk_median_ms;  // convs + pools, from the per-node clock
+};
+
+// Forward passes of the nets in turn (a, b, a, b, ...) so a load change on the
+// shared machine hits every one alike: the A/B of the kernels.
+std::vector<NetTimes> measure_nets(const std::vector<nn::Net*>& nets, const float* img, const float* shape,
+                                   ThreadPool* pool, long runs) {
+  std::vector<std::vector<double>> ms(nets.size()), cpu(nets.size()), trunk(nets.size());
+  std::vector<double> node_ms;
+  for (int i = 0; i < 5; ++i)  // warm caches, pages and the pool's threads
+    for (nn::Net* n : nets) nn::net_forward(*n, img, shape, pool);
+  for (long r = 0; r < runs; ++r)
+    for (size_t i = 0; i < nets.size(); ++i) {
+      const double c0 = thread_cpu_ms();
+      const auto t0 = std::chrono::steady_clock::now();
+      nn::net_forward(*nets[i], img, shape, pool, &node_ms);
+      ms[i].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      cpu[i].push_back(thread_cpu_ms() - c0);
+      double t = 0;
+      for (size_t k = 0; k < node_ms.size(); ++k)
+        if (nets[i]->nodes[k].op == nn::NodeOp::conv || nets[i]->nodes[k].op == nn::NodeOp::maxpool) t += node_ms[k];
+      trunk[i].push_back(t);
+    }
+  std::vector<NetTimes> out;
+  for (size_t i = 0; i < nets.size(); ++i) {
+    std::sort(ms[i].begin(), ms[i].end());
+    std::sort(cpu[i].begin(), cpu[i].end());
+    std::sort(trunk[i].begin(), trunk[i].end());
+    const size_t n = ms[i].size();
+    out.push_back({{ms[i][n / 2], ms[i][std::min(n - 1, size_t(double(n) * 0.99))], ms[i][0], cpu[i][n / 2]},
+                   trunk[i][n / 2]});
+  }
+  return out;
+}
+
+// nn: batch-1 Latency of the benchmark networks on random seeded weights, each
+// with the Winograd 3x3 convs (the default) and with the direct kernel for
+// every conv (the previous path), alternating run by run.
 bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
   using namespace s2f::nn;
   const Kernels* k = &kernels_best();
@@ -102,62 +152,83 @@ bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
      << ",\"fma_peak_gflops\":{\"1\":" << fmt("%.1f", peak1) << ",\"2\":" << fmt("%.1f", peak2) << "},\"cases\":[";
   tx << "nn (" << isa_name(k->isa) << ", " << opt.runs << " runs, FMA peak " << fmt("%.1f", peak1)
      << " GFLOP/s on 1 thread, " << fmt("%.1f", peak2) << " on 2; load average " << fmt("%.2f", load) << ")\n";
-  tx << "  network                     threads  fc     median ms   p99 ms   GFLOP/s  % peak   cpu ms\n";
+  tx << "  conv: wino = Winograd F(2x2,3x3) for the 3x3 convs, direct = the direct kernel for all (previous);"
+        " trunk = convs + pools\n";
+  tx << "  network                     threads  fc    conv    median ms   p99 ms   GFLOP/s  % peak   cpu ms"
+        "  trunk ms  trunk % peak\n";
   auto img = bench_image(256);
   auto shape = bench_shape_code(66);
   std::vector<float> ref_out;  // f32 full-width outputs, to measure the bf16 loss
-  std::unique_ptr<Net> n;
+  std::unique_ptr<Net> nets[2];  // Winograd, direct
   std::string built;
   bool first = true;
   for (const BenchCase& c : bench_cases()) {
     const std::string key = c.name + dtype_name(c.fc_type);
     if (key != built) {
-      n.reset();
       WeightsBuilder b;
       net_config_random_weights(c.config, kBenchSeed, c.fc_type, b);
       std::vector<uint8_t> image = weights_serialize(b);
       b = WeightsBuilder();
       WeightsFile f;
-      n = std::make_unique<Net>();
-      if (!weights_parse(image.data(), image.size(), {}, f, error) || !net_build(f, *k, {}, *n, error))
-        return false;
+      if (!weights_parse(image.data(), image.size(), {}, f, error)) return false;
+      for (int v = 0; v < 2; ++v) {
+        nets[v].reset();
+        nets[v] = std::make_unique<Net>();
+        NetBuildOptions o;
+        o.winograd = v == 0;
+        if (!net_build(f, *k, o, *nets[v], error)) return false;
+      }
       built = key;
     }
     std::unique_ptr<ThreadPool> pool;
     if (c.threads > 1) pool = std::make_unique<ThreadPool>(c.threads);
-    Latency l = measure([&] { net_forward(*n, img.data(), shape.data(), pool.get()); }, opt.runs);
-    std::vector<float> outv;
-    for (auto& br : n->config.branches) {
-      int cnt = 0;
-      const float* o = net_output(*n, br.name, &cnt);
-      outv.insert(outv.end(), o, o + cnt);
+    const std::vector<NetTimes> times =
+        measure_nets({nets[0].get(), nets[1].get()}, img.data(), shape.data(), pool.get(), opt.runs);
+    for (int v = 0; v < 2; ++v) {
+      Net& n = *nets[v];
+      nn::net_forward(n, img.data(), shape.data(), pool.get());
+      std::vector<float> outv;
+      for (auto& br : n.config.branches) {
+        int cnt = 0;
+        const float* o = net_output(n, br.name, &cnt);
+        outv.insert(outv.end(), o, o + cnt);
+      }
+      double err = -1;
+      if (v == 0 && c.name == "pixel_shape_cnn_full" && c.fc_type == DType::f32) ref_out = outv;
+      if (v == 0 && c.name == "pixel_shape_cnn_full_bf16" && ref_out.size() == outv.size()) {
+        double num = 0, den = 0;
+        for (size_t i = 0; i < outv.size(); ++i)
+          num += (outv[i] - ref_out[i]) * double(outv[i] - ref_out[i]), den += double(ref_out[i]) * ref_out[i];
+        err = num / den;
+      }
+      const Latency& l = times[size_t(v)].total;
+      const double trunk_ms = times[size_t(v)].trunk_median_ms;
+      const double gflops = n.flops / (l.median_ms * 1e6), trunk_gflops = trunk_flops(n) / (trunk_ms * 1e6);
+      const double peak = c.threads > 1 ? peak2 : peak1;
+      const char* conv = v == 0 ? "wino" : "direct";
+      js << (first ? "" : ",") << "{\"name\":\"" << c.name << "\",\"threads\":" << c.threads
+         << ",\"fc_dtype\":\"" << dtype_name(c.fc_type) << "\",\"conv\":\"" << conv
+         << "\",\"gflop\":" << fmt("%.4f", n.flops * 1e-9)
+         << ",\"median_ms\":" << fmt("%.3f", l.median_ms) << ",\"p99_ms\":" << fmt("%.3f", l.p99_ms)
+         << ",\"min_ms\":" << fmt("%.3f", l.min_ms) << ",\"cpu_median_ms\":" << fmt("%.3f", l.cpu_median_ms)
+         << ",\"gflops\":" << fmt("%.2f", gflops)
+         << ",\"peak_share\":" << fmt("%.3f", peak > 0 ? gflops / peak : 0)
+         << ",\"trunk_gflop\":" << fmt("%.4f", trunk_flops(n) * 1e-9) << ",\"trunk_median_ms\":" << fmt("%.3f", trunk_ms)
+         << ",\"trunk_gflops\":" << fmt("%.2f", trunk_gflops)
+         << ",\"trunk_peak_share\":" << fmt("%.3f", peak > 0 ? trunk_gflops / peak : 0);
+      if (err >= 0) js << ",\"output_nmse_vs_f32\":" << fmt("%.3g", err);
+      js << "}";
+      first = false;
+      char line[240];
+      std::snprintf(line, sizeof line, "  %-27s %7d  %-5s %-6s %10.3f %8.3f %9.1f %6.1f%% %8s %9.3f %12.1f%%\n",
+                    c.name.c_str(), c.threads, dtype_name(c.fc_type), conv, l.median_ms, l.p99_ms, gflops,
+                    peak > 0 ? 100 * gflops / peak : 0.0, c.threads == 1 ? fmt("%.3f", l.cpu_median_ms).c_str() : "-",
+                    trunk_ms, peak > 0 ? 100 * trunk_gflops / peak : 0.0);
+      tx << line;
+      if (err >= 0) tx << "    bf16 FC weights: output nMSE vs f32 " << fmt("%.3g", err) << "\n";
     }
-    double err = -1;
-    if (c.name == "pixel_shape_cnn_full" && c.fc_type == DType::f32) ref_out = outv;
-    if (c.name == "pixel_shape_cnn_full_bf16" && ref_out.size() == outv.size()) {
-      double num = 0, den = 0;
-      for (size_t i = 0; i < outv.size(); ++i)
-        num += (outv[i] - ref_out[i]) * double(outv[i] - ref_out[i]), den += double(ref_out[i]) * ref_out[i];
-      err = num / den;
-    }
-    const double gflops = n->flops / (l.median_ms * 1e6);
-    const double peak = c.threads > 1 ? peak2 : peak1;
-    js << (first ? "" : ",") << "{\"name\":\"" << c.name << "\",\"threads\":" << c.threads
-       << ",\"fc_dtype\":\"" << dtype_name(c.fc_type) << "\",\"gflop\":" << fmt("%.4f", n->flops * 1e-9)
-       << ",\"median_ms\":" << fmt("%.3f", l.median_ms) << ",\"p99_ms\":" << fmt("%.3f", l.p99_ms)
-       << ",\"min_ms\":" << fmt("%.3f", l.min_ms) << ",\"cpu_median_ms\":" << fmt("%.3f", l.cpu_median_ms)
-       << ",\"gflops\":" << fmt("%.2f", gflops)
-       << ",\"peak_share\":" << fmt("%.3f", peak > 0 ? gflops / peak : 0);
-    if (err >= 0) js << ",\"output_nmse_vs_f32\":" << fmt("%.3g", err);
-    js << "}";
-    first = false;
-    char line[200];
-    std::snprintf(line, sizeof line, "  %-27s %7d  %-5s %10.3f %8.3f %9.1f %6.1f%% %8s\n", c.name.c_str(),
-                  c.threads, dtype_name(c.fc_type), l.median_ms, l.p99_ms, gflops,
-                  peak > 0 ? 100 * gflops / peak : 0.0,
-                  c.threads == 1 ? fmt("%.3f", l.cpu_median_ms).c_str() : "-");
-    tx << line;
-    if (err >= 0) tx << "    bf16 FC weights: output nMSE vs f32 " << fmt("%.3g", err) << "\n";
+    tx << "    wino vs direct: x" << fmt("%.2f", times[1].total.median_ms / times[0].total.median_ms)
+       << " network, x" << fmt("%.2f", times[1].trunk_median_ms / times[0].trunk_median_ms) << " trunk\n";
   }
   js << "]}";
   out.json = js.str();

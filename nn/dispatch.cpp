@@ -15,15 +15,18 @@ namespace s2f::nn {
 
 const char* isa_name(Isa i) { return simd_level_name(SimdLevel(int(i))); }
 
-static const Kernels kScalar = {Isa::scalar, 1, ref::conv, ref::fc, ref::maxpool, ref::relu};
+static const Kernels kScalar = {Isa::scalar, 1, ref::conv, ref::fc, ref::maxpool, ref::relu,
+                                ref::wino_in, ref::wino};
 #if S2F_NN_X86
-static const Kernels kAvx2 = {Isa::avx2, 8, avx2::conv, avx2::fc, avx2::maxpool, avx2::relu};
+static const Kernels kAvx2 = {Isa::avx2, 8, avx2::conv, avx2::fc, avx2::maxpool, avx2::relu,
+                              avx2::wino_in, avx2::wino};
 static const Kernels kAvx512 = {Isa::avx512, 16, avx512::conv, avx512::fc, avx512::maxpool,
-                                avx512::relu};
+                                avx512::relu, avx512::wino_in, avx512::wino};
 #endif
 #if S2F_NN_NEON
 // 4 lanes of float32x4_t: the channel block is 4.
-static const Kernels kNeon = {Isa::neon, 4, neon::conv, neon::fc, neon::maxpool, neon::relu};
+static const Kernels kNeon = {Isa::neon, 4, neon::conv, neon::fc, neon::maxpool, neon::relu,
+                              neon::wino_in, neon::wino};
 #endif
 
 static bool cpu_has(Isa i) { return cpu_supports(SimdLevel(int(i))); }

@@ -26,6 +26,20 @@ void pad_blocked(const float* in, int c, int h, int w, int cb, int pad, float* o
 void conv_pack(const float* oihw, const float* bias, int groups, int cb, ConvDesc& d,
                std::vector<float>& w_packed, std::vector<float>& b_packed);
 
+// Winograd F(2x2, 3x3) (ops.h WinoFn): whether a conv can take it (3x3,
+// stride 1, pad 1, blocked input), its tile count and the floats of its
+// transformed input [ceil(ic/cb)][16][tiles][cb].
+bool wino_fits(const ConvDesc& d, int cb);
+inline int wino_tiles(const ConvDesc& d) { return div_up(d.oh, 2) * div_up(d.ow, 2); }
+inline size_t wino_v_size(const ConvDesc& d, int cb) {
+  return size_t(div_up(d.ic, cb)) * 16 * wino_tiles(d) * cb;
+}
+
+// conv_pack, then each 3x3 kernel g to G g G^T (4x4, in double), packed as
+// [oc block][16][in block][in_cb][cb]: per position a 1x1 conv's weights.
+void conv_pack_winograd(const float* oihw, const float* bias, int groups, int cb, ConvDesc& d,
+                        std::vector<float>& w_packed, std::vector<float>& b_packed);
+
 // The column permutation that lets an FC layer read a blocked [C][H][W]
 // tensor directly: returns, for each blocked index, the CHW column it holds
 // (-1 for padding channels, whose weight is zero).

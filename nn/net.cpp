@@ -20,13 +20,14 @@ Node make_node(NodeOp op, const std::string& name, int in0, int in1 = kInputImag
 
 // Output-channel slices of a packed conv: up to kSlices parts of whole block
 // pairs (the kernels' NOB = 2 tile), never across a group.
-std::vector<ConvSlice> conv_slices(const ConvDesc& d, int cb) {
+std::vector<ConvSlice> conv_slices(const ConvDesc& d, int cb, bool wino) {
   const int kSlices = 8;
   const int icg = d.ic / d.groups, ocg = d.oc / d.groups;
   const int nicb = (icg + d.in_cb - 1) / d.in_cb;
   const int nob = (d.oc + cb - 1) / cb;
   const int nob_g = d.groups == 1 ? nob : ocg / cb;
-  const size_t w_ob = size_t(nicb) * d.kh * d.kw * d.in_cb * cb;
+  const size_t w_ob = size_t(nicb) * (wino ? 16 : d.kh * d.kw) * d.in_cb * cb;
+  const size_t v_block = size_t(16) * wino_tiles(d) * d.in_cb;  // floats per transformed in block
   const size_t in_block = size_t(d.ih + 2 * d.pad) * (d.iw + 2 * d.pad) * d.in_cb;
   const size_t out_ob = size_t(d.oh) * d.ow * cb;
   const int pairs_g = (nob_g + 1) / 2;
@@ -44,6 +45,7 @@ std::vector<ConvSlice> conv_slices(const ConvDesc& d, int cb) {
       sl.d.oc = std::min(d.oc, ob1 * cb) - ob0 * cb;
       if (d.groups > 1) sl.d.oc = (ob1 - ob0) * cb;
       sl.in_off = size_t(g) * (icg / d.in_cb) * in_block;
+      sl.v_off = size_t(g) * (icg / d.in_cb) * v_block;
       sl.w_off = size_t(ob0) * w_ob;
       sl.b_off = size_t(ob0) * cb;
       sl.out_off = size_t(ob0) * out_ob;
@@ -115,9 +117,11 @@ struct Builder {
     d.relu = l.relu;
     nd.conv_groups_file = l.groups;
     std::vector<float> wv = f32(*w), bv = f32(*b);
-    conv_pack(wv.data(), bv.data(), l.groups, k.cb, d, nd.w_f32, nd.bias);
+    nd.winograd = opt.winograd && in != kInputImage && wino_fits(d, k.cb);
+    if (nd.winograd) conv_pack_winograd(wv.data(), bv.data(), l.groups, k.cb, d, nd.w_f32, nd.bias);
+    else conv_pack(wv.data(), bv.data(), l.groups, k.cb, d, nd.w_f32, nd.bias);
     nd.c = d.oc, nd.h = d.oh, nd.w = d.ow;
-    if (in != kInputImage) nd.slices = conv_slices(d, k.cb);
+    if (in != kInputImage) nd.slices = conv_slices(d, k.cb, nd.winograd);
     n.flops += 2.0 * d.oc * d.oh * d.ow * (c / l.groups) * l.kernel * l.kernel;
     in = add(std::move(nd));
     c = l.channels, h = d.oh;
@@ -215,7 +219,7 @@ struct Builder {
     for (const WeightsTensor& t : f.tensors)
       if (!expect.count(t.name)) return fail("tensor '" + t.name + "' is not part of a " + c.kind);
     // Buffers: spatial outputs blocked, vectors plain; 64-byte aligned offsets.
-    size_t off = 0, scratch = 0;
+    size_t off = 0, scratch = 0, wino_v = 0;
     for (Node& nd : n.nodes) {
       nd.size = nd.op == NodeOp::conv || nd.op == NodeOp::maxpool ? blocked_size(nd.c, nd.h, nd.w, k.cb)
                                                                      : size_t(nd.c);
@@ -225,9 +229,11 @@ struct Builder {
         const ConvDesc& d = nd.conv;
         scratch = std::max(scratch, blocked_size(d.ic, d.ih + 2 * d.pad, d.iw + 2 * d.pad, d.in_cb));
       }
+      if (nd.winograd) wino_v = std::max(wino_v, wino_v_size(nd.conv, k.cb));
     }
     n.arena.assign(off, 0.0f);
     n.scratch.assign(scratch, 0.0f);
+    n.wino_v.assign(wino_v, 0.0f);
     return true;
   }
 };
@@ -269,7 +275,16 @@ void net_forward(Net& n, const float* image, const float* shape, ThreadPool* poo
           pad_blocked(in, d.ic, d.ih, d.iw, d.in_cb, d.pad, n.scratch.data());
           in = n.scratch.data();
         }
-        if (nd.slices.empty()) {
+        if (nd.winograd) {  // transform the input once, then each slice's GEMMs
+          float* v = n.wino_v.data();
+          parallel_for(pool, div_up(d.ic, d.in_cb), [&](int b, int e) { k.wino_in(d, in, v, b, e); });
+          parallel_for(pool, int(nd.slices.size()), [&](int b, int e) {
+            for (int i = b; i < e; ++i) {
+              const ConvSlice& s = nd.slices[size_t(i)];
+              k.wino(s.d, v + s.v_off, nd.w_f32.data() + s.w_off, nd.bias.data() + s.b_off, out + s.out_off);
+            }
+          });
+        } else if (nd.slices.empty()) {
           parallel_for(pool, d.oh, [&](int y0, int y1) { k.conv(d, in, nd.w_f32.data(), nd.bias.data(), out, y0, y1); });
         } else {
           parallel_for(pool, int(nd.slices.size()), [&](int b, int e) {

@@ -29,6 +29,7 @@ constexpr int kInputShape = -2;  // [shape_dim] shape code
 struct ConvSlice {
   ConvDesc d;
   size_t in_off, w_off, b_off, out_off;  // floats
+  size_t v_off;                          // Winograd: into the transformed input
 };
 
 struct Node {
@@ -42,8 +43,9 @@ struct Node {
   size_t offset = 0, size = 0;  // output buffer: arena[offset, offset + size)
   int conv_groups_file = 1;     // groups as stored (conv.groups is as packed)
   std::vector<ConvSlice> slices;  // empty: split by output rows
+  bool winograd = false;          // conv through Kernels::wino_in + wino (w_f32 packed for it)
   // Parameters in kernel layout (pre-packed at build).
-  std::vector<float> w_f32;     // conv: layout.h packing; fc f32: [out][in (blocked order)]
+  std::vector<float> w_f32;     // conv: layout.h packing (conv_pack or _winograd); fc f32: [out][in (blocked order)]
   std::vector<uint16_t> w_half; // fc f16/bf16: [out][in (blocked order)]
   std::vector<float> bias;      // [out, padded to the channel block]
 };
@@ -51,6 +53,9 @@ struct Node {
 struct NetBuildOptions {
   bool override_fc_dtype = false;  // convert every FC weight to fc_dtype at load
   DType fc_dtype = DType::f32;
+  // Winograd F(2x2, 3x3) for the 3x3 stride-1 convs; false: the direct kernel
+  // for every conv (the previous path, kept for the bench's A/B).
+  bool winograd = true;
 };
 
 struct Net {
@@ -60,6 +65,7 @@ struct Net {
   std::vector<int> outputs;       // per branch: node holding its final output
   std::vector<float> arena;       // every node's output
   std::vector<float> scratch;     // zero-padded conv input
+  std::vector<float> wino_v;      // Winograd-transformed conv input
   double flops = 0;               // multiply-adds x 2 of one forward pass
 };
 

@@ -47,6 +47,18 @@ using FcFn = void (*)(const FcDesc& d, const float* x, const void* w, const floa
 using PoolFn = void (*)(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 using ReluFn = void (*)(float* x, size_t n);
 
+// Winograd F(2x2, 3x3) (Lavin & Gray 2016) for 3x3, stride-1 convs on blocked
+// inputs (in_cb == cb): 2.25x fewer multiplies than the direct kernel. Each
+// 2x2 output tile reads a 4x4 input patch; tiles = ceil(oh/2) x ceil(ow/2).
+//   wino_in:  input channel blocks [b0, b1) of the padded input -> v
+//             [ceil(ic/cb)][16][tiles][cb] (B^T d B per tile);
+//   wino:     the 16 GEMMs over channels and the output transform (A^T m A),
+//             bias and ReLU, for all d.oc outputs, from u packed by
+//             conv_pack_winograd (layout.h); d.groups must be 1 (a slice).
+using WinoInFn = void (*)(const ConvDesc& d, const float* in, float* v, int b0, int b1);
+using WinoFn = void (*)(const ConvDesc& d, const float* v, const float* u, const float* bias,
+                         float* out);
+
 struct Kernels {
   nn::Isa isa;
   int cb;  // activation channel block
@@ -54,6 +66,8 @@ struct Kernels {
   FcFn fc;
   PoolFn maxpool;
   ReluFn relu;
+  WinoInFn wino_in;  // Winograd 3x3 (see WinoFn)
+  WinoFn wino;
 };
 
 // The kernel set for this CPU, chosen once: the best the CPU supports, or the
@@ -74,6 +88,8 @@ void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float
         int o1);
 void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
+void wino_in(const ConvDesc& d, const float* in, float* v, int b0, int b1);
+void wino(const ConvDesc& d, const float* v, const float* u, const float* bias, float* out);
 }  // namespace ref
 
 namespace avx2 {
@@ -83,6 +99,8 @@ void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float
         int o1);
 void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
+void wino_in(const ConvDesc& d, const float* in, float* v, int b0, int b1);
+void wino(const ConvDesc& d, const float* v, const float* u, const float* bias, float* out);
 }  // namespace avx2
 
 namespace avx512 {
@@ -92,6 +110,8 @@ void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float
         int o1);
 void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
+void wino_in(const ConvDesc& d, const float* in, float* v, int b0, int b1);
+void wino(const ConvDesc& d, const float* v, const float* u, const float* bias, float* out);
 }  // namespace avx512
 
 namespace neon {
@@ -101,6 +121,8 @@ void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float
         int o1);
 void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
+void wino_in(const ConvDesc& d, const float* in, float* v, int b0, int b1);
+void wino(const ConvDesc& d, const float* v, const float* u, const float* bias, float* out);
 }  // namespace neon
 
 }  // namespace s2f::nn

@@ -18,6 +18,8 @@ struct V8 {
   static T set1(float x) { return _mm256_set1_ps(x); }
   static T zero() { return _mm256_setzero_ps(); }
   static T fmadd(T a, T b, T c) { return _mm256_fmadd_ps(a, b, c); }
+  static T add(T a, T b) { return _mm256_add_ps(a, b); }
+  static T sub(T a, T b) { return _mm256_sub_ps(a, b); }
   static T max(T a, T b) { return _mm256_max_ps(a, b); }
 };
 #endif
@@ -31,6 +33,8 @@ struct V16 {
   static T set1(float x) { return _mm512_set1_ps(x); }
   static T zero() { return _mm512_setzero_ps(); }
   static T fmadd(T a, T b, T c) { return _mm512_fmadd_ps(a, b, c); }
+  static T add(T a, T b) { return _mm512_add_ps(a, b); }
+  static T sub(T a, T b) { return _mm512_sub_ps(a, b); }
   static T max(T a, T b) { return _mm512_max_ps(a, b); }
 };
 #endif
@@ -46,6 +50,8 @@ struct V4 {
   static T set1(float x) { return vdupq_n_f32(x); }
   static T zero() { return vdupq_n_f32(0.0f); }
   static T fmadd(T a, T b, T c) { return vfmaq_f32(c, a, b); }  // a * b + c
+  static T add(T a, T b) { return vaddq_f32(a, b); }
+  static T sub(T a, T b) { return vsubq_f32(a, b); }
   static T max(T a, T b) { return vmaxq_f32(a, b); }
 };
 #endif

@@ -15,7 +15,8 @@ using s2f::nn::test::random_vec;
 
 namespace {
 
-bool build(const NetConfig& c, const Kernels& k, Net& n, DType fc = DType::f32, uint64_t seed = 7) {
+bool build(const NetConfig& c, const Kernels& k, Net& n, DType fc = DType::f32, uint64_t seed = 7,
+           const NetBuildOptions& opt = {}) {
   WeightsBuilder b;
   net_config_random_weights(c, seed, fc, b);
   static std::vector<std::vector<uint8_t>> keep;  // images must outlive the parsed views
@@ -23,7 +24,7 @@ bool build(const NetConfig& c, const Kernels& k, Net& n, DType fc = DType::f32, 
   WeightsFile f;
   std::string error;
   if (!weights_parse(keep.back().data(), keep.back().size(), {}, f, error) ||
-      !net_build(f, k, {}, n, error)) {
+      !net_build(f, k, opt, n, error)) {
     FAIL(error);
     return false;
   }
@@ -129,6 +130,32 @@ TEST_CASE("whole networks agree across ISAs and thread counts", "[net]") {
       INFO(c.kind << " on " << isa_name(k->isa));
       CHECK(nmse(one.data(), want.data(), want.size()) < 1e-9);
       CHECK(one == two);  // rows and outputs are split, never a reduction
+    }
+  }
+}
+
+TEST_CASE("Winograd 3x3 convs: whole networks agree with the direct kernel", "[net][winograd]") {
+  // conv3-5 of the PixelShapeCNN and conv3 of the gesture CNN take Winograd;
+  // the direct scalar reference is the truth for every set.
+  NetBuildOptions direct;
+  direct.winograd = false;
+  for (NetConfig c : {net_config_pixel_shape_cnn(false), net_config_gesture_cnn()}) {
+    Net nr;
+    REQUIRE(build(c, *kernels_for(Isa::scalar), nr, DType::f32, 7, direct));
+    auto want = run(nr);
+    std::vector<const Kernels*> sets = s2f::nn::test::simd_kernels();
+    sets.push_back(kernels_for(Isa::scalar));
+    for (const Kernels* k : sets) {
+      Net n;
+      REQUIRE(build(c, *k, n));
+      int wino = 0;
+      for (const Node& nd : n.nodes) wino += nd.winograd;
+      CHECK(wino == (c.kind == "gesture_cnn" ? 1 : 3));
+      auto got = run(n);
+      ThreadPool pool(2);
+      INFO(c.kind << " on " << isa_name(k->isa));
+      CHECK(nmse(got.data(), want.data(), want.size()) < 1e-9);
+      CHECK(run(n, &pool) == got);  // threads split channel blocks and slices, never a sum
     }
   }
 }
