@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "nn/winograd.h"
+
 namespace s2f::nn {
 
 void to_blocked(const float* chw, int c, int h, int w, int cb, float* out) {
@@ -65,32 +67,43 @@ void conv_pack(const float* oihw, const float* bias, int groups, int cb, ConvDes
 }
 
 bool wino_fits(const ConvDesc& d, int cb) {
-  return d.kh == 3 && d.kw == 3 && d.stride == 1 && d.pad == 1 && d.in_cb == cb && d.ic > 1;
+  return (d.kh == 3 || d.kh == 5) && d.kw == d.kh && d.stride == 1 && d.pad == d.kh / 2 &&
+         d.in_cb == cb && d.ic > 1;
+}
+
+template <int R>
+static void wino_pack_weights(const ConvDesc& d, int cb, const std::vector<float>& direct,
+                              std::vector<float>& w_packed) {
+  constexpr int A = WinoF2<R>::A;
+  const auto& G = WinoF2<R>::G;
+  const int nicb = div_up(d.ic / d.groups, d.in_cb), nob = div_up(d.oc, cb);
+  const size_t lanes = size_t(d.in_cb) * cb;  // one (ky, kx) of one in block
+  w_packed.assign(size_t(nob) * A * A * nicb * lanes, 0.0f);
+  for (int ob = 0; ob < nob; ++ob)
+    for (int k = 0; k < nicb; ++k)
+      for (size_t l = 0; l < lanes; ++l) {
+        const float* g = direct.data() + (size_t(ob) * nicb + k) * R * R * lanes + l;
+        double gt[A][R];  // G g
+        for (int i = 0; i < A; ++i)
+          for (int j = 0; j < R; ++j) {
+            gt[i][j] = 0;
+            for (int t = 0; t < R; ++t) gt[i][j] += G[i][t] * g[(t * R + j) * lanes];
+          }
+        for (int i = 0; i < A; ++i)
+          for (int j = 0; j < A; ++j) {
+            double u = 0;
+            for (int t = 0; t < R; ++t) u += gt[i][t] * G[j][t];
+            w_packed[((size_t(ob) * A * A + i * A + j) * nicb + k) * lanes + l] = float(u);
+          }
+      }
 }
 
 void conv_pack_winograd(const float* oihw, const float* bias, int groups, int cb, ConvDesc& d,
                         std::vector<float>& w_packed, std::vector<float>& b_packed) {
-  std::vector<float> direct;  // [ob][in block][3][3][in_cb][cb]
+  std::vector<float> direct;  // [ob][in block][r][r][in_cb][cb]
   conv_pack(oihw, bias, groups, cb, d, direct, b_packed);
-  const int nicb = div_up(d.ic / d.groups, d.in_cb), nob = div_up(d.oc, cb);
-  const size_t lanes = size_t(d.in_cb) * cb;  // one (ky, kx) of one in block
-  const double G[4][3] = {{1, 0, 0}, {0.5, 0.5, 0.5}, {0.5, -0.5, 0.5}, {0, 0, 1}};
-  w_packed.assign(size_t(nob) * 16 * nicb * lanes, 0.0f);
-  for (int ob = 0; ob < nob; ++ob)
-    for (int k = 0; k < nicb; ++k)
-      for (size_t l = 0; l < lanes; ++l) {
-        const float* g = direct.data() + (size_t(ob) * nicb + k) * 9 * lanes + l;
-        double gt[4][3];  // G g
-        for (int i = 0; i < 4; ++i)
-          for (int j = 0; j < 3; ++j)
-            gt[i][j] = G[i][0] * g[(0 * 3 + j) * lanes] + G[i][1] * g[(1 * 3 + j) * lanes] +
-                       G[i][2] * g[(2 * 3 + j) * lanes];
-        for (int i = 0; i < 4; ++i)
-          for (int j = 0; j < 4; ++j) {
-            const double u = gt[i][0] * G[j][0] + gt[i][1] * G[j][1] + gt[i][2] * G[j][2];
-            w_packed[((size_t(ob) * 16 + i * 4 + j) * nicb + k) * lanes + l] = float(u);
-          }
-      }
+  if (d.kh == 3) wino_pack_weights<3>(d, cb, direct, w_packed);
+  else wino_pack_weights<5>(d, cb, direct, w_packed);
 }
 
 std::vector<long> fc_blocked_columns(int c, int h, int w, int cb) {

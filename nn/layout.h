@@ -26,17 +26,21 @@ void pad_blocked(const float* in, int c, int h, int w, int cb, int pad, float* o
 void conv_pack(const float* oihw, const float* bias, int groups, int cb, ConvDesc& d,
                std::vector<float>& w_packed, std::vector<float>& b_packed);
 
-// Winograd F(2x2, 3x3) (ops.h WinoFn): whether a conv can take it (3x3,
-// stride 1, pad 1, blocked input), its tile count and the floats of its
-// transformed input [ceil(ic/cb)][16][tiles][cb].
+// Winograd F(2x2, rxr) (ops.h WinoFn, nn/winograd.h): whether a conv can take
+// it (3x3 pad 1 or 5x5 pad 2, stride 1, blocked input), its positions per
+// tile ((r+1)^2) and tile count, and the transformed input: per in block
+// wino_v_block floats (room for twice the tiles, so a kernel set may pad them
+// into groups of its register tile), wino_v_size for all.
 bool wino_fits(const ConvDesc& d, int cb);
+inline int wino_positions(const ConvDesc& d) { return (d.kh + 1) * (d.kh + 1); }
 inline int wino_tiles(const ConvDesc& d) { return div_up(d.oh, 2) * div_up(d.ow, 2); }
-inline size_t wino_v_size(const ConvDesc& d, int cb) {
-  return size_t(div_up(d.ic, cb)) * 16 * wino_tiles(d) * cb;
+inline size_t wino_v_block(const ConvDesc& d, int cb) {
+  return size_t(wino_positions(d)) * 2 * wino_tiles(d) * cb;
 }
+inline size_t wino_v_size(const ConvDesc& d, int cb) { return size_t(div_up(d.ic, cb)) * wino_v_block(d, cb); }
 
-// conv_pack, then each 3x3 kernel g to G g G^T (4x4, in double), packed as
-// [oc block][16][in block][in_cb][cb]: per position a 1x1 conv's weights.
+// conv_pack, then each rxr kernel g to G g G^T ((r+1)^2, in double), packed as
+// [oc block][position][in block][in_cb][cb]: per position a 1x1 conv's weights.
 void conv_pack_winograd(const float* oihw, const float* bias, int groups, int cb, ConvDesc& d,
                         std::vector<float>& w_packed, std::vector<float>& b_packed);
 

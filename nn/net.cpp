@@ -26,8 +26,8 @@ std::vector<ConvSlice> conv_slices(const ConvDesc& d, int cb, bool wino) {
   const int nicb = (icg + d.in_cb - 1) / d.in_cb;
   const int nob = (d.oc + cb - 1) / cb;
   const int nob_g = d.groups == 1 ? nob : ocg / cb;
-  const size_t w_ob = size_t(nicb) * (wino ? 16 : d.kh * d.kw) * d.in_cb * cb;
-  const size_t v_block = size_t(16) * wino_tiles(d) * d.in_cb;  // floats per transformed in block
+  const size_t w_ob = size_t(nicb) * (wino ? wino_positions(d) : d.kh * d.kw) * d.in_cb * cb;
+  const size_t v_block = wino_v_block(d, d.in_cb);  // floats per transformed in block
   const size_t in_block = size_t(d.ih + 2 * d.pad) * (d.iw + 2 * d.pad) * d.in_cb;
   const size_t out_ob = size_t(d.oh) * d.ow * cb;
   const int pairs_g = (nob_g + 1) / 2;

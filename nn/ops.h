@@ -47,12 +47,15 @@ using FcFn = void (*)(const FcDesc& d, const float* x, const void* w, const floa
 using PoolFn = void (*)(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 using ReluFn = void (*)(float* x, size_t n);
 
-// Winograd F(2x2, 3x3) (Lavin & Gray 2016) for 3x3, stride-1 convs on blocked
-// inputs (in_cb == cb): 2.25x fewer multiplies than the direct kernel. Each
-// 2x2 output tile reads a 4x4 input patch; tiles = ceil(oh/2) x ceil(ow/2).
+// Winograd F(2x2, 3x3) and F(2x2, 5x5) (nn/winograd.h) for stride-1 convs
+// padded to keep their size, on blocked inputs (in_cb == cb; layout.h
+// wino_fits): 2.25x (3x3) and 2.8x (5x5) fewer multiplies than the direct
+// kernel. A 2x2 output tile reads an (r+1)^2 input patch; tiles =
+// ceil(oh/2) x ceil(ow/2), positions P = (r+1)^2.
 //   wino_in:  input channel blocks [b0, b1) of the padded input -> v
-//             [ceil(ic/cb)][16][tiles][cb] (B^T d B per tile);
-//   wino:     the 16 GEMMs over channels and the output transform (A^T m A),
+//             (B^T d B per tile), layout.h wino_v_block floats per in block,
+//             laid out as the set's wino reads them;
+//   wino:     the P GEMMs over channels and the output transform (A^T m A),
 //             bias and ReLU, for all d.oc outputs, from u packed by
 //             conv_pack_winograd (layout.h); d.groups must be 1 (a slice).
 using WinoInFn = void (*)(const ConvDesc& d, const float* in, float* v, int b0, int b1);
@@ -66,7 +69,7 @@ struct Kernels {
   FcFn fc;
   PoolFn maxpool;
   ReluFn relu;
-  WinoInFn wino_in;  // Winograd 3x3 (see WinoFn)
+  WinoInFn wino_in;  // Winograd 3x3 and 5x5 (see WinoFn)
   WinoFn wino;
 };
 

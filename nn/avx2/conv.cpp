@@ -11,9 +11,9 @@ void conv(const ConvDesc& d, const float* in, const float* w, const float* bias,
   simd::conv_blocked<simd::V8, 6>(d, in, w, bias, out, y0, y1);
 }
 
-// Winograd 3x3: the same register tile over (oc blocks, tiles).
+// Winograd 3x3 and 5x5: the same register tile over (oc blocks, tiles).
 void wino_in(const ConvDesc& d, const float* in, float* v, int b0, int b1) {
-  simd::wino_in_blocked<simd::V8>(d, in, v, b0, b1);
+  simd::wino_in_blocked<simd::V8, 6>(d, in, v, b0, b1);
 }
 
 void wino(const ConvDesc& d, const float* v, const float* u, const float* bias, float* out) {

@@ -134,8 +134,8 @@ TEST_CASE("whole networks agree across ISAs and thread counts", "[net]") {
   }
 }
 
-TEST_CASE("Winograd 3x3 convs: whole networks agree with the direct kernel", "[net][winograd]") {
-  // conv3-5 of the PixelShapeCNN and conv3 of the gesture CNN take Winograd;
+TEST_CASE("Winograd convs: whole networks agree with the direct kernel", "[net][winograd]") {
+  // conv2-5 of the PixelShapeCNN and conv2-3 of the gesture CNN take Winograd;
   // the direct scalar reference is the truth for every set.
   NetBuildOptions direct;
   direct.winograd = false;
@@ -150,7 +150,7 @@ TEST_CASE("Winograd 3x3 convs: whole networks agree with the direct kernel", "[n
       REQUIRE(build(c, *k, n));
       int wino = 0;
       for (const Node& nd : n.nodes) wino += nd.winograd;
-      CHECK(wino == (c.kind == "gesture_cnn" ? 1 : 3));
+      CHECK(wino == (c.kind == "gesture_cnn" ? 2 : 4));
       auto got = run(n);
       ThreadPool pool(2);
       INFO(c.kind << " on " << isa_name(k->isa));

@@ -121,21 +121,21 @@ TEST_CASE("SIMD conv matches the reference on every ISA", "[ops]") {
 
 namespace {
 
-// Winograd F(2x2, 3x3) through kernel set `ks`: pack, block, pad, the input
+// Winograd F(2x2, 3x3 or 5x5) through kernel set `ks`: pack, block, pad, the input
 // transform in two calls (as two threads split it), one GEMM call per group
 // (aligned groups; unaligned ones are packed densely), unblock. Output CHW.
 std::vector<float> run_wino(const Kernels& ks, const conv_case& t, const std::vector<float>& in,
                             const std::vector<float>& w, const std::vector<float>& b, bool relu) {
   ConvDesc d{};
-  d.ic = t.ic, d.ih = d.iw = t.ih, d.oc = t.oc, d.kh = d.kw = 3, d.stride = 1, d.pad = 1;
+  d.ic = t.ic, d.ih = d.iw = t.ih, d.oc = t.oc, d.kh = d.kw = t.k, d.stride = 1, d.pad = t.k / 2;
   d.oh = d.ow = t.ih, d.in_cb = ks.cb, d.relu = relu;
   REQUIRE(wino_fits(d, ks.cb));
   std::vector<float> wp, bp;
   conv_pack_winograd(w.data(), b.data(), t.groups, ks.cb, d, wp, bp);
   std::vector<float> blk(blocked_size(t.ic, t.ih, t.ih, ks.cb));
   to_blocked(in.data(), t.ic, t.ih, t.ih, ks.cb, blk.data());
-  std::vector<float> padded(blocked_size(t.ic, t.ih + 2, t.ih + 2, ks.cb));
-  pad_blocked(blk.data(), t.ic, t.ih, t.ih, ks.cb, 1, padded.data());
+  std::vector<float> padded(blocked_size(t.ic, t.ih + 2 * d.pad, t.ih + 2 * d.pad, ks.cb));
+  pad_blocked(blk.data(), t.ic, t.ih, t.ih, ks.cb, d.pad, padded.data());
   std::vector<float> v(wino_v_size(d, ks.cb), -5.0f), out(blocked_size(t.oc, d.oh, d.ow, ks.cb), -7.0f);
   const int nb = div_up(t.ic, ks.cb);
   ks.wino_in(d, padded.data(), v.data(), 0, nb / 2);
@@ -145,8 +145,8 @@ std::vector<float> run_wino(const Kernels& ks, const conv_case& t, const std::ve
     ConvDesc s = d;
     s.groups = 1, s.ic = icg, s.oc = ocg;
     const int ob0 = g * ocg / ks.cb;
-    ks.wino(s, v.data() + size_t(g) * (icg / ks.cb) * 16 * wino_tiles(d) * ks.cb,
-            wp.data() + size_t(ob0) * 16 * nicb * ks.cb * ks.cb, bp.data() + size_t(ob0) * ks.cb,
+    ks.wino(s, v.data() + size_t(g) * (icg / ks.cb) * wino_v_block(d, ks.cb),
+            wp.data() + size_t(ob0) * wino_positions(d) * nicb * ks.cb * ks.cb, bp.data() + size_t(ob0) * ks.cb,
             out.data() + size_t(ob0) * d.oh * d.ow * ks.cb);
   }
   std::vector<float> chw(size_t(t.oc) * d.oh * d.ow);
@@ -166,13 +166,16 @@ double max_abs_diff(const std::vector<float>& a, const std::vector<float>& b) {
   return m;
 }
 
-// 3x3 stride-1 pad-1 shapes: odd sizes (a clipped last tile row and column),
-// partial channel blocks, an odd oc block count, aligned and unaligned groups,
-// conv3-5's 14 x 14 maps, a 1 x 1 map.
+// Stride-1 shapes padded to keep their size, 3x3 and 5x5: odd sizes (a
+// clipped last tile row and column), partial channel blocks, an odd oc block
+// count, aligned and unaligned groups, conv3-5's 14 x 14 maps, conv2's 30 x 30
+// (shipped widths, and AlexNet's 48 channels per group), a 1 x 1 map.
 const conv_case kWinoCases[] = {
     {5, 13, 7, 3, 1, 1, 1},   {16, 7, 48, 3, 1, 1, 1},  {32, 11, 64, 3, 1, 1, 2},
     {12, 10, 18, 3, 1, 1, 2}, {20, 30, 40, 3, 1, 1, 1}, {48, 14, 64, 3, 1, 1, 1},
     {64, 14, 48, 3, 1, 1, 2}, {2, 1, 3, 3, 1, 1, 1},    {96, 14, 64, 3, 1, 1, 1},
+    {5, 13, 7, 5, 1, 2, 1},   {24, 30, 48, 5, 1, 2, 1}, {96, 15, 64, 5, 1, 2, 2},
+    {12, 9, 18, 5, 1, 2, 2},  {3, 2, 5, 5, 1, 2, 1},
 };
 
 // Winograd changes the rounding (values pass through the 4x4 transforms), so
@@ -187,12 +190,12 @@ TEST_CASE("Winograd reference matches the direct reference conv", "[ops][winogra
   double worst = 0;
   for (const conv_case& t : kWinoCases) {
     auto in = random_vec(size_t(t.ic) * t.ih * t.ih, 21);
-    auto w = random_vec(size_t(t.oc) * (t.ic / t.groups) * 9, 22);
+    auto w = random_vec(size_t(t.oc) * (t.ic / t.groups) * t.k * t.k, 22);
     auto b = random_vec(size_t(t.oc), 23);
     auto want = run_conv(ref, t, in, w, b, false);
     auto got = run_wino(ref, t, in, w, b, false);
     worst = std::max(worst, max_abs_diff(got, want) / max_abs(want));
-    INFO("ic " << t.ic << " ih " << t.ih << " oc " << t.oc << " groups " << t.groups << ": max |diff| "
+    INFO("ic " << t.ic << " ih " << t.ih << " oc " << t.oc << " k " << t.k << " groups " << t.groups << ": max |diff| "
                << max_abs_diff(got, want) << " of range " << max_abs(want));
     CHECK(nmse(got.data(), want.data(), want.size()) < kWinoNmse);
     CHECK(max_abs_diff(got, want) < kWinoMaxRel * max_abs(want));
@@ -207,15 +210,15 @@ TEST_CASE("SIMD Winograd matches the references on every ISA", "[ops][winograd]"
     for (const conv_case& t : kWinoCases)
       for (bool relu : {false, true}) {
         auto in = random_vec(size_t(t.ic) * t.ih * t.ih, 24);
-        auto w = random_vec(size_t(t.oc) * (t.ic / t.groups) * 9, 25);
+        auto w = random_vec(size_t(t.oc) * (t.ic / t.groups) * t.k * t.k, 25);
         auto b = random_vec(size_t(t.oc), 26);
         auto direct = run_conv(ref, t, in, w, b, relu);
         auto wref = run_wino(ref, t, in, w, b, relu);
         auto got = run_wino(*ks, t, in, w, b, relu);
         const double range = std::max(max_abs(direct), 1e-30);
         worst = std::max(worst, max_abs_diff(got, direct) / range);
-        INFO(isa_name(ks->isa) << " ic " << t.ic << " ih " << t.ih << " oc " << t.oc << " groups " << t.groups
-                               << " relu " << relu << ": max |diff| vs direct " << max_abs_diff(got, direct)
+        INFO(isa_name(ks->isa) << " ic " << t.ic << " ih " << t.ih << " oc " << t.oc << " k " << t.k
+                               << " groups " << t.groups << " relu " << relu << ": max |diff| vs direct " << max_abs_diff(got, direct)
                                << " of range " << range);
         CHECK(nmse(got.data(), wref.data(), wref.size()) < kConvTol);  // same transforms, fp32 sums
         CHECK(nmse(got.data(), direct.data(), direct.size()) < kWinoNmse);
