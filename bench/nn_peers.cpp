@@ -292,8 +292,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "nn_peers: %s\n", error.c_str());
       return 1;
     }
-    std::unique_ptr<ThreadPool> pool;
-    if (c.threads > 1) pool = std::make_unique<ThreadPool>(c.threads);
+    std::unique_ptr<s2f::ThreadPool> pool;
+    if (c.threads > 1) pool = std::make_unique<s2f::ThreadPool>(c.threads);
     timing t_ours = measure([&] { net_forward(ours, img.data(), shape.data(), pool.get()); }, runs);
     for (auto& br : ours.config.branches) {
       int n = 0;

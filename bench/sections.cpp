@@ -152,8 +152,8 @@ bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
      << ",\"fma_peak_gflops\":{\"1\":" << fmt("%.1f", peak1) << ",\"2\":" << fmt("%.1f", peak2) << "},\"cases\":[";
   tx << "nn (" << isa_name(k->isa) << ", " << opt.runs << " runs, FMA peak " << fmt("%.1f", peak1)
      << " GFLOP/s on 1 thread, " << fmt("%.1f", peak2) << " on 2; load average " << fmt("%.2f", load) << ")\n";
-  tx << "  conv: wino = Winograd F(2x2,3x3) for the 3x3 convs, direct = the direct kernel for all (previous);"
-        " trunk = convs + pools\n";
+  tx << "  conv: wino = Winograd F(2x2,3x3) and F(2x2,5x5) for the stride-1 3x3 and 5x5 convs, direct = the"
+        " direct kernel for all (previous); trunk = convs + pools\n";
   tx << "  network                     threads  fc    conv    median ms   p99 ms   GFLOP/s  % peak   cpu ms"
         "  trunk ms  trunk % peak\n";
   auto img = bench_image(256);
