@@ -18,7 +18,7 @@ namespace s2f::nn {
 const char* isa_name(Isa i) { return simd_level_name(SimdLevel(int(i))); }
 
 static const Kernels kScalar = {Isa::scalar, 1, ref::conv, ref::fc, ref::maxpool, ref::relu,
-                                ref::conv_i8, ref::fc_i8, "scalar"};
+                                ref::conv_i8, ref::fc_i8, "scalar", ref::wino_in, ref::wino};
 #if S2F_NN_X86
 // int8: vpdpbusd where the CPU has AVX-512 VNNI, else vpmaddubsw + vpmaddwd
 // (same integers: ops_int8.h).
@@ -27,12 +27,12 @@ static bool cpu_has_vnni() {
   return __builtin_cpu_supports("avx512vnni");
 }
 static const Kernels kAvx2 = {Isa::avx2, 8, avx2::conv, avx2::fc, avx2::maxpool, avx2::relu,
-                              avx2::conv_i8, avx2::fc_i8, "avx2"};
+                              avx2::conv_i8, avx2::fc_i8, "avx2", avx2::wino_in, avx2::wino};
 static const Kernels kAvx512 = {Isa::avx512, 16, avx512::conv, avx512::fc, avx512::maxpool,
                                 avx512::relu,
                                 cpu_has_vnni() ? avx512_vnni::conv_i8 : avx512::conv_i8,
                                 cpu_has_vnni() ? avx512_vnni::fc_i8 : avx512::fc_i8,
-                                cpu_has_vnni() ? "vnni" : "avx512bw"};
+                                cpu_has_vnni() ? "vnni" : "avx512bw", avx512::wino_in, avx512::wino};
 #endif
 #if S2F_NN_NEON
 // 4 lanes of float32x4_t: the channel block is 4. int8: sdot where the CPU
@@ -41,7 +41,7 @@ static bool cpu_has_dotprod() { return (getauxval(AT_HWCAP) & HWCAP_ASIMDDP) != 
 static const Kernels kNeon = {Isa::neon, 4, neon::conv, neon::fc, neon::maxpool, neon::relu,
                               cpu_has_dotprod() ? neon_dot::conv_i8 : neon::conv_i8,
                               cpu_has_dotprod() ? neon_dot::fc_i8 : neon::fc_i8,
-                              cpu_has_dotprod() ? "dotprod" : "neon"};
+                              cpu_has_dotprod() ? "dotprod" : "neon", neon::wino_in, neon::wino};
 #endif
 
 static bool cpu_has(Isa i) { return cpu_supports(SimdLevel(int(i))); }

@@ -48,6 +48,21 @@ using FcFn = void (*)(const FcDesc& d, const float* x, const void* w, const floa
 using PoolFn = void (*)(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 using ReluFn = void (*)(float* x, size_t n);
 
+// Winograd F(2x2, 3x3) and F(2x2, 5x5) (nn/winograd.h) for stride-1 convs
+// padded to keep their size, on blocked inputs (in_cb == cb; layout.h
+// wino_fits): 2.25x (3x3) and 2.8x (5x5) fewer multiplies than the direct
+// kernel. A 2x2 output tile reads an (r+1)^2 input patch; tiles =
+// ceil(oh/2) x ceil(ow/2), positions P = (r+1)^2.
+//   wino_in:  input channel blocks [b0, b1) of the padded input -> v
+//             (B^T d B per tile), layout.h wino_v_block floats per in block,
+//             laid out as the set's wino reads them;
+//   wino:     the P GEMMs over channels and the output transform (A^T m A),
+//             bias and ReLU, for all d.oc outputs, from u packed by
+//             conv_pack_winograd (layout.h); d.groups must be 1 (a slice).
+using WinoInFn = void (*)(const ConvDesc& d, const float* in, float* v, int b0, int b1);
+using WinoFn = void (*)(const ConvDesc& d, const float* v, const float* u, const float* bias,
+                         float* out);
+
 struct Kernels {
   nn::Isa isa;
   int cb;  // activation channel block
@@ -58,6 +73,8 @@ struct Kernels {
   ConvI8Fn conv_i8;   // int8 weights (nn/ops_int8.h)
   FcI8Fn fc_i8;
   const char* i8_variant;  // which int8 instructions: "scalar", "avx2", "avx512bw", "vnni", "neon", "dotprod"
+  WinoInFn wino_in;  // Winograd 3x3 and 5x5 (see WinoFn)
+  WinoFn wino;
 };
 
 // The kernel set for this CPU, chosen once: the best the CPU supports, or the
@@ -78,6 +95,8 @@ void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float
         int o1);
 void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
+void wino_in(const ConvDesc& d, const float* in, float* v, int b0, int b1);
+void wino(const ConvDesc& d, const float* v, const float* u, const float* bias, float* out);
 }  // namespace ref
 
 namespace avx2 {
@@ -87,6 +106,8 @@ void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float
         int o1);
 void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
+void wino_in(const ConvDesc& d, const float* in, float* v, int b0, int b1);
+void wino(const ConvDesc& d, const float* v, const float* u, const float* bias, float* out);
 }  // namespace avx2
 
 namespace avx512 {
@@ -96,6 +117,8 @@ void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float
         int o1);
 void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
+void wino_in(const ConvDesc& d, const float* in, float* v, int b0, int b1);
+void wino(const ConvDesc& d, const float* v, const float* u, const float* bias, float* out);
 }  // namespace avx512
 
 namespace neon {
@@ -105,6 +128,8 @@ void fc(const FcDesc& d, const float* x, const void* w, const float* bias, float
         int o1);
 void maxpool(const PoolDesc& d, const float* in, float* out, int y0, int y1);
 void relu(float* x, size_t n);
+void wino_in(const ConvDesc& d, const float* in, float* v, int b0, int b1);
+void wino(const ConvDesc& d, const float* v, const float* u, const float* bias, float* out);
 }  // namespace neon
 
 }  // namespace s2f::nn
