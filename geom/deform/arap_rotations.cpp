@@ -53,31 +53,6 @@ Eigen::Matrix3d closest_rotation_fast(const Eigen::Matrix3d& M) {
 
 namespace {
 
-// S_i^T = sum_j |w_ij| (x_j - x_i)(p_j - p_i)^T, row-major, for vertex i.
-void covariance(const Eigen::SparseMatrix<double>& L, const double* P3, const double* X3, int i,
-                double s[9]) {
-  const int* outer = L.outerIndexPtr();
-  const int* inner = L.innerIndexPtr();
-  const double* val = L.valuePtr();
-  const int* nnz = L.innerNonZeroPtr();  // null when compressed
-  for (int e = 0; e < 9; ++e) s[e] = 0;
-  const double* pi = P3 + 3 * size_t(i);
-  const double* xi = X3 + 3 * size_t(i);
-  // L is symmetric, so column i holds row i's neighbours.
-  const int end = nnz ? outer[i] + nnz[i] : outer[i + 1];
-  for (int p = outer[i]; p < end; ++p) {
-    const int j = inner[p];
-    if (j == i) continue;
-    const double w = std::abs(val[p]);
-    const double* pj = P3 + 3 * size_t(j);
-    const double* xj = X3 + 3 * size_t(j);
-    const double e[3] = {w * (pj[0] - pi[0]), w * (pj[1] - pi[1]), w * (pj[2] - pi[2])};
-    const double f[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) s[3 * a + b] += f[a] * e[b];
-  }
-}
-
 Eigen::Matrix3d row_major(const double s[9]) {
   Eigen::Matrix3d M;
   M << s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8];
@@ -156,7 +131,7 @@ void arap_rotations_per_vertex(const Eigen::SparseMatrix<double>& L, const doubl
                                std::vector<Eigen::Matrix3d>& R) {
   for (int n = 0; n < count; ++n) {
     double s[9];
-    covariance(L, P3, X3, vertices[n], s);
+    arap_covariance(L, P3, X3, vertices[n], s);
     R[size_t(vertices[n])] = closest_rotation_fast(row_major(s));
   }
 }

@@ -31,37 +31,39 @@ bool arap_rows_simd() {
 #endif
 }
 
+void arap_covariance(const Eigen::SparseMatrix<double>& L, const double* P3, const double* X3, int i,
+                     double s[9]) {
+  const int* outer = L.outerIndexPtr();
+  const int* inner = L.innerIndexPtr();
+  const double* val = L.valuePtr();
+  const int* nnz = L.innerNonZeroPtr();  // null when compressed
+  for (int e = 0; e < 9; ++e) s[e] = 0;
+  const double* pi = P3 + 3 * size_t(i);
+  const double* xi = X3 + 3 * size_t(i);
+  // L is symmetric, so column i holds row i's neighbours.
+  const int end = nnz ? outer[i] + nnz[i] : outer[i + 1];
+  for (int p = outer[i]; p < end; ++p) {
+    const int j = inner[p];
+    if (j == i) continue;
+    const double w = std::abs(val[p]);
+    const double* pj = P3 + 3 * size_t(j);
+    const double* xj = X3 + 3 * size_t(j);
+    const double e[3] = {w * (pj[0] - pi[0]), w * (pj[1] - pi[1]), w * (pj[2] - pi[2])};
+    const double f[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) s[3 * a + b] += f[a] * e[b];
+  }
+}
+
 void arap_covariance_lanes(const Eigen::SparseMatrix<double>& L, const double* P3, const double* X3,
                            const int* vertices, int count, double* M, bool baseline) {
 #if defined(__x86_64__) && defined(__GNUC__)
   if (!baseline && arap_rows_simd()) return arap_covariance_lanes_avx2(csc(L), P3, X3, vertices, count, M);
 #endif
   constexpr int kL = kArapPolarLanes;
-  const int* outer = L.outerIndexPtr();
-  const int* inner = L.innerIndexPtr();
-  const double* val = L.valuePtr();
-  const int* nnz = L.innerNonZeroPtr();  // null when compressed
   for (int l = 0; l < kL; ++l) {
     double s[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    if (l < count) {
-      const int i = vertices[l];
-      for (double& v : s) v = 0;
-      const double* pi = P3 + 3 * size_t(i);
-      const double* xi = X3 + 3 * size_t(i);
-      // L is symmetric, so column i holds row i's neighbours.
-      const int end = nnz ? outer[i] + nnz[i] : outer[i + 1];
-      for (int p = outer[i]; p < end; ++p) {
-        const int j = inner[p];
-        if (j == i) continue;
-        const double w = std::abs(val[p]);
-        const double* pj = P3 + 3 * size_t(j);
-        const double* xj = X3 + 3 * size_t(j);
-        const double e[3] = {w * (pj[0] - pi[0]), w * (pj[1] - pi[1]), w * (pj[2] - pi[2])};
-        const double f[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-        for (int a = 0; a < 3; ++a)
-          for (int b = 0; b < 3; ++b) s[3 * a + b] += f[a] * e[b];
-      }
-    }
+    if (l < count) arap_covariance(L, P3, X3, vertices[l], s);
     for (int e = 0; e < 9; ++e) M[e * kL + l] = s[e];
   }
 }

@@ -9,6 +9,11 @@
 
 namespace s2f::geom {
 
+// s = S_i^T = sum_j |w_ij| (x_j - x_i)(p_j - p_i)^T for vertex i, row-major
+// (the portable order every build of the gathers reproduces).
+void arap_covariance(const Eigen::SparseMatrix<double>& L, const double* P3, const double* X3, int i,
+                     double s[9]);
+
 // Lane l < count of M (entry-major, kArapPolarLanes lanes) gets
 // S^T = sum_j |w_ij| (x_j - x_i)(p_j - p_i)^T for i = vertices[l], row-major
 // entries; lanes from count on get the identity. P3, X3: #V by 3 row-major.
