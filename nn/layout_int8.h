@@ -19,10 +19,11 @@ void conv_pack_i8(const int8_t* oihw, const float* weight_scale, float input_sca
                   std::vector<float>& b_packed);
 
 // One activation to 0..127 in steps of `step` (= 1 / inv_step): round half up,
-// clamped (negative values, which no int8 layer reads, give 0).
+// clamped (negative values, which no int8 layer reads, give 0; so does a NaN,
+// whose cast to int would be undefined).
 inline int8_t quantize_act(float x, float inv_step) {
   float t = x * inv_step;
-  t = t < 0.0f ? 0.0f : t > 127.0f ? 127.0f : t;
+  t = t > 0.0f ? (t < 127.0f ? t : 127.0f) : 0.0f;
   return int8_t(int(t + 0.5f));
 }
 void quantize_acts(const float* x, size_t n, float inv_step, int8_t* out);
