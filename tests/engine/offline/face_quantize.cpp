@@ -62,7 +62,7 @@ TEST_CASE("int8 PixelShapeCNN: calibrated on the training split only, close to f
   CHECK(num > 0);          // it ran in int8
   // 1.5e-4 in the gcc release build, 1.2e-3 in the clang sanitizer build: 8
   // calibration sketches are few, and the two compilers render them a little
-  // apart, which moves the chosen activation steps. A wrong scale or packing
-  // gives 1e-2 and more.
+  // apart, which moves the chosen activation steps; the bound keeps a margin
+  // over both.
   CHECK(num / den < 3e-3);
 }
