@@ -19,7 +19,7 @@
 #                  (engine/...every recorded session replays to its checksum,
 #                  engine/...restamp rewrites only the checksum,
 #                  cli/session_check_*, cli/infer_session_glb,
-#                  cli/session_restamp; cli/json_paths and that one have bash drivers that exec the
+#                  cli/session_restamp; cli/json_paths, cli/eval_drawings and that one have drivers (bash, python) that exec the
 #                  binary directly): a checksum
 #                  holds on the build and machine that recorded it only
 #                  (docs/session_format.md, "Determinism"), and the NEON
@@ -61,7 +61,7 @@ start=$(date +%s)
 set +e
 skip='^(nn/fuzz_|engine/fuzz_|fuzz/|cli/bad_inputs$)'
 skip="$skip|^engine/session files: (every recorded session replays to its checksum|restamp rewrites only the checksum)"
-skip="$skip|^cli/(session_check_.*|infer_session_glb|session_restamp|json_paths)\$"
+skip="$skip|^cli/(session_check_.*|infer_session_glb|session_restamp|json_paths|eval_drawings)\$"
 heavy='^engine/(face training stopped|infer on held-out faces|the committed face networks load|the split holds out|the Gram-matrix vertex loss)'
 [ "${S2F_AARCH64_ALL:-0}" = "1" ] || skip="$skip|$heavy"
 ctest --output-on-failure -j"${S2F_TEST_JOBS:-2}" --timeout 3000 -E "$skip" "${select[@]}"
