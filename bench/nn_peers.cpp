@@ -298,11 +298,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<s2f::ThreadPool> pool;
     if (c.threads > 1) pool = std::make_unique<s2f::ThreadPool>(c.threads);
     timing t_ours = measure([&] { net_forward(ours, img.data(), shape.data(), pool.get()); }, runs);
-    for (auto& br : ours.config.branches) {
-      int n = 0;
-      const float* o = net_output(ours, br.name, &n);
-      t_ours.out.insert(t_ours.out.end(), o, o + n);
-    }
+    t_ours.out = net_outputs(ours);
     pool.reset();
     timing t_torch, t_cv;
 #ifdef S2F_HAVE_TORCH

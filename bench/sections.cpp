@@ -93,6 +93,14 @@ std::pair<Latency, Latency> measure_ab(const std::function<void()>& a, const std
   return {lat(ta), lat(tb)};
 }
 
+// |got - ref|^2 / |ref|^2 (the plain squared error when ref is zero).
+double nmse(const std::vector<float>& got, const std::vector<float>& ref) {
+  double num = 0, den = 0;
+  for (size_t i = 0; i < ref.size(); ++i)
+    num += double(got[i] - ref[i]) * (got[i] - ref[i]), den += double(ref[i]) * ref[i];
+  return den > 0 ? num / den : num;
+}
+
 // int8 against f32, the same network (random seeded weights, quantised by
 // nn::net_quantize on the bench input: speed only, the accuracy is `eval`'s),
 // alternating runs. Sets the section's "int8" object and appends text lines.
@@ -121,14 +129,7 @@ bool bench_nn_int8(const nn::Kernels& k, long runs, Json& js, std::ostringstream
     if (c.threads > 1) pool = std::make_unique<ThreadPool>(c.threads);
     auto [lf, lq] = measure_ab([&] { net_forward(nf, img.data(), shape.data(), pool.get()); },
                                [&] { net_forward(nq, img.data(), shape.data(), pool.get()); }, runs);
-    double num = 0, den = 0;
-    for (auto& br : nf.config.branches) {
-      int cnt = 0;
-      const float* a = net_output(nf, br.name, &cnt);
-      const float* q = net_output(nq, br.name, &cnt);
-      for (int i = 0; i < cnt; ++i) num += double(q[i] - a[i]) * (q[i] - a[i]), den += double(a[i]) * a[i];
-    }
-    const double err = den > 0 ? num / den : num;
+    const double err = nmse(net_outputs(nq), net_outputs(nf));
     js["cases"].push_back({{"name", c.name}, {"threads", c.threads}, {"f32_median_ms", fixed(lf.median_ms, 3)},
                            {"int8_median_ms", fixed(lq.median_ms, 3)}, {"speedup", fixed(lf.median_ms / lq.median_ms, 2)},
                            {"output_nmse_vs_f32", sig(err, 3)}});
@@ -250,19 +251,11 @@ bool bench_nn(const BenchOptions& opt, SectionResult& out, std::string& error) {
     for (int v = 0; v < 2; ++v) {
       Net& n = *nets[v];
       nn::net_forward(n, img.data(), shape.data(), pool.get());
-      std::vector<float> outv;
-      for (auto& br : n.config.branches) {
-        int cnt = 0;
-        const float* o = net_output(n, br.name, &cnt);
-        outv.insert(outv.end(), o, o + cnt);
-      }
+      const std::vector<float> outv = net_outputs(n);
       double err = -1;
       if (v == 0 && c.name == "pixel_shape_cnn_full" && c.fc_type == DType::f32) ref_out = outv;
       if (v == 0 && c.name == "pixel_shape_cnn_full_bf16" && ref_out.size() == outv.size()) {
-        double num = 0, den = 0;
-        for (size_t i = 0; i < outv.size(); ++i)
-          num += (outv[i] - ref_out[i]) * double(outv[i] - ref_out[i]), den += double(ref_out[i]) * ref_out[i];
-        err = num / den;
+        err = nmse(outv, ref_out);
       }
       const Latency& l = times[size_t(v)].total;
       const double trunk_ms = times[size_t(v)].trunk_median_ms;

@@ -435,4 +435,14 @@ const float* net_output(const Net& n, const std::string& name, int* count) {
   return nullptr;
 }
 
+std::vector<float> net_outputs(const Net& n) {
+  std::vector<float> all;
+  for (size_t i = 0; i < n.config.branches.size(); ++i) {
+    const Node& nd = n.nodes[n.outputs[i]];
+    const float* o = n.arena.data() + nd.offset;
+    all.insert(all.end(), o, o + nd.c);
+  }
+  return all;
+}
+
 }  // namespace s2f::nn

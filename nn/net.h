@@ -92,4 +92,7 @@ void net_forward(Net& n, const float* image, const float* shape, ThreadPool* poo
 // Output of branch `name` (null if none); size in *count.
 const float* net_output(const Net& n, const std::string& name, int* count = nullptr);
 
+// Every branch's outputs, in the config's order, one after the other.
+std::vector<float> net_outputs(const Net& n);
+
 }  // namespace s2f::nn

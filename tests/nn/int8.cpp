@@ -217,13 +217,7 @@ namespace {
 
 std::vector<float> outputs(Net& n, const std::vector<float>& img, const std::vector<float>& shape) {
   net_forward(n, img.data(), shape.data(), nullptr);
-  std::vector<float> all;
-  for (auto& b : n.config.branches) {
-    int count = 0;
-    const float* o = net_output(n, b.name, &count);
-    all.insert(all.end(), o, o + count);
-  }
-  return all;
+  return net_outputs(n);
 }
 
 uint32_t get_u64_version(const std::vector<uint8_t>& v) {

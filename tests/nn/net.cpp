@@ -46,13 +46,7 @@ std::vector<float> run(Net& n, ThreadPool* pool = nullptr) {
   auto img = sketch(n.config.input_size > 0 ? n.config.input_size : 1);
   auto shape = random_vec(size_t(std::max(n.config.shape_dim, 1)), 99);
   net_forward(n, img.data(), shape.data(), pool);
-  std::vector<float> all;
-  for (auto& b : n.config.branches) {
-    int count = 0;
-    const float* o = net_output(n, b.name, &count);
-    all.insert(all.end(), o, o + count);
-  }
-  return all;
+  return net_outputs(n);
 }
 
 }  // namespace
