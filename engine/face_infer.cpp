@@ -182,7 +182,7 @@ bool face_infer_staged(FaceInfer& fi, const geom::Image& sketch, bool distances,
   if (snapped) snapped->clear();
   for (int round = 0; fi.two_pass && round < std::max(1, fi.snap_rounds); ++round) {
     geom::SketchLines lines;
-    geom::ShapeFitResult fit;
+    std::vector<float> shape_in;
     t.reset();
     const Eigen::MatrixXd Vr = handle_face(fi, out.u, out.v);
     st.bilinear += t.ms();
@@ -192,11 +192,10 @@ bool face_infer_staged(FaceInfer& fi, const geom::Image& sketch, bool distances,
       for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
     st.snap += t.ms();
     t.reset();
-    if (!geom::shape_code_fit(fi.shape, lines, fit, error)) return false;
+    if (!face_shape_input(fi.full, fi.shape, lines, shape_in, &out.shape_fit_rms_px, error)) return false;
     st.shape_fit += t.ms();
-    out.shape_fit_rms_px = fit.rms_pixels;
     t.reset();
-    if (!face_regress(fi.full, x.data(), fi.full.shape() ? fit.code.data() : nullptr, out.u, out.v, error))
+    if (!face_regress(fi.full, x.data(), fi.full.shape() ? shape_in.data() : nullptr, out.u, out.v, error))
       return false;
     st.networks += t.ms();
     if (snapped) *snapped = std::move(lines);

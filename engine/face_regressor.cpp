@@ -1,5 +1,7 @@
 #include "engine/face_regressor.h"
 
+#include <cmath>
+
 #include "nn/weights.h"
 
 namespace s2f::engine {
@@ -21,6 +23,20 @@ bool face_regressor_load(const std::string& path, int threads, FaceRegressor& r,
     error = "face_regressor_load: " + path + ": no face metadata (" + error + ")";
     return false;
   }
+  std::string input = "code";
+  if (nn::weights_find_kv(f, "face.shape_input") && !nn::weights_get_str(f, "face.shape_input", input, error))
+    return error = "face_regressor_load: " + path + ": " + error, false;
+  r.shape_samples = input == "samples";
+  if (input != "code" && input != "samples")
+    return error = "face_regressor_load: " + path + ": unknown shape input '" + input + "'", false;
+  if (r.shape_samples) {  // a curve left out of a drawing is NaN: the network must say what it reads as
+    if (n.config.shape_dim <= 0 || n.shape_fill.size() != size_t(n.config.shape_dim))
+      return error = "face_regressor_load: " + path + ": reads curve samples but has no shape.fill of " +
+                     std::to_string(n.config.shape_dim) + " values", false;
+  } else if (n.config.shape_dim > 0 && n.config.shape_dim != geom::kShapeCodeSize) {
+    return error = "face_regressor_load: " + path + ": reads " + std::to_string(n.config.shape_dim) +
+                   " shape numbers, the shape code has " + std::to_string(geom::kShapeCodeSize), false;
+  }
   r.net = std::move(n);
   r.path = path, r.variant = variant, r.wrinkles = wrinkles != 0, r.data_seed = seed;
   r.pool = threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr;
@@ -41,6 +57,23 @@ bool face_regress(FaceRegressor& r, const float* image, const float* code, Eigen
   u = Eigen::Map<const Eigen::VectorXf>(pu, nu);
   v = Eigen::Map<const Eigen::VectorXf>(pv, nv);
   if (!u.allFinite() || !v.allFinite()) return error = "face_regress: non-finite output", false;
+  return true;
+}
+
+bool face_shape_input(const FaceRegressor& r, const geom::ShapeModel& shape, const geom::SketchLines& lines,
+                      std::vector<float>& out, double* rms_px, std::string& error) {
+  if (r.shape_samples) {
+    Eigen::VectorXf s, present;
+    if (!geom::shape_samples(shape.handles, lines, s, present, error)) return false;
+    out.resize(size_t(s.size()));
+    for (long k = 0; k < s.size(); ++k) out[size_t(k)] = present[k] > 0 ? s[k] : NAN;
+    if (rms_px) *rms_px = 0;
+    return true;
+  }
+  geom::ShapeFitResult fit;
+  if (!geom::shape_code_fit(shape, lines, fit, error)) return false;
+  out.assign(fit.code.data(), fit.code.data() + fit.code.size());
+  if (rms_px) *rms_px = fit.rms_pixels;
   return true;
 }
 

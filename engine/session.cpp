@@ -457,13 +457,13 @@ bool follow_update(SessionEngine& e, SessionState& st, SessionTimings& tm, std::
   tm.rasterise = t.ms();
   std::lock_guard<std::mutex> lock(e.mutex);
   t.reset();
-  geom::ShapeFitResult fit;
-  if (!geom::shape_code_fit(e.infer.shape, lines, fit, error)) return false;
+  FaceRegressor& net = e.infer.two_pass ? e.infer.full : e.infer.pixel;
+  std::vector<float> shape_in;
+  if (net.shape() && !face_shape_input(net, e.infer.shape, lines, shape_in, nullptr, error)) return false;
   tm.shape_fit = t.ms();
   t.reset();
   Eigen::VectorXf u, v;
-  FaceRegressor& net = e.infer.two_pass ? e.infer.full : e.infer.pixel;
-  if (!face_regress(net, x.data(), net.shape() ? fit.code.data() : nullptr, u, v, error)) return false;
+  if (!face_regress(net, x.data(), net.shape() ? shape_in.data() : nullptr, u, v, error)) return false;
   tm.networks = t.ms();
   t.reset();
   const Eigen::MatrixXd Vn = face_model_vertices(e.infer.model, u, v);

@@ -1,6 +1,7 @@
 #include "nn/net.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cassert>
 #include <chrono>
 #include <cstring>
@@ -277,6 +278,16 @@ struct Builder {
         expect.insert(p + ".weight_scale");
         expect.insert(p + ".input_scale");
       }
+    if (const WeightsTensor* t = weights_find_tensor(f, "shape.fill")) {
+      if (c.shape_dim <= 0) return fail("tensor 'shape.fill' in a " + c.kind + ", which reads no shape input");
+      if (!tensor("shape.fill", {c.shape_dim}, false)) return false;
+      n.shape_fill.resize(size_t(c.shape_dim));
+      for (int64_t i = 0; i < c.shape_dim; ++i)
+        if (!std::isfinite(n.shape_fill[size_t(i)] = weights_tensor_get(*t, i)))
+          return fail("tensor 'shape.fill' has a non-finite value");
+      n.shape_in.resize(size_t(c.shape_dim));
+      expect.insert("shape.fill");
+    }
     for (const WeightsTensor& t : f.tensors)
       if (!expect.count(t.name)) return fail("tensor '" + t.name + "' is not part of a " + c.kind);
     // Buffers: spatial outputs blocked, vectors plain; 64-byte aligned offsets.
@@ -356,6 +367,10 @@ void net_forward(Net& n, const float* image, const float* shape, ThreadPool* poo
                  std::vector<double>* node_ms) {
   assert((image || n.config.convs.empty()) && (shape || n.config.shape_dim == 0));
   if (node_ms) node_ms->assign(n.nodes.size(), 0.0);
+  if (shape && !n.shape_fill.empty()) {  // NaN: a missing input, read as its fill value
+    for (size_t i = 0; i < n.shape_fill.size(); ++i) n.shape_in[i] = std::isnan(shape[i]) ? n.shape_fill[i] : shape[i];
+    shape = n.shape_in.data();
+  }
   size_t index = 0;
   const Kernels& k = *n.k;
   float* arena = n.arena.data();

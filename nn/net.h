@@ -74,6 +74,9 @@ struct Net {
   std::vector<float> scratch;     // zero-padded conv input
   std::vector<int8_t> scratch_i8; // quantised input of an int8 layer
   std::vector<float> wino_v;      // Winograd-transformed conv input
+  // Optional tensor "shape.fill" (shape_dim): what a NaN shape input reads
+  // as (a missing part of the input, e.g. a curve not drawn); empty: none.
+  std::vector<float> shape_fill, shape_in;
   double flops = 0;               // multiply-adds x 2 of one forward pass
 };
 

@@ -369,7 +369,8 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
   out.models = models;
   out.variants = o.variants;
   out.bits.assign(size_t(out.count()) * kSketchWords, 0);
-  out.codes.assign(size_t(out.count()) * geom::kShapeCodeSize, 0.0f);
+  out.code_size = o.shape_samples ? 2 * geom::shape_sample_total(d.handles) : geom::kShapeCodeSize;
+  out.codes.assign(size_t(out.count()) * size_t(out.code_size), 0.0f);
   const long n = d.model.bilinear.n(), nv = n / 3;
   Eigen::VectorXf mean_code(geom::kShapeCodeSize);
   mean_code << d.shape.u_mean, d.shape.v_mean;
@@ -397,17 +398,24 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
         if (first_error.empty()) first_error = "model " + std::to_string(m) + ": " + err;
         continue;
       }
-      // A sketch whose labelled curves were all dropped gets the mean code.
-      geom::ShapeFitResult fit;
-      const bool ok = geom::shape_code_fit(d.shape, lines, fit, err) && fit.code.size() == geom::kShapeCodeSize &&
-                      fit.code.allFinite();
+      float* dst = out.codes.data() + e * size_t(out.code_size);
+      bool ok = true;
+      if (o.shape_samples) {  // a missing curve's samples stay NaN
+        Eigen::VectorXf smp, present;
+        ok = geom::shape_samples(d.handles, lines, smp, present, err) && smp.size() == out.code_size;
+        for (long k = 0; k < out.code_size; ++k) dst[k] = ok && present[k] > 0 ? smp[k] : NAN;
+      } else {  // a sketch whose labelled curves were all dropped gets the mean code
+        geom::ShapeFitResult fit;
+        ok = geom::shape_code_fit(d.shape, lines, fit, err) && fit.code.size() == geom::kShapeCodeSize &&
+             fit.code.allFinite();
+        const Eigen::VectorXf& c = ok ? fit.code : mean_code;
+        std::copy(c.data(), c.data() + geom::kShapeCodeSize, dst);
+      }
       geom::sketch_strokes(d.render, so, lines);  // how the lines are drawn: for the picture, after the fit
       geom::Image img = geom::sketch_canvas();
       geom::rasterize_sketch_lines(lines, img);
       sketch_bits_from_image(img, out.bits.data() + e * kSketchWords);
       if (!ok) ++failures;
-      const Eigen::VectorXf& c = ok ? fit.code : mean_code;
-      std::copy(c.data(), c.data() + geom::kShapeCodeSize, out.codes.data() + e * geom::kShapeCodeSize);
     }
     const int k = ++done;
     if (progress && (k % 256 == 0 || k == slots)) {

@@ -131,12 +131,13 @@ struct SketchSet {
   std::vector<int> models;       // model index per slot
   int variants = 1;
   std::vector<uint64_t> bits;    // per entry (slot * variants + variant): 1024 words
-  std::vector<float> codes;      // per entry: kShapeCodeSize
+  std::vector<float> codes;      // per entry: code_size (the shape code, or the curves' samples)
+  int code_size = geom::kShapeCodeSize;
   long fit_failures = 0;         // sketches whose shape code fit failed (code = mean)
   int count() const { return int(models.size()) * variants; }
   // Entry e as the network input (256 x 256 floats, 1 = line).
   void image(int e, float* out) const;
-  const float* code(int e) const { return codes.data() + size_t(e) * geom::kShapeCodeSize; }
+  const float* code(int e) const { return codes.data() + size_t(e) * size_t(code_size); }
   int model(int e) const { return models[size_t(e / variants)]; }
 };
 constexpr int kSketchWords = geom::kSketchSize * geom::kSketchSize / 64;
@@ -148,6 +149,9 @@ struct SketchSetOptions {
   bool conventions = false;  // with augment: drawing conventions (geom/sketch/drawing_conventions.h)
   uint64_t seed = 1;  // entry seeds derive from (seed, model, variant)
   int threads = 2;
+  // The shape input: the labelled curves' samples (NaN where a curve is
+  // missing; FaceRegressor::shape_samples) instead of the 66-number code.
+  bool shape_samples = false;
 };
 bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const SketchSetOptions& o,
                      SketchSet& out, std::string& error,

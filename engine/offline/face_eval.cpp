@@ -35,8 +35,6 @@ Eigen::Vector3d heat(double t) {  // 0 blue -> cyan -> green -> yellow -> 1 red
 uint64_t face_test_seed(uint64_t data_seed) { return data_seed ^ 0x7e57ull; }
 
 
-namespace {
-
 // Scores a prediction per model (`predict(i, p)` writes model i's n
 // coordinates into p) against the ground truth of `models`.
 void face_score(const FaceData& d, const std::vector<int>& models,
@@ -82,8 +80,6 @@ void face_score(const FaceData& d, const std::vector<int>& models,
   out.p95_model_mm = percentile(model_mean, 0.95);
 }
 
-}  // namespace
-
 void face_score_codes(const FaceData& d, const std::vector<int>& models, const Eigen::MatrixXf& U,
                       const Eigen::MatrixXf& W, int threads, FaceEvalResult& out) {
   const geom::BilinearModel& bm = d.model.bilinear;
@@ -122,8 +118,9 @@ bool face_evaluate(const FaceData& d, FaceRegressor& r, const SketchSet& set, in
     U.row(e) = u.transpose(), W.row(e) = v.transpose();
     models[size_t(e)] = set.model(e);
   }
-  out.name = r.variant;
   face_score_codes(d, models, U, W, threads, out);
+  out.name = r.variant;
+  out.shape_input = !r.shape() ? "" : r.shape_samples ? "samples" : "code";
   out.ms_mean = N ? ms / N : 0;
   return true;
 }
@@ -155,6 +152,7 @@ bool face_check(const FaceData& d, FaceRegressor& r, int threads, FaceEvalResult
   std::vector<int> models(d.test.begin(), d.test.begin() + std::min<size_t>(d.test.size(), kFaceCheckModels));
   SketchSetOptions so;
   so.wrinkles = r.wrinkles;
+  so.shape_samples = r.shape_samples;
   so.seed = face_test_seed(uint64_t(r.data_seed));
   so.threads = threads;
   SketchSet set;

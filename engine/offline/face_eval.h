@@ -3,6 +3,7 @@
 // vertices and over the face region, per network and for MMfitting.
 #pragma once
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@ uint64_t face_test_seed(uint64_t data_seed);
 
 struct FaceEvalResult {
   std::string name;
+  std::string shape_input;  // a network's: "code", "samples" or "" (no shape input, or not a network)
   int models = 0;
   double mean_mm = 0;       // over all template vertices of all test models
   double face_mm = 0;       // over the face region's vertices
@@ -29,6 +31,10 @@ struct FaceEvalResult {
   Eigen::VectorXd vertex_mm;  // per vertex, mean over the models
 };
 
+// Scores a prediction per model (`predict(i, p)` writes the n coordinates
+// predicted for models[i] into p) against the ground truth of `models`.
+void face_score(const FaceData& d, const std::vector<int>& models,
+                const std::function<void(int, Eigen::VectorXf&)>& predict, int threads, FaceEvalResult& out);
 // Scores predicted codes (U: models x r_id, W: models x r_ex) against the
 // ground truth of `models`.
 void face_score_codes(const FaceData& d, const std::vector<int>& models, const Eigen::MatrixXf& U,

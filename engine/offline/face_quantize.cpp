@@ -1,5 +1,7 @@
 #include "engine/offline/face_quantize.h"
 
+#include <cmath>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -72,6 +74,7 @@ bool face_quantize_data(const FaceData& d, const std::string& in_path, const Fac
   if (models.empty()) return error = "face_quantize: the training split is empty", false;
   SketchSetOptions so;  // as face_train makes its training sketches (variant 0)
   so.wrinkles = r.wrinkles;
+  so.shape_samples = r.shape_samples;
   so.augment = true;
   so.conventions = conventions != 0;
   so.seed = uint64_t(r.data_seed);
@@ -86,7 +89,9 @@ bool face_quantize_data(const FaceData& d, const std::string& in_path, const Fac
       s.image.resize(size_t(r.net.config.input_size) * r.net.config.input_size);
       set.image(e, s.image.data());
     }
-    if (r.shape()) s.shape.assign(set.code(e), set.code(e) + geom::kShapeCodeSize);
+    if (r.shape()) s.shape.assign(set.code(e), set.code(e) + set.code_size);
+    for (size_t i = 0; i < s.shape.size() && r.shape_samples; ++i)  // a missing curve: as the network reads it
+      if (std::isnan(s.shape[i])) s.shape[i] = r.net.shape_fill[i];
   }
   nn::QuantizeOptions qo;
   qo.keep = o.keep;

@@ -162,11 +162,18 @@ float lr_at(float base, int64_t step, int64_t total) {
 InputNorm shape_input_norm(const SketchSet& set) {
   InputNorm n;
   const int N = set.count();
-  std::vector<double> s(geom::kShapeCodeSize, 0.0), sq(geom::kShapeCodeSize, 0.0);
+  const int K = set.code_size;
+  // Over the entries where the input is there (a missing curve's samples are NaN).
+  std::vector<double> s(size_t(K), 0.0), sq(size_t(K), 0.0), count(size_t(K), 0.0);
   for (int e = 0; e < N; ++e)
-    for (int i = 0; i < geom::kShapeCodeSize; ++i) s[size_t(i)] += set.code(e)[i], sq[size_t(i)] += double(set.code(e)[i]) * set.code(e)[i];
-  for (int i = 0; i < geom::kShapeCodeSize; ++i) {
-    const double m = N ? s[size_t(i)] / N : 0, var = N ? sq[size_t(i)] / N - m * m : 0;
+    for (int i = 0; i < K; ++i) {
+      const double x = set.code(e)[i];
+      if (std::isnan(x)) continue;
+      s[size_t(i)] += x, sq[size_t(i)] += x * x, count[size_t(i)] += 1;
+    }
+  for (int i = 0; i < K; ++i) {
+    const double c = count[size_t(i)];
+    const double m = c > 0 ? s[size_t(i)] / c : 0, var = c > 0 ? sq[size_t(i)] / c - m * m : 0;
     n.mean.push_back(float(m));
     n.inv_std.push_back(var > 1e-12 ? float(1 / std::sqrt(var)) : 1.0f);
   }
@@ -174,7 +181,8 @@ InputNorm shape_input_norm(const SketchSet& set) {
 }
 
 void normalise_code(const InputNorm& n, const float* code, float* out) {
-  for (int i = 0; i < geom::kShapeCodeSize; ++i) out[i] = (code[i] - n.mean[size_t(i)]) * n.inv_std[size_t(i)];
+  // NaN (a missing curve) reads as the mean, as FaceRegressor's shape_fill makes it at run time.
+  for (size_t i = 0; i < n.mean.size(); ++i) out[i] = std::isnan(code[i]) ? 0.0f : (code[i] - n.mean[i]) * n.inv_std[i];
 }
 
 void fold_input_norm(tr::TrainNet& t, const InputNorm& n) {
@@ -249,6 +257,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   so.conventions = o.conventions;
   so.seed = o.data_seed;
   so.threads = o.threads;
+  so.shape_samples = o.shape_samples && var.shape();
   SketchSet train_set, val_set;
   if (o.limit_models > 0 && size_t(o.limit_models) < d.train.size()) {
     // Keep both kinds when there are fresh faces: the first of the database's and of the fresh ones.
@@ -294,12 +303,14 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   for (int m = 0; m < d.n_models; ++m)
     code_map_outputs(cm, d.U.row(m).transpose(), d.W.row(m).transpose(), Yu.col(m).data(), Yv.col(m).data());
   nn::NetConfig cfg = var.config;
+  if (var.shape()) cfg.shape_dim = train_set.code_size;
   cfg.train_command = o.command;
   cfg.seed = int64_t(o.seed);
   cfg.data_version = "face_data v" + std::to_string(kFaceDataVersion) + ", data seed " + std::to_string(o.data_seed) +
                      ", " + std::to_string(o.sketch_variants) + " sketches per model" + (var.wrinkles ? "" : ", no wrinkles") +
                      (o.fresh_faces > 0 ? ", " + std::to_string(o.fresh_faces) + " fresh faces" : "") +
-                     (o.train_interpolated ? "" : ", no interpolated faces") + (o.conventions ? ", drawing conventions" : "");
+                     (o.train_interpolated ? "" : ", no interpolated faces") + (o.conventions ? ", drawing conventions" : "") +
+                     (so.shape_samples ? ", curve samples" : "");
 
   std::vector<Stage> stages;
   {
@@ -349,7 +360,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   const int S = geom::kSketchSize * geom::kSketchSize;
   Batch bt;
   bt.img.resize(size_t(o.batch) * S);
-  bt.shape.resize(size_t(o.batch) * geom::kShapeCodeSize);
+  bt.shape.resize(size_t(o.batch) * size_t(train_set.code_size));
   bt.target_u.resize(size_t(o.batch) * ru);
   bt.target_v.resize(size_t(o.batch) * rv);
   bt.q_id.resize(size_t(o.batch) * d.pack.n_rows);
@@ -374,7 +385,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       std::vector<int> models;
       for (int i = 0; i < cnt; ++i) {
         val_set.image(e0 + i, bt.img.data() + size_t(i) * S);
-        normalise_code(code_norm, val_set.code(e0 + i), bt.shape.data() + size_t(i) * geom::kShapeCodeSize);
+        normalise_code(code_norm, val_set.code(e0 + i), bt.shape.data() + size_t(i) * size_t(train_set.code_size));
         models.push_back(val_set.model(e0 + i));
       }
       tr::train_forward(t, cnt, var.image() ? bt.img.data() : nullptr, var.shape() ? bt.shape.data() : nullptr, &pool);
@@ -457,7 +468,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
           std::copy_n(features.data() + size_t(e) * feature_size, feature_size, bt.features.data() + size_t(i) * feature_size);
         else if (var.image())
           train_set.image(e, bt.img.data() + size_t(i) * S);
-        normalise_code(code_norm, train_set.code(e), bt.shape.data() + size_t(i) * geom::kShapeCodeSize);
+        normalise_code(code_norm, train_set.code(e), bt.shape.data() + size_t(i) * size_t(train_set.code_size));
         std::copy(Yu.col(m).data(), Yu.col(m).data() + ru, bt.target_u.data() + size_t(i) * ru);
         std::copy(Yv.col(m).data(), Yv.col(m).data() + rv, bt.target_v.data() + size_t(i) * rv);
         if (sg.index == 1) {
@@ -538,6 +549,10 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   nn::weights_builder_set_i64(b, "face.data_version", kFaceDataVersion);
   nn::weights_builder_set_i64(b, "face.fresh_faces", o.fresh_faces);
   nn::weights_builder_set_i64(b, "face.conventions", o.conventions ? 1 : 0);
+  nn::weights_builder_set_str(b, "face.shape_input", so.shape_samples ? "samples" : "code");
+  if (so.shape_samples)  // what a missing curve's samples read as
+    nn::weights_builder_add_f32(b, "shape.fill", nn::DType::f32, {int64_t(code_norm.mean.size())},
+                                code_norm.mean.data());
   nn::weights_builder_set_f64(b, "face.handle_weight", o.handle_weight);
   nn::weights_builder_set_i64(b, "face.epochs1", o.epochs[0]);
   nn::weights_builder_set_i64(b, "face.epochs2", o.epochs[1]);

@@ -64,6 +64,7 @@ struct FaceTrainOptions {
   int fresh_faces = 0;         // fresh training faces beside the database's (face_data.h)
   bool train_interpolated = true;  // the database's interpolated faces in the training set
   bool conventions = false;    // drawing conventions in the training sketches (drawing_conventions.h)
+  bool shape_samples = false;  // the shape input is the curves' samples, not the code (FaceRegressor)
   int val_models = 500;        // test models scored at the end of each epoch (the curve):
                                // the new-face split's when there are fresh faces, else the grid's
   std::string command;         // recorded in the weights file

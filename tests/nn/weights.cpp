@@ -1,5 +1,6 @@
 // Weights file: round trip, and every kind of corruption refused with a message.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -265,6 +266,13 @@ TEST_CASE("weights: a file that is not the network it claims is refused", "[weig
     weights_builder_add_f32(b, "stray", DType::f32, {1}, &x);
     CHECK(build_error(b).find("'stray' is not part of") != std::string::npos);
   }
+  SECTION("a shape input's fill in a network without one") {
+    WeightsBuilder b;
+    net_config_random_weights(c, 1, DType::f32, b);
+    float x = 1;
+    weights_builder_add_f32(b, "shape.fill", DType::f32, {1}, &x);
+    CHECK(build_error(b).find("'shape.fill' in a gesture_cnn, which reads no shape input") != std::string::npos);
+  }
   SECTION("conv weights must be f32") {
     WeightsBuilder b;
     net_config_random_weights(c, 1, DType::f32, b);
@@ -323,4 +331,40 @@ TEST_CASE("weights that are inf or NaN are refused at load, checksum or not", "[
   CHECK(error.find("'gesture.threshold': value is not finite") != std::string::npos);
   // A finite file still loads.
   CHECK(load_error(tiny_file()).empty());
+}
+
+TEST_CASE("weights: a shape input's NaN reads as the file's shape.fill", "[weights]") {
+  NetConfig c = net_config_shape_nn(false);
+  c.shape_dim = 6;
+  c.train_command = "test", c.data_version = "none";
+  auto file_with = [&](std::vector<float> fill, std::vector<int64_t> dims) {
+    WeightsBuilder b;
+    net_config_random_weights(c, 3, DType::f32, b);
+    weights_builder_add_f32(b, "shape.fill", DType::f32, dims, fill.data());
+    return weights_serialize(b);
+  };
+  const std::vector<float> fill = {0.5f, -1.0f, 2.0f, 0.25f, 0.0f, -0.75f};
+  const std::vector<uint8_t> good = file_with(fill, {6});
+  WeightsFile f;
+  std::string error;
+  REQUIRE(parse(good, f, error));
+  Net n;
+  REQUIRE(net_build(f, kernels_best(), {}, n, error));
+  std::vector<float> x = {0.1f, 0.2f, NAN, 0.4f, NAN, 0.6f}, filled = x;
+  filled[2] = fill[2], filled[4] = fill[4];
+  net_forward(n, nullptr, x.data(), nullptr);
+  const std::vector<float> a = net_outputs(n);
+  net_forward(n, nullptr, filled.data(), nullptr);
+  CHECK(net_outputs(n) == a);
+  for (float y : a) CHECK(std::isfinite(y));
+  filled[2] += 1;  // the filled entry does reach the outputs
+  net_forward(n, nullptr, filled.data(), nullptr);
+  CHECK(net_outputs(n) != a);
+  std::vector<float> bad = fill;
+  bad[1] = INFINITY;
+  const std::string e_inf = load_error(file_with(bad, {6}));
+  INFO(e_inf);
+  CHECK(e_inf.find("'shape.fill': value 1 is not finite") != std::string::npos);  // as any tensor
+  CHECK(load_error(file_with({1, 2, 3}, {3})).find("'shape.fill' has shape [3], the network needs [6]") !=
+        std::string::npos);
 }

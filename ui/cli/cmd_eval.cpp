@@ -1,5 +1,6 @@
 // sketch2face eval: the paper's ablation table (7.3) on the held-out models.
 #include <cstdio>
+#include <map>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
@@ -44,11 +45,13 @@ const char kHelp[] =
     "  shape code snapped from the drawing, PixelShapeCNN: row infer) and the same\n"
     "  fitted to the drawing (row infer+fit, `infer --fit`), on one thread.\n"
     "       sketch2face eval --drawings [DIR] [--styles A,B] [--json]: infer on drawings of new\n"
-    "  faces made outside the project, per style (see eval --drawings --help).\n";
+    "  faces made outside the project, per style (see eval --drawings --help).\n"
+    "       sketch2face eval --probes [--json]: linear probes of the shape inputs (see\n"
+    "  eval --probes --help).\n";
 
 // One row of the table: the errors (mm, 4 decimals) and the time per model (ms).
 Json eval_result_json(const engine::FaceEvalResult& r) {
-  return {{"net", r.name}, {"mean_mm", json_fixed(r.mean_mm, 4)}, {"face_mm", json_fixed(r.face_mm, 4)},
+  return {{"net", r.name}, {"shape_input", r.shape_input}, {"mean_mm", json_fixed(r.mean_mm, 4)}, {"face_mm", json_fixed(r.face_mm, 4)},
           {"ict_face_mm", json_fixed(r.ict_face_mm, 4)}, {"median_model_mm", json_fixed(r.median_model_mm, 4)},
           {"p95_model_mm", json_fixed(r.p95_model_mm, 4)}, {"ms", json_fixed(r.ms_mean, 3)}};
 }
@@ -63,6 +66,7 @@ bool exists(const std::string& p) {
 int cmd_eval(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--drawings") return cmd_eval_drawings(argc, argv);
+    else if (std::string(argv[i]) == "--probes") return cmd_eval_probes(argc, argv);
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"--weights", "--model", "--limit", "--error-maps", "--threads", "--split", "--new-faces"},
@@ -130,19 +134,19 @@ int cmd_eval(int argc, char** argv) {
   for (SplitResults& sp : splits) {
     std::vector<int>& models = sp.models;
     if (limit > 0 && size_t(limit) < models.size()) models.resize(size_t(limit));
-    engine::SketchSet with, without;
-    bool have_with = false, have_without = false;
+    std::map<std::pair<bool, bool>, engine::SketchSet> sets;  // by (wrinkles, curve samples)
     for (auto& n : nets) {
-      engine::SketchSet& set = n.wrinkles ? with : without;
-      bool& have = n.wrinkles ? have_with : have_without;
+      const std::pair<bool, bool> key(n.wrinkles, n.shape_samples);
+      const bool have = sets.count(key) > 0;
+      engine::SketchSet& set = sets[key];
       if (!have) {
         engine::SketchSetOptions so;
         so.wrinkles = n.wrinkles;
+        so.shape_samples = n.shape_samples;
         so.augment = !a.has("--clean");
         so.seed = engine::face_test_seed(data_seed);
         so.threads = int(threads);
         if (!engine::sketch_set_make(d, models, so, set, error)) return fail("eval", error);
-        have = true;
       }
       engine::FaceEvalResult r;
       if (!engine::face_evaluate(d, n, set, int(threads), r, error)) return fail("eval", error);

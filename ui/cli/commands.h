@@ -20,6 +20,7 @@ int cmd_gesture(int argc, char** argv);
 int cmd_train(int argc, char** argv);
 int cmd_eval(int argc, char** argv);
 int cmd_eval_drawings(int argc, char** argv);  // eval --drawings
+int cmd_eval_probes(int argc, char** argv);    // eval --probes
 int cmd_faces(int argc, char** argv);
 int cmd_infer(int argc, char** argv);
 int cmd_session(int argc, char** argv);

@@ -282,3 +282,62 @@ TEST_CASE("fresh faces follow the database's models: trained on, or the new-face
   CHECK(neutral.mean_mm > fit.mean_mm);
   CHECK(neutral.ict_face_mm > 0);
 }
+
+TEST_CASE("a network trained on curve samples reads them, a missing curve as the training mean", "[face_train]") {
+  const std::string dir = test_temp_dir("face_samples");
+  engine::FaceTrainOptions o;
+  o.variant = "shape_nn";
+  o.model_dir = engine::model_folder("");
+  o.limit_models = 200, o.val_models = 20, o.sketch_variants = 1;
+  o.epochs[0] = 0, o.epochs[1] = 1, o.epochs[2] = 1;
+  o.batch = 10;
+  o.shape_samples = true;
+  o.out = dir + "/samples.s2fw";
+  engine::FaceTrainReport rep;
+  std::string error;
+  if (!engine::face_train(o, rep, error)) FAIL(error);
+  engine::FaceRegressor r;
+  REQUIRE(engine::face_regressor_load(o.out, 1, r, error));
+  const int total = 2 * shape_sample_total(face_data().handles);
+  CHECK(r.shape_samples);
+  CHECK(r.net.config.shape_dim == total);
+  REQUIRE(int(r.net.shape_fill.size()) == total);
+  // The samples of a template sketch: every curve there, then one left out.
+  const engine::FaceData& d = face_data();
+  SketchLines lines;
+  REQUIRE(sketch_handle_lines(d.handles, d.model.V_template, lines, error));
+  std::vector<float> all, fewer;
+  REQUIRE(engine::face_shape_input(r, d.shape, lines, all, nullptr, error));
+  REQUIRE(int(all.size()) == total);
+  for (float x : all) CHECK(std::isfinite(x));
+  const int nose = d.handles.find("nose");
+  REQUIRE(nose >= 0);
+  lines.erase(std::remove_if(lines.begin(), lines.end(), [&](const SketchCurve& c) { return c.handle == nose; }), lines.end());
+  REQUIRE(engine::face_shape_input(r, d.shape, lines, fewer, nullptr, error));
+  long missing = 0;
+  for (float x : fewer) missing += std::isnan(x);
+  CHECK(missing == 2 * shape_sample_count(d.handles, nose));
+  Eigen::VectorXf u1, v1, u2, v2, u3, v3;
+  REQUIRE(engine::face_regress(r, nullptr, all.data(), u1, v1, error));
+  REQUIRE(engine::face_regress(r, nullptr, fewer.data(), u2, v2, error));  // NaN read as the fill: finite
+  CHECK((u1 - u2).norm() > 0);
+  for (size_t i = 0; i < fewer.size(); ++i)
+    if (std::isnan(fewer[i])) fewer[i] = r.net.shape_fill[i];
+  REQUIRE(engine::face_regress(r, nullptr, fewer.data(), u3, v3, error));
+  CHECK(u3 == u2);
+  CHECK(v3 == v2);
+  // The samples network's file is checked: without its fill values it is refused.
+  nn::WeightsFile f;
+  REQUIRE(nn::weights_open(o.out, f, error));
+  nn::WeightsBuilder b;
+  b.kv = f.kv;
+  for (const nn::WeightsTensor& t : f.tensors)
+    if (t.name != "shape.fill") {
+      std::vector<float> vals(size_t(t.numel()));
+      for (int64_t i = 0; i < t.numel(); ++i) vals[size_t(i)] = nn::weights_tensor_get(t, i);
+      nn::weights_builder_add_f32(b, t.name, nn::DType::f32, t.dims, vals.data());
+    }
+  REQUIRE(nn::weights_write(b, dir + "/no_fill.s2fw", error));
+  CHECK_FALSE(engine::face_regressor_load(dir + "/no_fill.s2fw", 1, r, error));
+  CHECK(error.find("shape.fill") != std::string::npos);
+}
