@@ -90,8 +90,6 @@ bool face_quantize_data(const FaceData& d, const std::string& in_path, const Fac
       set.image(e, s.image.data());
     }
     if (r.shape()) s.shape.assign(set.code(e), set.code(e) + set.code_size);
-    for (size_t i = 0; i < s.shape.size() && r.shape_samples; ++i)  // a missing curve: as the network reads it
-      if (std::isnan(s.shape[i])) s.shape[i] = r.net.shape_fill[i];
   }
   nn::QuantizeOptions qo;
   qo.keep = o.keep;
