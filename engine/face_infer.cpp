@@ -59,6 +59,16 @@ bool face_infer_load(const std::string& model_dir, const std::string& pixel_path
   return true;
 }
 
+bool face_infer_first_labels(FaceInfer& fi, const geom::Image& sketch, const float* x, geom::SketchLines& lines,
+                             std::string& error) {
+  Eigen::VectorXf u, v;
+  if (!face_regress(fi.pixel, x, nullptr, u, v, error) ||
+      !geom::sketch_handle_lines(fi.handles, handle_face(fi, u, v), lines, error))
+    return false;
+  for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
+  return true;
+}
+
 namespace {
 
 // Share of ink pixels in 8-connected pieces of at least `min_size` pixels.

@@ -74,6 +74,12 @@ bool face_infer(FaceInfer& fi, const geom::Image& sketch, FaceInferResult& out, 
 bool face_infer_staged(FaceInfer& fi, const geom::Image& sketch, bool distances, FaceInferResult& out,
                        FaceInferStages& stages, geom::SketchLines* snapped, std::string& error);
 
+// infer's first labels alone: PixelCNN on `x` (the sketch's network input,
+// sketch_image_input), its face's curve handles projected and snapped onto
+// `sketch`'s ink (snap_radius_px). What the first round encodes, so training
+// can read the shape input infer makes instead of exactly labelled lines.
+bool face_infer_first_labels(FaceInfer& fi, const geom::Image& sketch, const float* x, geom::SketchLines& lines,
+                             std::string& error);
 // Whether `sketch` (kSketchSize square, grey) plausibly is a line drawing,
 // before any network sees it. Ink is a pixel darker than 128. More than half
 // the canvas dark: taken as light lines on dark paper, inverted in place and

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "engine/face_infer.h"
 #include "engine/offline/db_build.h"
 #include "engine/offline/run_util.h"
 #include "geom/deform/region.h"
@@ -428,6 +429,51 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
     return false;
   }
   out.fit_failures = failures;
+  return true;
+}
+
+bool sketch_set_snap(const FaceData& d, const std::string& model_dir, const std::string& pixel_path, int threads,
+                     SketchSet& set, std::string& error) {
+  const int T = std::max(1, threads);
+  std::vector<FaceInfer> fis(static_cast<size_t>(T));  // a network's buffers are its own: one per thread
+  for (FaceInfer& fi : fis)
+    if (!face_infer_load(model_dir, pixel_path, "", fi, error)) return false;
+  const bool samples = set.code_size != geom::kShapeCodeSize;
+  Eigen::VectorXf mean_code(geom::kShapeCodeSize);
+  mean_code << d.shape.u_mean, d.shape.v_mean;
+  std::atomic<int> next{0};
+  std::mutex mu;
+  std::string first_error;
+  run_threads(T, [&](int me) {
+    std::vector<float> x(size_t(geom::kSketchSize) * geom::kSketchSize);
+    geom::Image img = geom::sketch_canvas();
+    for (int e; (e = next.fetch_add(1)) < set.count();) {
+      set.image(e, x.data());
+      for (size_t p = 0; p < x.size(); ++p) img.pixels[p * size_t(img.channels)] = x[p] > 0 ? 0 : 255;
+      for (int c = 1; c < img.channels; ++c)
+        for (size_t p = 0; p < x.size(); ++p) img.pixels[p * size_t(img.channels) + c] = img.pixels[p * size_t(img.channels)];
+      geom::SketchLines lines;
+      std::string err;
+      float* dst = set.codes.data() + size_t(e) * size_t(set.code_size);
+      if (!face_infer_first_labels(fis[size_t(me)], img, x.data(), lines, err)) {
+        std::lock_guard<std::mutex> l(mu);
+        if (first_error.empty()) first_error = err;
+        continue;
+      }
+      if (samples) {
+        Eigen::VectorXf smp, present;
+        const bool ok = geom::shape_samples(d.handles, lines, smp, present, err) && smp.size() == set.code_size;
+        for (long k = 0; k < set.code_size; ++k) dst[k] = ok && present[k] > 0 ? smp[k] : NAN;
+      } else {
+        geom::ShapeFitResult fit;
+        const bool ok = geom::shape_code_fit(d.shape, lines, fit, err) && fit.code.size() == geom::kShapeCodeSize &&
+                        fit.code.allFinite();
+        const Eigen::VectorXf& c = ok ? fit.code : mean_code;
+        std::copy(c.data(), c.data() + geom::kShapeCodeSize, dst);
+      }
+    }
+  });
+  if (!first_error.empty()) return error = "sketch_set_snap: " + first_error, false;
   return true;
 }
 

@@ -159,4 +159,12 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
 
 void sketch_bits_from_image(const geom::Image& sketch, uint64_t* bits);
 
+// Replaces every entry's shape input by the one infer's first round makes of
+// its picture (face_infer_first_labels: PixelCNN `pixel_path`, its curves
+// snapped onto the ink), encoded as the set holds it (code or samples): what
+// a network is given at run time instead of the renderer's exact labels. A
+// failed code fit gives the mean code, as in sketch_set_make.
+bool sketch_set_snap(const FaceData& d, const std::string& model_dir, const std::string& pixel_path, int threads,
+                     SketchSet& set, std::string& error);
+
 }  // namespace s2f::engine

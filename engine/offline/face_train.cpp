@@ -281,6 +281,12 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   std::vector<int> val_models(val_from.begin(),
                               val_from.begin() + std::min<size_t>(val_from.size(), size_t(std::max(0, o.val_models))));
   if (!sketch_set_make(d, val_models, vo, val_set, error)) return false;
+  if (var.shape() && !o.snapped_from.empty()) {
+    say("snapping PixelCNN's curves onto the training sketches", true);
+    if (!sketch_set_snap(d, dopt.model_dir, o.snapped_from, o.threads, train_set, error) ||
+        !sketch_set_snap(d, dopt.model_dir, o.snapped_from, o.threads, val_set, error))
+      return false;
+  }
   say("building the vertex-loss Gram matrix", true);
   VertexLoss vl;
   std::vector<int> loss_models = d.train;
@@ -310,7 +316,8 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
                      ", " + std::to_string(o.sketch_variants) + " sketches per model" + (var.wrinkles ? "" : ", no wrinkles") +
                      (o.fresh_faces > 0 ? ", " + std::to_string(o.fresh_faces) + " fresh faces" : "") +
                      (o.train_interpolated ? "" : ", no interpolated faces") + (o.conventions ? ", drawing conventions" : "") +
-                     (so.shape_samples ? ", curve samples" : "");
+                     (so.shape_samples ? ", curve samples" : "") +
+                     (var.shape() && !o.snapped_from.empty() ? ", shape inputs snapped by " + o.snapped_from : "");
 
   std::vector<Stage> stages;
   {

@@ -65,6 +65,7 @@ struct FaceTrainOptions {
   bool train_interpolated = true;  // the database's interpolated faces in the training set
   bool conventions = false;    // drawing conventions in the training sketches (drawing_conventions.h)
   bool shape_samples = false;  // the shape input is the curves' samples, not the code (FaceRegressor)
+  std::string snapped_from;    // a PixelCNN: shape inputs as infer's first round makes them (sketch_set_snap)
   int val_models = 500;        // test models scored at the end of each epoch (the curve):
                                // the new-face split's when there are fresh faces, else the grid's
   std::string command;         // recorded in the weights file

@@ -22,7 +22,7 @@ namespace {
 const char kHelp[] =
     "usage: sketch2face eval [--weights A.s2fw,B.s2fw,...] [--model DIR] [--limit N] [--clean]\n"
     "                        [--no-mmfit] [--targets] [--fit] [--error-maps DIR] [--threads T] [--json]\n"
-    "                        [--split new|grid|both] [--new-faces N]\n"
+    "                        [--split new|grid|both] [--new-faces N] [--snapped]\n"
     "  Two splits, the new-face split first: N faces (default 1000) drawn afresh from\n"
     "  the ICT model by a stream no training face comes from (new identities, a quarter\n"
     "  of them strong; expressions as new mixtures of up to 3 blendshapes; needs the\n"
@@ -44,6 +44,9 @@ const char kHelp[] =
     "  (colour bar 0 to 8 mm). --fit adds the faces `infer` makes (PixelCNN, the\n"
     "  shape code snapped from the drawing, PixelShapeCNN: row infer) and the same\n"
     "  fitted to the drawing (row infer+fit, `infer --fit`), on one thread.\n"
+    "  --snapped: the networks read the shape input infer's first round makes of\n"
+    "  each test sketch (weights/pixel_cnn.s2fw's curves snapped onto its ink)\n"
+    "  instead of the exact labels.\n"
     "       sketch2face eval --drawings [DIR] [--styles A,B] [--json]: infer on drawings of new\n"
     "  faces made outside the project, per style (see eval --drawings --help).\n"
     "       sketch2face eval --probes [--json]: linear probes of the shape inputs (see\n"
@@ -70,7 +73,7 @@ int cmd_eval(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"--weights", "--model", "--limit", "--error-maps", "--threads", "--split", "--new-faces"},
-                  {"--clean", "--no-mmfit", "--targets", "--fit", "--json", "--help"}, a, error, 0))
+                  {"--clean", "--no-mmfit", "--targets", "--fit", "--snapped", "--json", "--help"}, a, error, 0))
     return fail("eval", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   long limit = 0, threads = 2;
@@ -147,6 +150,10 @@ int cmd_eval(int argc, char** argv) {
         so.seed = engine::face_test_seed(data_seed);
         so.threads = int(threads);
         if (!engine::sketch_set_make(d, models, so, set, error)) return fail("eval", error);
+        if (a.has("--snapped") &&  // the shape inputs infer's first round makes, not the exact labels
+            !engine::sketch_set_snap(d, dopt.model_dir, engine::weights_folder() + "/pixel_cnn.s2fw", int(threads), set,
+                                     error))
+          return fail("eval", error);
       }
       engine::FaceEvalResult r;
       if (!engine::face_evaluate(d, n, set, int(threads), r, error)) return fail("eval", error);

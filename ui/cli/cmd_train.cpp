@@ -21,7 +21,7 @@ const char kHelp[] =
     "                         [--sketches K] [--epochs E1,E2,E3] [--lr R1,R2,R3] [--threads T]\n"
     "                         [--head-epochs H] [--head-lr R] [--clip C] [--handle-weight W]\n"
     "                         [--clip-per-tensor] [--max-steps N] [--fresh F] [--no-interpolated]\n"
-    "                         [--conventions] [--curve-samples] [--json]\n"
+    "                         [--conventions] [--curve-samples] [--snapped-from PIXEL.s2fw] [--json]\n"
     "  Trains NAME (pixel_shape_cnn, the default and shipped network; pixel_cnn,\n"
     "  pixel_cnn_wrinkle, shape_nn, pixel_cnn_single for the ablation table) on the\n"
     "  25,000 database models of the model folder, 10% held out by --data-seed.\n"
@@ -45,6 +45,8 @@ const char kHelp[] =
     "  (docs/training.md; `render --augment --conventions` shows them).\n"
     "  --curve-samples: the shape input is the labelled curves' samples (2 per point,\n"
     "  40 on the silhouette, 8 on each feature line) instead of the 66-number code.\n"
+    "  --snapped-from: the shape input of each training sketch as infer's first round\n"
+    "  makes it (this PixelCNN's curves snapped onto the sketch), not the exact labels.\n"
     "  FILE defaults to weights/NAME.s2fw of the checkout.\n"
     "       sketch2face train plot LOG.csv [LOG2.csv ...] -o CURVES.png\n"
     "  Draws training logs: a row per log, a panel per step, loss (log scale; blue)\n"
@@ -89,7 +91,7 @@ int cmd_train(int argc, char** argv) {
   if (!parse_args(argc, argv, 1,
                   {"--net", "--out", "--model", "--seed", "--data-seed", "--sketches", "--epochs", "--lr", "--threads",
                    "--handle-weight", "--max-steps", "--limit-models", "--head-epochs", "--head-lr", "--clip",
-                   "--fresh"},
+                   "--fresh", "--snapped-from"},
                   {"--clip-per-tensor", "--no-interpolated", "--conventions", "--curve-samples", "--json", "--help"}, a, error))
     return fail("train", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
@@ -128,6 +130,7 @@ int cmd_train(int argc, char** argv) {
   o.train_interpolated = !a.has("--no-interpolated");
   o.conventions = a.has("--conventions");
   o.shape_samples = a.has("--curve-samples");
+  o.snapped_from = a.get("--snapped-from");
   long seed = 1, data_seed = 1, sketches = o.sketch_variants, threads = o.threads, max_steps = -1;
   if (!int_opt("--seed", 0, 1L << 40, seed) || !int_opt("--data-seed", 0, 1L << 40, data_seed) ||
       !int_opt("--sketches", 1, 32, sketches) || !int_opt("--threads", 1, 64, threads) ||

@@ -341,3 +341,35 @@ TEST_CASE("a network trained on curve samples reads them, a missing curve as the
   CHECK_FALSE(engine::face_regressor_load(dir + "/no_fill.s2fw", 1, r, error));
   CHECK(error.find("shape.fill") != std::string::npos);
 }
+
+TEST_CASE("training sketches can carry the shape input infer's first round makes of them", "[face_train]") {
+  const engine::FaceData& d = face_data();
+  std::vector<int> models(d.test.begin(), d.test.begin() + 16);
+  engine::SketchSetOptions so;
+  so.augment = false;
+  engine::SketchSet labelled, snapped;
+  std::string error;
+  REQUIRE(engine::sketch_set_make(d, models, so, labelled, error));
+  snapped = labelled;
+  REQUIRE(engine::sketch_set_snap(d, engine::model_folder(""), committed("pixel_cnn.s2fw"), 2, snapped, error));
+  REQUIRE(snapped.codes.size() == labelled.codes.size());
+  CHECK(snapped.bits == labelled.bits);  // the pictures stay
+  Eigen::VectorXf mean(kShapeCodeSize);
+  mean << d.shape.u_mean, d.shape.v_mean;
+  double to_labels = 0, mean_to_labels = 0;
+  for (int e = 0; e < labelled.count(); ++e) {
+    const Eigen::Map<const Eigen::VectorXf> a(labelled.code(e), kShapeCodeSize), b(snapped.code(e), kShapeCodeSize);
+    CHECK(b.allFinite());
+    to_labels += (a - b).norm(), mean_to_labels += (a - mean).norm();
+  }
+  CHECK(to_labels > 0);                      // the snapped curves are not the renderer's labels ...
+  CHECK(to_labels < 0.5 * mean_to_labels);   // ... but they find the drawn lines
+  // Samples: every curve comes from the projected face, so none is missing.
+  so.shape_samples = true;
+  engine::SketchSet samples;
+  REQUIRE(engine::sketch_set_make(d, models, so, samples, error));
+  REQUIRE(engine::sketch_set_snap(d, engine::model_folder(""), committed("pixel_cnn.s2fw"), 1, samples, error));
+  for (float x : samples.codes) CHECK(std::isfinite(x));
+  CHECK_FALSE(engine::sketch_set_snap(d, engine::model_folder(""), committed("shape_nn.s2fw"), 1, samples, error));
+  CHECK(error.find("first pass needs") != std::string::npos);
+}
