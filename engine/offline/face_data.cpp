@@ -360,6 +360,31 @@ void sketch_bits_from_image(const geom::Image& s, uint64_t* bits) {
     if (s.pixels[p * size_t(s.channels)] < 128) bits[p / 64] |= 1ull << (p % 64);
 }
 
+namespace {
+
+// The shape input of labelled `lines` into dst (code_size floats): the curves'
+// samples (NaN where a curve is missing) when code_size is not the code's
+// size, else the shape code (the mean code when the fit fails). False: no
+// input could be made (a failed fit or bad curves).
+bool encode_shape_input(const FaceData& d, const geom::SketchLines& lines, int code_size,
+                        const Eigen::VectorXf& mean_code, float* dst) {
+  std::string err;
+  if (code_size != geom::kShapeCodeSize) {
+    Eigen::VectorXf smp, present;
+    const bool ok = geom::shape_samples(d.handles, lines, smp, present, err) && smp.size() == code_size;
+    for (long k = 0; k < code_size; ++k) dst[k] = ok && present[k] > 0 ? smp[k] : NAN;
+    return ok;
+  }
+  geom::ShapeFitResult fit;
+  const bool ok = geom::shape_code_fit(d.shape, lines, fit, err) && fit.code.size() == geom::kShapeCodeSize &&
+                  fit.code.allFinite();
+  const Eigen::VectorXf& c = ok ? fit.code : mean_code;
+  std::copy(c.data(), c.data() + geom::kShapeCodeSize, dst);
+  return ok;
+}
+
+}  // namespace
+
 bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const SketchSetOptions& o,
                      SketchSet& out, std::string& error, const std::function<void(double)>& progress) {
   if (o.variants < 1) {
@@ -399,19 +424,7 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
         if (first_error.empty()) first_error = "model " + std::to_string(m) + ": " + err;
         continue;
       }
-      float* dst = out.codes.data() + e * size_t(out.code_size);
-      bool ok = true;
-      if (o.shape_samples) {  // a missing curve's samples stay NaN
-        Eigen::VectorXf smp, present;
-        ok = geom::shape_samples(d.handles, lines, smp, present, err) && smp.size() == out.code_size;
-        for (long k = 0; k < out.code_size; ++k) dst[k] = ok && present[k] > 0 ? smp[k] : NAN;
-      } else {  // a sketch whose labelled curves were all dropped gets the mean code
-        geom::ShapeFitResult fit;
-        ok = geom::shape_code_fit(d.shape, lines, fit, err) && fit.code.size() == geom::kShapeCodeSize &&
-             fit.code.allFinite();
-        const Eigen::VectorXf& c = ok ? fit.code : mean_code;
-        std::copy(c.data(), c.data() + geom::kShapeCodeSize, dst);
-      }
+      const bool ok = encode_shape_input(d, lines, out.code_size, mean_code, out.codes.data() + e * size_t(out.code_size));
       geom::sketch_strokes(d.render, so, lines);  // how the lines are drawn: for the picture, after the fit
       geom::Image img = geom::sketch_canvas();
       geom::rasterize_sketch_lines(lines, img);
@@ -438,7 +451,6 @@ bool sketch_set_snap(const FaceData& d, const std::string& model_dir, const std:
   std::vector<FaceInfer> fis(static_cast<size_t>(T));  // a network's buffers are its own: one per thread
   for (FaceInfer& fi : fis)
     if (!face_infer_load(model_dir, pixel_path, "", fi, error)) return false;
-  const bool samples = set.code_size != geom::kShapeCodeSize;
   Eigen::VectorXf mean_code(geom::kShapeCodeSize);
   mean_code << d.shape.u_mean, d.shape.v_mean;
   std::atomic<int> next{0};
@@ -454,23 +466,12 @@ bool sketch_set_snap(const FaceData& d, const std::string& model_dir, const std:
         for (size_t p = 0; p < x.size(); ++p) img.pixels[p * size_t(img.channels) + c] = img.pixels[p * size_t(img.channels)];
       geom::SketchLines lines;
       std::string err;
-      float* dst = set.codes.data() + size_t(e) * size_t(set.code_size);
       if (!face_infer_first_labels(fis[size_t(me)], img, x.data(), lines, err)) {
         std::lock_guard<std::mutex> l(mu);
         if (first_error.empty()) first_error = err;
         continue;
       }
-      if (samples) {
-        Eigen::VectorXf smp, present;
-        const bool ok = geom::shape_samples(d.handles, lines, smp, present, err) && smp.size() == set.code_size;
-        for (long k = 0; k < set.code_size; ++k) dst[k] = ok && present[k] > 0 ? smp[k] : NAN;
-      } else {
-        geom::ShapeFitResult fit;
-        const bool ok = geom::shape_code_fit(d.shape, lines, fit, err) && fit.code.size() == geom::kShapeCodeSize &&
-                        fit.code.allFinite();
-        const Eigen::VectorXf& c = ok ? fit.code : mean_code;
-        std::copy(c.data(), c.data() + geom::kShapeCodeSize, dst);
-      }
+      encode_shape_input(d, lines, set.code_size, mean_code, set.codes.data() + size_t(e) * size_t(set.code_size));
     }
   });
   if (!first_error.empty()) return error = "sketch_set_snap: " + first_error, false;
