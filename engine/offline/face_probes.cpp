@@ -18,12 +18,9 @@ namespace {
 using FeatureFn = std::function<bool(int m, int v, Eigen::VectorXf& x)>;
 
 Eigen::MatrixXd vertices_of(const FaceData& d, int m) {
-  const long n = d.model.bilinear.n();
-  std::vector<float> g(static_cast<size_t>(n));
+  std::vector<float> g(static_cast<size_t>(d.model.bilinear.n()));
   d.coords(m, g.data());
-  Eigen::MatrixXd V(n / 3, 3);
-  for (long v = 0; v < n / 3; ++v) V.row(v) << g[size_t(3 * v)], g[size_t(3 * v + 1)], g[size_t(3 * v + 2)];
-  return V;
+  return vertices_from_coords(g.data(), d.model.bilinear.n() / 3);
 }
 
 uint64_t mix(uint64_t a, uint64_t b) {
