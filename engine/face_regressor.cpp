@@ -66,6 +66,9 @@ bool face_shape_input(const FaceRegressor& r, const geom::ShapeModel& shape, con
     Eigen::VectorXf s, present;
     if (!geom::shape_samples(shape.handles, lines, s, present, error)) return false;
     out.resize(size_t(s.size()));
+    if (s.size() != r.net.config.shape_dim)  // the network was trained on another set of curves
+      return error = "face_shape_input: " + r.variant + " reads " + std::to_string(r.net.config.shape_dim) +
+                     " curve samples, these curves give " + std::to_string(s.size()), false;
     for (long k = 0; k < s.size(); ++k) out[size_t(k)] = present[k] > 0 ? s[k] : NAN;
     if (rms_px) *rms_px = 0;
     return true;
