@@ -29,4 +29,13 @@ class Rng {
   double spare_ = 0;
 };
 
+// A seed for stream `b` of seed `a` (splitmix64's finaliser of the pair):
+// neighbouring pairs get unrelated streams.
+inline uint64_t seed_mix(uint64_t a, uint64_t b) {
+  uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 }  // namespace s2f

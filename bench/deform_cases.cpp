@@ -165,6 +165,7 @@ bool deform_bench_run(const DeformBenchCase& c, int repeats, DeformBenchResult& 
     r.rotation_fit_ms = median(now);
     r.rotation_fit_prev_ms = median(before);
   }
+  if (!time_edits(full, c.edits, 1, r.edit_rot1_row_ms)) return false;
   {
     geom::LaplacianDeformData two = full;
     two.threads = 2;
@@ -223,6 +224,7 @@ Json bench_deform_json(const DeformBenchResult& r) {
           {"edit_ms", fixed(r.edit_ms, 4)}, {"edit_solves_ms", fixed(r.edit_solves_ms, 4)},
           {"handle_basis", r.handle_basis}, {"edit_rot1_ms", fixed(r.edit_rot1_ms, 4)},
           {"edit_rot3_ms", fixed(r.edit_rot3_ms, 4)}, {"edit_rot1_2threads_ms", fixed(r.edit_rot1_2t_ms, 4)},
+          {"edit_rot1_in_a_row_ms", fixed(r.edit_rot1_row_ms, 4)}, {"round_in_a_row_ms", fixed(r.edit_rot1_row_ms - r.edit_ms, 4)},
           {"factor_solve_ms", fixed(r.factor_solve_ms, 4)}, {"eigen_solve_ms", fixed(r.eigen_solve_ms, 4)},
           {"edits", r.n_edits}, {"edits_total_ms", fixed(r.edits_total_ms, 3)},
           {"edits_total_cpu_ms", fixed(r.edits_total_cpu_ms, 3)}, {"region_vertices", r.region_vertices},
@@ -256,7 +258,9 @@ std::string bench_deform_text(const DeformBenchResult& r) {
   add("  edit through the solves    %8.3f ms   (the path of many handles)\n", r.edit_solves_ms);
   add("  edit + 1 ARAP iteration    %8.3f ms   (the round %.3f ms, target < 2 ms)\n", r.edit_rot1_ms,
       r.edit_rot1_ms - r.edit_ms);
-  add("  edit + 1, on 2 threads     %8.3f ms   (the round %.3f ms)\n", r.edit_rot1_2t_ms,
+  add("  edit + 1, edits in a row   %8.3f ms   (the round %.3f ms; above: alternating with the previous rounds)\n",
+      r.edit_rot1_row_ms, r.edit_rot1_row_ms - r.edit_ms);
+  add("  edit + 1, on 2 threads     %8.3f ms   (the round %.3f ms, edits in a row)\n", r.edit_rot1_2t_ms,
       r.edit_rot1_2t_ms - r.edit_ms);
   add("  edit + 3 ARAP iterations   %8.3f ms\n", r.edit_rot3_ms);
   add("  previous rounds: + 1       %8.3f ms   (the round %.3f ms), + 3 %.3f ms\n", r.edit_rot1_prev_ms,

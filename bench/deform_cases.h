@@ -38,6 +38,9 @@ struct DeformBenchResult {
   bool handle_basis = false;       // whether the full-mesh edits ran through the handle basis
   double edit_rot1_ms = 0, edit_rot3_ms = 0;  // with 1 and 3 ARAP rotation iterations
   double edit_rot1_2t_ms = 0;      // 1 iteration, its local step on 2 threads
+  // 1 iteration, edits in a row as a session makes them (the figures above
+  // alternate edit by edit with the previous rounds, which evict the caches).
+  double edit_rot1_row_ms = 0;
   // The same with the previous rounds (LaplacianDeformData::arap_previous),
   // timed in turn with the current ones so both see the same load.
   double edit_rot1_prev_ms = 0, edit_rot3_prev_ms = 0;

@@ -307,6 +307,7 @@ int main(int argc, char** argv) {
   row("full: per edit (1 solve)", ours.edit_ms, chol.edit_ms, cgal.edit_ms);
   row("full: per edit through the solves", ours.edit_solves_ms, chol.edit_ms, cgal.edit_ms);
   row("full: per edit, 1 rotation step", ours.edit_rot1_ms, 0, cgal.edit_rot1_ms);
+  row("full: 1 rotation step, in a row", ours.edit_rot1_row_ms, 0, cgal.edit_rot1_ms);
   row("full: 1 rotation step, 2 threads", ours.edit_rot1_2t_ms, 0, cgal.edit_rot1_ms);
   row("full: edit + 1 ARAP round vs deform(1)", ours.edit_rot1_ms, 0, cgal.edit_ms);
   row("full: the same, previous rounds", ours.edit_rot1_prev_ms, 0, cgal.edit_ms);
@@ -315,12 +316,12 @@ int main(int argc, char** argv) {
   row("region: factorisation", ours.region_factor_ms, chol.region_factor_ms, cgal.region_factor_ms);
   row("region: per edit (1 solve)", ours.region_edit_ms, chol.region_edit_ms, cgal.region_edit_ms);
   std::printf("\nours: solve kernel %s, factor %zu nonzeros (AMD, relaxed supernodes); per edit %s; "
-              "an ARAP round %.3f ms (rotation step minus per edit; previous rounds %.3f ms, rotation "
+              "an ARAP round %.3f ms (rotation step minus per edit; %.3f ms in a row; previous rounds %.3f ms, rotation "
               "fit %.3f against %.3f ms, polar kernel %s); Eigen's own 3-column solve on "
               "the factor %.3f ms; 100 edits %.2f ms CPU time\n",
               s2f::geom::laplacian_deform_kernel(), ours.factor_nonzeros,
               ours.handle_basis ? "through the handle basis" : "through the factor solves",
-              ours.edit_rot1_ms - ours.edit_ms, ours.edit_rot1_prev_ms - ours.edit_ms,
+              ours.edit_rot1_ms - ours.edit_ms, ours.edit_rot1_row_ms - ours.edit_ms, ours.edit_rot1_prev_ms - ours.edit_ms,
               ours.rotation_fit_ms, ours.rotation_fit_prev_ms, s2f::geom::arap_polar_kernel(),
               ours.eigen_solve_ms, ours.edits_total_cpu_ms);
   std::printf("CHOLMOD: %s; |U - ours| %.2g cm\n", chol.note.c_str(), chol.max_diff);

@@ -15,6 +15,7 @@ std::vector<BenchCase> bench_cases() {
       {"pixel_shape_cnn_full_bf16", net_config_pixel_shape_cnn(true), 2, DType::bf16},
       {"pixel_shape_cnn_full_dense", dense, 2, DType::f32},
       {"pixel_shape_cnn_shipped", net_config_pixel_shape_cnn(false), 1, DType::f32},
+      {"pixel_shape_cnn_shipped_bf16", net_config_pixel_shape_cnn(false), 1, DType::bf16},
       {"gesture_cnn", net_config_gesture_cnn(), 1, DType::f32},
   };
 }

@@ -115,4 +115,26 @@ bool net_quantize(const WeightsFile& f, const std::vector<QuantizeSample>& calib
   return true;
 }
 
+bool net_round_fc(const WeightsFile& f, DType type, WeightsBuilder& out, std::string& error) {
+  const std::string fn = "net_round_fc: ";
+  if (type != DType::bf16 && type != DType::f16) return error = fn + "the FC weights can be rounded to bf16 or f16 only", false;
+  Net n;
+  if (!net_build(f, *kernels_for(Isa::scalar), {}, n, error)) return error = fn + error, false;
+  out = WeightsBuilder();
+  out.kv = f.kv;
+  for (const WeightsTensor& t : f.tensors) {
+    const uint8_t* p = static_cast<const uint8_t*>(t.data);
+    out.tensors.push_back({t.name, t.dtype, t.dims, std::vector<uint8_t>(p, p + t.nbytes)});
+  }
+  for (const Node& nd : n.nodes) {
+    if (nd.op != NodeOp::fc) continue;
+    const WeightsTensor* w = weights_find_tensor(f, nd.name + ".weight");
+    if (w->dtype == DType::i8) return error = fn + "'" + w->name + "' is int8", false;
+    std::vector<float> v(size_t(w->numel()));
+    for (size_t j = 0; j < v.size(); ++j) v[j] = weights_tensor_get(*w, int64_t(j));
+    weights_builder_add_f32(out, w->name, type, w->dims, v.data());
+  }
+  return true;
+}
+
 }  // namespace s2f::nn

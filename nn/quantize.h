@@ -48,4 +48,11 @@ struct QuantizeSample {
 bool net_quantize(const WeightsFile& f, const std::vector<QuantizeSample>& calibration, const QuantizeOptions& opt,
                   ThreadPool* pool, WeightsBuilder& out, std::vector<QuantizeLayer>& report, std::string& error);
 
+// The file of `f` with every FC layer's weights stored as `type` (bf16 or
+// f16, rounded to nearest), everything else copied. Halves the FC bytes, the
+// memory-bound part of a small network's pass; its cost is measured by eval
+// (nn/README.md). False with "net_round_fc: ..." for a file that does not
+// build, an int8 FC, or a type that is neither.
+bool net_round_fc(const WeightsFile& f, DType type, WeightsBuilder& out, std::string& error);
+
 }  // namespace s2f::nn

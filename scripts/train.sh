@@ -27,7 +27,10 @@ head="--head-epochs 60 --head-lr 0.01"
 faces="--fresh 16000 --no-interpolated --conventions"
 for n in $nets; do
   case "$n" in
-    pixel_shape_cnn) train "$n" 3,5,4 0.01,0.01,0.001 --sketches 8 --head-epochs 120 --head-lr 0.01 $faces ;;
+    pixel_shape_cnn) train "$n" 3,5,4 0.01,0.01,0.001 --sketches 8 --head-epochs 120 --head-lr 0.01 $faces
+      # Shipped with its FC weights in bf16: half their bytes, the part of a
+      # pass that waits on memory, for at most 0.005 mm (nn/README.md).
+      "$bin" weights round "$root/weights/$n.s2fw" -o "$root/weights/$n.s2fw" --fc bf16 ;;
     pixel_cnn) train "$n" 3,5,0 0.01,0.01,0.001 $head $faces ;;
     pixel_cnn_single) train "$n" 3,5,0 0.01,0.01,0.001 $head ;;
     pixel_cnn_wrinkle) train "$n" 2,5,0 0.01,0.01,0.001 $head ;;

@@ -22,13 +22,6 @@ namespace s2f::engine {
 
 namespace {
 
-uint64_t mix(uint64_t a, uint64_t b) {
-  uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E019ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 // Column-major X (rows x cols) = op(A) * op(B) through the trainer's SIMD
 // sgemm, the output's rows split across threads (row-major: the columns).
 // A: rows x inner (ta: stored inner x rows), B: inner x cols (tb: stored cols x inner).
@@ -86,7 +79,7 @@ void FaceData::coords(int m, float* out) const {
   std::copy(g, g + n, out);
 }
 
-uint64_t fresh_train_stream(uint64_t data_seed) { return mix(data_seed, 0xf2e5f2e5ull); }
+uint64_t fresh_train_stream(uint64_t data_seed) { return seed_mix(data_seed, 0xf2e5f2e5ull); }
 
 geom::FaceSampleSpec new_face_spec() {
   geom::FaceSampleSpec s;
@@ -215,7 +208,7 @@ bool face_data_load(const FaceDataOptions& o, FaceData& d, std::string& error) {
   // Split by model: a seeded permutation, the first test_fraction held out.
   std::vector<int> perm(size_t(d.n_models));
   for (int i = 0; i < d.n_models; ++i) perm[size_t(i)] = i;
-  Rng rng(mix(o.seed, 0x5117));
+  Rng rng(seed_mix(o.seed, 0x5117));
   for (int i = d.n_models - 1; i > 0; --i) std::swap(perm[size_t(i)], perm[size_t(rng.uniform_int(i + 1))]);
   const int n_test = int(std::lround(o.test_fraction * d.n_models));
   d.test.assign(perm.begin(), perm.begin() + n_test);
@@ -416,7 +409,7 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
       so.wrinkles = o.wrinkles;
       so.augment = o.augment;
       so.conventions = o.conventions;
-      so.seed = mix(mix(o.seed, uint64_t(m)), uint64_t(v));
+      so.seed = seed_mix(seed_mix(o.seed, uint64_t(m)), uint64_t(v));
       geom::SketchLines lines;
       std::string err;
       if (!geom::sketch_lines(d.render, V, so, lines, err)) {

@@ -23,12 +23,6 @@ Eigen::MatrixXd vertices_of(const FaceData& d, int m) {
   return vertices_from_coords(g.data(), d.model.bilinear.n() / 3);
 }
 
-uint64_t mix(uint64_t a, uint64_t b) {
-  uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x2545F4914F6CDD1Dull;
-  z = (z ^ (z >> 31)) * 0xBF58476D1CE4E5B9ull;
-  return z ^ (z >> 29);
-}
-
 // Ridge regression of the mesh on `features` over the fresh training faces
 // (`variants` draws each), scored on the new-face split. NaN features (a
 // curve not drawn) read as their training mean.
@@ -111,7 +105,7 @@ bool face_probes(const FaceData& d, const FaceProbeOptions& o, std::vector<FaceP
     const FeatureFn f = [&](int m, int v, Eigen::VectorXf& x) {
       std::vector<float> g(static_cast<size_t>(d.model.bilinear.n()));
       d.coords(m, g.data());
-      Rng rng(mix(v < 0 ? test_seed : o.seed, mix(uint64_t(m), uint64_t(v + 1))));
+      Rng rng(seed_mix(v < 0 ? test_seed : o.seed, seed_mix(uint64_t(m), uint64_t(v + 1))));
       x.resize(2 * long(verts.size()));
       for (size_t k = 0; k < verts.size(); ++k)
         for (int c = 0; c < 2; ++c)
@@ -131,7 +125,7 @@ bool face_probes(const FaceData& d, const FaceProbeOptions& o, std::vector<FaceP
         geom::SketchOptions so;
         so.augment = augment;
         so.conventions = augment && v >= 0;  // training draws vary the conventions, as the networks' do
-        so.seed = mix(v < 0 ? test_seed : o.seed, mix(uint64_t(m), uint64_t(v + 1)));
+        so.seed = seed_mix(v < 0 ? test_seed : o.seed, seed_mix(uint64_t(m), uint64_t(v + 1)));
         geom::SketchLines lines;
         std::string err;
         if (!geom::sketch_lines(d.render, vertices_of(d, m), so, lines, err)) return false;

@@ -17,6 +17,14 @@ bool face_quantize_to_file(const std::string& in_path, const std::string& out_pa
   return face_quantize(in_path, o, b, report, error) && nn::weights_write(b, out_path, error);
 }
 
+bool face_round_fc_to_file(const std::string& in_path, const std::string& out_path, nn::DType type,
+                           std::string& error) {
+  nn::WeightsFile f;
+  nn::WeightsBuilder b;
+  return nn::weights_open(in_path, f, error) && nn::net_round_fc(f, type, b, error) &&
+         nn::weights_write(b, out_path, error);
+}
+
 bool weights_describe(const std::string& path, std::string& text, std::string& error) {
   nn::WeightsFile f;
   if (!nn::weights_open(path, f, error)) return false;

@@ -35,6 +35,11 @@ bool face_quantize_data(const FaceData& d, const std::string& in_path, const Fac
 bool face_quantize_to_file(const std::string& in_path, const std::string& out_path, const FaceQuantizeOptions& o,
                            std::vector<nn::QuantizeLayer>& report, std::string& error);
 
+// The network at `in_path` with its FC weights stored as `type` (bf16 or
+// f16; nn::net_round_fc), written to `out_path`.
+bool face_round_fc_to_file(const std::string& in_path, const std::string& out_path, nn::DType type,
+                           std::string& error);
+
 // A weights file described for people: version, kind, every tensor's dtype
 // and shape, the quantisation's calibration. False with `error` when the file
 // is refused (weights_open).

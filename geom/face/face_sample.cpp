@@ -14,13 +14,7 @@ namespace {
 constexpr double kEyeRadius = 1.6;
 constexpr double kMouthRadius = 1.2;
 
-uint64_t face_seed(uint64_t seed, long index) {
-  // splitmix64 of the pair: neighbouring indices get unrelated streams.
-  uint64_t z = seed * 0x9e3779b97f4a7c15ull + uint64_t(index) + 0x632be59bd9b4e019ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
+uint64_t face_seed(uint64_t seed, long index) { return seed_mix(seed, uint64_t(index)); }
 
 void draw_mixture(const FaceSampleSpec& spec, Rng& rng, Eigen::VectorXd& expr) {
   const int n = int(expr.size());

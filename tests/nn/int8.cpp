@@ -385,3 +385,58 @@ TEST_CASE("int8 tensors: version 2, scales checked at load, bad files refused wi
   CHECK(get_u64_version(fimg) == 1);
   CHECK(load_error(fimg) == "");
 }
+
+TEST_CASE("FC weights rounded to bf16: every FC stored so, the convs untouched, outputs as bf16 at load", "[bf16][weights]") {
+  const NetConfig c = net_config_pixel_shape_cnn(false);
+  std::vector<uint8_t> fimg, qimg;
+  std::vector<QuantizeLayer> report;
+  WeightsBuilder q;
+  quantised_pair(c, fimg, qimg, report, &q);
+  WeightsFile ff;
+  std::string error;
+  REQUIRE(weights_parse(fimg.data(), fimg.size(), {}, ff, error));
+  WeightsBuilder r;
+  REQUIRE(net_round_fc(ff, DType::bf16, r, error));
+  int fc = 0;
+  for (const auto& t : r.tensors) {
+    INFO(t.name);
+    const WeightsTensor* was = weights_find_tensor(ff, t.name);
+    REQUIRE(was);
+    const bool fc_weight = t.dims.size() == 2 && t.name.size() > 7 && t.name.substr(t.name.size() - 7) == ".weight";
+    if (fc_weight) {
+      ++fc;
+      CHECK(t.dtype == DType::bf16);
+      CHECK(t.bytes.size() == size_t(was->numel()) * 2);
+    } else {
+      CHECK(t.dtype == was->dtype);
+      CHECK(std::memcmp(t.bytes.data(), was->data, t.bytes.size()) == 0);
+    }
+  }
+  CHECK(fc == 13);  // fc1; u: fc1-3, shape, shape2-3, out; v: fc1, shape, shape2-3, out
+  const std::vector<uint8_t> rimg = weights_serialize(r);
+  CHECK(get_u64_version(rimg) == 1);
+  WeightsFile rf;
+  REQUIRE(weights_parse(rimg.data(), rimg.size(), {}, rf, error));
+  auto img = bench_image(c.input_size);
+  auto shape = bench_shape_code(c.shape_dim);
+  Net nf, nr, nl;
+  REQUIRE(net_build(ff, kernels_best(), {}, nf, error));
+  REQUIRE(net_build(rf, kernels_best(), {}, nr, error));
+  NetBuildOptions at_load;  // the same rounding done when the f32 file is loaded
+  at_load.override_fc_dtype = true;
+  at_load.fc_dtype = DType::bf16;
+  REQUIRE(net_build(ff, kernels_best(), at_load, nl, error));
+  const auto want = outputs(nf, img, shape), got = outputs(nr, img, shape);
+  const double e = nmse(got.data(), want.data(), want.size());
+  INFO("output nMSE vs f32 " << e);
+  CHECK(e > 0);
+  CHECK(e < 1e-4);
+  CHECK(got == outputs(nl, img, shape));
+  // Refused: int8 FCs, and a type that is not a half.
+  WeightsFile qf;
+  REQUIRE(weights_parse(qimg.data(), qimg.size(), {}, qf, error));
+  CHECK(!net_round_fc(qf, DType::bf16, r, error));
+  CHECK(error.find("is int8") != std::string::npos);
+  CHECK(!net_round_fc(ff, DType::f32, r, error));
+  CHECK(error.find("bf16 or f16") != std::string::npos);
+}

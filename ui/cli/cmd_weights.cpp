@@ -1,4 +1,4 @@
-// sketch2face weights: look into a .s2fw file; make its int8 version.
+// sketch2face weights: look into a .s2fw file; make its int8 or bf16 version.
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -16,6 +16,7 @@ const char kHelp[] =
     "usage: sketch2face weights info FILE.s2fw\n"
     "       sketch2face weights quantize IN.s2fw -o OUT.s2fw [--calibration N] [--keep A,B]\n"
     "                                    [--clip mse|max] [--shape-path] [--model DIR] [--threads T]\n"
+    "       sketch2face weights round IN.s2fw -o OUT.s2fw [--fc bf16|f16]\n"
     "  info: version, network kind, and every tensor with its dtype and shape.\n"
     "  quantize: the int8 version of a face network (docs/weights_format.md, int8\n"
     "  weights): conv and FC weights to int8 with one scale per output channel, and\n"
@@ -28,6 +29,9 @@ const char kHelp[] =
     "  --clip: the activation step is the one (clip level 0.2 to 1 x the largest input)\n"
     "  with the least squared error on the calibration inputs (mse, default), or\n"
     "  largest / 127 (max: nothing clips).\n"
+    "  round: every FC layer's weights stored as bf16 (default) or f16, rounded to\n"
+    "  nearest; the rest as it was. Half the FC bytes, the part of a small network's\n"
+    "  pass that waits on memory.\n"
     "  Cost: sketch2face eval --weights IN.s2fw,OUT.s2fw; speed: sketch2face bench --only nn.\n";
 
 int info(const std::string& path) {
@@ -37,21 +41,34 @@ int info(const std::string& path) {
   return 0;
 }
 
+int round(const std::string& in, const std::string& out, const std::string& fc) {
+  if (fc != "bf16" && fc != "f16") return fail("weights", "--fc must be bf16 or f16", kExitUsage);
+  std::string text, error;
+  if (!engine::weights_describe(in, text, error)) return fail("weights", error, kExitBadInput);
+  if (!output_writable(out, error)) return fail("weights", error);
+  if (!engine::face_round_fc_to_file(in, out, fc == "bf16" ? nn::DType::bf16 : nn::DType::f16, error))
+    return fail("weights", error);
+  std::printf("%s: FC weights stored as %s\n", out.c_str(), fc.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int cmd_weights(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 1, {"-o", "--calibration", "--keep", "--clip", "--model", "--threads"}, {"--shape-path", "--help", "-h"}, a,
+  if (!parse_args(argc, argv, 1, {"-o", "--calibration", "--keep", "--clip", "--model", "--threads", "--fc"}, {"--shape-path", "--help", "-h"}, a,
                   error, 2))
     return fail("weights", error, kExitUsage);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kHelp), 0;
-  if (a.positional.size() != 2 || (a.positional[0] != "info" && a.positional[0] != "quantize"))
-    return fail("weights", "expected 'info FILE' or 'quantize IN -o OUT' (see --help)", kExitUsage);
-  if (a.positional[0] == "info") return info(a.positional[1]);
+  const std::string verb = a.positional.empty() ? "" : a.positional[0];
+  if (a.positional.size() != 2 || (verb != "info" && verb != "quantize" && verb != "round"))
+    return fail("weights", "expected 'info FILE', 'quantize IN -o OUT' or 'round IN -o OUT' (see --help)", kExitUsage);
+  if (verb == "info") return info(a.positional[1]);
 
   const std::string out_path = a.get("-o");
-  if (out_path.empty()) return fail("weights", "quantize needs -o OUT.s2fw", kExitUsage);
+  if (out_path.empty()) return fail("weights", verb + " needs -o OUT.s2fw", kExitUsage);
+  if (verb == "round") return round(a.positional[1], out_path, a.get("--fc", "bf16"));
   engine::FaceQuantizeOptions o;
   long n = 64, threads = 2;
   if (a.values.count("--calibration") && !parse_int("--calibration", a.get("--calibration"), n, error, 1, 100000))

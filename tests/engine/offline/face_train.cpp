@@ -214,7 +214,9 @@ TEST_CASE("the committed face networks load and score their recorded figure on t
     REQUIRE(engine::face_check(d, r, 2, res, error));
     CHECK(res.models == engine::kFaceCheckModels);
     // Same data and weights: only the SIMD kernels (AVX-512 here, AVX2 or
-    // scalar elsewhere) differ, which moves the mean by far less than this.
+    // scalar elsewhere) and PixelShapeCNN's FC weights, rounded to bf16
+    // after training (scripts/train.sh), differ, which moves the mean by far
+    // less than this.
     CHECK(std::abs(res.mean_mm - kv->f) < 0.02);
     CHECK(res.mean_mm < 4.0);
   }
