@@ -120,6 +120,8 @@ bool face_data_add_fresh(const FaceDataOptions& o, FaceData& d, std::string& err
   if (!geom::ict_locate(o.ict_dir, dir, error) || !geom::ict_load(dir, ict, error)) return false;
   geom::ExaggerateData ex;
   if (!geom::face_sample_exaggeration(ict, ex, error)) return false;
+  if (ict.landmarks68.size() >= 17)  // the jaw contour, for the jaw_outline convention
+    d.render.jaw.assign(ict.landmarks68.begin(), ict.landmarks68.begin() + 17);
   const geom::BilinearModel& bm = d.model.bilinear;
   const long n = bm.n();
   say("making " + std::to_string(n_train) + " fresh training faces and " + std::to_string(n_new) + " new faces");
@@ -384,6 +386,10 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
     error = "sketch_set_make: variants must be >= 1";
     return false;
   }
+  if (!(o.jaw_outline >= 0 && o.jaw_outline <= 1))
+    return error = "sketch_set_make: the jaw outline's share must be in 0..1", false;
+  if (o.jaw_outline > 0 && d.render.jaw.empty())
+    return error = "sketch_set_make: the jaw outline needs the ICT landmarks (loaded with fresh faces)", false;
   out = SketchSet{};
   out.models = models;
   out.variants = o.variants;
@@ -409,6 +415,7 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
       so.wrinkles = o.wrinkles;
       so.augment = o.augment;
       so.conventions = o.conventions;
+      so.convention_params.jaw_outline = o.jaw_outline;
       so.seed = seed_mix(seed_mix(o.seed, uint64_t(m)), uint64_t(v));
       geom::SketchLines lines;
       std::string err;

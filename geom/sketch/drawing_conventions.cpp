@@ -112,12 +112,50 @@ std::vector<SketchCurve> break_line(const SketchCurve& c, Rng& rng, int cuts, do
   return pieces;
 }
 
+// A smooth polyline through P (Catmull-Rom, `per` points per span).
+Eigen::MatrixX2d smooth_through(const Eigen::MatrixX2d& P, int per = 4) {
+  const long n = P.rows();
+  Eigen::MatrixX2d out((n - 1) * per + 1, 2);
+  for (long i = 0; i + 1 < n; ++i) {
+    const Eigen::RowVector2d p0 = P.row(std::max(0L, i - 1)), p1 = P.row(i), p2 = P.row(i + 1),
+                             p3 = P.row(std::min(n - 1, i + 2));
+    for (int k = 0; k < per; ++k) {
+      const double t = double(k) / per, t2 = t * t, t3 = t2 * t;
+      out.row(i * per + k) = 0.5 * (2 * p1 + (p2 - p0) * t + (2 * p0 - 5 * p1 + 4 * p2 - p3) * t2 +
+                                    (3 * p1 - p0 - 3 * p2 + p3) * t3);
+    }
+  }
+  out.row(out.rows() - 1) = P.row(n - 1);
+  return out;
+}
+
+// The outline as the jaw from temple to temple, closed over the top by a
+// hairline arc `depth` x brow-to-chin above the brows; the labelled
+// silhouette and ears leave the labels (the picture's outline is not the head's).
+void jaw_outline(const CurveHandles& h, const Eigen::MatrixX2d& jaw, double depth, SketchLines& lines) {
+  const double chin = jaw.col(1).maxCoeff();
+  double brow = 1e30;
+  for (const char* b : {"brow_left", "brow_right"})
+    if (const SketchCurve* c = find_line(h, lines, b)) brow = std::min(brow, c->points.col(1).minCoeff());
+  const Eigen::Vector2d a = jaw.row(0).transpose(), b = jaw.row(jaw.rows() - 1).transpose();
+  if (brow > chin) brow = std::min(a.y(), b.y());  // no brows drawn: the temples' height
+  const double top = brow - depth * (chin - brow);
+  const double bulge = std::max(0.0, 0.5 * (a.y() + b.y()) - top);  // the arc's apex reaches `top`
+  remove_named(h, lines, {"silhouette", "ear_left", "ear_right"});
+  const Eigen::MatrixX2d J = smooth_through(jaw), H = arc(b, a, bulge, 24);
+  Eigen::MatrixX2d ring(J.rows() + H.rows() - 2, 2);
+  ring << J, H.middleRows(1, H.rows() - 2);
+  SketchCurve c = wrinkle_line(ring);
+  c.closed = true;
+  lines.push_back(std::move(c));
+}
+
 }  // namespace
 
 const std::vector<std::string>& convention_names() {
   static const std::vector<std::string> names = {"face_only", "hairline", "no_ears", "nose_base", "nostrils",
                                                  "single_line_eyes", "eye_creases", "single_line_lips", "broken",
-                                                 "overdrawn", "misplaced", "thin_pen", "thick_pen"};
+                                                 "overdrawn", "misplaced", "thin_pen", "thick_pen", "jaw_outline"};
   return names;
 }
 
@@ -139,12 +177,14 @@ bool convention_params_only(const std::string& name, ConventionParams& p) {
   else if (name == "misplaced") q.misplaced_px = 3;
   else if (name == "thin_pen") q.width[0] = q.width[1] = 1.2;
   else if (name == "thick_pen") q.width[0] = q.width[1] = 4.2;
+  else if (name == "jaw_outline") q.jaw_outline = 1;
   else return false;
   p = q;
   return true;
 }
 
-void drawing_conventions(const ConventionParams& p, const CurveHandles& handles, Rng& rng, SketchLines& lines) {
+void drawing_conventions(const ConventionParams& p, const CurveHandles& handles, const Eigen::MatrixX2d& jaw,
+                         Rng& rng, SketchLines& lines) {
   const double u_face = rng.uniform(), depth = rng.uniform(0.15, 0.45), u_ears = rng.uniform(),
                u_nose = rng.uniform(), u_eyes = rng.uniform(), u_lips = rng.uniform();
   if (u_face < p.face_only) cut_face_only(handles, lines, depth);
@@ -152,6 +192,10 @@ void drawing_conventions(const ConventionParams& p, const CurveHandles& handles,
   if (u_nose < p.nose_base_only) nose_base_only(handles, lines);
   if (u_eyes < p.single_line_eyes) remove_named(handles, lines, {"eye_left_lower", "eye_right_lower"});
   if (u_lips < p.single_line_lips) remove_named(handles, lines, {"lip_outer"});
+  if (p.jaw_outline > 0 && jaw.rows() >= 3) {  // drawn last: the draws above stay as they were
+    const double u_jaw = rng.uniform(), jaw_depth = rng.uniform(0.3, 0.6);
+    if (u_jaw < p.jaw_outline) jaw_outline(handles, jaw, jaw_depth, lines);
+  }
 }
 
 void drawing_strokes(const ConventionParams& p, const CurveHandles& handles, Rng& rng, SketchLines& lines) {

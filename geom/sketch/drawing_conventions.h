@@ -3,8 +3,9 @@
 // rendered sketch's lines, each draw from one Rng so a seed gives one sketch:
 //   drawing_conventions: which labelled curves are drawn and how far (the
 //     silhouette as the whole head or the face only from the hairline down,
-//     ears left out, the nose's base only, eyes and lips as single lines);
-//     the shape code is fitted to the lines after this pass;
+//     ears left out, the nose's base only, eyes and lips as single lines,
+//     optionally the outline drawn as the jaw inside the silhouette); the
+//     shape code is fitted to the lines after this pass;
 //   drawing_strokes: how they are drawn, for the picture only (a hairline
 //     across an open silhouette, eyelid creases, nostrils, strokes broken
 //     into pieces, overdrawn, misplaced, one pen width from 1 to 4 pixels).
@@ -31,6 +32,11 @@ struct ConventionParams {
   double overdrawn = 0.15;         // per curve: drawn again, offset by a pixel or two
   double misplaced_px = 1.5;       // s.d. of a whole curve's shift
   double width[2] = {1.2, 4.2};    // pen width, uniform, one per sketch
+  // The outline drawn as the face's jaw (landmarks 0-16, inside the head's
+  // silhouette) closed by a hairline arc, the silhouette and ears left out
+  // of the labels. Off by default and drawn from the stream only when on,
+  // so data version 2's sketches stay as they were (train --jaw-outline).
+  double jaw_outline = 0;
 };
 
 // Parameters with every convention off but `name` (one of convention_names(),
@@ -42,8 +48,11 @@ const std::vector<std::string>& convention_names();
 // (structural pass; the stroke pass uses convention_seed(seed) + 1).
 inline uint64_t convention_seed(uint64_t seed) { return seed ^ 0xc0417e1710115ull; }
 
-// Structural conventions on labelled `lines` (handles: the curves' names).
-void drawing_conventions(const ConventionParams& p, const CurveHandles& handles, Rng& rng, SketchLines& lines);
+// Structural conventions on labelled `lines` (handles: the curves' names;
+// jaw: the projected jaw contour, landmarks 0-16 in order, or empty: no
+// jaw_outline).
+void drawing_conventions(const ConventionParams& p, const CurveHandles& handles, const Eigen::MatrixX2d& jaw,
+                         Rng& rng, SketchLines& lines);
 
 // Stroke conventions: lines for the picture (their labels are not meant for a fit).
 void drawing_strokes(const ConventionParams& p, const CurveHandles& handles, Rng& rng, SketchLines& lines);

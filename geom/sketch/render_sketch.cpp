@@ -346,7 +346,8 @@ bool sketch_lines(const SketchRenderData& data, const Eigen::MatrixXd& V,
   if (options.augment) augment_lines(options.augment_params, rng, lines);
   if (options.augment && options.conventions) {
     Rng crng(convention_seed(options.seed));  // its own stream: the augmentation's draws stay as they were
-    drawing_conventions(options.convention_params, data.handles, crng, lines);
+    const Eigen::MatrixX2d jaw = data.jaw.empty() ? Eigen::MatrixX2d() : project(W, data.jaw, false);
+    drawing_conventions(options.convention_params, data.handles, jaw, crng, lines);
   }
   return true;
 }

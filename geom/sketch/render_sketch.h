@@ -30,6 +30,9 @@ struct SketchRenderData {
   double min_line_length = 1.2;      // cm: shorter wrinkle lines are dropped
   long neutral_segments = 0;         // wrinkle segments the neutral template keeps (for reports)
   long static_faces = 0;  // region triangles left out because the neutral has lines there
+  // The face's jaw contour as template vertex ids (Multi-PIE landmarks 0-16),
+  // for the jaw_outline convention; empty when the caller has no landmarks.
+  std::vector<int> jaw;
 };
 
 // V0: #V by 3 neutral template positions, F: #F by 3 template triangles,

@@ -374,4 +374,15 @@ TEST_CASE("training sketches can carry the shape input infer's first round makes
   for (float x : samples.codes) CHECK(std::isfinite(x));
   CHECK_FALSE(engine::sketch_set_snap(d, engine::model_folder(""), committed("shape_nn.s2fw"), 1, samples, error));
   CHECK(error.find("first pass needs") != std::string::npos);
+  // The jaw outline draws the ICT landmarks' jaw, which this data (no fresh faces) lacks.
+  engine::SketchSetOptions jo;
+  jo.conventions = true;
+  jo.jaw_outline = 1.5;
+  engine::SketchSet jawed;
+  CHECK_FALSE(engine::sketch_set_make(d, models, jo, jawed, error));
+  CHECK(error.find("0..1") != std::string::npos);
+  REQUIRE(d.render.jaw.empty());
+  jo.jaw_outline = 0.5;
+  CHECK_FALSE(engine::sketch_set_make(d, models, jo, jawed, error));
+  CHECK(error.find("ICT landmarks") != std::string::npos);
 }

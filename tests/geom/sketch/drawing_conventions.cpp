@@ -34,7 +34,7 @@ TEST_CASE("drawing_conventions: face-only silhouette, no ears, nose base, single
   all.face_only = all.drop_ears = all.nose_base_only = all.single_line_eyes = all.single_line_lips = 1;
   SketchLines lines = plain;
   Rng rng(1);
-  drawing_conventions(all, data.handles, rng, lines);
+  drawing_conventions(all, data.handles, Eigen::MatrixX2d(), rng, lines);
   const SketchCurve* s0 = named(data, plain, "silhouette");
   const SketchCurve* s1 = named(data, lines, "silhouette");
   REQUIRE(s0);
@@ -58,7 +58,7 @@ TEST_CASE("drawing_conventions: face-only silhouette, no ears, nose base, single
   ConventionParams none;
   none.face_only = none.drop_ears = none.nose_base_only = none.single_line_eyes = none.single_line_lips = 0;
   SketchLines same = plain;
-  drawing_conventions(none, data.handles, rng, same);
+  drawing_conventions(none, data.handles, Eigen::MatrixX2d(), rng, same);
   REQUIRE(same.size() == plain.size());
   for (size_t i = 0; i < same.size(); ++i) CHECK(same[i].points == plain[i].points);
 }
@@ -104,4 +104,57 @@ TEST_CASE("render with conventions: the augmentation's own draws are unchanged",
   REQUIRE(sketch_lines(data, sketch_test::fixture().V0, o, with, error));
   REQUIRE(with.size() == without.size());
   for (size_t i = 0; i < with.size(); ++i) CHECK(with[i].points == without[i].points);
+}
+
+TEST_CASE("drawing_conventions: the jaw as the outline, closed by a hairline; silhouette and ears leave the labels",
+          "[conventions]") {
+  SketchRenderData data = sketch_test::fixture().render;
+  const std::vector<int>& lm = test_ict_model().landmarks68;
+  REQUIRE(lm.size() == 68);
+  SketchOptions o;
+  o.augment = true;
+  o.conventions = true;
+  o.seed = 3;
+  REQUIRE(convention_params_only("none_of_them", o.convention_params) == false);
+  ConventionParams off;
+  REQUIRE(convention_params_only("thin_pen", off));  // every structural convention off
+  o.convention_params = off;
+  SketchLines plain, jawed, no_jaw_ids;
+  std::string error;
+  const Eigen::MatrixXd& V = sketch_test::fixture().V0;
+  REQUIRE(sketch_lines(data, V, o, plain, error));
+  data.jaw.assign(lm.begin(), lm.begin() + 17);
+  SketchLines off_with_ids;
+  REQUIRE(sketch_lines(data, V, o, off_with_ids, error));  // the ids alone change nothing
+  REQUIRE(off_with_ids.size() == plain.size());
+  for (size_t i = 0; i < plain.size(); ++i) CHECK(off_with_ids[i].points == plain[i].points);
+  REQUIRE(convention_params_only("jaw_outline", o.convention_params));
+  REQUIRE(sketch_lines(data, V, o, jawed, error));
+  CHECK_FALSE(named(data, jawed, "silhouette"));
+  CHECK_FALSE(named(data, jawed, "ear_left"));
+  CHECK_FALSE(named(data, jawed, "ear_right"));
+  CHECK(named(data, jawed, "nose"));
+  const SketchCurve* s = named(data, plain, "silhouette");
+  REQUIRE(s);
+  const SketchCurve* ring = nullptr;
+  for (const SketchCurve& c : jawed)
+    if (c.handle < 0 && c.closed) ring = &c;
+  REQUIRE(ring);
+  CHECK(ring->kind == CurveKind::wrinkle);
+  CHECK(ring->points.allFinite());
+  const double sw = s->points.col(0).maxCoeff() - s->points.col(0).minCoeff();
+  const double rw = ring->points.col(0).maxCoeff() - ring->points.col(0).minCoeff();
+  CHECK(rw < 0.97 * sw);  // the jaw lies inside the head's outline
+  CHECK(rw > 0.6 * sw);
+  // The jaw's chin (landmark 8) sits on the chin, a little above the outline's lowest point.
+  CHECK(ring->points.col(1).maxCoeff() <= s->points.col(1).maxCoeff());
+  CHECK(ring->points.col(1).maxCoeff() > s->points.col(1).maxCoeff() - 15);
+  const SketchCurve* brow = named(data, jawed, "brow_left");
+  REQUIRE(brow);
+  CHECK(ring->points.col(1).minCoeff() < brow->points.col(1).minCoeff() - 10);  // the hairline above the brows
+  CHECK(ring->points.col(1).minCoeff() > s->points.col(1).minCoeff());         // below the crown
+  // Without the landmarks the convention cannot draw: the outline stays the head's.
+  data.jaw.clear();
+  REQUIRE(sketch_lines(data, V, o, no_jaw_ids, error));
+  CHECK(named(data, no_jaw_ids, "silhouette"));
 }
