@@ -19,7 +19,7 @@ STYLES = ["cartoon", "clean", "detailed", "render", "sketchy"]
 # ICT mm (vertices 0-9408, all 60 faces) of infer (fitted, its default) with the
 # shipped weights (PixelShapeCNN of data version 2); a retrained network may
 # beat them, not lose 5% on one.
-MEASURED_ICT_MM = {"cartoon": 5.324, "clean": 4.913, "detailed": 8.002, "render": 4.186, "sketchy": 5.319}
+MEASURED_ICT_MM = {"cartoon": 5.321, "clean": 4.907, "detailed": 7.996, "render": 4.188, "sketchy": 5.315}
 
 
 def main():
