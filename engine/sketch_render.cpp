@@ -59,7 +59,7 @@ bool mesh_sketch_render(const std::string& mesh_path, const MeshSketchOptions& o
   if (!geom::read_curve_handles(o.handles_path, F, h, error)) return false;
   geom::SketchRenderData data;
   if (!geom::render_sketch_precompute(V0, F, h, data, error)) return false;
-  if (ict.landmarks68.size() >= 17) data.jaw.assign(ict.landmarks68.begin(), ict.landmarks68.begin() + 17);
+  data.jaw = geom::jaw_landmarks(ict.landmarks68);
   geom::SketchOptions so;
   so.wrinkles = o.wrinkles;
   so.augment = o.augment;

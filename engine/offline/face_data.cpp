@@ -120,8 +120,7 @@ bool face_data_add_fresh(const FaceDataOptions& o, FaceData& d, std::string& err
   if (!geom::ict_locate(o.ict_dir, dir, error) || !geom::ict_load(dir, ict, error)) return false;
   geom::ExaggerateData ex;
   if (!geom::face_sample_exaggeration(ict, ex, error)) return false;
-  if (ict.landmarks68.size() >= 17)  // the jaw contour, for the jaw_outline convention
-    d.render.jaw.assign(ict.landmarks68.begin(), ict.landmarks68.begin() + 17);
+  d.render.jaw = geom::jaw_landmarks(ict.landmarks68);  // for the jaw_outline convention
   const geom::BilinearModel& bm = d.model.bilinear;
   const long n = bm.n();
   say("making " + std::to_string(n_train) + " fresh training faces and " + std::to_string(n_new) + " new faces");

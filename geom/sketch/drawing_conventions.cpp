@@ -35,12 +35,18 @@ void keep_longest_run(const std::vector<bool>& keep, SketchCurve& c) {
   c.closed = false;
 }
 
+// The highest row of the drawn brows; 1e30 when neither is drawn.
+double brows_top(const CurveHandles& h, SketchLines& lines) {
+  double brow = 1e30;
+  for (const char* b : {"brow_left", "brow_right"})
+    if (const SketchCurve* c = find_line(h, lines, b)) brow = std::min(brow, c->points.col(1).minCoeff());
+  return brow;
+}
+
 void cut_face_only(const CurveHandles& h, SketchLines& lines, double depth) {
   SketchCurve* s = find_line(h, lines, "silhouette");
   if (!s || s->points.rows() < 8) return;
-  double top = s->points.col(1).minCoeff(), chin = s->points.col(1).maxCoeff(), brow = 1e30;
-  for (const char* b : {"brow_left", "brow_right"})
-    if (const SketchCurve* c = find_line(h, lines, b)) brow = std::min(brow, c->points.col(1).minCoeff());
+  double top = s->points.col(1).minCoeff(), chin = s->points.col(1).maxCoeff(), brow = brows_top(h, lines);
   if (brow > chin) brow = top + 0.4 * (chin - top);  // no brows drawn: about where they sit
   const double hairline = brow - depth * (chin - brow);
   if (hairline <= top) return;
@@ -134,9 +140,7 @@ Eigen::MatrixX2d smooth_through(const Eigen::MatrixX2d& P, int per = 4) {
 // silhouette and ears leave the labels (the picture's outline is not the head's).
 void jaw_outline(const CurveHandles& h, const Eigen::MatrixX2d& jaw, double depth, SketchLines& lines) {
   const double chin = jaw.col(1).maxCoeff();
-  double brow = 1e30;
-  for (const char* b : {"brow_left", "brow_right"})
-    if (const SketchCurve* c = find_line(h, lines, b)) brow = std::min(brow, c->points.col(1).minCoeff());
+  double brow = brows_top(h, lines);
   const Eigen::Vector2d a = jaw.row(0).transpose(), b = jaw.row(jaw.rows() - 1).transpose();
   if (brow > chin) brow = std::min(a.y(), b.y());  // no brows drawn: the temples' height
   const double top = brow - depth * (chin - brow);

@@ -352,6 +352,11 @@ bool sketch_lines(const SketchRenderData& data, const Eigen::MatrixXd& V,
   return true;
 }
 
+std::vector<int> jaw_landmarks(const std::vector<int>& landmarks68) {
+  if (landmarks68.size() < 17) return {};
+  return std::vector<int>(landmarks68.begin(), landmarks68.begin() + 17);
+}
+
 void sketch_strokes(const SketchRenderData& data, const SketchOptions& options, SketchLines& lines) {
   if (!options.augment || !options.conventions) return;
   Rng rng(convention_seed(options.seed) + 1);

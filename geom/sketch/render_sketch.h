@@ -46,6 +46,10 @@ bool render_sketch_precompute(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& 
                               const CurveHandles& handles, SketchRenderData& data,
                               std::string& error, double strength_quantile = 0.6);
 
+// SketchRenderData::jaw from the Multi-PIE 68 landmark ids (their first 17);
+// empty when there are fewer.
+std::vector<int> jaw_landmarks(const std::vector<int>& landmarks68);
+
 struct SketchOptions {
   bool wrinkles = true;  // suggestive contours and the outer lip contour
   bool augment = false;  // view noise, line removal, stroke deformation

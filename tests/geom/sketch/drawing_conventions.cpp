@@ -123,7 +123,9 @@ TEST_CASE("drawing_conventions: the jaw as the outline, closed by a hairline; si
   std::string error;
   const Eigen::MatrixXd& V = sketch_test::fixture().V0;
   REQUIRE(sketch_lines(data, V, o, plain, error));
-  data.jaw.assign(lm.begin(), lm.begin() + 17);
+  data.jaw = jaw_landmarks(lm);
+  REQUIRE(data.jaw.size() == 17);
+  CHECK(jaw_landmarks({1, 2, 3}).empty());
   SketchLines off_with_ids;
   REQUIRE(sketch_lines(data, V, o, off_with_ids, error));  // the ids alone change nothing
   REQUIRE(off_with_ids.size() == plain.size());
