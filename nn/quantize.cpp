@@ -57,6 +57,16 @@ float choose_step(const std::vector<float>& v, float hi, QuantizeClip clip) {
   return best;
 }
 
+// out <- f as it is: its metadata and every tensor's bytes.
+void copy_file(const WeightsFile& f, WeightsBuilder& out) {
+  out = WeightsBuilder();
+  out.kv = f.kv;
+  for (const WeightsTensor& t : f.tensors) {
+    const uint8_t* p = static_cast<const uint8_t*>(t.data);
+    out.tensors.push_back({t.name, t.dtype, t.dims, std::vector<uint8_t>(p, p + t.nbytes)});
+  }
+}
+
 }  // namespace
 
 bool net_quantize(const WeightsFile& f, const std::vector<QuantizeSample>& calibration, const QuantizeOptions& opt,
@@ -75,12 +85,7 @@ bool net_quantize(const WeightsFile& f, const std::vector<QuantizeSample>& calib
   std::vector<std::vector<float>> values;
   calibrate(n, calibration, pool, hi, lo, values);
 
-  out = WeightsBuilder();
-  out.kv = f.kv;
-  for (const WeightsTensor& t : f.tensors) {
-    const uint8_t* p = static_cast<const uint8_t*>(t.data);
-    out.tensors.push_back({t.name, t.dtype, t.dims, std::vector<uint8_t>(p, p + t.nbytes)});
-  }
+  copy_file(f, out);
   report.clear();
   for (size_t i = 0; i < n.nodes.size(); ++i) {
     const Node& nd = n.nodes[i];
@@ -120,12 +125,7 @@ bool net_round_fc(const WeightsFile& f, DType type, WeightsBuilder& out, std::st
   if (type != DType::bf16 && type != DType::f16) return error = fn + "the FC weights can be rounded to bf16 or f16 only", false;
   Net n;
   if (!net_build(f, *kernels_for(Isa::scalar), {}, n, error)) return error = fn + error, false;
-  out = WeightsBuilder();
-  out.kv = f.kv;
-  for (const WeightsTensor& t : f.tensors) {
-    const uint8_t* p = static_cast<const uint8_t*>(t.data);
-    out.tensors.push_back({t.name, t.dtype, t.dims, std::vector<uint8_t>(p, p + t.nbytes)});
-  }
+  copy_file(f, out);
   for (const Node& nd : n.nodes) {
     if (nd.op != NodeOp::fc) continue;
     const WeightsTensor* w = weights_find_tensor(f, nd.name + ".weight");

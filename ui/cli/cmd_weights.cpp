@@ -41,11 +41,19 @@ int info(const std::string& path) {
   return 0;
 }
 
-int round(const std::string& in, const std::string& out, const std::string& fc) {
-  if (fc != "bf16" && fc != "f16") return fail("weights", "--fc must be bf16 or f16", kExitUsage);
+// 0 when `in` is a weights file and `out` can be written, else the exit code
+// (a refused input file is exit 3, like every command's).
+int refuse_files(const std::string& in, const std::string& out) {
   std::string text, error;
   if (!engine::weights_describe(in, text, error)) return fail("weights", error, kExitBadInput);
   if (!output_writable(out, error)) return fail("weights", error);
+  return 0;
+}
+
+int round(const std::string& in, const std::string& out, const std::string& fc) {
+  if (fc != "bf16" && fc != "f16") return fail("weights", "--fc must be bf16 or f16", kExitUsage);
+  if (const int rc = refuse_files(in, out)) return rc;
+  std::string error;
   if (!engine::face_round_fc_to_file(in, out, fc == "bf16" ? nn::DType::bf16 : nn::DType::f16, error))
     return fail("weights", error);
   std::printf("%s: FC weights stored as %s\n", out.c_str(), fc.c_str());
@@ -75,11 +83,7 @@ int cmd_weights(int argc, char** argv) {
     return fail("weights", error, kExitUsage);
   if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
     return fail("weights", error, kExitUsage);
-  {
-    std::string text;  // a refused input file is exit 3, like every command's
-    if (!engine::weights_describe(a.positional[1], text, error)) return fail("weights", error, kExitBadInput);
-  }
-  if (!output_writable(out_path, error)) return fail("weights", error);
+  if (const int rc = refuse_files(a.positional[1], out_path)) return rc;
   std::stringstream ss(a.get("--keep"));
   for (std::string k; std::getline(ss, k, ',');)
     if (!k.empty()) o.keep.push_back(k);
