@@ -20,10 +20,12 @@ nets="${*:-pixel_shape_cnn pixel_cnn pixel_cnn_wrinkle pixel_cnn_single shape_nn
 # image ablations 60 on 3 sketches per model and stop there (a shorter
 # budget). ShapeNN has no convs: 165 epochs on the shipped network's data.
 head="--head-epochs 60 --head-lr 0.01"
-# The two networks `infer` runs learn faces, not the database's grid: 16,000
-# faces drawn afresh from the ICT model beside the database's meshes (its
-# interpolated faces left out) and sketches in varied drawing conventions.
-# The other ablation networks keep the paper's data (docs/training.md).
+# PixelShapeCNN learns faces, not the database's grid: 16,000 faces drawn
+# afresh from the ICT model beside the database's meshes (its interpolated
+# faces left out) and sketches in varied drawing conventions. PixelCNN
+# (infer's first pass) and the other ablation networks keep the paper's data:
+# on data version 2 PixelCNN moves infer 0.1 mm nearer in four drawing
+# styles and 0.45 farther in the detailed one (docs/training.md).
 faces="--fresh 16000 --no-interpolated --conventions"
 for n in $nets; do
   case "$n" in
@@ -31,7 +33,7 @@ for n in $nets; do
       # Shipped with its FC weights in bf16: half their bytes, the part of a
       # pass that waits on memory, for at most 0.005 mm (nn/README.md).
       "$bin" weights round "$root/weights/$n.s2fw" -o "$root/weights/$n.s2fw" --fc bf16 ;;
-    pixel_cnn) train "$n" 3,5,0 0.01,0.01,0.001 $head $faces ;;
+    pixel_cnn) train "$n" 3,5,0 0.01,0.01,0.001 $head ;;
     pixel_cnn_single) train "$n" 3,5,0 0.01,0.01,0.001 $head ;;
     pixel_cnn_wrinkle) train "$n" 2,5,0 0.01,0.01,0.001 $head ;;
     shape_nn) train "$n" 0,5,165 0.01,0.01,0.01 --sketches 12 ;;

@@ -20,25 +20,6 @@
 
 namespace s2f::engine {
 
-namespace {
-
-// Column-major X (rows x cols) = op(A) * op(B) through the trainer's SIMD
-// sgemm, the output's rows split across threads (row-major: the columns).
-// A: rows x inner (ta: stored inner x rows), B: inner x cols (tb: stored cols x inner).
-void gemm_colmajor(bool ta, bool tb, int rows, int cols, int inner, const float* A, int lda, const float* B,
-                   int ldb, float* X, int threads) {
-  // Column-major X = op(A) op(B)  <=>  row-major X' (cols x rows) = op(B)' op(A)'.
-  const int parts = std::max(1, threads);
-  run_threads(parts, [=](int p) {
-    const int r0 = int(int64_t(rows) * p / parts), r1 = int(int64_t(rows) * (p + 1) / parts);
-    if (r1 <= r0) return;
-    const float* a = ta ? A + size_t(r0) * lda : A + r0;
-    nn::train::sgemm(tb, ta, cols, r1 - r0, inner, 1.0f, B, ldb, a, lda, 0.0f, X + r0, rows);
-  });
-}
-
-}  // namespace
-
 FaceMetric face_metric(const Eigen::MatrixXd& V, const geom::CurveHandles& handles) {
   FaceMetric m;
   const int s = handles.find("silhouette");
@@ -89,8 +70,6 @@ geom::FaceSampleSpec new_face_spec() {
   return s;
 }
 
-namespace {
-
 // Faces [0, count) of stream `spec` as template coordinates (n_coords each).
 bool make_fresh_faces(const geom::FaceSampleSpec& spec, int count, const geom::IctModel& ict,
                       const geom::ExaggerateData& ex, int threads, float* out, long n_coords) {
@@ -106,6 +85,8 @@ bool make_fresh_faces(const geom::FaceSampleSpec& spec, int count, const geom::I
   });
   return finite;
 }
+
+namespace {
 
 // Adds the fresh faces (training stream, then the new-face split) after the
 // database's models, with the codes that fit them best as their targets.

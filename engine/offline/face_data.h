@@ -37,6 +37,10 @@ uint64_t fresh_train_stream(uint64_t data_seed);
 constexpr uint64_t kNewFaceStream = 5003;
 // The new-face split's faces: expressions only as new mixtures (no named recipe).
 geom::FaceSampleSpec new_face_spec();
+// Faces [0, count) of stream `spec` as template coordinates (n_coords floats
+// each, xyz interleaved) into `out`; false when one came out non-finite.
+bool make_fresh_faces(const geom::FaceSampleSpec& spec, int count, const geom::IctModel& ict,
+                      const geom::ExaggerateData& ex, int threads, float* out, long n_coords);
 
 // The face region of the template and the eval scale: face height is the
 // vertical (y) extent of the template's silhouette handle, the paper's

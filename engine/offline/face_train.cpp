@@ -311,6 +311,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
     code_map_outputs(cm, d.U.row(m).transpose(), d.W.row(m).transpose(), Yu.col(m).data(), Yv.col(m).data());
   nn::NetConfig cfg = var.config;
   if (var.shape()) cfg.shape_dim = train_set.code_size;
+  for (nn::BranchConfig& b : cfg.branches) b.out = b.name == "u" ? ru : rv;  // the model's mode counts
   cfg.train_command = o.command;
   cfg.seed = int64_t(o.seed);
   cfg.data_version = "face_data v" + std::to_string(kFaceDataVersion) + ", data seed " + std::to_string(o.data_seed) +

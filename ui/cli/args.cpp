@@ -107,6 +107,23 @@ bool parse_float(const std::string& name, const std::string& text, double& out,
   return true;
 }
 
+bool parse_int_list(const std::string& name, const std::string& text, std::vector<int>& out, std::string& error,
+                    long lo, long hi) {
+  out.clear();
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    long v = 0;
+    if (out.size() == 64 || !parse_int(name, text.substr(start, comma - start), v, error, lo, hi)) {
+      if (out.size() == 64) error = name + " takes at most 64 numbers";
+      return false;
+    }
+    out.push_back(int(v));
+    if (comma == std::string::npos) return true;
+    start = comma + 1;
+  }
+}
+
 bool output_writable(const std::string& path, std::string& error) {
   if (path.empty()) {
     error = "empty output path";

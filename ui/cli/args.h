@@ -43,6 +43,9 @@ bool parse_args(int argc, char** argv, int first, const std::vector<std::string>
 // `error`) when `text` is not one or is out of range. The default range is int's.
 bool parse_int(const std::string& name, const std::string& text, long& out, std::string& error,
                long lo = -2147483647L - 1, long hi = 2147483647L);
+// Parses "a,b,c" (1 to 64 integers, each in lo..hi).
+bool parse_int_list(const std::string& name, const std::string& text, std::vector<int>& out, std::string& error,
+                    long lo, long hi);
 // Parses a finite decimal number (no hex, no inf / nan).
 bool parse_float(const std::string& name, const std::string& text, double& out,
                  std::string& error);

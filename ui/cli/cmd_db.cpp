@@ -1,4 +1,4 @@
-// sketch2face db build | db sample
+// sketch2face db build | sample | gallery | floor
 #include <unistd.h>
 
 #include <cstdio>
@@ -7,6 +7,7 @@
 #include "engine/face_model.h"
 #include "engine/offline/db_build.h"
 #include "engine/offline/db_views.h"
+#include "engine/offline/face_floor.h"
 #include "engine/model_folder.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
@@ -17,7 +18,7 @@ namespace s2f::cli {
 namespace {
 
 const char kBuildHelp[] =
-    "usage: sketch2face db build [--ict DIR] [--out DIR] [--recompute-modes] [--threads N] [--json]\n"
+    "usage: sketch2face db build [--ict DIR] [--out DIR] [--recompute-modes [--r-id A] [--r-ex B]] [--threads N] [--json]\n"
     "  Builds the 15,000-mesh face database from the ICT Face Model, the bilinear\n"
     "  model (core rebuilt from the committed weights/face_modes.txt) and its error\n"
     "  figures into the model folder.\n"
@@ -26,6 +27,9 @@ const char kBuildHelp[] =
     "  --recompute-modes  run the N-mode SVD and rewrite the mode matrices (developers)\n"
     "  --modes FILE       mode matrices file (default: weights/face_modes.txt)\n"
     "  --core-check FILE  core fingerprint (default: weights/face_core_check.txt)\n"
+    "  --shape-modes FILE shape-code mode matrices (default: weights/shape_modes.txt)\n"
+    "  --r-id A --r-ex B  with --recompute-modes: identity and expression mode counts\n"
+    "                     (default 50 and 16; `db floor` measures what they cost)\n"
     "  --json             print one JSON object with the figures\n";
 
 const char kSampleHelp[] =
@@ -38,7 +42,8 @@ const char kSampleHelp[] =
 int db_build(int argc, char** argv) {
   Args a;
   std::string error;
-  if (!parse_args(argc, argv, 2, {"--ict", "--out", "--model", "--threads", "--modes", "--core-check"},
+  if (!parse_args(argc, argv, 2,
+                  {"--ict", "--out", "--model", "--threads", "--modes", "--core-check", "--shape-modes", "--r-id", "--r-ex"},
                   {"--json", "--recompute-modes", "--help", "-h"}, a, error, 0))
     return fail("db build", error, 2);
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kBuildHelp), 0;
@@ -48,15 +53,22 @@ int db_build(int argc, char** argv) {
   o.modes_path = a.get("--modes", engine::default_modes_path());
   o.check_path = a.get("--core-check", engine::default_core_check_path());
   o.handles_path = engine::default_handles_path();
-  o.shape_modes_path = engine::default_shape_modes_path();
+  o.shape_modes_path = a.get("--shape-modes", engine::default_shape_modes_path());
   o.recompute_modes = a.has("--recompute-modes");
-  long threads = 2;
+  long threads = 2, r_id = o.r_id, r_ex = o.r_ex;
   if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
     return fail("db build", error, kExitUsage);
+  if ((a.values.count("--r-id") || a.values.count("--r-ex")) && !o.recompute_modes)
+    return fail("db build", "--r-id and --r-ex go with --recompute-modes (else the modes file decides)", kExitUsage);
+  if ((a.values.count("--r-id") && !parse_int("--r-id", a.get("--r-id"), r_id, error, 1, 600)) ||
+      (a.values.count("--r-ex") && !parse_int("--r-ex", a.get("--r-ex"), r_ex, error, 1, 25)))
+    return fail("db build", error, kExitUsage);
+  o.r_id = int(r_id), o.r_ex = int(r_ex);
   o.threads = int(threads);
   // The folder must take the files before minutes of work go into them.
   if (!output_folder_writable(o.model_dir, error)) return fail("db build", error);
-  if (o.recompute_modes && (!output_writable(o.modes_path, error) || !output_writable(o.check_path, error)))
+  if (o.recompute_modes && (!output_writable(o.modes_path, error) || !output_writable(o.check_path, error) ||
+                            !output_writable(o.shape_modes_path, error)))
     return fail("db build", error);
   const bool json = a.has("--json");
   engine::BuildReport r;
@@ -178,6 +190,65 @@ int db_gallery(int argc, char** argv) {
   return 0;
 }
 
+const char kFloorHelp[] =
+    "usage: sketch2face db floor [--expressions recipes|blendshapes|both] [--r-id A,B,..] [--r-ex A,B,..]\n"
+    "                            [--identities I] [--faces N] [--db-meshes M] [--rounds R] [--ict DIR] [--threads T] [--json]\n"
+    "  The bilinear model's floor: builds the model by N-mode SVD of a tensor over the\n"
+    "  database's 600 identity rows and an expression axis (recipes: the database's 25,\n"
+    "  as shipped; blendshapes: the neutral face and the 53 ICT blendshapes one at a time;\n"
+    "  both: the 25 recipes and the 53 blendshapes), then fits the best codes (vertex loss,\n"
+    "  R alternating rounds, default 8) to N faces of the new-face split (default 1000)\n"
+    "  and M database meshes (default 500), for every pair of mode counts (default 50\n"
+    "  and 16). Prints the mean vertex distance in ICT mm over ICT vertices 0..9408.\n"
+    "  --identities I builds the tensor from the database's first I identities only\n"
+    "  (default all 150; fewer for quick trials).\n";
+
+int db_floor(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 2, {"--expressions", "--r-id", "--r-ex", "--identities", "--faces", "--db-meshes", "--rounds", "--ict",
+                                  "--threads"},
+                  {"--json", "--help", "-h"}, a, error, 0))
+    return fail("db floor", error, 2);
+  if (a.has("--help") || a.has("-h")) return std::printf("%s", kFloorHelp), 0;
+  engine::FloorOptions o;
+  o.ict_dir = a.get("--ict");
+  o.handles_path = engine::default_handles_path();
+  if (!engine::parse_floor_expressions(a.get("--expressions", "recipes"), o.expressions))
+    return fail("db floor", "--expressions takes recipes, blendshapes or both", 2);
+  long identities = o.identities, faces = o.new_faces, db = o.db_meshes, rounds = o.rounds, threads = o.threads;
+  if ((a.values.count("--r-id") && !parse_int_list("--r-id", a.get("--r-id"), o.r_id, error, 1, 600)) ||
+      (a.values.count("--r-ex") && !parse_int_list("--r-ex", a.get("--r-ex"), o.r_ex, error, 1, 78)) ||
+      (a.values.count("--identities") && !parse_int("--identities", a.get("--identities"), identities, error, 1, 150)) ||
+      (a.values.count("--faces") && !parse_int("--faces", a.get("--faces"), faces, error, 1, 100000)) ||
+      (a.values.count("--db-meshes") && !parse_int("--db-meshes", a.get("--db-meshes"), db, error, 0, 15000)) ||
+      (a.values.count("--rounds") && !parse_int("--rounds", a.get("--rounds"), rounds, error, 1, 100)) ||
+      (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64)))
+    return fail("db floor", error, 2);
+  o.identities = int(identities), o.new_faces = int(faces), o.db_meshes = int(db), o.rounds = int(rounds), o.threads = int(threads);
+  engine::FloorReport r;
+  auto progress = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
+  if (!engine::face_floor(o, r, error, progress)) return fail("db floor", error, error.find("modes must") != std::string::npos ? 2 : 1);
+  if (a.has("--json")) {
+    Json rows = Json::array();
+    for (const engine::FloorRow& x : r.rows)
+      rows.push_back(Json{{"r_id", x.r_id}, {"r_ex", x.r_ex}, {"new_mm", json_fixed(x.new_mm, 4)},
+                      {"new_p95_mm", json_fixed(x.new_p95_mm, 4)}, {"db_mm", json_fixed(x.db_mm, 4)},
+                      {"core_mb", json_fixed(x.core_mb, 1)}});
+    print_json({{"expressions", engine::floor_expressions_name(o.expressions)}, {"identities", r.identities},
+                {"expression_axis", r.expressions}, {"new_faces", o.new_faces}, {"db_meshes", o.db_meshes},
+                {"rounds", o.rounds}, {"seconds", json_fixed(r.seconds_total, 1)}, {"rows", rows}});
+    return 0;
+  }
+  std::printf("tensor: %d identity rows x %d expressions (%s); %d new faces, %d database meshes, %d rounds\n",
+              r.identities, r.expressions, engine::floor_expressions_name(o.expressions), o.new_faces, o.db_meshes,
+              o.rounds);
+  std::printf("%5s %5s %12s %12s %12s %9s\n", "r_id", "r_ex", "new ICT mm", "new p95", "db ICT mm", "core MB");
+  for (const engine::FloorRow& x : r.rows)
+    std::printf("%5d %5d %12.3f %12.3f %12.3f %9.1f\n", x.r_id, x.r_ex, x.new_mm, x.new_p95_mm, x.db_mm, x.core_mb);
+  return 0;
+}
+
 }  // namespace
 
 int cmd_db(int argc, char** argv) {
@@ -185,9 +256,11 @@ int cmd_db(int argc, char** argv) {
   if (sub == "build") return db_build(argc, argv);
   if (sub == "sample") return db_sample(argc, argv);
   if (sub == "gallery") return db_gallery(argc, argv);
-  if (sub == "--help" || sub == "-h") return std::printf("%s\n%s\n%s", kBuildHelp, kSampleHelp, kGalleryHelp), 0;
-  return fail("db", sub.empty() ? "missing subcommand: build, sample or gallery (see --help)"
-                                : "unknown subcommand '" + sub + "' (build, sample or gallery)", 2);
+  if (sub == "floor") return db_floor(argc, argv);
+  if (sub == "--help" || sub == "-h")
+    return std::printf("%s\n%s\n%s\n%s", kBuildHelp, kSampleHelp, kGalleryHelp, kFloorHelp), 0;
+  return fail("db", sub.empty() ? "missing subcommand: build, sample, gallery or floor (see --help)"
+                                : "unknown subcommand '" + sub + "' (build, sample, gallery or floor)", 2);
 }
 
 }  // namespace s2f::cli
