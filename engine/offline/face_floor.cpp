@@ -2,7 +2,6 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
 
@@ -42,10 +41,10 @@ namespace {
 // The tensor of the model: 600 identity rows by the chosen expression axis,
 // neutral first (the fit starts there). The recipes' meshes come from the
 // database; each blendshape's are made as the database makes its meshes.
-bool floor_tensor(const geom::IctModel& ict, const geom::FaceDatabase& db, FloorExpressions which, int threads,
-                  std::vector<float>& T, int& E, std::string& error) {
+bool floor_tensor(const geom::IctModel& ict, const geom::ExaggerateData& ex, const geom::FaceDatabase& db,
+                  FloorExpressions which, int threads, std::vector<float>& T, int& E, std::string& error) {
   const long n = db.n_coords;
-  const int rows = db.n_rows, levels = int(db.spec.exaggeration.size());
+  const int rows = db.n_rows;
   const int recipes = which == FloorExpressions::blendshapes ? 1 : db.n_expressions;  // 1: the neutral only
   const int shapes = which == FloorExpressions::recipes ? 0 : ict.n_expression;
   E = recipes + shapes;
@@ -53,30 +52,14 @@ bool floor_tensor(const geom::IctModel& ict, const geom::FaceDatabase& db, Floor
   for (int row = 0; row < rows; ++row)
     for (int e = 0; e < recipes; ++e)
       std::memcpy(T.data() + (size_t(row) * E + e) * n, db.mesh(row, e), size_t(n) * sizeof(float));
-  if (shapes == 0) return true;
-  geom::ExaggerateData ex;
-  if (!geom::face_sample_exaggeration(ict, ex, error)) return false;
-  std::atomic<bool> finite{true};
-  const int identities = db.spec.n_identities;
-  parallel_for_each(identities * shapes, threads, [&](int job) {
+  parallel_for_each(db.spec.n_identities * shapes, threads, [&](int job) {
     const int id = job / shapes, j = job % shapes;
-    const Eigen::VectorXd w = Eigen::VectorXd::Unit(ict.n_expression, j);
-    const Eigen::MatrixXd X = ict_synthesize(ict, db.identity_weights.row(id).transpose(), w);
-    Eigen::MatrixXd Y;
-    for (int l = 0; l < levels; ++l) {
-      if (l == 0)
-        Y = X;
-      else
-        geom::exaggerate(ex, X, db.spec.exaggeration[size_t(l)], Y);
-      float* dst = T.data() + (size_t(db.row(id, l)) * E + recipes + j) * n;
-      for (long i = 0; i < n / 3; ++i)
-        for (int k = 0; k < 3; ++k) {
-          dst[3 * i + k] = float(Y(i, k));
-          if (!std::isfinite(dst[3 * i + k])) finite = false;
-        }
-    }
+    geom::face_database_levels(ict, ex, db.spec, db.identity_weights.row(id).transpose(),
+                               Eigen::VectorXd::Unit(ict.n_expression, j),
+                               [&](int l) { return T.data() + (size_t(db.row(id, l)) * E + recipes + j) * n; });
   });
-  if (!finite) return error = "face_floor: a blendshape mesh came out non-finite", false;
+  for (float x : T)
+    if (!std::isfinite(x)) return error = "face_floor: a blendshape mesh came out non-finite", false;
   return true;
 }
 
@@ -167,10 +150,12 @@ bool face_floor(const FloorOptions& o, FloorReport& r, std::string& error,
   geom::FaceDatabase db;
   if (!geom::face_database_build(ict, spec, db, error, {}, o.threads)) return false;
   const long n = db.n_coords;
+  geom::ExaggerateData ex;
+  if (!geom::face_sample_exaggeration(ict, ex, error)) return false;
   std::vector<float> T;
   int E = 0;
   say(std::string("the tensor (") + floor_expressions_name(o.expressions) + ")");
-  if (!floor_tensor(ict, db, o.expressions, o.threads, T, E, error)) return false;
+  if (!floor_tensor(ict, ex, db, o.expressions, o.threads, T, E, error)) return false;
   r.identities = db.n_rows, r.expressions = E;
 
   // The faces scored: the new-face split's, then database meshes (a seeded
@@ -178,12 +163,8 @@ bool face_floor(const FloorOptions& o, FloorReport& r, std::string& error,
   // recipes the model was not built from).
   say("the new faces");
   std::vector<float> truth(size_t(o.new_faces + o.db_meshes) * size_t(n));
-  {
-    geom::ExaggerateData ex;
-    if (!geom::face_sample_exaggeration(ict, ex, error)) return false;
-    if (!make_fresh_faces(new_face_spec(), o.new_faces, ict, ex, o.threads, truth.data(), n))
-      return error = "face_floor: a new face came out non-finite", false;
-  }
+  if (!make_fresh_faces(new_face_spec(), o.new_faces, ict, ex, o.threads, truth.data(), n))
+    return error = "face_floor: a new face came out non-finite", false;
   Rng rng(seed_mix(spec.seed, 0xf1002));
   for (int i = 0; i < o.db_meshes; ++i) {
     const int row = rng.uniform_int(db.n_rows), e = rng.uniform_int(db.n_expressions);

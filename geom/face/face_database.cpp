@@ -28,6 +28,20 @@ Eigen::MatrixXd draw_identities(uint64_t seed, int n, int dims) {
 
 }  // namespace
 
+void face_database_levels(const IctModel& ict, const ExaggerateData& ex, const FaceDatabaseSpec& spec,
+                          const Eigen::VectorXd& identity, const Eigen::VectorXd& expression,
+                          const std::function<float*(int level)>& out) {
+  const Eigen::MatrixXd X = ict_synthesize(ict, identity, expression);
+  Eigen::MatrixXd Y;
+  for (size_t l = 0; l < spec.exaggeration.size(); ++l) {
+    if (l > 0) exaggerate(ex, X, spec.exaggeration[l], Y);
+    const Eigen::MatrixXd& V = l == 0 ? X : Y;
+    float* dst = out(int(l));
+    for (int i = 0; i < kTemplateVertices; ++i)
+      for (int k = 0; k < 3; ++k) dst[3 * i + k] = float(V(i, k));
+  }
+}
+
 bool face_database_build(const IctModel& ict, const FaceDatabaseSpec& spec, FaceDatabase& db,
                          std::string& error, const Progress& progress, int threads) {
   if (spec.n_identities <= 0 || spec.exaggeration.empty() || spec.exaggeration[0] != 1.0) {
@@ -54,19 +68,11 @@ bool face_database_build(const IctModel& ict, const FaceDatabaseSpec& spec, Face
   const int jobs = spec.n_identities * out.n_expressions;
   std::vector<int> done(size_t(std::max(1, threads)), 0);
   auto work = [&](int t) {
-    Eigen::MatrixXd X, Y;
     for (int job = t; job < jobs; job += threads) {
       const int id = job / out.n_expressions, e = job % out.n_expressions;
-      X = ict_synthesize(ict, out.identity_weights.row(id).transpose(), expr[size_t(e)]);
-      for (int l = 0; l < levels; ++l) {
-        if (l == 0)
-          Y = X;
-        else
-          exaggerate(ex, X, spec.exaggeration[size_t(l)], Y);
-        float* dst = out.vertices.data() + (long(out.row(id, l)) * out.n_expressions + e) * out.n_coords;
-        for (int i = 0; i < kTemplateVertices; ++i)
-          for (int k = 0; k < 3; ++k) dst[3 * i + k] = float(Y(i, k));
-      }
+      face_database_levels(ict, ex, spec, out.identity_weights.row(id).transpose(), expr[size_t(e)], [&](int l) {
+        return out.vertices.data() + (long(out.row(id, l)) * out.n_expressions + e) * out.n_coords;
+      });
       if (t == 0 && progress) {
         done[0] = job + 1;
         progress("meshes", double(done[0]) / jobs);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "geom/face/exaggerate.h"
 #include "geom/face/ict_model.h"
 
 namespace s2f::geom {
@@ -42,6 +43,14 @@ struct InterpolatedFace {
 };
 
 using Progress = std::function<void(const char* stage, double fraction)>;
+
+// The database's meshes of one identity and expression (ICT weights), one per
+// exaggeration level of `spec` (level 0 as synthesised, then Sela's
+// exaggeration by each factor): level l's 3 * kTemplateVertices floats (xyz
+// interleaved) go to out(l). `ex`: face_sample_exaggeration's system.
+void face_database_levels(const IctModel& ict, const ExaggerateData& ex, const FaceDatabaseSpec& spec,
+                          const Eigen::VectorXd& identity, const Eigen::VectorXd& expression,
+                          const std::function<float*(int level)>& out);
 
 // Builds all meshes of the database (deterministic for the spec).
 bool face_database_build(const IctModel& ict, const FaceDatabaseSpec& spec, FaceDatabase& db,
