@@ -16,12 +16,6 @@ namespace s2f::engine {
 
 namespace {
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[size_t(std::min<double>(double(v.size() - 1), std::floor(q * double(v.size() - 1) + 0.5)))];
-}
-
 Eigen::Vector3d heat(double t) {  // 0 blue -> cyan -> green -> yellow -> 1 red
   t = std::clamp(t, 0.0, 1.0);
   const double r = std::clamp(1.5 - std::abs(4 * t - 3), 0.0, 1.0);

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "base/timer.h"
+#include "engine/offline/run_util.h"
 #include "geom/sketch/rasterize_sketch.h"
 
 namespace s2f::engine {
@@ -44,10 +45,7 @@ struct MeshScore {
     for (int i = 0; i < N; ++i)
       out.mean_mm += model_mean[size_t(i)] / N, out.face_mm += model_face[size_t(i)] / N,
           out.ict_face_mm += model_ict[size_t(i)] / N;
-    std::vector<double> m = model_mean;
-    std::sort(m.begin(), m.end());
-    auto at = [&](double q) { return N ? m[size_t(std::min<double>(N - 1, q * (N - 1) + 0.5))] : 0.0; };
-    out.median_model_mm = at(0.5), out.p95_model_mm = at(0.95);
+    out.median_model_mm = percentile(model_mean, 0.5), out.p95_model_mm = percentile(model_mean, 0.95);
   }
 };
 

@@ -110,12 +110,6 @@ double mean_of(const std::vector<double>& x, size_t a, size_t b) {
   return b > a ? s / double(b - a) : 0;
 }
 
-double p95_of(std::vector<double> x) {
-  if (x.empty()) return 0;
-  std::sort(x.begin(), x.end());
-  return x[std::min(x.size() - 1, size_t(std::ceil(0.95 * double(x.size()))) - 1)];
-}
-
 }  // namespace
 
 bool face_floor(const FloorOptions& o, FloorReport& r, std::string& error,
@@ -194,7 +188,7 @@ bool face_floor(const FloorOptions& o, FloorReport& r, std::string& error,
       FloorRow row;
       row.r_id = a, row.r_ex = b;
       row.new_mm = mean_of(mm, 0, size_t(o.new_faces));
-      row.new_p95_mm = p95_of(std::vector<double>(mm.begin(), mm.begin() + o.new_faces));
+      row.new_p95_mm = percentile(std::vector<double>(mm.begin(), mm.begin() + o.new_faces), 0.95);
       row.db_mm = mean_of(mm, size_t(o.new_faces), mm.size());
       row.core_mb = double(n) * a * b * 4 / 1e6;
       r.rows.push_back(row);

@@ -1,6 +1,7 @@
 #include "engine/offline/run_util.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 
@@ -14,6 +15,12 @@ std::string format_hms(double s) {
   const long t = long(s + 0.5);
   std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
   return b;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[size_t(std::min<double>(double(v.size() - 1), std::floor(q * double(v.size() - 1) + 0.5)))];
 }
 
 void gemm_colmajor(bool ta, bool tb, int rows, int cols, int inner, const float* A, int lda, const float* B,
