@@ -504,10 +504,9 @@ bool bench_infer(const BenchOptions& opt, SectionResult& out, std::string& error
     const Latency plain = measure([&] { ok = engine::face_infer_staged(fi, sk, false, r, st, &snapped, err) && ok; }, opt.runs);
     const Latency fitted = measure([&] {
       ok = engine::face_infer_staged(fi, sk, false, r, st, &snapped, err) &&
-           engine::face_fit(fit, fi.handles, sk, snapped, r.V, U, rep, err) && ok;
+           engine::face_fit_drawing(fi, fit, sk, r, U, rep, err) && ok;
     }, opt.runs);
-    const Latency alone = measure([&] { ok = engine::face_fit(fit, fi.handles, sk, snapped, r.V, U, rep, err) && ok; },
-                                  opt.runs);
+    const Latency alone = measure([&] { ok = engine::face_fit_drawing(fi, fit, sk, r, U, rep, err) && ok; }, opt.runs);
     if (!ok) return error = sketches[k].first + ": " + err, false;
     all_plain.push_back(plain.median_ms), all_fit.push_back(fitted.median_ms);
     cpu_plain.push_back(plain.cpu_median_ms), cpu_fit.push_back(fitted.cpu_median_ms);

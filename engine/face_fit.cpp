@@ -1,12 +1,15 @@
 #include "engine/face_fit.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
 #include "base/timer.h"
 #include "geom/deform/handle_targets.h"
+#include "geom/face/linear_fit_lines.h"
 #include "geom/sketch/rasterize_sketch.h"
 #include "geom/sketch/render_sketch.h"
+#include "geom/sketch/snap_to_ink.h"
 
 namespace s2f::engine {
 
@@ -168,8 +171,68 @@ void fill_untrusted(const FaceFitParams& p, CurveFit& c) {
 
 }  // namespace
 
+namespace {
+
+// Each linear weight's prior spread: identity_sd for ICT's identity modes, expression_sd for its blendshapes.
+Eigen::VectorXd prior_sd(const FaceFitParams& p, const geom::LinearFaceModel& m) {
+  Eigen::VectorXd sd(m.k());
+  for (int j = 0; j < m.k(); ++j) sd(j) = j < m.n_identity ? p.identity_sd : p.expression_sd;
+  return sd;
+}
+
+}  // namespace
+
+// The placement columns: how each handle point moves per unit of shift,
+// scale, roll, yaw and pitch about the canvas centre's model point (0, y0, 0),
+// at the mean face; their spreads those of the augmentation's uniform view
+// noise (half-range / sqrt 3).
+void add_placement(FaceFit& fit) {
+  geom::LinearFaceModel& h = fit.handle_linear;
+  const int k = h.k();
+  const long rows = h.n();
+  h.basis.conservativeResize(rows, k + kPlacementWeights);
+  h.basis.rightCols(kPlacementWeights).setZero();
+  for (long i = 0; i < rows / 3; ++i) {
+    const double x = h.mean(3 * i), y = h.mean(3 * i + 1) - geom::kSketchModelY0, z = h.mean(3 * i + 2);
+    const long rx = 3 * i, ry = rx + 1;
+    h.basis(rx, k) = 1, h.basis(ry, k + 1) = 1;                   // shift
+    h.basis(rx, k + 2) = float(x), h.basis(ry, k + 2) = float(y);  // scale
+    h.basis(rx, k + 3) = float(-y), h.basis(ry, k + 3) = float(x); // roll
+    h.basis(rx, k + 4) = float(z);                                 // yaw turns depth into x
+    h.basis(ry, k + 5) = float(-z);                                // pitch into y
+  }
+  const geom::AugmentParams a;
+  const double deg = 3.14159265358979323846 / 180, r3 = std::sqrt(3.0);
+  fit.placement_sd.resize(kPlacementWeights);
+  fit.placement_sd << a.shift_pixels / geom::kSketchPixelsPerCm / r3, a.shift_pixels / geom::kSketchPixelsPerCm / r3,
+      a.scale / r3, a.roll_degrees * deg / r3, a.yaw_degrees * deg / r3, a.pitch_degrees * deg / r3;
+}
+
 bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) {
   fit.handle_vertices = fi.handle_vertices;
+  const geom::LinearFaceModel& lin = fi.model.linear;
+  const long nh = long(fit.handle_vertices.size());
+  fit.handle_linear.n_identity = lin.n_identity;
+  fit.handle_linear.mean.resize(3 * nh);
+  fit.handle_linear.basis.resize(3 * nh, lin.k());
+  for (long k = 0; k < nh; ++k)
+    for (int c = 0; c < 3; ++c) {
+      const long row = 3L * fit.handle_vertices[size_t(k)] + c;
+      if (row >= lin.n()) return error = "face_fit_precompute: a handle vertex outside the linear model", false;
+      fit.handle_linear.mean(3 * k + c) = lin.mean(row);
+      fit.handle_linear.basis.row(3 * k + c) = lin.basis.row(row);
+    }
+  fit.placement_sd.resize(0);
+  if (fit.params.placement) add_placement(fit);
+  if (fit.params.network_kappa > 0) {
+    const geom::LinearFaceModel& m = fi.model.linear;
+    if (m.n() != fi.model.factor.n()) return error = "face_fit_precompute: the linear and bilinear models differ in size", false;
+    const Eigen::MatrixXd Bt = m.basis.transpose().cast<double>();
+    fit.project_normal = Bt * m.basis.cast<double>();
+    fit.project_normal.diagonal() += prior_sd(fit.params, m).array().square().inverse().matrix();
+    fit.project_basis = Bt * fi.model.factor.basis.cast<double>();
+    fit.project_mean = Bt * m.mean.cast<double>();
+  }
   const Eigen::MatrixXd& T = fi.model.V_template;
   std::vector<int> region;  // empty: the whole mesh
   if (fit.params.region_cm > 0) {
@@ -188,11 +251,11 @@ bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) 
   return true;
 }
 
-bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
-              const geom::SketchLines& snapped, const Eigen::MatrixXd& V, Eigen::MatrixXd& U, FaceFitReport& report,
-              std::string& error) {
+bool face_fit_targets(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
+                      const geom::SketchLines& snapped, const Eigen::MatrixXd& V, FaceFitTargets& out,
+                      FaceFitReport& report, std::string& error) {
   report = FaceFitReport();
-  const Timer timer;
+  out = FaceFitTargets();
   const FaceFitParams& p = fit.params;
   if (sketch.width != geom::kSketchSize || sketch.height != geom::kSketchSize || sketch.channels != 1)
     return error = "face_fit: the sketch must be " + std::to_string(geom::kSketchSize) + " square grey", false;
@@ -265,11 +328,7 @@ bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom:
     fill_untrusted(p, c);
   }
   if (report.trusted) report.mean_move_px /= report.trusted;
-  if (!report.trusted) {
-    U = V;
-    report.ms = timer.ms();
-    return true;
-  }
+  if (!report.trusted) return true;
 
   // Per handle vertex: the mean displacement over its curves, trusted ones
   // first (corners are shared by two curves).
@@ -286,20 +345,163 @@ bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom:
       else sum_f.row(Eigen::Index(h)) += c.d.row(k), n_f[h]++;
     }
   }
-  Eigen::MatrixXd xy(Eigen::Index(hv.size()), 2);
+  out.xy.resize(Eigen::Index(hv.size()), 2);
+  out.trusted.assign(hv.size(), 0);
   for (size_t h = 0; h < hv.size(); ++h) {
     Eigen::RowVector2d d = Eigen::RowVector2d::Zero();
     if (n_t[h]) d = sum_t.row(Eigen::Index(h)) / n_t[h];
     else if (n_f[h]) d = sum_f.row(Eigen::Index(h)) / n_f[h];
+    out.trusted[h] = n_t[h] > 0;
     report.vertices_moved += d.squaredNorm() > 0;
     // Canvas pixels to model centimetres: rows grow downwards, y upwards.
-    xy(Eigen::Index(h), 0) = V(hv[h], 0) + d(0) / geom::kSketchPixelsPerCm;
-    xy(Eigen::Index(h), 1) = V(hv[h], 1) - d(1) / geom::kSketchPixelsPerCm;
+    out.xy(Eigen::Index(h), 0) = V(hv[h], 0) + d(0) / geom::kSketchPixelsPerCm;
+    out.xy(Eigen::Index(h), 1) = V(hv[h], 1) - d(1) / geom::kSketchPixelsPerCm;
+  }
+  return true;
+}
+
+bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
+              const geom::SketchLines& snapped, const Eigen::MatrixXd& V, Eigen::MatrixXd& U, FaceFitReport& report,
+              std::string& error) {
+  const Timer timer;
+  FaceFitTargets t;
+  if (!face_fit_targets(fit, handles, sketch, snapped, V, t, report, error)) return false;
+  if (!report.trusted) {
+    U = V;
+    report.ms = timer.ms();
+    return true;
   }
   Eigen::MatrixXd targets;
-  if (!geom::follow_up_targets(V, hv, xy, Eigen::Matrix3d::Identity(), targets, error) ||
+  if (!geom::follow_up_targets(V, fit.handle_vertices, t.xy, Eigen::Matrix3d::Identity(), targets, error) ||
       !geom::laplacian_deform_solve(fit.deform, V, targets, 0, U, error))
     return error = "face_fit: " + error, false;
+  report.ms = timer.ms();
+  return true;
+}
+
+namespace {
+
+// The linear face of w plus `residual` (3 per handle vertex) at the handle
+// vertices only (the other rows: V's), which is all the snapping and the
+// trust tests read.
+void linear_handle_face(const FaceFit& fit, const Eigen::VectorXd& w, const Eigen::VectorXf& residual, Eigen::MatrixXd& V) {
+  const Eigen::VectorXf x = fit.handle_linear.mean + fit.handle_linear.basis * w.cast<float>() + residual;
+  for (size_t k = 0; k < fit.handle_vertices.size(); ++k)
+    for (int c = 0; c < 3; ++c) V(fit.handle_vertices[k], c) = double(x(Eigen::Index(3 * k + c)));
+}
+
+// One constraint per trusted point of every curve: its target across the
+// face's own curve there (the normal of V's projected curve at the vertex),
+// on the vertex's row in fit.handle_linear.
+std::vector<geom::LineConstraint> line_constraints(const FaceInfer& fi, const FaceFit& fit, const FaceFitTargets& t,
+                                                   const Eigen::MatrixXd& V, const Eigen::VectorXf& residual,
+                                                   double weight) {
+  std::vector<geom::LineConstraint> out;
+  const std::vector<int>& hv = fit.handle_vertices;
+  for (const geom::CurveHandle& c : fi.handles.curves) {
+    const int n = int(c.vertices.size());
+    for (int k = 0; k < n; ++k) {
+      const auto it = std::lower_bound(hv.begin(), hv.end(), c.vertices[size_t(k)]);
+      if (it == hv.end() || *it != c.vertices[size_t(k)] || !t.trusted[size_t(it - hv.begin())]) continue;
+      const int a = c.closed ? (k + n - 1) % n : std::max(k - 1, 0), b = c.closed ? (k + 1) % n : std::min(k + 1, n - 1);
+      const Eigen::Vector2d tangent(V(c.vertices[size_t(b)], 0) - V(c.vertices[size_t(a)], 0),
+                                    V(c.vertices[size_t(b)], 1) - V(c.vertices[size_t(a)], 1));
+      if (!(tangent.norm() > 1e-9)) continue;
+      geom::LineConstraint lc;
+      lc.vertex = int(it - hv.begin());
+      lc.normal = Eigen::Vector2d(-tangent.y(), tangent.x()).normalized();
+      const long h = long(it - hv.begin());
+      // The residual is part of the face, not of the fit: its share of the target comes off.
+      lc.offset = lc.normal.dot(t.xy.row(h).transpose()) -
+                  (lc.normal.x() * residual(3 * h) + lc.normal.y() * residual(3 * h + 1));
+      lc.weight = weight;
+      out.push_back(lc);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::VectorXd face_fit_network_weights(const FaceInfer& fi, const FaceFit& fit, const Eigen::VectorXf& u,
+                                         const Eigen::VectorXf& v) {
+  const Eigen::VectorXd z = geom::bilinear_factor_code(fi.model.factor, u, v).cast<double>();
+  return fit.project_normal.ldlt().solve(fit.project_basis * z - fit.project_mean);
+}
+
+bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const Eigen::MatrixXd& V,
+                    const Eigen::VectorXd& centre, Eigen::MatrixXd& U, FaceFitReport& report, std::string& error) {
+  const FaceFitParams& p = fit.params;
+  const geom::LinearFaceModel& m = fi.model.linear;
+  if (m.n() != 3 * V.rows() || V.cols() != 3) return error = "face_fit_model: the face and the linear model differ in size", false;
+  if (!V.allFinite()) return error = "face_fit_model: the face has non-finite vertices", false;
+  report = FaceFitReport();
+  Eigen::VectorXd sd = prior_sd(p, m);
+  if (!(sd.array() > 0).all()) return error = "face_fit_model: the prior spreads must be positive", false;
+  if (centre.size() && (centre.size() != m.k() || !centre.allFinite()))
+    return error = "face_fit_model: the prior's centre does not fit the linear model", false;
+  if (centre.size()) sd *= p.network_kappa > 0 ? p.network_kappa : 1.0;
+  const double weight = std::pow(geom::kSketchPixelsPerCm / p.model_sigma_px, 2);  // per cm^2
+  Eigen::MatrixXd H = V;  // the round's face at the handle vertices (the rest: V)
+  // The placement weights (if any) follow the face's, centred on none.
+  const long extra = fit.placement_sd.size();
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(m.k() + extra);
+  if (centre.size()) mean.head(m.k()) = centre;
+  sd.conservativeResize(m.k() + extra);
+  sd.tail(extra) = fit.placement_sd;
+  if (fit.handle_linear.k() != m.k() + extra) return error = "face_fit_model: the fit was not precomputed for this model", false;
+  // What of V the linear space does not hold, kept (keep_residual, with a centre).
+  const bool keep = centre.size() && p.keep_residual;
+  Eigen::VectorXf residual = Eigen::VectorXf::Zero(fit.handle_linear.n());
+  if (keep) {
+    const Eigen::VectorXf at_centre =
+        fit.handle_linear.mean + fit.handle_linear.basis.leftCols(m.k()) * centre.cast<float>();
+    for (size_t k = 0; k < fit.handle_vertices.size(); ++k)
+      for (int c = 0; c < 3; ++c)
+        residual(Eigen::Index(3 * k + c)) = float(V(fit.handle_vertices[k], c)) - at_centre(Eigen::Index(3 * k + c));
+  }
+  Eigen::VectorXd w;
+  for (int round = 0; round < p.model_rounds; ++round) {
+    geom::SketchLines lines;
+    if (!geom::sketch_handle_lines(fi.handles, H, lines, error)) return error = "face_fit_model: " + error, false;
+    for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
+    FaceFitTargets t;
+    FaceFitReport r;
+    if (!face_fit_targets(fit, fi.handles, sketch, lines, H, t, r, error)) return false;
+    if (r.trusted < p.model_min_points) break;
+    w = geom::linear_fit_lines(fit.handle_linear, line_constraints(fi, fit, t, H, residual, weight), mean, sd);
+    linear_handle_face(fit, w, residual, H);
+    report = r;
+    report.model_rounds = round + 1;
+  }
+  if (!w.size()) {
+    U = V;
+    return true;
+  }
+  // Kept residual: V + B (w - centre), the networks' face moved by the fit.
+  if (keep) U = V + geom::linear_face_half_offsets(fi.model.linear_half, w.head(m.k()) - centre);
+  else U = geom::linear_face_half_vertices(fi.model.linear_half, w.head(m.k()));
+  return true;
+}
+
+bool face_fit_drawing(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const FaceInferResult& r,
+                      Eigen::MatrixXd& U, FaceFitReport& report, std::string& error) {
+  const Timer timer;
+  Eigen::MatrixXd M;
+  const bool centred = fit.params.network_kappa > 0 && fit.project_normal.rows() == fi.model.linear.k() &&
+                       r.u.size() == fi.model.bilinear.r_id() && r.v.size() == fi.model.bilinear.r_ex();
+  const Eigen::VectorXd centre = centred ? face_fit_network_weights(fi, fit, r.u, r.v) : Eigen::VectorXd();
+  if (!face_fit_model(fi, fit, sketch, r.V, centre, M, report, error)) return false;
+  const int rounds = report.model_rounds;
+  if (fit.params.deform) {
+    geom::SketchLines lines;
+    if (!geom::sketch_handle_lines(fi.handles, M, lines, error)) return error = "face_fit_drawing: " + error, false;
+    for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
+    if (!face_fit(fit, fi.handles, sketch, lines, M, U, report, error)) return false;
+  } else {
+    U = std::move(M);
+  }
+  report.model_rounds = rounds;
   report.ms = timer.ms();
   return true;
 }

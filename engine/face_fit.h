@@ -46,12 +46,54 @@ struct FaceFitParams {
   // the neck and the back of the head, yet measured nearer the true faces
   // than a 3 or 6 cm region, so it is the default.
   double region_cm = 0;
+  // First the face refitted in ICT's linear face space (face_fit_model):
+  // model_rounds rounds of its projected curves snapped onto the ink, the
+  // trust tests above, and a point-to-line fit under ICT's prior (identity
+  // weights N(0, identity_sd^2), blendshape weights N(0, expression_sd^2)),
+  // so depth follows what the drawn x, y say of it. The network's face gives
+  // the first round's curves. 0: no model fit.
+  int model_rounds = 4;
+  double model_sigma_px = 3;  // a trusted point's noise across its line
+  double identity_sd = 1.3, expression_sd = 0.3;
+  int model_min_points = 20;  // fewer trusted points: the round's face is kept
+  // network_kappa > 0: the prior is centred on the network's face (its
+  // projection into the linear space) with spreads scaled by network_kappa;
+  // 0: centred on ICT's mean face.
+  double network_kappa = 1.5;
+  // With a centre: the part of the network's face that ICT's linear space
+  // cannot hold (a caricature's exaggeration, the database's faces) is kept
+  // and the fit moves the rest; false: the fitted face lies in the space.
+  bool keep_residual = true;
+  // The drawing's placement on the canvas (shift, scale, roll and small
+  // turns, spread as the augmentation's view noise, geom::AugmentParams)
+  // fitted beside the face as weights of their own and left out of it: a
+  // drawing a little off the canvas convention then moves the face less
+  // (on the augmented new-face split 6.34 against 6.85 ICT mm; on drawings
+  // in the canvas's frame it costs 2-3%).
+  bool placement = true;
+  // Then the deformation towards the trusted points (face_fit): after the
+  // model fit it moved the faces by under 0.01 mm on average, so it is off.
+  bool deform = false;
 };
+
+constexpr int kPlacementWeights = 6;  // shift x, y (cm), scale, roll, yaw, pitch (radians)
 
 struct FaceFit {
   std::vector<int> handle_vertices;  // the deformation's handles: FaceInfer::handle_vertices
   geom::LaplacianDeformData deform;  // factor of the template over params.region_cm (0: as SessionEngine::follow_deform)
   FaceFitParams params;
+  // fi.model.linear's rows of the handle vertices (handle_vertices order):
+  // all the rounds of face_fit_model read, in one contiguous block; with
+  // params.placement, kPlacementWeights more columns after the model's k:
+  // the drawing's placement, linearised about the mean face.
+  geom::LinearFaceModel handle_linear;
+  Eigen::VectorXd placement_sd;  // their prior spreads
+  // The network's face in the linear model (with network_kappa > 0): the
+  // normal equations of its projection, B'B plus the prior's precision, and
+  // B' times the factored core's basis and the linear mean, so a face of
+  // codes u, v projects in the codes' space and not over every vertex.
+  Eigen::MatrixXd project_normal, project_basis;  // k by k, k by the factor's rank
+  Eigen::VectorXd project_mean;                   // k
 };
 
 // Factorises the deformation for fi's curve-handle vertices on its template
@@ -66,6 +108,7 @@ struct FaceFitReport {
   double mean_move_px = 0;      // mean displacement of the trusted points
   double max_move_px = 0;
   double ms = 0;                // the fit's time, deformation included
+  int model_rounds = 0;         // face_fit_model rounds run
 };
 
 // U (#V by 3): V (#V by 3, the face of `snapped`'s last round, template
@@ -78,5 +121,36 @@ struct FaceFitReport {
 bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
               const geom::SketchLines& snapped, const Eigen::MatrixXd& V, Eigen::MatrixXd& U, FaceFitReport& report,
               std::string& error);
+
+// The trusted targets face_fit deforms towards: per handle vertex
+// (fit.handle_vertices order) its x, y in centimetres (trusted, or filled
+// from trusted neighbours, or where V has it) and whether it was trusted.
+struct FaceFitTargets {
+  Eigen::MatrixXd xy;
+  std::vector<uint8_t> trusted;
+};
+bool face_fit_targets(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
+                      const geom::SketchLines& snapped, const Eigen::MatrixXd& V, FaceFitTargets& out,
+                      FaceFitReport& report, std::string& error);
+
+// V (#V by 3, template order) refitted to the drawing in fi.model.linear
+// (params.model_rounds rounds, each snapping from the face of the one
+// before): U, the whole mesh. Stops early (U the last round's face) when
+// fewer than model_min_points points are trusted; model_rounds 0 gives U = V.
+// `centre`: the prior's mean (linear weights; empty: ICT's mean face, 0).
+bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const Eigen::MatrixXd& V,
+                    const Eigen::VectorXd& centre, Eigen::MatrixXd& U, FaceFitReport& report, std::string& error);
+
+// The bilinear face of u, v in fi.model.linear: least squares over every
+// vertex under the fit's prior (needs network_kappa > 0 at precompute).
+Eigen::VectorXd face_fit_network_weights(const FaceInfer& fi, const FaceFit& fit, const Eigen::VectorXf& u,
+                                         const Eigen::VectorXf& v);
+
+// infer's whole fit to the drawing: face_fit_model from r.V (centred on
+// r's codes with network_kappa > 0), then (with
+// params.deform) face_fit towards the points snapped from that face. U: the
+// fitted face; r is unchanged.
+bool face_fit_drawing(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const FaceInferResult& r,
+                      Eigen::MatrixXd& U, FaceFitReport& report, std::string& error);
 
 }  // namespace s2f::engine

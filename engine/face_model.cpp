@@ -38,7 +38,16 @@ bool face_model_load(const std::string& dir, FaceModel& model, std::string& erro
     error = dir + ": face_model.bin and template.obj disagree on the vertex count";
     return false;
   }
+  if (!geom::read_linear_face(dir + "/linear_model.bin", m.linear, error)) {
+    error += " (add it with `sketch2face db linear`, or rebuild the model with scripts/model.sh)";
+    return false;
+  }
+  if (m.linear.n() != m.bilinear.n()) {
+    error = dir + ": linear_model.bin and face_model.bin disagree on the vertex count";
+    return false;
+  }
   geom::bilinear_factor_half(m.factor, m.factor_half);
+  m.linear_half = geom::linear_face_half(m.linear);
   model = std::move(m);
   return true;
 }

@@ -6,6 +6,8 @@
 //   <model>/template.obj     template topology (ICT neutral, triangulated)
 //   <model>/interpolated.bin u, v of the 10,000 interpolated faces (C x2 u x3 v)
 //   <model>/shape_model.bin  the 2D shape-code model (geom/sketch/shape_code.h)
+//   <model>/linear_model.bin ICT's linear face space on the template, what infer's fit moves in
+//                            (geom/face/linear_face_model.h)
 //   <model>/db.json          what was built, with which settings, and its figures
 #pragma once
 #include <Eigen/Core>
@@ -15,6 +17,7 @@
 #include "geom/face/bilinear_factor.h"
 #include "geom/face/bilinear_factor_half.h"
 #include "geom/face/bilinear_model.h"
+#include "geom/face/linear_face_model.h"
 
 namespace s2f::engine {
 
@@ -24,6 +27,8 @@ struct FaceModel {
   geom::BilinearFactorHalf factor_half;  // B in half precision: the run time's faces (made at load)
   Eigen::MatrixXd V_template;  // #V by 3 neutral template (cm)
   Eigen::MatrixXi F;           // #F by 3 template triangles
+  geom::LinearFaceModel linear;  // the fit to the drawing's face space
+  geom::BilinearFactorHalf linear_half;  // its [mean, basis] in half precision: the fit's whole faces (made at load)
 };
 
 // The committed mode matrices in the checkout: <source>/weights/face_modes.txt,

@@ -258,7 +258,8 @@ bool db_build(const BuildOptions& o, BuildReport& r, std::string& error,
   if (!geom::write_bilinear(o.model_dir + "/face_model.bin", model, error) ||
       !geom::write_bilinear_factor(o.model_dir + "/face_factor.bin", factor, error) ||
       !geom::write_mesh_pack(o.model_dir + "/meshes.pack", db, error) ||
-      !geom::write_obj(o.model_dir + "/template.obj", V0, F, error))
+      !geom::write_obj(o.model_dir + "/template.obj", V0, F, error) ||
+      !geom::write_linear_face(o.model_dir + "/linear_model.bin", geom::linear_face_from_ict(ict), error))
     return false;
   say("shape-code model", 0);
   const Timer t3;
@@ -269,6 +270,13 @@ bool db_build(const BuildOptions& o, BuildReport& r, std::string& error,
   if (!write_interpolated(o.model_dir + "/interpolated.bin", U, W, error)) return false;
   r.seconds_total = t0.seconds();
   return write_db_json(o.model_dir + "/db.json", o, r, ict.source, error);
+}
+
+bool db_build_linear(const std::string& ict_dir, const std::string& model_dir, std::string& error) {
+  std::string dir;
+  geom::IctModel ict;
+  return geom::ict_locate(ict_dir, dir, error) && geom::ict_load(dir, ict, error) && make_dir(model_dir, error) &&
+         geom::write_linear_face(model_dir + "/linear_model.bin", geom::linear_face_from_ict(ict), error);
 }
 
 bool db_build_shape_model(const BuildOptions& o, const geom::FaceDatabase& db, const Eigen::MatrixXi& F,

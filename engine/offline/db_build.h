@@ -55,6 +55,11 @@ bool compare_core_check(const std::string& path, const Eigen::MatrixXf& core, do
 bool db_build(const BuildOptions& options, BuildReport& report, std::string& error,
                       const geom::Progress& progress = {});
 
+// Only <model_dir>/linear_model.bin (ICT's linear face space on the template),
+// from the ICT data in ict_dir (empty: ict_locate): what a model folder built
+// before it existed lacks, in seconds instead of a rebuild.
+bool db_build_linear(const std::string& ict_dir, const std::string& model_dir, std::string& error);
+
 // Per-vertex error (mm, ICT cm x 10) of the truncated model over the database:
 // mean, 95th percentile and max over all vertices of all meshes.
 void bilinear_model_error(const geom::BilinearModel& model, const geom::FaceDatabase& db, double& mean_mm,

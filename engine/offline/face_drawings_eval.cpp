@@ -87,6 +87,12 @@ MeshError mesh_error(const FaceMetric& metric, const Eigen::MatrixXd& V, const E
   e.mm = n ? metric.mm_per_unit * all / double(n) : 0;
   e.face_mm = metric.region_count ? metric.mm_per_unit * face / double(metric.region_count) : 0;
   e.ict_mm = n_front ? 10.0 * front / double(n_front) : 0;
+  double plane = 0, depth = 0;
+  for (long v = 0; v < n_front; ++v) {
+    const Eigen::RowVector3d d = V.row(v) - truth.row(v);
+    plane += d.head<2>().norm(), depth += std::abs(d(2));
+  }
+  if (n_front) e.ict_plane_mm = 10 * plane / double(n_front), e.ict_depth_mm = 10 * depth / double(n_front);
   return e;
 }
 
@@ -132,6 +138,7 @@ bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::str
   }
   ev.metric = face_metric(fi.model.V_template, fi.handles);
   FaceFit fit;
+  fit.params = o.fit;
   if (!face_fit_precompute(fi, fit, error)) return false;
   const Eigen::MatrixXd mean_face =
       geom::ict_synthesize(ict, Eigen::VectorXd::Zero(ict.n_identity), Eigen::VectorXd::Zero(ict.n_expression));
@@ -158,7 +165,7 @@ bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::str
       if (!read_image(path, 1, sketch, error)) return false;
       if (!sketch_check_plausible(sketch, note, error) ||
           !face_infer_staged(fi, sketch, true, r, stages, &snapped, error) ||
-          !face_fit(fit, fi.handles, sketch, snapped, r.V, fitted, fr, error)) {
+          !face_fit_drawing(fi, fit, sketch, r, fitted, fr, error)) {
         error = path + ": " + error;
         return false;
       }
@@ -179,8 +186,9 @@ MeshError drawings_mean(const DrawingsEval& e, int which, int group, int* count,
                          : which == kFloor  ? f.floor
                                             : (no_fit ? f.no_fit : f.infer)[size_t(which)];
     m.mm += x.mm, m.face_mm += x.face_mm, m.ict_mm += x.ict_mm, ++n;
+    m.ict_plane_mm += x.ict_plane_mm, m.ict_depth_mm += x.ict_depth_mm;
   }
-  if (n) m.mm /= n, m.face_mm /= n, m.ict_mm /= n;
+  if (n) m.mm /= n, m.face_mm /= n, m.ict_mm /= n, m.ict_plane_mm /= n, m.ict_depth_mm /= n;
   if (count) *count = n;
   return m;
 }

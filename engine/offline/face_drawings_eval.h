@@ -25,6 +25,9 @@ struct MeshError {
   double mm = 0;       // eval millimetres (FaceMetric: face 200 mm tall), all template vertices
   double face_mm = 0;  // eval millimetres, the face region
   double ict_mm = 0;   // ICT millimetres (cm x 10), vertices 0 .. kIctFrontVertices - 1
+  // ict_mm's vertices: mean in-plane (x, y) and depth (|z|) distance (depth
+  // is what a front-view drawing shows least).
+  double ict_plane_mm = 0, ict_depth_mm = 0;
 };
 MeshError mesh_error(const FaceMetric& metric, const Eigen::MatrixXd& V, const Eigen::MatrixXd& truth);
 
@@ -50,6 +53,7 @@ struct DrawingsEvalOptions {
   std::vector<std::string> styles; // empty: every subfolder with PNGs
   std::string model_dir, ict_dir, pixel_path, full_path;
   int threads = 2;
+  FaceFitParams fit;  // infer's fit to the drawing (its defaults: infer's)
 };
 
 // Reads the set, rebuilds the true meshes from the stored weights (refused when

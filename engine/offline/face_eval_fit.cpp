@@ -73,7 +73,7 @@ bool face_evaluate_infer(const FaceData& d, FaceInfer& fi, const FaceFit* fit, c
     t.reset();
     FaceFitReport rep;
     Eigen::MatrixXd U;
-    if (!face_fit(*fit, fi.handles, sketch, snapped, r.V, U, rep, error))
+    if (!face_fit_drawing(fi, *fit, sketch, r, U, rep, error))
       return error = "face_evaluate_infer: test sketch " + std::to_string(e) + ": " + error, false;
     fit_ms += t.ms();
     fit_score.add(set.model(e), U);

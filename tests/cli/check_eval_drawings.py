@@ -16,10 +16,10 @@ import subprocess
 import sys
 
 STYLES = ["cartoon", "clean", "detailed", "render", "sketchy"]
-# ICT mm (vertices 0-9408, all 60 faces) of infer (fitted, its default) with the
-# shipped weights (PixelShapeCNN of data version 2); a retrained network may
-# beat them, not lose 5% on one.
-MEASURED_ICT_MM = {"cartoon": 5.321, "clean": 4.907, "detailed": 7.996, "render": 4.188, "sketchy": 5.315}
+# ICT mm (vertices 0-9408, all 60 faces) of infer (fitted in ICT's linear face
+# space, its default) with the shipped weights (PixelShapeCNN of data version
+# 2); a retrained network or a better fit may beat them, not lose 5% on one.
+MEASURED_ICT_MM = {"cartoon": 5.094, "clean": 4.582, "detailed": 7.663, "render": 3.802, "sketchy": 5.029}
 
 
 def main():

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "base/rng.h"
 #include "engine/face_fixture.h"
 #include "engine/model_folder.h"
 #include "geom/sketch/rasterize_sketch.h"
@@ -243,4 +244,153 @@ TEST_CASE("face_fit follows a moved drawing, or keeps the face's placement when 
   CHECK(handle_px(f, follow, V) > 0.3 * shift);
   CHECK(handle_px(f, rigid, V) < 0.8 * handle_px(f, follow, V));
   CHECK(handle_px(f, similar, V) < 0.8 * handle_px(f, follow, V));
+}
+
+namespace {
+
+// An ICT face of seeded random identity weights (N(0, 1)) in the model's
+// linear space: a face the networks never saw, with its true depth.
+Eigen::MatrixXd random_linear_face(const Fixture& f, uint64_t seed) {
+  Rng rng(seed);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(f.fi.model.linear.k());
+  for (int j = 0; j < f.fi.model.linear.n_identity; ++j) w(j) = rng.normal();
+  return linear_face_vertices(f.fi.model.linear, w);
+}
+
+// Mean 3D and mean depth distance (cm) over the face, ears and front of the neck (ICT vertices 0..9408).
+void front_error(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double& all, double& depth) {
+  all = depth = 0;
+  const long n = 9409;
+  for (long v = 0; v < n; ++v) all += (A.row(v) - B.row(v)).norm(), depth += std::abs(A(v, 2) - B(v, 2));
+  all /= n, depth /= n;
+}
+
+}  // namespace
+
+TEST_CASE("face_fit_model refits a face to a drawing of another face's curves, depth included", "[face_fit]") {
+  Fixture& f = fixture();
+  for (uint64_t seed : {11, 12}) {
+    const Eigen::MatrixXd truth = random_linear_face(f, seed);
+    const Image sketch = curves_sketch(f, truth);
+    for (const Eigen::MatrixXd* start : {&f.fi.model.V_template, &f.other}) {
+      engine::FaceFit fit = f.fit;
+      fit.params.model_rounds = 8;
+      fit.params.network_kappa = 0;  // the drawing alone, under ICT's prior
+      Eigen::MatrixXd U;
+      engine::FaceFitReport rep;
+      std::string error;
+      REQUIRE(engine::face_fit_model(f.fi, fit, sketch, *start, Eigen::VectorXd(), U, rep, error));
+      double before, before_z, after, after_z;
+      front_error(*start, truth, before, before_z);
+      front_error(U, truth, after, after_z);
+      INFO("seed " << seed << ": " << 10 * before << " -> " << 10 * after << " mm, depth " << 10 * before_z << " -> "
+                   << 10 * after_z << " mm; " << rep.model_rounds << " rounds, " << rep.trusted << " of " << rep.points
+                   << " points trusted");
+      CHECK(rep.model_rounds >= 1);
+      // Exact curves still leave depth partly open (2.2-2.5 mm here), but
+      // what the drawn x, y say of it comes through the model.
+      CHECK(after < 0.8 * before);
+      CHECK(after_z < 0.9 * before_z);
+      CHECK(sketch_px(f, U, sketch) < sketch_px(f, *start, sketch));
+    }
+  }
+}
+
+TEST_CASE("face_fit_model: no rounds, no ink or bad input leave the face or refuse", "[face_fit]") {
+  Fixture& f = fixture();
+  const Eigen::MatrixXd& V = f.other;
+  std::string error;
+  Eigen::MatrixXd U;
+  engine::FaceFitReport rep;
+  engine::FaceFit none = f.fit;
+  none.params.model_rounds = 0;
+  REQUIRE(engine::face_fit_model(f.fi, none, curves_sketch(f, V), V, {}, U, rep, error));
+  CHECK(U == V);
+  REQUIRE(engine::face_fit_model(f.fi, f.fit, sketch_canvas(), V, {}, U, rep, error));  // nothing to snap to
+  CHECK(rep.model_rounds == 0);
+  CHECK(U == V);
+  Eigen::MatrixXd bad = V;
+  bad(7, 2) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(engine::face_fit_model(f.fi, f.fit, curves_sketch(f, V), bad, {}, U, rep, error));
+  CHECK(error.find("non-finite") != std::string::npos);
+  CHECK_FALSE(engine::face_fit_model(f.fi, f.fit, curves_sketch(f, V), V.topRows(50), {}, U, rep, error));
+  engine::FaceFit zero = f.fit;
+  zero.params.identity_sd = 0;
+  CHECK_FALSE(engine::face_fit_model(f.fi, zero, curves_sketch(f, V), V, {}, U, rep, error));
+  CHECK_FALSE(engine::face_fit_model(f.fi, f.fit, curves_sketch(f, V), V, Eigen::VectorXd::Zero(3), U, rep, error));
+}
+
+TEST_CASE("face_fit_drawing: the network's codes centre the prior, and a face of them projects onto itself", "[face_fit]") {
+  Fixture& f = fixture();
+  // The projection of a bilinear face into the linear space comes back near it.
+  const Eigen::VectorXf u = f.fi.model.bilinear.mode_id.colwise().mean().transpose().cast<float>();
+  const Eigen::VectorXf v = f.fi.model.bilinear.mode_ex.row(0).transpose().cast<float>();
+  const Eigen::MatrixXd B = engine::face_model_vertices(f.fi.model, u, v);
+  const Eigen::MatrixXd P = linear_face_vertices(f.fi.model.linear, engine::face_fit_network_weights(f.fi, f.fit, u, v));
+  double err, err_z, to_template, z0;
+  front_error(P, B, err, err_z);
+  front_error(f.fi.model.V_template, B, to_template, z0);
+  INFO("the database's mean neutral face, projected: " << 10 * err << " mm from itself; the template is " << 10 * to_template << " mm away");
+  // (The database's faces include exaggerated ones, not all in ICT's linear space.)
+  CHECK(err < 0.3 * to_template);
+  // On a drawing of another face's curves the whole fit moves the network's
+  // face towards it; a tighter prior around the network moves it less.
+  const Eigen::MatrixXd truth = random_linear_face(f, 13);
+  const Image sketch = curves_sketch(f, truth);
+  engine::FaceInferResult r;
+  r.u = u, r.v = v, r.V = B;
+  Eigen::MatrixXd U, tight_U;
+  engine::FaceFitReport rep;
+  std::string error;
+  REQUIRE(engine::face_fit_drawing(f.fi, f.fit, sketch, r, U, rep, error));
+  engine::FaceFit tight = f.fit;
+  tight.params.network_kappa = 0.05;
+  REQUIRE(engine::face_fit_precompute(f.fi, tight, error));
+  REQUIRE(engine::face_fit_drawing(f.fi, tight, sketch, r, tight_U, rep, error));
+  double before, after, after_tight, z;
+  front_error(B, truth, before, z);
+  front_error(U, truth, after, z);
+  front_error(tight_U, truth, after_tight, z);
+  INFO(10 * before << " mm -> " << 10 * after << " mm (kappa " << f.fit.params.network_kappa << "), " << 10 * after_tight << " mm (kappa 0.05)");
+  CHECK(after < 0.7 * before);
+  CHECK(after < after_tight);
+}
+
+TEST_CASE("the fit's half-precision faces match the linear model's", "[face_fit]") {
+  Fixture& f = fixture();
+  Rng rng(21);
+  const geom::LinearFaceModel& m = f.fi.model.linear;
+  Eigen::VectorXd w(m.k());
+  for (int j = 0; j < m.k(); ++j) w(j) = (j < m.n_identity ? 2.0 : 0.5) * rng.normal();
+  const Eigen::MatrixXd exact = linear_face_vertices(m, w), half = linear_face_half_vertices(f.fi.model.linear_half, w);
+  const double worst_mm = 10 * (exact - half).rowwise().norm().maxCoeff();
+  INFO("largest difference " << worst_mm << " mm");
+  CHECK(worst_mm < 0.05);
+}
+
+TEST_CASE("face_fit_model: the drawing's placement is fitted beside the face, not into it", "[face_fit]") {
+  Fixture& f = fixture();
+  const Eigen::MatrixXd truth = random_linear_face(f, 14);
+  Eigen::MatrixXd moved = truth;  // the same face drawn 4 px to the right and 3% larger
+  moved.col(0) = moved.col(0) * 1.03 + Eigen::VectorXd::Constant(moved.rows(), 4.0 / kSketchPixelsPerCm);
+  moved.col(1) = (moved.col(1).array() - kSketchModelY0) * 1.03 + kSketchModelY0;
+  const Image sketch = curves_sketch(f, moved);
+  std::string error;
+  Eigen::MatrixXd with, without;
+  engine::FaceFitReport rep;
+  engine::FaceFit off = f.fit;
+  off.params.placement = false;
+  REQUIRE(engine::face_fit_precompute(f.fi, off, error));
+  REQUIRE(f.fit.params.placement);
+  REQUIRE(engine::face_fit_model(f.fi, f.fit, sketch, truth, {}, with, rep, error));
+  REQUIRE(engine::face_fit_model(f.fi, off, sketch, truth, {}, without, rep, error));
+  Eigen::MatrixXd still;  // the drawing in place: what the fit alone costs
+  REQUIRE(engine::face_fit_model(f.fi, f.fit, curves_sketch(f, truth), truth, {}, still, rep, error));
+  double e_with, e_without, e_still, z;
+  front_error(with, truth, e_with, z);
+  front_error(without, truth, e_without, z);
+  front_error(still, truth, e_still, z);
+  INFO("from the true face: " << 10 * e_with << " mm off with the placement fitted, " << 10 * e_without
+                              << " mm without; " << 10 * e_still << " mm on the drawing in place");
+  CHECK(e_with - e_still < 0.5 * (e_without - e_still));
 }

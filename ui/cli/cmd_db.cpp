@@ -1,4 +1,4 @@
-// sketch2face db build | sample | gallery | floor
+// sketch2face db build | linear | sample | gallery | floor
 #include <unistd.h>
 
 #include <cstdio>
@@ -32,12 +32,30 @@ const char kBuildHelp[] =
     "                     (default 50 and 16; `db floor` measures what they cost)\n"
     "  --json             print one JSON object with the figures\n";
 
+const char kLinearHelp[] =
+    "usage: sketch2face db linear [--ict DIR] [--out DIR]\n"
+    "  Writes only linear_model.bin into the model folder: ICT's linear face space\n"
+    "  on the template, which infer's fit to the drawing moves in (`db build`\n"
+    "  writes it too; this adds it to a folder built before it existed).\n";
+
 const char kSampleHelp[] =
     "usage: sketch2face db sample --identity I --expression E --level L -o face.obj|.ply [--model DIR] [--json]\n"
     "       sketch2face db sample --interpolated K -o face.obj|.ply\n"
     "  Writes one database mesh (template vertex order). I: 0..149, E: 0..24 or a name\n"
     "  (see --list), L: exaggeration level 1..4 (1 = original). --interpolated K writes\n"
     "  extra face K (0..9999) of the random u-v interpolations, through the bilinear model.\n";
+
+int db_linear(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 2, {"--ict", "--out", "--model"}, {"--help", "-h"}, a, error, 0))
+    return fail("db linear", error, 2);
+  if (a.has("--help") || a.has("-h")) return std::printf("%s", kLinearHelp), 0;
+  const std::string dir = engine::model_folder(a.get("--out", a.get("--model")));
+  if (!engine::db_build_linear(a.get("--ict"), dir, error)) return fail("db linear", error);
+  std::printf("wrote %s/linear_model.bin\n", dir.c_str());
+  return 0;
+}
 
 int db_build(int argc, char** argv) {
   Args a;
@@ -254,13 +272,14 @@ int db_floor(int argc, char** argv) {
 int cmd_db(int argc, char** argv) {
   const std::string sub = argc > 1 ? argv[1] : "";
   if (sub == "build") return db_build(argc, argv);
+  if (sub == "linear") return db_linear(argc, argv);
   if (sub == "sample") return db_sample(argc, argv);
   if (sub == "gallery") return db_gallery(argc, argv);
   if (sub == "floor") return db_floor(argc, argv);
   if (sub == "--help" || sub == "-h")
-    return std::printf("%s\n%s\n%s\n%s", kBuildHelp, kSampleHelp, kGalleryHelp, kFloorHelp), 0;
-  return fail("db", sub.empty() ? "missing subcommand: build, sample, gallery or floor (see --help)"
-                                : "unknown subcommand '" + sub + "' (build, sample, gallery or floor)", 2);
+    return std::printf("%s\n%s\n%s\n%s\n%s", kBuildHelp, kLinearHelp, kSampleHelp, kGalleryHelp, kFloorHelp), 0;
+  return fail("db", sub.empty() ? "missing subcommand: build, linear, sample, gallery or floor (see --help)"
+                                : "unknown subcommand '" + sub + "' (build, linear, sample, gallery or floor)", 2);
 }
 
 }  // namespace s2f::cli

@@ -38,7 +38,8 @@ void print_row(const char* name, int n, const engine::MeshError& all, const engi
 }
 
 Json error_json(const engine::MeshError& e) {
-  return {{"mm", json_fixed(e.mm, 4)}, {"face_mm", json_fixed(e.face_mm, 4)}, {"ict_mm", json_fixed(e.ict_mm, 4)}};
+  return {{"mm", json_fixed(e.mm, 4)}, {"face_mm", json_fixed(e.face_mm, 4)}, {"ict_mm", json_fixed(e.ict_mm, 4)},
+          {"ict_plane_mm", json_fixed(e.ict_plane_mm, 4)}, {"ict_depth_mm", json_fixed(e.ict_depth_mm, 4)}};
 }
 
 // "all", "ordinary", "strong": the mean errors of row `which` over those faces.

@@ -37,11 +37,14 @@ const char kHelp[] =
     "  --scan: a picture of any size, dark lines on light or light on dark, is mapped\n"
     "  onto the canvas (Otsu threshold, the minority class is ink, its bounding box\n"
     "  scaled onto the template face's box and centred; engine/sketch_scan.h).\n"
-    "  After the networks the face is fitted to the drawing: deformed so its curve\n"
-    "  handles land on the drawn lines they snapped to (x, y moved, depth kept; only\n"
-    "  points on ink, bad snaps refused; engine/face_fit.h). It is the default (it\n"
-    "  brought the faces nearer on independently drawn sketches); --no-fit keeps the\n"
-    "  networks' face, --fit says the default explicitly. --pixel-only does not fit.\n"
+    "  After the networks the face is fitted to the drawing: refitted in ICT's linear\n"
+    "  face space (the model folder's linear_model.bin) so its projected curve\n"
+    "  handles lie on the drawn lines they snap to, point to line, under ICT's prior\n"
+    "  centred on the networks' face, 4 rounds of snapping (only points on ink, bad\n"
+    "  snaps refused; engine/face_fit.h). Depth follows what the drawn x, y say of\n"
+    "  it. It is the default (it brought the faces nearer in every independent\n"
+    "  drawing style); --no-fit keeps the networks' face, --fit says the default\n"
+    "  explicitly. --pixel-only does not fit.\n"
     "  --json adds u, v, the curves found on the drawing and the stage times (ms).\n";
 
 std::string weights_path(const char* name) { return engine::weights_folder() + "/" + name; }
@@ -101,7 +104,7 @@ int cmd_infer(int argc, char** argv) {
   if (!engine::face_infer_staged(fi, sketch, true, r, stages, &snapped, error))
     return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
   Json fit_json;
-  if (fit_face && !infer_fit_face(fi, fit, sketch, snapped, r, fit_json, error))
+  if (fit_face && !infer_fit_face(fi, fit, sketch, r, fit_json, error))
     return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
   const Eigen::MatrixXd& V = r.V;
   const engine::FaceModel& model = fi.model;

@@ -22,16 +22,15 @@ bool infer_scan_sketch(const engine::FaceInfer& fi, const engine::Image& picture
 }
 
 bool infer_fit_face(const engine::FaceInfer& fi, const engine::FaceFit& fit, const engine::Image& sketch,
-                    const geom::SketchLines& snapped, engine::FaceInferResult& r, Json& fit_json,
-                    std::string& error) {
+                    engine::FaceInferResult& r, Json& fit_json, std::string& error) {
   engine::FaceFitReport rep;
   Eigen::MatrixXd U;
-  if (!engine::face_fit(fit, fi.handles, sketch, snapped, r.V, U, rep, error)) return false;
+  if (!engine::face_fit_drawing(fi, fit, sketch, r, U, rep, error)) return false;
   const double before = r.sketch_px;
   r.V = std::move(U);
   if (!engine::face_sketch_distance(fi.handles, r.V, sketch, r.sketch_px, error)) return false;
   fit_json = {{"points", rep.points}, {"on_ink", rep.on_ink}, {"trusted", rep.trusted},
-              {"vertices_moved", rep.vertices_moved}, {"mean_move_px", json_fixed(rep.mean_move_px, 3)},
+              {"model_rounds", rep.model_rounds}, {"vertices_moved", rep.vertices_moved}, {"mean_move_px", json_fixed(rep.mean_move_px, 3)},
               {"max_move_px", json_fixed(rep.max_move_px, 3)}, {"sketch_distance_px_before", json_fixed(before, 3)},
               {"ms", json_fixed(rep.ms, 3)}};
   return true;

@@ -15,11 +15,10 @@ namespace s2f::cli {
 bool infer_scan_sketch(const engine::FaceInfer& fi, const engine::Image& picture, engine::Image& sketch,
                        Json& scan_json, std::string& error);
 
-// Fits r.V to the drawing (engine::face_fit) and updates r.sketch_px;
+// Fits r.V to the drawing (engine::face_fit_drawing) and updates r.sketch_px;
 // `fit_json` gets the fit's report and time (infer --json's "fit").
 bool infer_fit_face(const engine::FaceInfer& fi, const engine::FaceFit& fit, const engine::Image& sketch,
-                    const geom::SketchLines& snapped, engine::FaceInferResult& r, Json& fit_json,
-                    std::string& error);
+                    engine::FaceInferResult& r, Json& fit_json, std::string& error);
 
 // The JSON members u, v, the labels found and the stage times (ms).
 Json infer_details_json(const engine::Image& sketch, const engine::FaceInferResult& r,
