@@ -201,10 +201,16 @@ bool face_data_load(const FaceDataOptions& o, FaceData& d, std::string& error) {
     d.train.erase(std::remove_if(d.train.begin(), d.train.end(), [&](int m) { return !d.is_pack(m); }), d.train.end());
   d.seed = o.seed;
   d.metric = face_metric(d.model.V_template, d.handles);
-  d.vertex_weight = Eigen::VectorXf::Ones(d.model.V_template.rows());
-  for (const geom::CurveHandle& c : d.handles.curves)
-    for (int v : c.vertices) d.vertex_weight[v] = float(o.handle_weight);
+  d.vertex_weight = handle_vertex_weights(d.handles, d.model.V_template.rows(), o.handle_weight);
   return face_data_add_fresh(o, d, error);
+}
+
+Eigen::VectorXf handle_vertex_weights(const geom::CurveHandles& handles, long n_vertices, double handle_weight) {
+  Eigen::VectorXf w = Eigen::VectorXf::Ones(n_vertices);
+  for (const geom::CurveHandle& c : handles.curves)
+    for (int v : c.vertices)
+      if (v >= 0 && v < n_vertices) w[v] = float(handle_weight);
+  return w;
 }
 
 bool vertex_loss_build(const FaceData& d, const std::vector<int>& models, int threads, VertexLoss& out,

@@ -54,6 +54,10 @@ struct FaceMetric {
 };
 FaceMetric face_metric(const Eigen::MatrixXd& V_template, const geom::CurveHandles& handles);
 
+// The vertex loss's weights: `handle_weight` on every curve-handle vertex, 1
+// on the other of the n_vertices (the training targets' and the floor's fit).
+Eigen::VectorXf handle_vertex_weights(const geom::CurveHandles& handles, long n_vertices, double handle_weight);
+
 struct FaceDataOptions {
   std::string model_dir;
   std::string handles_path;  // empty: default_handles_path()

@@ -118,9 +118,15 @@ bool face_floor(const FloorOptions& o, FloorReport& r, std::string& error,
     if (progress) progress(s);
   };
   const Timer t0;
-  if (o.r_id.empty() || o.r_ex.empty()) return error = "face_floor: no mode counts", false;
+  r.bad_options = false;
+  auto bad = [&](const std::string& why) {  // an option out of range: a usage error
+    r.bad_options = true;
+    error = "face_floor: " + why;
+    return false;
+  };
+  if (o.r_id.empty() || o.r_ex.empty()) return bad("no mode counts");
   if (o.identities < 1 || o.identities > 150 || o.new_faces < 1 || o.db_meshes < 0 || o.rounds < 1)
-    return error = "face_floor: need 1..150 identities, a new face and a fitting round", false;
+    return bad("need 1..150 identities, a new face and a fitting round");
   std::string dir;
   geom::IctModel ict;
   if (!geom::ict_locate(o.ict_dir, dir, error) || !geom::ict_load(dir, ict, error)) return false;
@@ -137,9 +143,9 @@ bool face_floor(const FloorOptions& o, FloorReport& r, std::string& error,
                    : o.expressions == FloorExpressions::blendshapes ? 1 + ict.n_expression
                                                                     : recipes + ict.n_expression;
   for (int a : o.r_id)
-    if (a < 1 || a > rows) return error = "face_floor: identity modes must be 1.." + std::to_string(rows), false;
+    if (a < 1 || a > rows) return bad("identity modes must be 1.." + std::to_string(rows));
   for (int b : o.r_ex)
-    if (b < 1 || b > axis) return error = "face_floor: expression modes must be 1.." + std::to_string(axis), false;
+    if (b < 1 || b > axis) return bad("expression modes must be 1.." + std::to_string(axis));
   say("database meshes");
   geom::FaceDatabase db;
   if (!geom::face_database_build(ict, spec, db, error, {}, o.threads)) return false;
@@ -175,9 +181,9 @@ bool face_floor(const FloorOptions& o, FloorReport& r, std::string& error,
                     *std::max_element(o.r_ex.begin(), o.r_ex.end()), mode_id, mode_ex, o.threads);
   r.seconds_svd = t1.seconds();
 
-  Eigen::VectorXf w3 = Eigen::VectorXf::Ones(n);
-  for (const geom::CurveHandle& c : handles.curves)
-    for (int v : c.vertices) w3.segment(3 * v, 3).setConstant(float(o.handle_weight));
+  const Eigen::VectorXf wv = handle_vertex_weights(handles, n / 3, o.handle_weight);
+  Eigen::VectorXf w3(n);
+  for (long i = 0; i < n; ++i) w3[i] = wv[i / 3];
   const int faces = o.new_faces + o.db_meshes;
   for (int a : o.r_id)
     for (int b : o.r_ex) {

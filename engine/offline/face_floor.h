@@ -42,6 +42,7 @@ struct FloorReport {
   int identities = 0, expressions = 0;  // the tensor's axes
   double seconds_tensor = 0, seconds_svd = 0, seconds_total = 0;
   std::vector<FloorRow> rows;
+  bool bad_options = false;  // false returned for an option out of range (a mode count, the sizes): a usage error
 };
 
 // ICT mm: the mean distance over ICT vertices 0..9408 (face, ears, front of

@@ -246,7 +246,7 @@ int db_floor(int argc, char** argv) {
   o.identities = int(identities), o.new_faces = int(faces), o.db_meshes = int(db), o.rounds = int(rounds), o.threads = int(threads);
   engine::FloorReport r;
   auto progress = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
-  if (!engine::face_floor(o, r, error, progress)) return fail("db floor", error, error.find("modes must") != std::string::npos ? 2 : 1);
+  if (!engine::face_floor(o, r, error, progress)) return fail("db floor", error, r.bad_options ? kExitUsage : 1);
   if (a.has("--json")) {
     Json rows = Json::array();
     for (const engine::FloorRow& x : r.rows)

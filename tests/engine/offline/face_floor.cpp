@@ -59,10 +59,16 @@ TEST_CASE("the floor refuses mode counts beyond the tensor", "[floor]") {
   o.r_id = {10}, o.r_ex = {26};
   CHECK_FALSE(engine::face_floor(o, r, error));
   CHECK(error.find("expression modes must be 1..25") != std::string::npos);
+  CHECK(r.bad_options);  // a usage error, not a failed run
   o.r_ex = {16}, o.r_id = {13};
   CHECK_FALSE(engine::face_floor(o, r, error));
   CHECK(error.find("identity modes must be 1..12") != std::string::npos);
+  CHECK(r.bad_options);
   o.r_id = {10}, o.identities = 0;
   CHECK_FALSE(engine::face_floor(o, r, error));
   CHECK(error.find("1..150 identities") != std::string::npos);
+  CHECK(r.bad_options);
+  o.identities = 3, o.ict_dir = "/nonexistent";  // the options are fine, the ICT data is missing
+  CHECK_FALSE(engine::face_floor(o, r, error));
+  CHECK_FALSE(r.bad_options);
 }
