@@ -180,8 +180,6 @@ Eigen::VectorXd prior_sd(const FaceFitParams& p, const geom::LinearFaceModel& m)
   return sd;
 }
 
-}  // namespace
-
 // The placement columns: how each handle point moves per unit of shift,
 // scale, roll, yaw and pitch about the canvas centre's model point (0, y0, 0),
 // at the mean face; their spreads those of the augmentation's uniform view
@@ -207,6 +205,8 @@ void add_placement(FaceFit& fit) {
   fit.placement_sd << a.shift_pixels / geom::kSketchPixelsPerCm / r3, a.shift_pixels / geom::kSketchPixelsPerCm / r3,
       a.scale / r3, a.roll_degrees * deg / r3, a.yaw_degrees * deg / r3, a.pitch_degrees * deg / r3;
 }
+
+}  // namespace
 
 bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) {
   fit.handle_vertices = fi.handle_vertices;
@@ -407,10 +407,10 @@ std::vector<geom::LineConstraint> line_constraints(const FaceInfer& fi, const Fa
       const Eigen::Vector2d tangent(V(c.vertices[size_t(b)], 0) - V(c.vertices[size_t(a)], 0),
                                     V(c.vertices[size_t(b)], 1) - V(c.vertices[size_t(a)], 1));
       if (!(tangent.norm() > 1e-9)) continue;
-      geom::LineConstraint lc;
-      lc.vertex = int(it - hv.begin());
-      lc.normal = Eigen::Vector2d(-tangent.y(), tangent.x()).normalized();
       const long h = long(it - hv.begin());
+      geom::LineConstraint lc;
+      lc.vertex = int(h);
+      lc.normal = Eigen::Vector2d(-tangent.y(), tangent.x()).normalized();
       // The residual is part of the face, not of the fit: its share of the target comes off.
       lc.offset = lc.normal.dot(t.xy.row(h).transpose()) -
                   (lc.normal.x() * residual(3 * h) + lc.normal.y() * residual(3 * h + 1));
