@@ -1,11 +1,14 @@
-// Fitting the network's face to the drawing (ours, beyond DeepSketch2Face):
-// the curve handles that face_infer_staged snapped onto the ink say where on
-// the drawing each handle vertex belongs; the parts of curves that really lie
-// on ink, minus bad snaps, become x, y targets (depth kept) of the same
-// prefactored Laplacian deformation follow-up sketching uses (one factor over
-// all curve-handle vertices, whole mesh). Handle points without a trusted
-// target take their displacement from trusted neighbours along the curve,
-// fading to none, so no curve kinks where the ink stops.
+// Fitting the network's face to the drawing (ours, beyond DeepSketch2Face).
+// The curve handles snapped onto the ink say where on the drawing each handle
+// vertex belongs; the parts of curves that really lie on ink, minus bad
+// snaps, are the targets (face_fit_targets). face_fit_model refits the face
+// to them in ICT's linear face space, point to line, under ICT's prior
+// centred on the network's face, so depth follows what the drawn x, y say of
+// it (face_fit_drawing: infer's whole fit). face_fit moves x, y alone (depth
+// kept) by the prefactored Laplacian deformation follow-up sketching uses
+// (one factor over all curve-handle vertices, whole mesh); handle points
+// without a trusted target take their displacement from trusted neighbours
+// along the curve, fading to none, so no curve kinks where the ink stops.
 #pragma once
 #include <Eigen/Core>
 #include <string>
