@@ -57,6 +57,12 @@ bool write_file_atomically(const std::string& path, const std::string& bytes, st
       path, [&](FILE* f) { return std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size(); }, error);
 }
 
+bool write_framed_file(const std::string& path, std::string bytes, size_t header, std::string& error) {
+  const uint64_t sum = fnv1a64(bytes.data() + header, bytes.size() - header);
+  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+  return write_file_atomically(path, bytes, error);
+}
+
 bool check_framed_file(const std::string& path, const std::string& bytes, size_t header, size_t need,
                        std::string& error) {
   if (bytes.size() != need) {

@@ -23,5 +23,8 @@ bool write_file_atomically(const std::string& path, const std::string& bytes, st
 // fnv1a64 (base/hash.h) as the last 8. False with "PATH: why" otherwise.
 bool check_framed_file(const std::string& path, const std::string& bytes, size_t header, size_t need,
                        std::string& error);
+// The same framing written: `bytes` (a header of `header` bytes, then the
+// body) with the body's fnv1a64 appended, atomically.
+bool write_framed_file(const std::string& path, std::string bytes, size_t header, std::string& error);
 
 }  // namespace s2f

@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "base/file.h"
-#include "base/hash.h"
 #include "base/thread_pool.h"
 
 namespace s2f::geom {
@@ -128,9 +127,7 @@ bool write_bilinear_factor(const std::string& path, const BilinearFactor& f, std
   std::string bytes(reinterpret_cast<const char*>(&h), sizeof h);
   bytes.append(reinterpret_cast<const char*>(f.basis.data()), sizeof(float) * size_t(f.basis.size()));
   bytes.append(reinterpret_cast<const char*>(f.coeffs.data()), sizeof(float) * size_t(f.coeffs.size()));
-  const uint64_t sum = fnv1a64(bytes.data() + sizeof h, bytes.size() - sizeof h);
-  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
-  return write_file_atomically(path, bytes, error);
+  return write_framed_file(path, std::move(bytes), sizeof h, error);
 }
 
 bool read_bilinear_factor(const std::string& path, BilinearFactor& f, std::string& error) {

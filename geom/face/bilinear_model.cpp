@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "base/file.h"
-#include "base/hash.h"
 
 namespace s2f::geom {
 
@@ -224,9 +223,7 @@ bool write_bilinear(const std::string& path, const BilinearModel& model, std::st
   append(model.mode_id.data(), sizeof(double) * size_t(model.mode_id.size()));
   append(model.mode_ex.data(), sizeof(double) * size_t(model.mode_ex.size()));
   append(model.core.data(), sizeof(float) * size_t(model.core.size()));
-  const uint64_t sum = fnv1a64(bytes.data() + sizeof h, bytes.size() - sizeof h);
-  append(&sum, sizeof sum);
-  return write_file_atomically(path, bytes, error);
+  return write_framed_file(path, std::move(bytes), sizeof h, error);
 }
 
 bool read_bilinear(const std::string& path, BilinearModel& model, std::string& error) {

@@ -3,7 +3,6 @@
 #include <cstring>
 
 #include "base/file.h"
-#include "base/hash.h"
 
 namespace s2f::geom {
 
@@ -83,9 +82,7 @@ bool write_linear_face(const std::string& path, const LinearFaceModel& m, std::s
   std::string bytes(reinterpret_cast<const char*>(&h), sizeof h);
   bytes.append(reinterpret_cast<const char*>(m.mean.data()), sizeof(float) * size_t(m.mean.size()));
   bytes.append(reinterpret_cast<const char*>(m.basis.data()), sizeof(float) * size_t(m.basis.size()));
-  const uint64_t sum = fnv1a64(bytes.data() + sizeof h, bytes.size() - sizeof h);
-  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
-  return write_file_atomically(path, bytes, error);
+  return write_framed_file(path, std::move(bytes), sizeof h, error);
 }
 
 bool read_linear_face(const std::string& path, LinearFaceModel& m, std::string& error) {
