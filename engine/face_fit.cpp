@@ -225,13 +225,12 @@ bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) 
   fit.placement_sd.resize(0);
   if (fit.params.placement) add_placement(fit);
   if (fit.params.network_kappa > 0) {
-    const geom::LinearFaceModel& m = fi.model.linear;
-    if (m.n() != fi.model.factor.n()) return error = "face_fit_precompute: the linear and bilinear models differ in size", false;
-    const Eigen::MatrixXd Bt = m.basis.transpose().cast<double>();
-    fit.project_normal = Bt * m.basis.cast<double>();
-    fit.project_normal.diagonal() += prior_sd(fit.params, m).array().square().inverse().matrix();
+    if (lin.n() != fi.model.factor.n()) return error = "face_fit_precompute: the linear and bilinear models differ in size", false;
+    const Eigen::MatrixXd Bt = lin.basis.transpose().cast<double>();
+    fit.project_normal = Bt * lin.basis.cast<double>();
+    fit.project_normal.diagonal() += prior_sd(fit.params, lin).array().square().inverse().matrix();
     fit.project_basis = Bt * fi.model.factor.basis.cast<double>();
-    fit.project_mean = Bt * m.mean.cast<double>();
+    fit.project_mean = Bt * lin.mean.cast<double>();
   }
   const Eigen::MatrixXd& T = fi.model.V_template;
   std::vector<int> region;  // empty: the whole mesh
@@ -251,20 +250,28 @@ bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) 
   return true;
 }
 
-bool face_fit_targets(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
-                      const geom::SketchLines& snapped, const Eigen::MatrixXd& V, FaceFitTargets& out,
-                      FaceFitReport& report, std::string& error) {
-  report = FaceFitReport();
-  out = FaceFitTargets();
-  const FaceFitParams& p = fit.params;
+namespace {
+
+// The sketch and the face a fit can read.
+bool fit_inputs_ok(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
+                   const Eigen::MatrixXd& V, std::string& error) {
   if (sketch.width != geom::kSketchSize || sketch.height != geom::kSketchSize || sketch.channels != 1)
     return error = "face_fit: the sketch must be " + std::to_string(geom::kSketchSize) + " square grey", false;
   if (V.rows() != fit.deform.n_vertices || V.cols() != 3 || handles.n_vertices != fit.deform.n_vertices)
     return error = "face_fit: the face and the fit's template differ in size", false;
   if (!V.allFinite()) return error = "face_fit: the face has non-finite vertices", false;
-  // The face's own projected handles, smoothed as the snapped ones were.
-  geom::SketchLines own;
-  if (!geom::sketch_handle_lines(handles, V, own, error)) return error = "face_fit: " + error, false;
+  return true;
+}
+
+// face_fit_targets on checked inputs, with the face's own projected curves
+// given (`own`: sketch_handle_lines of V), which face_fit_model has already
+// made to snap.
+bool targets_from(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
+                  const geom::SketchLines& snapped, const geom::SketchLines& own, const Eigen::MatrixXd& V,
+                  FaceFitTargets& out, FaceFitReport& report, std::string& error) {
+  report = FaceFitReport();
+  out = FaceFitTargets();
+  const FaceFitParams& p = fit.params;
   std::vector<int> own_of(handles.curves.size(), -1);
   for (size_t i = 0; i < own.size(); ++i) own_of[size_t(own[i].handle)] = int(i);
 
@@ -360,6 +367,20 @@ bool face_fit_targets(const FaceFit& fit, const geom::CurveHandles& handles, con
   return true;
 }
 
+}  // namespace
+
+bool face_fit_targets(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
+                      const geom::SketchLines& snapped, const Eigen::MatrixXd& V, FaceFitTargets& out,
+                      FaceFitReport& report, std::string& error) {
+  report = FaceFitReport();
+  out = FaceFitTargets();
+  if (!fit_inputs_ok(fit, handles, sketch, V, error)) return false;
+  // The face's own projected handles, smoothed as the snapped ones were.
+  geom::SketchLines own;
+  if (!geom::sketch_handle_lines(handles, V, own, error)) return error = "face_fit: " + error, false;
+  return targets_from(fit, handles, sketch, snapped, own, V, out, report, error);
+}
+
 bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
               const geom::SketchLines& snapped, const Eigen::MatrixXd& V, Eigen::MatrixXd& U, FaceFitReport& report,
               std::string& error) {
@@ -435,6 +456,7 @@ bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& 
   const geom::LinearFaceModel& m = fi.model.linear;
   if (m.n() != 3 * V.rows() || V.cols() != 3) return error = "face_fit_model: the face and the linear model differ in size", false;
   if (!V.allFinite()) return error = "face_fit_model: the face has non-finite vertices", false;
+  if (p.model_rounds > 0 && !fit_inputs_ok(fit, fi.handles, sketch, V, error)) return false;
   report = FaceFitReport();
   Eigen::VectorXd sd = prior_sd(p, m);
   if (!(sd.array() > 0).all()) return error = "face_fit_model: the prior spreads must be positive", false;
@@ -462,12 +484,13 @@ bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& 
   }
   Eigen::VectorXd w;
   for (int round = 0; round < p.model_rounds; ++round) {
-    geom::SketchLines lines;
-    if (!geom::sketch_handle_lines(fi.handles, H, lines, error)) return error = "face_fit_model: " + error, false;
+    geom::SketchLines own;
+    if (!geom::sketch_handle_lines(fi.handles, H, own, error)) return error = "face_fit_model: " + error, false;
+    geom::SketchLines lines = own;
     for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
     FaceFitTargets t;
     FaceFitReport r;
-    if (!face_fit_targets(fit, fi.handles, sketch, lines, H, t, r, error)) return false;
+    if (!targets_from(fit, fi.handles, sketch, lines, own, H, t, r, error)) return false;
     if (r.trusted < p.model_min_points) break;
     w = geom::linear_fit_lines(fit.handle_linear, line_constraints(fi, fit, t, H, residual, weight), mean, sd);
     linear_handle_face(fit, w, residual, H);

@@ -159,12 +159,11 @@ bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::str
       std::string note;
       FaceInferResult r;
       FaceInferStages stages;
-      geom::SketchLines snapped;
       Eigen::MatrixXd fitted;
       FaceFitReport fr;
       if (!read_image(path, 1, sketch, error)) return false;
       if (!sketch_check_plausible(sketch, note, error) ||
-          !face_infer_staged(fi, sketch, true, r, stages, &snapped, error) ||
+          !face_infer_staged(fi, sketch, true, r, stages, nullptr, error) ||
           !face_fit_drawing(fi, fit, sketch, r, fitted, fr, error)) {
         error = path + ": " + error;
         return false;

@@ -63,9 +63,8 @@ bool face_evaluate_infer(const FaceData& d, FaceInfer& fi, const FaceFit* fit, c
     for (size_t p = 0; p < x.size(); ++p) sketch.pixels[p] = x[p] > 0.5f ? geom::kInk : geom::kPaper;
     FaceInferResult r;
     FaceInferStages st;
-    geom::SketchLines snapped;
     Timer t;
-    if (!face_infer_staged(fi, sketch, false, r, st, &snapped, error))
+    if (!face_infer_staged(fi, sketch, false, r, st, nullptr, error))
       return error = "face_evaluate_infer: test sketch " + std::to_string(e) + ": " + error, false;
     ms += t.ms();
     plain_score.add(set.model(e), r.V);
