@@ -263,15 +263,14 @@ bool fit_inputs_ok(const FaceFit& fit, const geom::CurveHandles& handles, const 
   return true;
 }
 
-// face_fit_targets on checked inputs, with the face's own projected curves
-// given (`own`: sketch_handle_lines of V), which face_fit_model has already
-// made to snap.
-bool targets_from(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
-                  const geom::SketchLines& snapped, const geom::SketchLines& own, const Eigen::MatrixXd& V,
-                  FaceFitTargets& out, FaceFitReport& report, std::string& error) {
+// face_fit_targets on checked inputs under the tests and target settings of
+// p, with the face's own projected curves given (`own`: sketch_handle_lines
+// of V), which face_fit_model has already made to snap.
+bool targets_from(const FaceFit& fit, const FaceFitParams& p, const geom::CurveHandles& handles,
+                  const geom::Image& sketch, const geom::SketchLines& snapped, const geom::SketchLines& own,
+                  const Eigen::MatrixXd& V, FaceFitTargets& out, FaceFitReport& report, std::string& error) {
   report = FaceFitReport();
   out = FaceFitTargets();
-  const FaceFitParams& p = fit.params;
   std::vector<int> own_of(handles.curves.size(), -1);
   for (size_t i = 0; i < own.size(); ++i) own_of[size_t(own[i].handle)] = int(i);
 
@@ -378,7 +377,7 @@ bool face_fit_targets(const FaceFit& fit, const geom::CurveHandles& handles, con
   // The face's own projected handles, smoothed as the snapped ones were.
   geom::SketchLines own;
   if (!geom::sketch_handle_lines(handles, V, own, error)) return error = "face_fit: " + error, false;
-  return targets_from(fit, handles, sketch, snapped, own, V, out, report, error);
+  return targets_from(fit, fit.params, handles, sketch, snapped, own, V, out, report, error);
 }
 
 bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
@@ -482,6 +481,8 @@ bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& 
       for (int c = 0; c < 3; ++c)
         residual(Eigen::Index(3 * k + c)) = float(V(fit.handle_vertices[k], c)) - at_centre(Eigen::Index(3 * k + c));
   }
+  FaceFitParams targets = p;  // the trust tests as the deformation's, the targets the model fit's own
+  targets.smooth_window = p.model_smooth_window, targets.dead_px = p.model_dead_px;
   Eigen::VectorXd w;
   for (int round = 0; round < p.model_rounds; ++round) {
     geom::SketchLines own;
@@ -490,7 +491,7 @@ bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& 
     for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
     FaceFitTargets t;
     FaceFitReport r;
-    if (!targets_from(fit, fi.handles, sketch, lines, own, H, t, r, error)) return false;
+    if (!targets_from(fit, targets, fi.handles, sketch, lines, own, H, t, r, error)) return false;
     if (r.trusted < p.model_min_points) break;
     w = geom::linear_fit_lines(fit.handle_linear, line_constraints(fi, fit, t, H, residual, weight), mean, sd);
     linear_handle_face(fit, w, residual, H);

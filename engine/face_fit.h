@@ -56,8 +56,16 @@ struct FaceFitParams {
   // so depth follows what the drawn x, y say of it. The network's face gives
   // the first round's curves. 0: no model fit.
   int model_rounds = 4;
-  double model_sigma_px = 3;  // a trusted point's noise across its line
-  double identity_sd = 1.3, expression_sd = 0.3;
+  double model_sigma_px = 4;  // a trusted point's noise across its line
+  double identity_sd = 1.3, expression_sd = 0.15;
+  // The model fit's targets are neither averaged along the curve nor
+  // shortened (smooth_window and dead_px above are the deformation's): each
+  // round's solve pulls to where the ink is, and a dead zone or an average
+  // there left every fixed point short of the ink (the first 300 clean
+  // sketches of the own new-face split, 3 px, blendshape spread 0.3: 3.64
+  // ICT mm with the deformation's 3 and 0.5, 3.34 with 0 and 0).
+  int model_smooth_window = 0;
+  double model_dead_px = 0;
   int model_min_points = 20;  // fewer trusted points: the round's face is kept
   // network_kappa > 0: the prior is centred on the network's face (its
   // projection into the linear space) with spreads scaled by network_kappa;
@@ -71,8 +79,8 @@ struct FaceFitParams {
   // turns, spread as the augmentation's view noise, geom::AugmentParams)
   // fitted beside the face as weights of their own and left out of it: a
   // drawing a little off the canvas convention then moves the face less
-  // (on the augmented new-face split 6.34 against 6.85 ICT mm; on drawings
-  // in the canvas's frame it costs 2-3%).
+  // (first 300 of the augmented new-face split: 6.09 against 6.91 ICT mm;
+  // on drawings in the canvas's frame it costs 2-4%).
   bool placement = true;
   // Then the deformation towards the trusted points (face_fit): after the
   // model fit it moved the faces by under 0.01 mm on average, so it is off.

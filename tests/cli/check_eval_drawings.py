@@ -19,7 +19,7 @@ STYLES = ["cartoon", "clean", "detailed", "render", "sketchy"]
 # ICT mm (vertices 0-9408, all 60 faces) of infer (fitted in ICT's linear face
 # space, its default) with the shipped weights (PixelShapeCNN of data version
 # 2); a retrained network or a better fit may beat them, not lose 5% on one.
-MEASURED_ICT_MM = {"cartoon": 5.094, "clean": 4.582, "detailed": 7.663, "render": 3.802, "sketchy": 5.029}
+MEASURED_ICT_MM = {"cartoon": 4.890, "clean": 4.430, "detailed": 7.600, "render": 3.495, "sketchy": 4.865}
 
 
 def main():

@@ -296,6 +296,32 @@ TEST_CASE("face_fit_model refits a face to a drawing of another face's curves, d
   }
 }
 
+TEST_CASE("face_fit_model pulls to where the points snapped: a dead zone would leave it short of the ink", "[face_fit]") {
+  Fixture& f = fixture();
+  for (uint64_t seed : {13, 14}) {
+    const Eigen::MatrixXd truth = random_linear_face(f, seed);
+    const Image sketch = curves_sketch(f, truth);
+    double err[2], depth[2], px[2];
+    for (int shortened = 0; shortened < 2; ++shortened) {
+      engine::FaceFit fit = f.fit;
+      fit.params.model_rounds = 8;
+      fit.params.network_kappa = 0;  // the drawing alone, under ICT's prior
+      if (shortened) fit.params.model_smooth_window = 3, fit.params.model_dead_px = 0.5;  // the deformation's targets
+      Eigen::MatrixXd U;
+      engine::FaceFitReport rep;
+      std::string error;
+      // Started on the true face: every round's fixed point should stay near it.
+      REQUIRE(engine::face_fit_model(f.fi, fit, sketch, truth, Eigen::VectorXd(), U, rep, error));
+      front_error(U, truth, err[shortened], depth[shortened]);
+      px[shortened] = sketch_px(f, U, sketch);
+    }
+    INFO("seed " << seed << ": targets as snapped " << 10 * err[0] << " mm, " << px[0] << " px; averaged and shortened "
+                 << 10 * err[1] << " mm, " << px[1] << " px");
+    CHECK(px[0] < px[1]);
+    CHECK(err[0] < err[1]);
+  }
+}
+
 TEST_CASE("face_fit_model: no rounds, no ink or bad input leave the face or refuse", "[face_fit]") {
   Fixture& f = fixture();
   const Eigen::MatrixXd& V = f.other;
