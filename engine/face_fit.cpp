@@ -481,8 +481,9 @@ bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& 
       for (int c = 0; c < 3; ++c)
         residual(Eigen::Index(3 * k + c)) = float(V(fit.handle_vertices[k], c)) - at_centre(Eigen::Index(3 * k + c));
   }
-  FaceFitParams targets = p;  // the trust tests as the deformation's, the targets the model fit's own
+  FaceFitParams targets = p;  // the model fit's own targets and trust tests
   targets.smooth_window = p.model_smooth_window, targets.dead_px = p.model_dead_px;
+  targets.outlier_px = p.model_outlier_px, targets.min_run = p.model_min_run;
   Eigen::VectorXd w;
   for (int round = 0; round < p.model_rounds; ++round) {
     geom::SketchLines own;

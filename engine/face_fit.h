@@ -66,6 +66,14 @@ struct FaceFitParams {
   // ICT mm with the deformation's 3 and 0.5, 3.34 with 0 and 0).
   int model_smooth_window = 0;
   double model_dead_px = 0;
+  // ... and trusted more strictly than the deformation's: a point off its
+  // neighbours' median displacement by 2.5 px is refused, and so is a run of
+  // fewer than 10 trusted points (a crossing line, a stroke's stray end),
+  // since a bad snap moves the whole face here, not one stretch of curve
+  // (first 300 of the own new-face split: 3.37 -> 3.32 ICT mm clean, 6.09 ->
+  // 5.73 augmented).
+  double model_outlier_px = 2.5;
+  int model_min_run = 10;
   int model_min_points = 20;  // fewer trusted points: the round's face is kept
   // network_kappa > 0: the prior is centred on the network's face (its
   // projection into the linear space) with spreads scaled by network_kappa;
