@@ -361,11 +361,11 @@ bool bench_gesture(const BenchOptions& opt, SectionResult& out, std::string& err
 // recorded sessions' strokes (tests/data/sessions/) op by op, split by stage,
 // per mode; and the live worker's face rate while a stroke is drawn at 120 Hz.
 struct StageSamples {
-  std::vector<double> total, rasterise, label_snap, shape_fit, networks, bilinear, deform, normals;
+  std::vector<double> total, rasterise, label_snap, shape_fit, networks, bilinear, fit, deform, normals;
   void add(const engine::SessionTimings& t) {
     total.push_back(t.total), rasterise.push_back(t.rasterise), label_snap.push_back(t.label_snap);
     shape_fit.push_back(t.shape_fit), networks.push_back(t.networks), bilinear.push_back(t.bilinear);
-    deform.push_back(t.deform), normals.push_back(t.normals);
+    fit.push_back(t.fit), deform.push_back(t.deform), normals.push_back(t.normals);
   }
 };
 
@@ -428,16 +428,16 @@ bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& erro
   Json modes = Json::object();
   tx << "  stroke -> updated mesh, ms (recorded sessions, " << rounds - 1 << " timed replays; load "
      << fmt("%.2f", load) << ")\n";
-  tx << "  mode        n   median    p99  | rasterise label/snap shape-fit networks bilinear deform normals (medians)\n";
+  tx << "  mode        n   median    p99  | rasterise label/snap shape-fit networks bilinear     fit deform normals (medians)\n";
   for (const auto& [mode, st] : by_mode) {
     const double med = quantile(st.total, 0.5), p99 = quantile(st.total, 0.99);
     Json stage_ms = Json::object();
     const std::pair<const char*, const std::vector<double>*> stages[] = {
         {"rasterise", &st.rasterise}, {"label_snap", &st.label_snap}, {"shape_fit", &st.shape_fit},
-        {"networks", &st.networks},   {"bilinear", &st.bilinear},     {"deform", &st.deform},
-        {"normals", &st.normals}};
+        {"networks", &st.networks},   {"bilinear", &st.bilinear},     {"fit", &st.fit},
+        {"deform", &st.deform},       {"normals", &st.normals}};
     std::string row;
-    for (size_t k = 0; k < 7; ++k) {
+    for (size_t k = 0; k < 8; ++k) {
       const double m = quantile(*stages[k].second, 0.5);
       stage_ms[stages[k].first] = fixed(m, 3);
       row += fmt(k == 1 ? "%11.2f" : "%9.2f", m);

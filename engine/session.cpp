@@ -170,6 +170,14 @@ bool initial_face(SessionEngine& e, SessionState& st, SessionTimings& tm, std::s
   t.reset();
   label_strokes(snapped, e.infer.snap_radius_px, st.strokes);
   tm.label_snap = stages.snap + t.ms();
+  if (e.fit_drawing) {
+    t.reset();
+    Eigen::MatrixXd U;
+    FaceFitReport fit;
+    if (!face_fit_drawing(e.infer, e.fit, img, r, U, fit, error)) return false;
+    r.V = std::move(U);
+    tm.fit = t.ms();
+  }
   tm.rasterise += stages.input;
   tm.shape_fit = stages.shape_fit;
   tm.networks = stages.networks;
@@ -644,6 +652,8 @@ bool session_engine_load(const std::string& model_dir, const std::string& weight
   if (!face_infer_load(model_dir, weights_dir + "/pixel_cnn.s2fw", weights_dir + "/pixel_shape_cnn.s2fw", e.infer,
                        error))
     return false;
+  e.fit.params.model_rounds = kSessionFitRounds;
+  if (!face_fit_precompute(e.infer, e.fit, error)) return false;
   const std::string gpath = weights_dir + "/gesture_cnn.s2fw";
   e.has_gestures = file_exists(gpath) && gesture_classifier_load(gpath, e.gestures, error);
   e.handle_vertices.clear();

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/face_fit.h"
 #include "engine/face_infer.h"
 #include "engine/gesture_classifier.h"
 #include "engine/gesture_ops.h"
@@ -91,15 +92,24 @@ struct SessionOp {
 
 // Milliseconds per stage of the last command that made a face.
 struct SessionTimings {
-  double rasterise = 0, label_snap = 0, shape_fit = 0, networks = 0, bilinear = 0, deform = 0, normals = 0,
+  double rasterise = 0, label_snap = 0, shape_fit = 0, networks = 0, bilinear = 0, fit = 0, deform = 0, normals = 0,
          classify = 0, total = 0;
 };
 
 // What the session computes with, loaded once and shared (by pointer) by
 // sessions and the live worker. `mutex` serialises the networks between a
 // session's commands and the live worker.
+// The initial face is fitted to the drawing as `infer`'s is (face_fit.h), in
+// this many rounds of its 4: with the networks they take about 7 ms of the
+// 8 ms a stroke may take (`bench --only engine`), and two rounds give most of
+// the gain (first 300 clean new faces: 4.26 ICT mm unfitted, 3.42 with 2
+// rounds, 3.32 with 4).
+constexpr int kSessionFitRounds = 2;
+
 struct SessionEngine {
   FaceInfer infer;
+  FaceFit fit;               // the initial face's fit to the drawing (kSessionFitRounds rounds)
+  bool fit_drawing = true;   // false: the networks' face as it is (infer --no-fit)
   GestureClassifier gestures;
   bool has_gestures = false;
   std::vector<int> handle_vertices;       // unique vertices of all curve handles, ascending

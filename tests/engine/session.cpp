@@ -57,6 +57,40 @@ TEST_CASE("session: initial strokes make a face and are labelled by the snapped 
   CHECK(s.timings.total > 0);
 }
 
+TEST_CASE("session: the initial face is fitted to the drawing, nearer its lines than the networks' face", "[session]") {
+  SessionEngine& e = test_engine();
+  // A face wider and longer than the template, drawn by its own curves.
+  Eigen::MatrixXd drawn = e.infer.model.V_template;
+  const double y0 = drawn.col(1).mean();
+  drawn.col(0) *= 1.12;
+  drawn.col(1) = (drawn.col(1).array() - y0) * 1.06 + y0;
+  const std::vector<Stroke> strokes = face_strokes(drawn);
+  auto handle_px = [&](const Eigen::MatrixXd& V) {
+    double sum = 0;
+    for (int v : e.handle_vertices) sum += (V.row(v).leftCols(2) - drawn.row(v).leftCols(2)).norm();
+    return geom::kSketchPixelsPerCm * sum / double(e.handle_vertices.size());
+  };
+  struct Restore {  // the engine is shared by every test of the binary
+    SessionEngine& e;
+    ~Restore() { e.fit_drawing = true; }
+  } restore{e};
+  double px[2], fit_ms[2];
+  for (int fitted = 0; fitted < 2; ++fitted) {
+    e.fit_drawing = fitted;
+    Session s = fresh();
+    std::string error;
+    for (const Stroke& st : strokes) REQUIRE(session_draw(s, st, error));
+    px[fitted] = handle_px(s.state.V);
+    fit_ms[fitted] = s.timings.fit;
+    REQUIRE(s.state.V.allFinite());
+  }
+  INFO("the face's curve vertices to the drawn face's: networks " << px[0] << " px, fitted " << px[1] << " px ("
+                                                                  << fit_ms[1] << " ms)");
+  CHECK(px[1] < 0.85 * px[0]);
+  CHECK(fit_ms[0] == 0);
+  CHECK(fit_ms[1] > 0);
+}
+
 TEST_CASE("session: the eraser cuts a stroke in two, and erasing everything gives the template back", "[session]") {
   Session s = fresh();
   std::string error;

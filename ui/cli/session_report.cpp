@@ -30,7 +30,8 @@ namespace {
 Json timings_json(const engine::SessionTimings& t) {
   return {{"rasterise", json_fixed(t.rasterise, 3)}, {"label_snap", json_fixed(t.label_snap, 3)},
           {"shape_fit", json_fixed(t.shape_fit, 3)},  {"networks", json_fixed(t.networks, 3)},
-          {"bilinear", json_fixed(t.bilinear, 3)},    {"deform", json_fixed(t.deform, 3)},
+          {"bilinear", json_fixed(t.bilinear, 3)},    {"fit", json_fixed(t.fit, 3)},
+          {"deform", json_fixed(t.deform, 3)},
           {"normals", json_fixed(t.normals, 3)},      {"total", json_fixed(t.total, 3)}};
 }
 
