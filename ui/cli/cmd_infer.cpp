@@ -44,7 +44,7 @@ const char kHelp[] =
     "  snaps refused; engine/face_fit.h). Depth follows what the drawn x, y say of\n"
     "  it. It is the default (it brought the faces nearer in every independent\n"
     "  drawing style); --no-fit keeps the networks' face, --fit says the default\n"
-    "  explicitly. --pixel-only does not fit.\n"
+    "  explicitly; with --pixel-only the PixelCNN's face is fitted the same way.\n"
     "  --json adds u, v, the curves found on the drawing and the stage times (ms).\n";
 
 std::string weights_path(const char* name) { return engine::weights_folder() + "/" + name; }
@@ -78,8 +78,7 @@ int cmd_infer(int argc, char** argv) {
   if (!a.has("--scan") && !check_plausible()) return fail("infer", a.positional[0] + ": " + error, kExitBadInput);
   const bool two_pass = !a.has("--pixel-only");
   if (a.has("--fit") && a.has("--no-fit")) return fail("infer", "give --fit or --no-fit, not both", 2);
-  if (a.has("--fit") && !two_pass) return fail("infer", "--fit needs the second pass's snapped curves: drop --pixel-only", 2);
-  const bool fit_face = two_pass && !a.has("--no-fit");
+  const bool fit_face = !a.has("--no-fit");
   engine::FaceInfer fi;
   const std::string rounds = a.get("--snap-rounds", "3");
   char* end = nullptr;
