@@ -229,6 +229,7 @@ bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) 
     const Eigen::MatrixXd Bt = lin.basis.transpose().cast<double>();
     fit.project_normal = Bt * lin.basis.cast<double>();
     fit.project_normal.diagonal() += prior_sd(fit.params, lin).array().square().inverse().matrix();
+    fit.project_factor.compute(fit.project_normal);
     fit.project_basis = Bt * fi.model.factor.basis.cast<double>();
     fit.project_mean = Bt * lin.mean.cast<double>();
   }
@@ -446,7 +447,7 @@ std::vector<geom::LineConstraint> line_constraints(const FaceInfer& fi, const Fa
 Eigen::VectorXd face_fit_network_weights(const FaceInfer& fi, const FaceFit& fit, const Eigen::VectorXf& u,
                                          const Eigen::VectorXf& v) {
   const Eigen::VectorXd z = geom::bilinear_factor_code(fi.model.factor, u, v).cast<double>();
-  return fit.project_normal.ldlt().solve(fit.project_basis * z - fit.project_mean);
+  return fit.project_factor.solve(fit.project_basis * z - fit.project_mean);
 }
 
 bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const Eigen::MatrixXd& V,

@@ -10,6 +10,7 @@
 // without a trusted target take their displacement from trusted neighbours
 // along the curve, fading to none, so no curve kinks where the ink stops.
 #pragma once
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -112,6 +113,7 @@ struct FaceFit {
   // B' times the factored core's basis and the linear mean, so a face of
   // codes u, v projects in the codes' space and not over every vertex.
   Eigen::MatrixXd project_normal, project_basis;  // k by k, k by the factor's rank
+  Eigen::LLT<Eigen::MatrixXd> project_factor;     // of project_normal, made once
   Eigen::VectorXd project_mean;                   // k
 };
 

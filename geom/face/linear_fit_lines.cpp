@@ -27,7 +27,7 @@ Eigen::VectorXd linear_fit_lines(const LinearFaceModel& m, const std::vector<Lin
   Eigen::MatrixXd N = Eigen::MatrixXf(G.selfadjointView<Eigen::Lower>()).cast<double>();
   N.diagonal() += precision;
   const Eigen::VectorXd rhs = A.topRows(rows).cast<double>().transpose() * b.head(rows) + precision.cwiseProduct(prior_mean);
-  return N.ldlt().solve(rhs);
+  return N.llt().solve(rhs);  // N is positive definite: the prior's precision is on its diagonal
 }
 
 }  // namespace s2f::geom
