@@ -656,15 +656,12 @@ bool session_engine_load(const std::string& model_dir, const std::string& weight
   if (!face_fit_precompute(e.infer, e.fit, error)) return false;
   const std::string gpath = weights_dir + "/gesture_cnn.s2fw";
   e.has_gestures = file_exists(gpath) && gesture_classifier_load(gpath, e.gestures, error);
-  e.handle_vertices.clear();
-  for (const geom::CurveHandle& c : e.infer.handles.curves)
-    e.handle_vertices.insert(e.handle_vertices.end(), c.vertices.begin(), c.vertices.end());
-  std::sort(e.handle_vertices.begin(), e.handle_vertices.end());
-  e.handle_vertices.erase(std::unique(e.handle_vertices.begin(), e.handle_vertices.end()), e.handle_vertices.end());
+  e.handle_vertices = e.infer.handle_vertices;
   // One factor for every follow-up edit: the handle set is all curve vertices
-  // (gaps are held where the network puts them), the region the whole mesh.
-  return geom::laplacian_deform_precompute(e.infer.model.V_template, e.infer.model.F, e.handle_vertices, {},
-                                           e.follow_deform, error);
+  // (gaps are held where the network puts them), the region the whole mesh,
+  // which is the fit's own factor (FaceFitParams::region_cm 0): made once.
+  e.follow_deform = e.fit.deform;
+  return true;
 }
 
 void session_start(SessionEngine& e, Session& s) {
