@@ -227,9 +227,9 @@ bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) 
   if (fit.params.network_kappa > 0) {
     if (lin.n() != fi.model.factor.n()) return error = "face_fit_precompute: the linear and bilinear models differ in size", false;
     const Eigen::MatrixXd Bt = lin.basis.transpose().cast<double>();
-    fit.project_normal = Bt * lin.basis.cast<double>();
-    fit.project_normal.diagonal() += prior_sd(fit.params, lin).array().square().inverse().matrix();
-    fit.project_factor.compute(fit.project_normal);
+    Eigen::MatrixXd normal = Bt * lin.basis.cast<double>();
+    normal.diagonal() += prior_sd(fit.params, lin).array().square().inverse().matrix();
+    fit.project_factor.compute(normal);
     fit.project_basis = Bt * fi.model.factor.basis.cast<double>();
     fit.project_mean = Bt * lin.mean.cast<double>();
   }
@@ -514,7 +514,7 @@ bool face_fit_drawing(const FaceInfer& fi, const FaceFit& fit, const geom::Image
                       Eigen::MatrixXd& U, FaceFitReport& report, std::string& error) {
   const Timer timer;
   Eigen::MatrixXd M;
-  const bool centred = fit.params.network_kappa > 0 && fit.project_normal.rows() == fi.model.linear.k() &&
+  const bool centred = fit.params.network_kappa > 0 && fit.project_factor.rows() == fi.model.linear.k() &&
                        r.u.size() == fi.model.bilinear.r_id() && r.v.size() == fi.model.bilinear.r_ex();
   const Eigen::VectorXd centre = centred ? face_fit_network_weights(fi, fit, r.u, r.v) : Eigen::VectorXd();
   if (!face_fit_model(fi, fit, sketch, r.V, centre, M, report, error)) return false;

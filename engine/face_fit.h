@@ -100,7 +100,7 @@ constexpr int kPlacementWeights = 6;  // shift x, y (cm), scale, roll, yaw, pitc
 
 struct FaceFit {
   std::vector<int> handle_vertices;  // the deformation's handles: FaceInfer::handle_vertices
-  geom::LaplacianDeformData deform;  // factor of the template over params.region_cm (0: as SessionEngine::follow_deform)
+  geom::LaplacianDeformData deform;  // factor of the template over params.region_cm (0: the whole mesh, as follow-up sketching's)
   FaceFitParams params;
   // fi.model.linear's rows of the handle vertices (handle_vertices order):
   // all the rounds of face_fit_model read, in one contiguous block; with
@@ -109,12 +109,13 @@ struct FaceFit {
   geom::LinearFaceModel handle_linear;
   Eigen::VectorXd placement_sd;  // their prior spreads
   // The network's face in the linear model (with network_kappa > 0): the
-  // normal equations of its projection, B'B plus the prior's precision, and
-  // B' times the factored core's basis and the linear mean, so a face of
-  // codes u, v projects in the codes' space and not over every vertex.
-  Eigen::MatrixXd project_normal, project_basis;  // k by k, k by the factor's rank
-  Eigen::LLT<Eigen::MatrixXd> project_factor;     // of project_normal, made once
-  Eigen::VectorXd project_mean;                   // k
+  // factor of its projection's normal equations (B'B plus the prior's
+  // precision, k by k), and B' times the factored core's basis and the
+  // linear mean, so a face of codes u, v projects in the codes' space and not
+  // over every vertex.
+  Eigen::LLT<Eigen::MatrixXd> project_factor;
+  Eigen::MatrixXd project_basis;  // k by the factor's rank
+  Eigen::VectorXd project_mean;   // k
 };
 
 // Factorises the deformation for fi's curve-handle vertices on its template

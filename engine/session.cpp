@@ -479,7 +479,7 @@ bool follow_update(SessionEngine& e, SessionState& st, SessionTimings& tm, std::
   t.reset();
   // Screen targets: drawn segments where present, the network's face in gaps.
   const geom::CurveHandles& H = handles_of(e);
-  const std::vector<int>& hv = e.handle_vertices;
+  const std::vector<int>& hv = e.fit.handle_vertices;
   Eigen::MatrixXd xy(Eigen::Index(hv.size()), 2);
   std::vector<uint8_t> set(hv.size(), 0);
   for (Eigen::Index k = 0; k < xy.rows(); ++k) xy.row(k) = Vn.row(hv[size_t(k)]).leftCols(2);
@@ -494,7 +494,7 @@ bool follow_update(SessionEngine& e, SessionState& st, SessionTimings& tm, std::
     }
   Eigen::MatrixXd targets, U;
   if (!geom::follow_up_targets(Vn, hv, xy, Eigen::Matrix3d::Identity(), targets, error) ||
-      !geom::laplacian_deform_solve(e.follow_deform, Vn, targets, 0, U, error))
+      !geom::laplacian_deform_solve(e.fit.deform, Vn, targets, 0, U, error))
     return false;
   tm.deform = t.ms();
   st.has_face = true;
@@ -652,15 +652,14 @@ bool session_engine_load(const std::string& model_dir, const std::string& weight
   if (!face_infer_load(model_dir, weights_dir + "/pixel_cnn.s2fw", weights_dir + "/pixel_shape_cnn.s2fw", e.infer,
                        error))
     return false;
+  // The fit's factor doubles as the follow-up one: the handle set is all
+  // curve vertices (gaps are held where the network puts them), the region
+  // the whole mesh (region_cm 0).
   e.fit.params.model_rounds = kSessionFitRounds;
+  e.fit.params.region_cm = 0;
   if (!face_fit_precompute(e.infer, e.fit, error)) return false;
   const std::string gpath = weights_dir + "/gesture_cnn.s2fw";
   e.has_gestures = file_exists(gpath) && gesture_classifier_load(gpath, e.gestures, error);
-  e.handle_vertices = e.infer.handle_vertices;
-  // One factor for every follow-up edit: the handle set is all curve vertices
-  // (gaps are held where the network puts them), the region the whole mesh,
-  // which is the fit's own factor (FaceFitParams::region_cm 0): made once.
-  e.follow_deform = e.fit.deform;
   return true;
 }
 

@@ -108,12 +108,13 @@ constexpr int kSessionFitRounds = 2;
 
 struct SessionEngine {
   FaceInfer infer;
-  FaceFit fit;               // the initial face's fit to the drawing (kSessionFitRounds rounds)
+  // The initial face's fit to the drawing (kSessionFitRounds rounds). Its
+  // deformation factor (whole mesh, handles fit.handle_vertices: every curve
+  // vertex, ascending) is also the one every follow-up edit solves with.
+  FaceFit fit;
   bool fit_drawing = true;   // false: the networks' face as it is (infer --no-fit)
   GestureClassifier gestures;
   bool has_gestures = false;
-  std::vector<int> handle_vertices;       // unique vertices of all curve handles, ascending
-  geom::LaplacianDeformData follow_deform;  // whole mesh, handles = handle_vertices
   std::mutex mutex;
 };
 

@@ -67,8 +67,8 @@ TEST_CASE("session: the initial face is fitted to the drawing, nearer its lines 
   const std::vector<Stroke> strokes = face_strokes(drawn);
   auto handle_px = [&](const Eigen::MatrixXd& V) {
     double sum = 0;
-    for (int v : e.handle_vertices) sum += (V.row(v).leftCols(2) - drawn.row(v).leftCols(2)).norm();
-    return geom::kSketchPixelsPerCm * sum / double(e.handle_vertices.size());
+    for (int v : e.fit.handle_vertices) sum += (V.row(v).leftCols(2) - drawn.row(v).leftCols(2)).norm();
+    return geom::kSketchPixelsPerCm * sum / double(e.fit.handle_vertices.size());
   };
   struct Restore {  // the engine is shared by every test of the binary
     SessionEngine& e;
