@@ -29,10 +29,12 @@ if(S2F_FUZZ)
   # "undefined" leaves out); -fno-sanitize-recover: a report aborts, so the
   # test that triggered it fails instead of scrolling by.
   # -O1: ASan at -O3 on the Eigen-heavy geometry more than doubles build time.
+  # Line tables only: a report's stack still names file and line, and the
+  # build is a fifth faster than with full debug information.
   set(CMAKE_CXX_FLAGS_RELEASE "-O1 -DNDEBUG")
   set(CMAKE_C_FLAGS_RELEASE "-O1 -DNDEBUG")
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
-                      -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+                      -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

@@ -27,7 +27,7 @@ if(S2F_FUZZ)
                  ${CMAKE_CURRENT_SOURCE_DIR}/session_file_json.cpp ${CMAKE_CURRENT_SOURCE_DIR}/session_names.cpp
                  ${CMAKE_CURRENT_SOURCE_DIR}/gesture_classes.cpp)
   target_include_directories(fuzz_session_file PRIVATE ${CMAKE_SOURCE_DIR})
-  target_compile_options(fuzz_session_file PRIVATE -fsanitize=fuzzer,address,undefined -g)
+  target_compile_options(fuzz_session_file PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_session_file PRIVATE -fsanitize=fuzzer,address,undefined)
   # s2f_base, not its sources: base/source_dirs.cpp's definitions are set in base/ only.
   target_link_libraries(fuzz_session_file PRIVATE s2f_base Eigen3::Eigen)

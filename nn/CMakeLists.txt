@@ -33,15 +33,13 @@ add_library(s2f_nn STATIC ${S2F_NN_SOURCES} ${S2F_NN_ISA_SOURCES})
 target_include_directories(s2f_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(s2f_nn PUBLIC s2f_base)
 
-# Loader fuzz target: libFuzzer needs clang (S2F_FUZZ=ON or a clang build).
+# Loader fuzz target (S2F_FUZZ: clang, the whole tree already instrumented
+# with fuzzer-no-link, so the library is linked, not compiled again).
 if(S2F_FUZZ)
-  add_executable(fuzz_weights ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_weights.cpp ${S2F_NN_SOURCES}
-                 ${S2F_NN_ISA_SOURCES})
-  target_include_directories(fuzz_weights PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-  target_compile_options(fuzz_weights PRIVATE -fsanitize=fuzzer,address,undefined -g)
+  add_executable(fuzz_weights ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_weights.cpp)
+  target_compile_options(fuzz_weights PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_weights PRIVATE -fsanitize=fuzzer,address,undefined)
-  # s2f_base, not its sources: base/source_dirs.cpp's definitions are set in base/ only.
-  target_link_libraries(fuzz_weights PRIVATE s2f_base)
+  target_link_libraries(fuzz_weights PRIVATE s2f_nn)
 endif()
 if(TARGET fuzz_weights AND S2F_BUILD_TESTS AND S2F_FUZZ)
   # Bounded fuzzing as a test of the sanitizer build (scripts/test_sanitized.sh).
