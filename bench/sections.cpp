@@ -19,6 +19,7 @@
 #include "engine/model_folder.h"
 #include "engine/session_file.h"
 #include "engine/session_live.h"
+#include "geom/face/gram_matrix.h"
 #include "geom/sketch/render_sketch.h"
 #include "nn/bench_cases.h"
 #include "nn/net.h"
@@ -524,7 +525,26 @@ bool bench_infer(const BenchOptions& opt, SectionResult& out, std::string& error
   }
   const double mp = quantile(all_plain, 0.5), mf = quantile(all_fit, 0.5);
   const double cp = quantile(cpu_plain, 0.5), cf = quantile(cpu_fit, 0.5);
+  // Each fit round's normal matrix A'A at a whole drawing's size (532 points,
+  // every column of the fit), beside Eigen's symmetric rank update, which
+  // the fit used before.
+  const Eigen::MatrixXf A = fit.handle_linear.basis.topRows(532);
+  volatile float sink = 0;  // keeps both products
+  const auto [gram, eigen] = measure_ab([&] { sink = sink + geom::gram_matrix(A)(1, 0); },
+                                        [&] {
+                                          Eigen::MatrixXf G = Eigen::MatrixXf::Zero(A.cols(), A.cols());
+                                          G.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
+                                          sink = sink + G(1, 0);
+                                        },
+                                        opt.runs);
+  const char* level = simd_level_name(geom::gram_matrix_level());
+  tx << "  a round's normal matrix A'A (" << A.rows() << " x " << A.cols() << "): gram_matrix (" << level << ") "
+     << fmt("%.3f", gram.median_ms) << " ms, Eigen's rank update " << fmt("%.3f", eigen.median_ms) << " ms (x"
+     << fmt("%.1f", eigen.median_ms / gram.median_ms) << ")\n";
   out.json = {{"load_average", fixed(load, 2)}, {"runs", opt.runs}, {"threads", 1}, {"cases", cases},
+              {"normal_matrix",
+               {{"rows", A.rows()}, {"cols", A.cols()}, {"level", level}, {"gram_matrix_median_ms", fixed(gram.median_ms, 4)},
+                {"eigen_rank_update_median_ms", fixed(eigen.median_ms, 4)}}},
               {"median_of_medians_ms",
                {{"infer", fixed(mp, 3)}, {"infer_fit", fixed(mf, 3)}, {"infer_cpu", fixed(cp, 3)}, {"infer_fit_cpu", fixed(cf, 3)}}},
               {"target_ms", 10}};

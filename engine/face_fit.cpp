@@ -314,9 +314,11 @@ bool targets_from(const FaceFit& fit, const FaceFitParams& p, const geom::CurveH
     for (size_t i = 0; i < pts.size(); ++i)
       for (size_t j = i + 1; j < pts.size() && pts[j].x - pts[i].x <= p.collide_px; ++j) {
         if (pts[i].vertex == pts[j].vertex) continue;
-        const double dp = std::hypot(pts[i].x - pts[j].x, pts[i].y - pts[j].y);
-        const double dq = std::hypot(pts[i].qx - pts[j].qx, pts[i].qy - pts[j].qy);
-        if (dp <= p.collide_px && dq >= p.apart_px) bad[i] = bad[j] = 1;
+        // Squared distances: hypot's care for overflow costs more than the whole test.
+        const double px = pts[i].x - pts[j].x, py = pts[i].y - pts[j].y;
+        if (px * px + py * py > p.collide_px * p.collide_px) continue;
+        const double qx = pts[i].qx - pts[j].qx, qy = pts[i].qy - pts[j].qy;
+        if (qx * qx + qy * qy >= p.apart_px * p.apart_px) bad[i] = bad[j] = 1;
       }
     for (size_t i = 0; i < pts.size(); ++i)
       if (bad[i]) curves[size_t(pts[i].curve)].trust[size_t(pts[i].k)] = 0;

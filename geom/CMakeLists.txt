@@ -10,6 +10,10 @@ endif()
 file(GLOB S2F_GEOM_POLAR CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/deform/arap_polar*.cpp)
 set_source_files_properties(${S2F_GEOM_POLAR} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off"
                             SKIP_PRECOMPILE_HEADERS ON)
+# The Gram matrix's kernels too (gram_matrix.h): products and sums rounded on their own.
+file(GLOB S2F_GEOM_GRAM CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/face/gram_matrix*.cpp)
+set_source_files_properties(${S2F_GEOM_GRAM} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off"
+                            SKIP_PRECOMPILE_HEADERS ON)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/deform/arap_polar_avx2.cpp PROPERTIES
                               COMPILE_OPTIONS "-ffp-contract=off;-mavx2;-mfma")
