@@ -13,14 +13,25 @@ int snap_to_ink(const Image& sketch, double radius, Eigen::MatrixX2d& P) {
     const double x = P(i, 0), y = P(i, 1);
     if (!std::isfinite(x) || !std::isfinite(y)) continue;
     const int cx = int(std::lround(x)), cy = int(std::lround(y));
+    // The nearest ink pixel, ties to the first in row-major order. Rows are
+    // visited from the point's outwards, so that once ink is found near it
+    // the rows farther than that are skipped: the choice is the same as a
+    // row-major scan of the whole window, in about half the reads.
     double best = radius * radius + 1e-9;
     int bx = -1, by = -1;
-    for (int py = std::max(0, cy - r); py <= std::min(sketch.height - 1, cy + r); ++py)
-      for (int px = std::max(0, cx - r); px <= std::min(sketch.width - 1, cx + r); ++px) {
+    const int y0 = std::max(0, cy - r), y1 = std::min(sketch.height - 1, cy + r);
+    const int x0 = std::max(0, cx - r), x1 = std::min(sketch.width - 1, cx + r);
+    for (int step = 0; step <= 2 * r; ++step) {
+      const int py = step % 2 ? cy - (step + 1) / 2 : cy + step / 2;  // cy, cy - 1, cy + 1, cy - 2, ...
+      if (py < y0 || py > y1) continue;
+      const double dy2 = (py - y) * (py - y);
+      if (dy2 > best) continue;
+      for (int px = x0; px <= x1; ++px) {
         if (sketch.at(px, py)[0] >= 128) continue;
-        const double d2 = (px - x) * (px - x) + (py - y) * (py - y);
-        if (d2 < best) best = d2, bx = px, by = py;
+        const double d2 = (px - x) * (px - x) + dy2;
+        if (d2 < best || (bx >= 0 && d2 == best && (py < by || (py == by && px < bx)))) best = d2, bx = px, by = py;
       }
+    }
     if (bx < 0) continue;
     // The nearest ink is the stroke's near edge: two mean-shift steps over
     // the ink within 2 pixels move it to about the middle of the line.
