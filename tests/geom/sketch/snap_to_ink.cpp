@@ -34,3 +34,61 @@ TEST_CASE("snap_to_ink moves points onto the middle of the nearest line within t
   CHECK(Q(0, 0) == 104);
   CHECK(snap_to_ink(img, 1e300, Q) == 1);  // a huge radius is clamped to the image
 }
+
+namespace {
+
+// The nearest ink pixel as a plain row-major scan of the whole window finds
+// it (the first of equal distances), then the same two mean-shift steps:
+// the reference that snap_to_ink's row order must agree with.
+Eigen::Vector2d snap_reference(const Image& s, double radius, Eigen::Vector2d p) {
+  const int r = int(std::ceil(radius)), cx = int(std::lround(p.x())), cy = int(std::lround(p.y()));
+  double best = radius * radius + 1e-9;
+  int bx = -1, by = -1;
+  for (int py = std::max(0, cy - r); py <= std::min(s.height - 1, cy + r); ++py)
+    for (int px = std::max(0, cx - r); px <= std::min(s.width - 1, cx + r); ++px) {
+      const double d2 = (px - p.x()) * (px - p.x()) + (py - p.y()) * (py - p.y());
+      if (s.at(px, py)[0] < 128 && d2 < best) best = d2, bx = px, by = py;
+    }
+  if (bx < 0) return p;
+  double mx = bx, my = by;
+  for (int step = 0; step < 2; ++step) {
+    double sx = 0, sy = 0;
+    int n = 0;
+    for (int py = std::max(0, int(my) - 2); py <= std::min(s.height - 1, int(my) + 3); ++py)
+      for (int px = std::max(0, int(mx) - 2); px <= std::min(s.width - 1, int(mx) + 3); ++px)
+        if (s.at(px, py)[0] < 128 && (px - mx) * (px - mx) + (py - my) * (py - my) <= 4) sx += px, sy += py, ++n;
+    if (n) mx = sx / n, my = sy / n;
+  }
+  return {mx, my};
+}
+
+}  // namespace
+
+TEST_CASE("snap_to_ink picks the pixel a row-major scan of its window picks, ties included", "[snap_to_ink]") {
+  // Specks and crossing lines, and points at pixel centres and halfway
+  // between them, where several ink pixels lie at one distance.
+  Image img = sketch_canvas();
+  uint64_t h = 12345;
+  auto next = [&h](int n) { return int((h = h * 6364136223846793005ULL + 1442695040888963407ULL) >> 33) % n; };
+  for (int k = 0; k < 400; ++k) img.at(next(256), next(256))[0] = 0;
+  for (int k = 0; k < 12; ++k) {
+    Eigen::MatrixX2d line(2, 2);
+    line << next(256), next(256), next(256), next(256);
+    rasterize_stroke(line, false, img);
+  }
+  Eigen::MatrixX2d P(3000, 2);
+  for (Eigen::Index i = 0; i < P.rows(); ++i) P.row(i) << 0.5 * next(512), 0.5 * next(512);
+  for (double radius : {1.5, 5.0, 7.0}) {
+    Eigen::MatrixX2d Q = P;
+    snap_to_ink(img, radius, Q);
+    int moved = 0;
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      const Eigen::Vector2d want = snap_reference(img, radius, P.row(i).transpose());
+      INFO("radius " << radius << " point " << P(i, 0) << ", " << P(i, 1));
+      REQUIRE(Q(i, 0) == want.x());
+      REQUIRE(Q(i, 1) == want.y());
+      moved += Q.row(i) != P.row(i);
+    }
+    CHECK(moved > 100);  // the points did reach ink
+  }
+}
