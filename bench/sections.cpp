@@ -6,6 +6,7 @@
 #include <ctime>
 #include <cstdio>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -438,7 +439,7 @@ bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& erro
         {"networks", &st.networks},   {"bilinear", &st.bilinear},     {"fit", &st.fit},
         {"deform", &st.deform},       {"normals", &st.normals}};
     std::string row;
-    for (size_t k = 0; k < 8; ++k) {
+    for (size_t k = 0; k < std::size(stages); ++k) {
       const double m = quantile(*stages[k].second, 0.5);
       stage_ms[stages[k].first] = fixed(m, 3);
       row += fmt(k == 1 ? "%11.2f" : "%9.2f", m);

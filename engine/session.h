@@ -100,9 +100,9 @@ struct SessionTimings {
 // sessions and the live worker. `mutex` serialises the networks between a
 // session's commands and the live worker.
 // The initial face is fitted to the drawing as `infer`'s is (face_fit.h), in
-// this many rounds of its 4: with the networks they take about 7.2 ms of the
-// 8 ms a stroke may take (`bench --only engine`; 4 rounds: 7.9 ms), and
-// they give most of the gain (first 300 clean new faces: 4.26 ICT mm
+// this many rounds of its 4: with the networks they take about 7 ms of the
+// 8 ms a stroke may take (`bench --only engine`: 6.8-7.1 ms median; 4
+// rounds, before the faster snapping, 7.9 ms), and they give most of the gain (first 300 clean new faces: 4.26 ICT mm
 // unfitted, 3.42 with 2 rounds, 3.36 with 3, 3.32 with 4).
 constexpr int kSessionFitRounds = 3;
 
