@@ -462,7 +462,7 @@ bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& erro
 }
 
 // infer: one sketch to a face on one thread as `infer` runs it (PixelCNN,
-// three snap rounds and PixelShapeCNN: face_infer_staged without the
+// its snap pass and PixelShapeCNN: face_infer_staged without the
 // distances), and with the fit to the drawing after it (`infer --fit`,
 // engine/face_fit.h). Sketches: the hand-typed ones of docs/freehand and the
 // renderer's sketches of the faces inferred from them.

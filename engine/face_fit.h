@@ -55,8 +55,11 @@ struct FaceFitParams {
   // trust tests above, and a point-to-line fit under ICT's prior (identity
   // weights N(0, identity_sd^2), blendshape weights N(0, expression_sd^2)),
   // so depth follows what the drawn x, y say of it. The network's face gives
-  // the first round's curves. 0: no model fit.
-  int model_rounds = 4;
+  // the first round's curves. 0: no model fit. Five: each round costs about
+  // 0.7 ms, and the fifth still gains on the own new-face split (first 300,
+  // one snap pass: 3.33 -> 3.31 ICT mm clean, 5.30 -> 5.23 augmented; a sixth
+  // 3.29 / 5.18).
+  int model_rounds = 5;
   double model_sigma_px = 4;  // a trusted point's noise across its line
   double identity_sd = 1.3, expression_sd = 0.15;
   // The model fit's targets are neither averaged along the curve nor

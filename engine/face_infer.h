@@ -27,8 +27,12 @@ struct FaceInfer {
   // The code PixelShapeCNN reads: the face's projected curve handles snapped
   // onto the sketch's lines within snap_radius_px, then encoded; snap_rounds
   // passes, each from the face of the one before. 0: one pass, the first
-  // face's curves encoded as they are (no snapping).
-  int snap_rounds = 3;
+  // face's curves encoded as they are (no snapping). One pass: each further
+  // one snaps from PixelShapeCNN's own face, which a turned or shifted
+  // drawing leads astray, and the fit after it relabels the ink anyway (first
+  // 300 of the own new-face split, infer with its fit, ICT mm: augmented 5.30
+  // with 1 pass, 5.73 with 3; clean 3.33 and 3.32).
+  int snap_rounds = 1;
   double snap_radius_px = 5;
   // The factored core's basis rows of the curve-handle vertices (x, y, z of
   // each, in handle_vertices order): the snap rounds need only those vertices.

@@ -655,7 +655,6 @@ bool session_engine_load(const std::string& model_dir, const std::string& weight
   // The fit's factor doubles as the follow-up one: the handle set is all
   // curve vertices (gaps are held where the network puts them), the region
   // the whole mesh (region_cm 0).
-  e.fit.params.model_rounds = kSessionFitRounds;
   e.fit.params.region_cm = 0;
   if (!face_fit_precompute(e.infer, e.fit, error)) return false;
   const std::string gpath = weights_dir + "/gesture_cnn.s2fw";

@@ -99,16 +99,11 @@ struct SessionTimings {
 // What the session computes with, loaded once and shared (by pointer) by
 // sessions and the live worker. `mutex` serialises the networks between a
 // session's commands and the live worker.
-// The initial face is fitted to the drawing as `infer`'s is (face_fit.h), in
-// this many rounds of its 4: with the networks they take about 7 ms of the
-// 8 ms a stroke may take (`bench --only engine`: 6.8-7.1 ms median; 4
-// rounds, before the faster snapping, 7.9 ms), and they give most of the gain (first 300 clean new faces: 4.26 ICT mm
-// unfitted, 3.42 with 2 rounds, 3.36 with 3, 3.32 with 4).
-constexpr int kSessionFitRounds = 3;
-
 struct SessionEngine {
   FaceInfer infer;
-  // The initial face's fit to the drawing (kSessionFitRounds rounds). Its
+  // The initial face's fit to the drawing, infer's own (face_fit.h: its 5
+  // rounds and the networks take 6.3-6.5 ms median of the 8 ms a stroke may
+  // take, `bench --only engine`). Its
   // deformation factor (whole mesh, handles fit.handle_vertices: every curve
   // vertex, ascending) is also the one every follow-up edit solves with.
   FaceFit fit;

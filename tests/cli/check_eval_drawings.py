@@ -19,7 +19,7 @@ STYLES = ["cartoon", "clean", "detailed", "render", "sketchy"]
 # ICT mm (vertices 0-9408, all 60 faces) of infer (fitted in ICT's linear face
 # space, its default) with the shipped weights (PixelShapeCNN of data version
 # 2); a retrained network or a better fit may beat them, not lose 5% on one.
-MEASURED_ICT_MM = {"cartoon": 4.727, "clean": 4.368, "detailed": 7.586, "render": 3.462, "sketchy": 4.792}
+MEASURED_ICT_MM = {"cartoon": 4.814, "clean": 4.311, "detailed": 7.237, "render": 3.303, "sketchy": 4.719}
 
 
 def main():

@@ -80,7 +80,7 @@ int cmd_infer(int argc, char** argv) {
   if (a.has("--fit") && a.has("--no-fit")) return fail("infer", "give --fit or --no-fit, not both", 2);
   const bool fit_face = !a.has("--no-fit");
   engine::FaceInfer fi;
-  const std::string rounds = a.get("--snap-rounds", "3");
+  const std::string rounds = a.get("--snap-rounds", std::to_string(fi.snap_rounds));
   char* end = nullptr;
   const long nr = std::strtol(rounds.c_str(), &end, 10);
   if (rounds.empty() || *end || nr < 0 || nr > 10 || rounds[0] == ' ')
