@@ -374,6 +374,8 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
   }
   if (!(o.jaw_outline >= 0 && o.jaw_outline <= 1))
     return error = "sketch_set_make: the jaw outline's share must be in 0..1", false;
+  if (!(o.extra_lines >= 0 && o.extra_lines <= 1))
+    return error = "sketch_set_make: the extra lines' probability must be in 0..1", false;
   if (o.jaw_outline > 0 && d.render.jaw.empty())
     return error = "sketch_set_make: the jaw outline needs the ICT landmarks (loaded with fresh faces)", false;
   out = SketchSet{};
@@ -402,6 +404,7 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
       so.augment = o.augment;
       so.conventions = o.conventions;
       so.convention_params.jaw_outline = o.jaw_outline;
+      so.convention_params.extra_lines = o.extra_lines;
       so.seed = seed_mix(seed_mix(o.seed, uint64_t(m)), uint64_t(v));
       geom::SketchLines lines;
       std::string err;

@@ -156,6 +156,7 @@ struct SketchSetOptions {
   bool augment = true;
   bool conventions = false;  // with augment: drawing conventions (geom/sketch/drawing_conventions.h)
   double jaw_outline = 0;    // with conventions: ConventionParams::jaw_outline (needs d.render.jaw)
+  double extra_lines = 0;    // with conventions: ConventionParams::extra_lines
   uint64_t seed = 1;  // entry seeds derive from (seed, model, variant)
   int threads = 2;
   // The shape input: the labelled curves' samples (NaN where a curve is

@@ -256,6 +256,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   so.wrinkles = var.wrinkles;
   so.conventions = o.conventions;
   so.jaw_outline = o.conventions ? o.jaw_outline : 0;
+  so.extra_lines = o.conventions ? o.extra_lines : 0;
   so.seed = o.data_seed;
   so.threads = o.threads;
   so.shape_samples = o.shape_samples && var.shape();
@@ -418,6 +419,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
         {"fresh_faces", o.fresh_faces}, {"train_interpolated", o.train_interpolated ? 1 : 0},
         {"conventions", o.conventions ? 1 : 0}};
     if (o.jaw_outline > 0) settings["jaw_outline_pct"] = int64_t(std::lround(100 * o.jaw_outline));
+    if (o.extra_lines > 0) settings["extra_lines_pct"] = int64_t(std::lround(100 * o.extra_lines));
     if (sg.index >= 2) settings["shape_input_norm"] = 1;  // regressors train on standardised codes
     const bool resumed = file_exists(ckpt);
     if (resumed) {
@@ -560,6 +562,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   nn::weights_builder_set_i64(b, "face.fresh_faces", o.fresh_faces);
   nn::weights_builder_set_i64(b, "face.conventions", o.conventions ? 1 : 0);
   if (o.conventions && o.jaw_outline > 0) nn::weights_builder_set_f64(b, "face.jaw_outline", o.jaw_outline);
+  if (o.conventions && o.extra_lines > 0) nn::weights_builder_set_f64(b, "face.extra_lines", o.extra_lines);
   nn::weights_builder_set_str(b, "face.shape_input", so.shape_samples ? "samples" : "code");
   if (so.shape_samples)  // what a missing curve's samples read as
     nn::weights_builder_add_f32(b, "shape.fill", nn::DType::f32, {int64_t(code_norm.mean.size())},

@@ -154,12 +154,115 @@ void jaw_outline(const CurveHandles& h, const Eigen::MatrixX2d& jaw, double dept
   lines.push_back(std::move(c));
 }
 
+// The mean of the middle third of a curve's points.
+Eigen::Vector2d middle(const SketchCurve& c) {
+  const long n = c.points.rows(), a = n / 3, len = std::max(1L, n - 2 * a);
+  return c.points.middleRows(a, len).colwise().mean().transpose();
+}
+
+Eigen::MatrixX2d circle(const Eigen::Vector2d& centre, double r, int n = 12) {
+  Eigen::MatrixX2d P(n, 2);
+  for (int i = 0; i < n; ++i) {
+    const double t = 6.283185307179586 * i / n;
+    P.row(i) << centre.x() + r * std::cos(t), centre.y() + r * std::sin(t);
+  }
+  return P;
+}
+
+// Where the extra lines go, read off the labelled lines before any stroke
+// convention moves them.
+struct ExtraAnchors {
+  std::vector<std::pair<Eigen::Vector2d, double>> eyes;  // centre, lid-to-lid height
+  std::vector<Eigen::MatrixX2d> brows;
+  bool folds = false;
+  Eigen::Vector2d wing[2], corner[2];  // left and right (smaller column first)
+};
+
+ExtraAnchors extra_anchors(const CurveHandles& h, SketchLines& lines) {
+  ExtraAnchors a;
+  for (const char* side : {"left", "right"}) {
+    const SketchCurve* up = find_line(h, lines, std::string("eye_") + side + "_upper");
+    const SketchCurve* lo = find_line(h, lines, std::string("eye_") + side + "_lower");
+    if (up && up->points.rows() >= 3) {
+      const double width = up->points.col(0).maxCoeff() - up->points.col(0).minCoeff();
+      const Eigen::Vector2d top = middle(*up);
+      const Eigen::Vector2d bottom = lo && lo->points.rows() >= 3 ? middle(*lo) : top + Eigen::Vector2d(0, 0.35 * width);
+      a.eyes.push_back({0.5 * (top + bottom), std::max(2.0, (bottom - top).norm())});
+    }
+    if (const SketchCurve* b = find_line(h, lines, std::string("brow_") + side); b && b->points.rows() >= 4)
+      a.brows.push_back(b->points);
+  }
+  const SketchCurve* nose = find_line(h, lines, "nose");
+  const SketchCurve* mouth = find_line(h, lines, "lip_outer");
+  if (!mouth) mouth = find_line(h, lines, "mouth_upper");
+  if (nose && mouth && nose->points.rows() >= 3 && mouth->points.rows() >= 3) {
+    Eigen::Index l, r;
+    nose->points.col(0).minCoeff(&l), nose->points.col(0).maxCoeff(&r);
+    a.wing[0] = nose->points.row(l).transpose(), a.wing[1] = nose->points.row(r).transpose();
+    mouth->points.col(0).minCoeff(&l), mouth->points.col(0).maxCoeff(&r);
+    a.corner[0] = mouth->points.row(l).transpose(), a.corner[1] = mouth->points.row(r).transpose();
+    a.folds = a.corner[0].y() > a.wing[0].y() && a.corner[1].y() > a.wing[1].y();
+  }
+  return a;
+}
+
+// Pupils, double brows and nasolabial folds, each with probability p (from
+// rng only here, after every other draw).
+void extra_lines(double p, const ExtraAnchors& a, Rng& rng, SketchLines& extra) {
+  const double u_pupils = rng.uniform(), u_brows = rng.uniform(), u_folds = rng.uniform();
+  const bool dot = rng.uniform() < 0.5, closed_brows = rng.uniform() < 0.5;
+  const double pupil = rng.uniform(0.25, 0.45), look = rng.uniform(-0.15, 0.15), brow_gap = rng.uniform(2.0, 4.0);
+  const double fold_out = rng.uniform(2.0, 5.0), fold_len = rng.uniform(0.6, 1.0), fold_bulge = rng.uniform(1.0, 4.0);
+  if (u_pupils < p)
+    for (const auto& [centre, height] : a.eyes) {
+      const Eigen::Vector2d c = centre + Eigen::Vector2d(look * 2 * height, 0);
+      const double r = pupil * height;
+      SketchCurve ring = wrinkle_line(circle(c, r));
+      ring.closed = true;
+      extra.push_back(ring);
+      if (dot) {
+        SketchCurve inner = wrinkle_line(circle(c, 0.5 * r, 8));
+        inner.closed = true;
+        extra.push_back(inner);
+      }
+    }
+  if (u_brows < p)
+    for (const Eigen::MatrixX2d& b : a.brows) {
+      Eigen::MatrixX2d edge = b;
+      edge.col(1).array() -= brow_gap;
+      if (!closed_brows) {
+        extra.push_back(wrinkle_line(edge));
+        continue;
+      }
+      Eigen::MatrixX2d ring(2 * b.rows(), 2);
+      ring << b, edge.colwise().reverse();
+      SketchCurve c = wrinkle_line(ring);
+      c.closed = true;
+      extra.push_back(c);
+    }
+  if (u_folds < p && a.folds)
+    for (int s = 0; s < 2; ++s) {
+      const double out = s == 0 ? -1 : 1;
+      const Eigen::Vector2d from = a.wing[s] + Eigen::Vector2d(out * fold_out, 0);
+      const Eigen::Vector2d corner = a.corner[s] + Eigen::Vector2d(out * fold_out, 2);
+      const Eigen::Vector2d to = from + fold_len * (corner - from) * 1.15;
+      // bulging outwards: arc() bulges towards row 0, so build it in a turned frame
+      const Eigen::Vector2d mid = 0.5 * (from + to) + Eigen::Vector2d(out * fold_bulge, 0);
+      Eigen::MatrixX2d P(12, 2);
+      for (int i = 0; i < 12; ++i) {
+        const double t = i / 11.0;
+        P.row(i) = ((1 - t) * (1 - t) * from + 2 * t * (1 - t) * mid + t * t * to).transpose();
+      }
+      extra.push_back(wrinkle_line(P));
+    }
+}
+
 }  // namespace
 
 const std::vector<std::string>& convention_names() {
   static const std::vector<std::string> names = {"face_only", "hairline", "no_ears", "nose_base", "nostrils",
                                                  "single_line_eyes", "eye_creases", "single_line_lips", "broken",
-                                                 "overdrawn", "misplaced", "thin_pen", "thick_pen", "jaw_outline"};
+                                                 "overdrawn", "misplaced", "thin_pen", "thick_pen", "jaw_outline", "extra_lines"};
   return names;
 }
 
@@ -182,6 +285,7 @@ bool convention_params_only(const std::string& name, ConventionParams& p) {
   else if (name == "thin_pen") q.width[0] = q.width[1] = 1.2;
   else if (name == "thick_pen") q.width[0] = q.width[1] = 4.2;
   else if (name == "jaw_outline") q.jaw_outline = 1;
+  else if (name == "extra_lines") q.extra_lines = 1;
   else return false;
   p = q;
   return true;
@@ -206,6 +310,7 @@ void drawing_strokes(const ConventionParams& p, const CurveHandles& handles, Rng
   const double u_hair = rng.uniform(), u_crease = rng.uniform(), u_nostrils = rng.uniform();
   const double width = rng.uniform(p.width[0], p.width[1]);
   SketchLines extra;
+  const ExtraAnchors anchors = p.extra_lines > 0 ? extra_anchors(handles, lines) : ExtraAnchors();
   // A hairline across a silhouette left open at the top.
   if (const SketchCurve* s = find_line(handles, lines, "silhouette"); s && !s->closed && s->points.rows() > 8) {
     const Eigen::Vector2d a = s->points.row(0).transpose(), b = s->points.row(s->points.rows() - 1).transpose();
@@ -248,6 +353,7 @@ void drawing_strokes(const ConventionParams& p, const CurveHandles& handles, Rng
     }
     out.push_back(std::move(c));
   }
+  if (p.extra_lines > 0) extra_lines(p.extra_lines, anchors, rng, extra);
   for (SketchCurve& c : extra) out.push_back(std::move(c));
   for (SketchCurve& c : out) c.width = width;
   lines = std::move(out);

@@ -8,7 +8,9 @@
 //     shape code is fitted to the lines after this pass;
 //   drawing_strokes: how they are drawn, for the picture only (a hairline
 //     across an open silhouette, eyelid creases, nostrils, strokes broken
-//     into pieces, overdrawn, misplaced, one pen width from 1 to 4 pixels).
+//     into pieces, overdrawn, misplaced, one pen width from 1 to 4 pixels;
+//     optionally lines no curve handle describes: pupils, brows drawn
+//     twice or as a closed shape, nasolabial folds).
 #pragma once
 #include <string>
 #include <vector>
@@ -37,6 +39,13 @@ struct ConventionParams {
   // of the labels. Off by default and drawn from the stream only when on,
   // so data version 2's sketches stay as they were (train --jaw-outline).
   double jaw_outline = 0;
+  // Lines people draw that no curve handle describes, for the picture only:
+  // each of pupils (a ring or a dot in each eye), double brows (a second
+  // edge 2-4 px above each brow, or the two closed into one shape) and
+  // nasolabial folds (nose wing to past the mouth corner) drawn with this
+  // probability. Off by default and drawn from the stream only when on, after
+  // every other draw (train --extra-lines).
+  double extra_lines = 0;
 };
 
 // Parameters with every convention off but `name` (one of convention_names(),

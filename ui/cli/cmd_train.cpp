@@ -21,7 +21,8 @@ const char kHelp[] =
     "                         [--sketches K] [--epochs E1,E2,E3] [--lr R1,R2,R3] [--threads T]\n"
     "                         [--head-epochs H] [--head-lr R] [--clip C] [--handle-weight W]\n"
     "                         [--clip-per-tensor] [--max-steps N] [--fresh F] [--no-interpolated]\n"
-    "                         [--conventions [--jaw-outline P]] [--curve-samples] [--snapped-from PIXEL.s2fw] [--json]\n"
+    "                         [--conventions [--jaw-outline P] [--extra-lines P]] [--curve-samples]\n"
+    "                         [--snapped-from PIXEL.s2fw] [--json]\n"
     "  Trains NAME (pixel_shape_cnn, the default and shipped network; pixel_cnn,\n"
     "  pixel_cnn_wrinkle, shape_nn, pixel_cnn_single for the ablation table) on the\n"
     "  25,000 database models of the model folder, 10% held out by --data-seed.\n"
@@ -44,7 +45,9 @@ const char kHelp[] =
     "  --conventions draws the training sketches with varied drawing conventions\n"
     "  (docs/training.md; `render --augment --conventions` shows them); --jaw-outline P\n"
     "  draws a share P (0..1) of them with the jaw inside the silhouette as the outline,\n"
-    "  closed by a hairline, the silhouette and ears left out of the labels (needs --fresh).\n"
+    "  closed by a hairline, the silhouette and ears left out of the labels (needs --fresh);\n"
+    "  --extra-lines P draws each of pupils, double brows and nasolabial folds, lines no\n"
+    "  curve handle describes, with probability P (0..1) into the pictures.\n"
     "  --curve-samples: the shape input is the labelled curves' samples (2 per point,\n"
     "  40 on the silhouette, 8 on each feature line) instead of the 66-number code.\n"
     "  --snapped-from: the shape input of each training sketch as infer's first round\n"
@@ -93,7 +96,7 @@ int cmd_train(int argc, char** argv) {
   if (!parse_args(argc, argv, 1,
                   {"--net", "--out", "--model", "--seed", "--data-seed", "--sketches", "--epochs", "--lr", "--threads",
                    "--handle-weight", "--max-steps", "--limit-models", "--head-epochs", "--head-lr", "--clip",
-                   "--fresh", "--snapped-from", "--jaw-outline"},
+                   "--fresh", "--snapped-from", "--jaw-outline", "--extra-lines"},
                   {"--clip-per-tensor", "--no-interpolated", "--conventions", "--curve-samples", "--json", "--help"}, a, error))
     return fail("train", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
@@ -162,8 +165,10 @@ int cmd_train(int argc, char** argv) {
   if (!float_opt("--head-lr", 0, false, 10, "--head-lr must be in (0, 10)", head_lr) ||
       !float_opt("--clip", 0, true, 1e6, "--clip must be 0 (none) .. 1e6", o.clip) ||
       !float_opt("--handle-weight", 1, true, 100, "--handle-weight must be 1..100", o.handle_weight) ||
-      !float_opt("--jaw-outline", 0, true, 1, "--jaw-outline must be 0..1", o.jaw_outline))
+      !float_opt("--jaw-outline", 0, true, 1, "--jaw-outline must be 0..1", o.jaw_outline) ||
+      !float_opt("--extra-lines", 0, true, 1, "--extra-lines must be 0..1", o.extra_lines))
     return fail("train", error, 2);
+  if (o.extra_lines > 0 && !o.conventions) return fail("train", "--extra-lines goes with --conventions", 2);
   if (o.jaw_outline > 0 && (!o.conventions || o.fresh_faces == 0))
     return fail("train", "--jaw-outline goes with --conventions and --fresh (it needs the ICT landmarks)", 2);
   o.head_lr = float(head_lr);
@@ -173,14 +178,16 @@ int cmd_train(int argc, char** argv) {
     return fail("train", error);
   char jaw_arg[40] = "";
   if (o.jaw_outline > 0) std::snprintf(jaw_arg, sizeof jaw_arg, " --jaw-outline %g", o.jaw_outline);
+  char extra_arg[40] = "";
+  if (o.extra_lines > 0) std::snprintf(extra_arg, sizeof extra_arg, " --extra-lines %g", o.extra_lines);
   char cmd[1024];
   std::snprintf(cmd, sizeof cmd, "sketch2face train --net %s --seed %llu --data-seed %llu --sketches %d --epochs %d,%d,%d --lr %g,%g,%g "
-                "--head-epochs %d --head-lr %g --clip %g%s --handle-weight %g%s%s%s%s%s%s",
+                "--head-epochs %d --head-lr %g --clip %g%s --handle-weight %g%s%s%s%s%s%s%s",
                 o.variant.c_str(), (unsigned long long)o.seed, (unsigned long long)o.data_seed, o.sketch_variants,
                 o.epochs[0], o.epochs[1], o.epochs[2], o.lr[0], o.lr[1], o.lr[2], o.head_epochs, o.head_lr, o.clip, o.clip_per_tensor ? " --clip-per-tensor" : "", o.handle_weight,
                 o.fresh_faces > 0 ? (" --fresh " + std::to_string(o.fresh_faces)).c_str() : "",
                 o.train_interpolated ? "" : " --no-interpolated", o.conventions ? " --conventions" : "",
-                jaw_arg,
+                jaw_arg, extra_arg,
                 o.shape_samples ? " --curve-samples" : "",
                 o.snapped_from.empty() ? "" : (" --snapped-from " + o.snapped_from).c_str());
   o.command = cmd;

@@ -160,3 +160,55 @@ TEST_CASE("drawing_conventions: the jaw as the outline, closed by a hairline; si
   REQUIRE(sketch_lines(data, V, o, no_jaw_ids, error));
   CHECK(named(data, no_jaw_ids, "silhouette"));
 }
+
+TEST_CASE("drawing_strokes: extra lines (pupils, double brows, folds) for the picture only, drawn after the rest",
+          "[conventions]") {
+  const SketchRenderData& data = sketch_test::fixture().render;
+  const SketchLines plain = template_lines(data);
+  ConventionParams on;
+  REQUIRE(convention_params_only("extra_lines", on));
+  ConventionParams off = on;
+  off.extra_lines = 0;
+  SketchLines with = plain, without = plain;
+  Rng ra(9), rb(9);
+  drawing_strokes(on, data.handles, ra, with);
+  drawing_strokes(off, data.handles, rb, without);
+  // Every other draw is as it was: the lines without come first, unchanged.
+  REQUIRE(with.size() >= without.size() + 6);  // two pupils, two brows, two folds at least
+  for (size_t i = 0; i < without.size(); ++i) CHECK(with[i].points == without[i].points);
+  for (size_t i = without.size(); i < with.size(); ++i) {
+    CHECK(with[i].handle < 0);  // no label: the shape code never reads them
+    CHECK(with[i].kind == CurveKind::wrinkle);
+    CHECK(with[i].points.allFinite());
+  }
+  // A pupil in each eye: a closed line centred between its lids.
+  for (const char* eye : {"eye_left", "eye_right"}) {
+    const SketchCurve* up = named(data, plain, std::string(eye) + "_upper");
+    const SketchCurve* lo = named(data, plain, std::string(eye) + "_lower");
+    REQUIRE(up);
+    REQUIRE(lo);
+    const double x0 = up->points.col(0).minCoeff(), x1 = up->points.col(0).maxCoeff();
+    const double y0 = up->points.col(1).minCoeff(), y1 = lo->points.col(1).maxCoeff();
+    int pupils = 0;
+    for (size_t i = without.size(); i < with.size(); ++i) {
+      const Eigen::RowVector2d c = with[i].points.colwise().mean();
+      const double r = (with[i].points.col(0).maxCoeff() - with[i].points.col(0).minCoeff()) / 2;
+      pupils += with[i].closed && c.x() > x0 && c.x() < x1 && c.y() > y0 && c.y() < y1 && r < 0.3 * (x1 - x0);
+    }
+    CHECK(pupils >= 1);
+  }
+  // Folds: open lines from the nose's rows down past the mouth's top.
+  const SketchCurve* nose = named(data, plain, "nose");
+  const SketchCurve* lips = named(data, plain, "lip_outer");
+  REQUIRE(nose);
+  REQUIRE(lips);
+  int folds = 0;
+  for (size_t i = without.size(); i < with.size(); ++i) {
+    const auto& P = with[i].points;
+    folds += !with[i].closed && P.col(1).minCoeff() <= nose->points.col(1).maxCoeff() + 1 &&
+             P.col(1).maxCoeff() > lips->points.col(1).minCoeff();
+  }
+  CHECK(folds == 2);
+  // Off, the stream is not touched: the same seed gives the same draws after it.
+  CHECK(ra.uniform() != rb.uniform());
+}
