@@ -78,15 +78,19 @@ SketchCurve wrinkle_line(Eigen::MatrixX2d points) {
   return c;
 }
 
-// An arc from a to b bulging `bulge` pixels up (towards row 0).
-Eigen::MatrixX2d arc(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double bulge, int n = 16) {
-  const Eigen::Vector2d mid = 0.5 * (a + b) - Eigen::Vector2d(0, 2 * bulge);
+// The quadratic Bezier curve from a to b with control point `mid`, n points.
+Eigen::MatrixX2d bezier(const Eigen::Vector2d& a, const Eigen::Vector2d& mid, const Eigen::Vector2d& b, int n) {
   Eigen::MatrixX2d P(n, 2);
   for (int i = 0; i < n; ++i) {
     const double t = double(i) / (n - 1);
     P.row(i) = ((1 - t) * (1 - t) * a + 2 * t * (1 - t) * mid + t * t * b).transpose();
   }
   return P;
+}
+
+// An arc from a to b bulging `bulge` pixels up (towards row 0).
+Eigen::MatrixX2d arc(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double bulge, int n = 16) {
+  return bezier(a, 0.5 * (a + b) - Eigen::Vector2d(0, 2 * bulge), b, n);
 }
 
 // Pieces of c with `cuts` gaps of gap pixels at random places along it.
@@ -245,15 +249,9 @@ void extra_lines(double p, const ExtraAnchors& a, Rng& rng, SketchLines& extra) 
       const double out = s == 0 ? -1 : 1;
       const Eigen::Vector2d from = a.wing[s] + Eigen::Vector2d(out * fold_out, 0);
       const Eigen::Vector2d corner = a.corner[s] + Eigen::Vector2d(out * fold_out, 2);
-      const Eigen::Vector2d to = from + fold_len * (corner - from) * 1.15;
-      // bulging outwards: arc() bulges towards row 0, so build it in a turned frame
-      const Eigen::Vector2d mid = 0.5 * (from + to) + Eigen::Vector2d(out * fold_bulge, 0);
-      Eigen::MatrixX2d P(12, 2);
-      for (int i = 0; i < 12; ++i) {
-        const double t = i / 11.0;
-        P.row(i) = ((1 - t) * (1 - t) * from + 2 * t * (1 - t) * mid + t * t * to).transpose();
-      }
-      extra.push_back(wrinkle_line(P));
+      const Eigen::Vector2d to = from + 1.15 * fold_len * (corner - from);  // up to 15% past the corner
+      const Eigen::Vector2d mid = 0.5 * (from + to) + Eigen::Vector2d(out * fold_bulge, 0);  // bulging outwards
+      extra.push_back(wrinkle_line(bezier(from, mid, to, 12)));
     }
 }
 
