@@ -71,10 +71,11 @@ void remove_named(const CurveHandles& h, SketchLines& lines, const std::vector<s
               lines.end());
 }
 
-SketchCurve wrinkle_line(Eigen::MatrixX2d points) {
+SketchCurve wrinkle_line(Eigen::MatrixX2d points, bool closed = false) {
   SketchCurve c;
   c.kind = CurveKind::wrinkle;
   c.points = std::move(points);
+  c.closed = closed;
   return c;
 }
 
@@ -153,9 +154,7 @@ void jaw_outline(const CurveHandles& h, const Eigen::MatrixX2d& jaw, double dept
   const Eigen::MatrixX2d J = smooth_through(jaw), H = arc(b, a, bulge, 24);
   Eigen::MatrixX2d ring(J.rows() + H.rows() - 2, 2);
   ring << J, H.middleRows(1, H.rows() - 2);
-  SketchCurve c = wrinkle_line(ring);
-  c.closed = true;
-  lines.push_back(std::move(c));
+  lines.push_back(wrinkle_line(ring, true));
 }
 
 // The mean of the middle third of a curve's points.
@@ -221,14 +220,8 @@ void extra_lines(double p, const ExtraAnchors& a, Rng& rng, SketchLines& extra) 
     for (const auto& [centre, height] : a.eyes) {
       const Eigen::Vector2d c = centre + Eigen::Vector2d(look * 2 * height, 0);
       const double r = pupil * height;
-      SketchCurve ring = wrinkle_line(circle(c, r));
-      ring.closed = true;
-      extra.push_back(ring);
-      if (dot) {
-        SketchCurve inner = wrinkle_line(circle(c, 0.5 * r, 8));
-        inner.closed = true;
-        extra.push_back(inner);
-      }
+      extra.push_back(wrinkle_line(circle(c, r), true));
+      if (dot) extra.push_back(wrinkle_line(circle(c, 0.5 * r, 8), true));
     }
   if (u_brows < p)
     for (const Eigen::MatrixX2d& b : a.brows) {
@@ -240,9 +233,7 @@ void extra_lines(double p, const ExtraAnchors& a, Rng& rng, SketchLines& extra) 
       }
       Eigen::MatrixX2d ring(2 * b.rows(), 2);
       ring << b, edge.colwise().reverse();
-      SketchCurve c = wrinkle_line(ring);
-      c.closed = true;
-      extra.push_back(c);
+      extra.push_back(wrinkle_line(ring, true));
     }
   if (u_folds < p && a.folds)
     for (int s = 0; s < 2; ++s) {
@@ -341,9 +332,7 @@ void drawing_strokes(const ConventionParams& p, const CurveHandles& handles, Rng
     const double gap = rng.uniform(2.0, 6.0);
     c.points.rowwise() += shift;
     if (u_over < p.overdrawn) {
-      SketchCurve again = wrinkle_line(c.points.rowwise() + over);
-      again.closed = c.closed;
-      extra.push_back(again);
+      extra.push_back(wrinkle_line(c.points.rowwise() + over, c.closed));
     }
     if (u_break < p.broken && c.points.rows() >= 8) {
       for (SketchCurve& piece : break_line(c, rng, cuts, gap)) out.push_back(std::move(piece));
