@@ -37,6 +37,12 @@ bool face_regressor_load(const std::string& path, int threads, FaceRegressor& r,
     return error = "face_regressor_load: " + path + ": reads " + std::to_string(n.config.shape_dim) +
                    " shape numbers, the shape code has " + std::to_string(geom::kShapeCodeSize), false;
   }
+  std::string labels = "exact";
+  if (nn::weights_find_kv(f, "face.shape_labels") && !nn::weights_get_str(f, "face.shape_labels", labels, error))
+    return error = "face_regressor_load: " + path + ": " + error, false;
+  if (labels != "exact" && labels != "snapped")
+    return error = "face_regressor_load: " + path + ": unknown shape labels '" + labels + "'", false;
+  r.snapped_labels = labels == "snapped";
   r.net = std::move(n);
   r.path = path, r.variant = variant, r.wrinkles = wrinkles != 0, r.data_seed = seed;
   r.pool = threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr;

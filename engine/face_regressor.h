@@ -27,6 +27,10 @@ struct FaceRegressor {
   // curve's samples are NaN and read as the network's shape.fill (nn/net.h:
   // the training mean).
   bool shape_samples = false;
+  // Trained on shape inputs made by snapping PixelCNN's curves onto the ink
+  // (face.shape_labels "snapped", train --snapped-from: what infer gives it)
+  // rather than from the renderer's exact labels ("exact", or no key).
+  bool snapped_labels = false;
   bool image() const { return net.config.input_size > 0; }
   bool shape() const { return net.config.shape_dim > 0; }
 };

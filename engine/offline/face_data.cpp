@@ -464,6 +464,7 @@ bool sketch_set_snap(const FaceData& d, const std::string& model_dir, const std:
     }
   });
   if (!first_error.empty()) return error = "sketch_set_snap: " + first_error, false;
+  set.snapped = true;
   return true;
 }
 

@@ -142,6 +142,7 @@ struct SketchSet {
   std::vector<float> codes;      // per entry: code_size (the shape code, or the curves' samples)
   int code_size = geom::kShapeCodeSize;
   long fit_failures = 0;         // sketches whose shape code fit failed (code = mean)
+  bool snapped = false;          // shape inputs from sketch_set_snap, not the exact labels
   int count() const { return int(models.size()) * variants; }
   // Entry e as the network input (256 x 256 floats, 1 = line).
   void image(int e, float* out) const;

@@ -115,6 +115,7 @@ bool face_evaluate(const FaceData& d, FaceRegressor& r, const SketchSet& set, in
   face_score_codes(d, models, U, W, threads, out);
   out.name = r.variant;
   out.shape_input = !r.shape() ? "" : r.shape_samples ? "samples" : "code";
+  out.shape_labels = !r.shape() ? "" : set.snapped ? "snapped" : "exact";
   out.ms_mean = N ? ms / N : 0;
   return true;
 }

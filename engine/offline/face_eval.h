@@ -22,6 +22,7 @@ uint64_t face_test_seed(uint64_t data_seed);
 struct FaceEvalResult {
   std::string name;
   std::string shape_input;  // a network's: "code", "samples" or "" (no shape input, or not a network)
+  std::string shape_labels;  // what that input was made from: "exact" labels, "snapped" (infer's), or ""
   int models = 0;
   double mean_mm = 0;       // over all template vertices of all test models
   double face_mm = 0;       // over the face region's vertices

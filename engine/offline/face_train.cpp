@@ -564,6 +564,9 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   if (o.conventions && o.jaw_outline > 0) nn::weights_builder_set_f64(b, "face.jaw_outline", o.jaw_outline);
   if (o.conventions && o.extra_lines > 0) nn::weights_builder_set_f64(b, "face.extra_lines", o.extra_lines);
   nn::weights_builder_set_str(b, "face.shape_input", so.shape_samples ? "samples" : "code");
+  // Which labels the shape input was made from: eval scores a network on the
+  // inputs it was trained on.
+  if (var.shape()) nn::weights_builder_set_str(b, "face.shape_labels", o.snapped_from.empty() ? "exact" : "snapped");
   if (so.shape_samples)  // what a missing curve's samples read as
     nn::weights_builder_add_f32(b, "shape.fill", nn::DType::f32, {int64_t(code_norm.mean.size())},
                                 code_norm.mean.data());

@@ -18,8 +18,9 @@ import sys
 STYLES = ["cartoon", "clean", "detailed", "render", "sketchy"]
 # ICT mm (vertices 0-9408, all 60 faces) of infer (fitted in ICT's linear face
 # space, its default) with the shipped weights (PixelShapeCNN of data version
-# 2); a retrained network or a better fit may beat them, not lose 5% on one.
-MEASURED_ICT_MM = {"cartoon": 4.814, "clean": 4.311, "detailed": 7.237, "render": 3.303, "sketchy": 4.719}
+# 2, trained on the shape inputs infer makes); a retrained network or a
+# better fit may beat them, not lose 5% on one.
+MEASURED_ICT_MM = {"cartoon": 4.602, "clean": 4.133, "detailed": 7.406, "render": 3.188, "sketchy": 4.566}
 
 
 def main():

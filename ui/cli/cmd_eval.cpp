@@ -3,6 +3,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <sys/stat.h>
 
 #include "engine/offline/face_eval.h"
@@ -22,7 +23,7 @@ namespace {
 const char kHelp[] =
     "usage: sketch2face eval [--weights A.s2fw,B.s2fw,...] [--model DIR] [--limit N] [--clean]\n"
     "                        [--no-mmfit] [--targets] [--fit] [--error-maps DIR] [--threads T] [--json]\n"
-    "                        [--split new|grid|both] [--new-faces N] [--snapped]\n"
+    "                        [--split new|grid|both] [--new-faces N] [--snapped | --exact]\n"
     "  Two splits, the new-face split first: N faces (default 1000) drawn afresh from\n"
     "  the ICT model by a stream no training face comes from (new identities, a quarter\n"
     "  of them strong; expressions as new mixtures of up to 3 blendshapes; needs the\n"
@@ -44,9 +45,11 @@ const char kHelp[] =
     "  (colour bar 0 to 8 mm). --fit adds the faces `infer` makes (PixelCNN, the\n"
     "  shape code snapped from the drawing, PixelShapeCNN: row infer) and the same\n"
     "  fitted to the drawing (row infer+fit, `infer --fit`), on one thread.\n"
-    "  --snapped: the networks read the shape input infer's first round makes of\n"
-    "  each test sketch (weights/pixel_cnn.s2fw's curves snapped onto its ink)\n"
-    "  instead of the exact labels.\n"
+    "  Each network reads the shape input it was trained on (face.shape_labels in\n"
+    "  its file): the exact labels of each test sketch's curves, or, for a network\n"
+    "  trained with --snapped-from, the input infer's first round makes of the\n"
+    "  sketch (weights/pixel_cnn.s2fw's curves snapped onto its ink). --snapped:\n"
+    "  every network reads the snapped input; --exact: every one the exact labels.\n"
     "       sketch2face eval --drawings [DIR] [--styles A,B] [--json]: infer on drawings of new\n"
     "  faces made outside the project, per style (see eval --drawings --help).\n"
     "       sketch2face eval --probes [--json]: linear probes of the shape inputs (see\n"
@@ -54,7 +57,7 @@ const char kHelp[] =
 
 // One row of the table: the errors (mm, 4 decimals) and the time per model (ms).
 Json eval_result_json(const engine::FaceEvalResult& r) {
-  return {{"net", r.name}, {"shape_input", r.shape_input}, {"mean_mm", json_fixed(r.mean_mm, 4)}, {"face_mm", json_fixed(r.face_mm, 4)},
+  return {{"net", r.name}, {"shape_input", r.shape_input}, {"shape_labels", r.shape_labels}, {"mean_mm", json_fixed(r.mean_mm, 4)}, {"face_mm", json_fixed(r.face_mm, 4)},
           {"ict_face_mm", json_fixed(r.ict_face_mm, 4)}, {"median_model_mm", json_fixed(r.median_model_mm, 4)},
           {"p95_model_mm", json_fixed(r.p95_model_mm, 4)}, {"ms", json_fixed(r.ms_mean, 3)}};
 }
@@ -73,9 +76,10 @@ int cmd_eval(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"--weights", "--model", "--limit", "--error-maps", "--threads", "--split", "--new-faces"},
-                  {"--clean", "--no-mmfit", "--targets", "--fit", "--snapped", "--json", "--help"}, a, error, 0))
+                  {"--clean", "--no-mmfit", "--targets", "--fit", "--snapped", "--exact", "--json", "--help"}, a, error, 0))
     return fail("eval", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
+  if (a.has("--snapped") && a.has("--exact")) return fail("eval", "--snapped and --exact exclude each other", 2);
   long limit = 0, threads = 2;
   if (a.values.count("--limit") && !parse_int("--limit", a.get("--limit"), limit, error, 1, 1000000))
     return fail("eval", error, 2);
@@ -137,9 +141,10 @@ int cmd_eval(int argc, char** argv) {
   for (SplitResults& sp : splits) {
     std::vector<int>& models = sp.models;
     if (limit > 0 && size_t(limit) < models.size()) models.resize(size_t(limit));
-    std::map<std::pair<bool, bool>, engine::SketchSet> sets;  // by (wrinkles, curve samples)
+    std::map<std::tuple<bool, bool, bool>, engine::SketchSet> sets;  // by (wrinkles, curve samples, snapped)
     for (auto& n : nets) {
-      const std::pair<bool, bool> key(n.wrinkles, n.shape_samples);
+      const bool snapped = n.shape() && !a.has("--exact") && (a.has("--snapped") || n.snapped_labels);
+      const auto key = std::make_tuple(n.wrinkles, n.shape_samples, snapped);
       const bool have = sets.count(key) > 0;
       engine::SketchSet& set = sets[key];
       if (!have) {
@@ -150,7 +155,7 @@ int cmd_eval(int argc, char** argv) {
         so.seed = engine::face_test_seed(data_seed);
         so.threads = int(threads);
         if (!engine::sketch_set_make(d, models, so, set, error)) return fail("eval", error);
-        if (a.has("--snapped") &&  // the shape inputs infer's first round makes, not the exact labels
+        if (snapped &&  // the shape inputs infer's first round makes, not the exact labels
             !engine::sketch_set_snap(d, dopt.model_dir, engine::weights_folder() + "/pixel_cnn.s2fw", int(threads), set,
                                      error))
           return fail("eval", error);
@@ -213,10 +218,11 @@ int cmd_eval(int argc, char** argv) {
   for (const SplitResults& sp : splits) {
     std::printf("%s split: %zu test models, %s sketches; face height %.2f cm -> 200 mm\n", sp.name.c_str(),
                 sp.models.size(), a.has("--clean") ? "clean" : "augmented", d.metric.face_height_cm);
-    std::printf("%-20s %10s %10s %10s %10s %10s %8s\n", "network", "all (mm)", "face (mm)", "ICT face", "median", "p95",
+    std::printf("%-24s %10s %10s %10s %10s %10s %8s\n", "network", "all (mm)", "face (mm)", "ICT face", "median", "p95",
                 "ms");
     for (const auto& r : sp.results)
-      std::printf("%-20s %10.3f %10.3f %10.3f %10.3f %10.3f %8.3f\n", r.name.c_str(), r.mean_mm, r.face_mm,
+      std::printf("%-24s %10.3f %10.3f %10.3f %10.3f %10.3f %8.3f\n",
+                  (r.name + (r.shape_labels == "snapped" ? " (snapped)" : "")).c_str(), r.mean_mm, r.face_mm,
                   r.ict_face_mm, r.median_model_mm, r.p95_model_mm, r.ms_mean);
   }
   return 0;

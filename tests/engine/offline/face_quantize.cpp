@@ -24,7 +24,7 @@ TEST_CASE("int8 PixelShapeCNN: calibrated on the training split only, close to f
 
   const std::string in = face_test::committed("pixel_shape_cnn.s2fw");
   FaceQuantizeOptions o;
-  o.calibration = 8;
+  o.calibration = 64;  // the CLI's default: 8 gave the shipped network a code nMSE of 1.6e-2
   nn::WeightsBuilder b;
   std::vector<nn::QuantizeLayer> report;
   std::string error;
@@ -60,9 +60,10 @@ TEST_CASE("int8 PixelShapeCNN: calibrated on the training split only, close to f
   }
   INFO("code nMSE int8 vs f32 " << num / den);
   CHECK(num > 0);          // it ran in int8
-  // 1.5e-4 in the gcc release build, 1.2e-3 in the clang sanitizer build: 8
-  // calibration sketches are few, and the two compilers render them a little
-  // apart, which moves the chosen activation steps; the bound keeps a margin
-  // over both.
+  // 6.4e-4 in the gcc release build for the network trained on snapped
+  // inputs (its labelled-input predecessor: 1.5e-4 there, 1.2e-3 in the clang
+  // sanitizer build with 8 calibration sketches; the compilers render the
+  // sketches a little apart, which moves the chosen activation steps); the
+  // bound keeps a margin over both builds.
   CHECK(num / den < 3e-3);
 }

@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include "engine/offline/face_eval.h"
+#include "nn/quantize.h"
+#include "nn/weights.h"
 #include "engine/offline/face_train.h"
 #include "engine/model_folder.h"
 #include "engine/face_fixture.h"
@@ -22,6 +24,19 @@ namespace {
 std::vector<char> file_bytes(const std::string& p) {
   std::ifstream f(p, std::ios::binary);
   return std::vector<char>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+// A ShapeNN small enough to train in a test: the first `models` training
+// models, one sketch each, one epoch of steps 2 and 3, written to `out`.
+engine::FaceTrainOptions small_shape_nn(int models, const std::string& out) {
+  engine::FaceTrainOptions o;
+  o.variant = "shape_nn";
+  o.model_dir = engine::model_folder("");
+  o.limit_models = models, o.val_models = models / 10, o.sketch_variants = 1;
+  o.epochs[0] = 0, o.epochs[1] = 1, o.epochs[2] = 1;
+  o.batch = 10;
+  o.out = out;
+  return o;
 }
 
 }  // namespace
@@ -220,6 +235,33 @@ TEST_CASE("the committed face networks load and score their recorded figure on t
     CHECK(std::abs(res.mean_mm - kv->f) < 0.02);
     CHECK(res.mean_mm < 4.0);
   }
+  // PixelShapeCNN was trained on the shape inputs infer makes (eval scores it on them).
+  engine::FaceRegressor full;
+  std::string error;
+  REQUIRE(engine::face_regressor_load(committed("pixel_shape_cnn.s2fw"), 1, full, error));
+  CHECK(full.snapped_labels);
+}
+
+TEST_CASE("a network trained on snapped shape inputs says so in its file", "[face_train]") {
+  const std::string dir = test_temp_dir("face_snapped");
+  engine::FaceTrainOptions o = small_shape_nn(100, dir + "/snapped.s2fw");
+  o.snapped_from = committed("pixel_cnn.s2fw");
+  engine::FaceTrainReport rep;
+  std::string error;
+  if (!engine::face_train(o, rep, error)) FAIL(error);
+  engine::FaceRegressor r;
+  REQUIRE(engine::face_regressor_load(o.out, 1, r, error));
+  CHECK(r.snapped_labels);
+  CHECK(r.net.config.data_version.find("shape inputs snapped by") != std::string::npos);
+  // A label kind the reader does not know is refused, not read as exact.
+  nn::WeightsFile f;
+  REQUIRE(nn::weights_open(o.out, f, error));
+  nn::WeightsBuilder b;
+  REQUIRE(nn::net_round_fc(f, nn::DType::bf16, b, error));  // the file's keys and tensors
+  nn::weights_builder_set_str(b, "face.shape_labels", "guessed");
+  REQUIRE(nn::weights_write(b, dir + "/unknown.s2fw", error));
+  CHECK_FALSE(engine::face_regressor_load(dir + "/unknown.s2fw", 1, r, error));
+  CHECK(error.find("unknown shape labels 'guessed'") != std::string::npos);
 }
 
 TEST_CASE("a corrupt or foreign weights file is refused as a face network", "[face_train]") {
@@ -287,14 +329,8 @@ TEST_CASE("fresh faces follow the database's models: trained on, or the new-face
 
 TEST_CASE("a network trained on curve samples reads them, a missing curve as the training mean", "[face_train]") {
   const std::string dir = test_temp_dir("face_samples");
-  engine::FaceTrainOptions o;
-  o.variant = "shape_nn";
-  o.model_dir = engine::model_folder("");
-  o.limit_models = 200, o.val_models = 20, o.sketch_variants = 1;
-  o.epochs[0] = 0, o.epochs[1] = 1, o.epochs[2] = 1;
-  o.batch = 10;
+  engine::FaceTrainOptions o = small_shape_nn(200, dir + "/samples.s2fw");
   o.shape_samples = true;
-  o.out = dir + "/samples.s2fw";
   engine::FaceTrainReport rep;
   std::string error;
   if (!engine::face_train(o, rep, error)) FAIL(error);
@@ -302,6 +338,7 @@ TEST_CASE("a network trained on curve samples reads them, a missing curve as the
   REQUIRE(engine::face_regressor_load(o.out, 1, r, error));
   const int total = 2 * shape_sample_total(face_data().handles);
   CHECK(r.shape_samples);
+  CHECK_FALSE(r.snapped_labels);  // trained on the exact labels
   CHECK(r.net.config.shape_dim == total);
   REQUIRE(int(r.net.shape_fill.size()) == total);
   // The samples of a template sketch: every curve there, then one left out.
@@ -356,6 +393,8 @@ TEST_CASE("training sketches can carry the shape input infer's first round makes
   REQUIRE(engine::sketch_set_snap(d, engine::model_folder(""), committed("pixel_cnn.s2fw"), 2, snapped, error));
   REQUIRE(snapped.codes.size() == labelled.codes.size());
   CHECK(snapped.bits == labelled.bits);  // the pictures stay
+  CHECK_FALSE(labelled.snapped);
+  CHECK(snapped.snapped);
   Eigen::VectorXf mean(kShapeCodeSize);
   mean << d.shape.u_mean, d.shape.v_mean;
   double to_labels = 0, mean_to_labels = 0;
