@@ -28,8 +28,10 @@ head="--head-epochs 60 --head-lr 0.01"
 # them with the jaw line as the outline. Its shape input is the one infer
 # makes: PixelCNN's curves snapped onto each training sketch. PixelCNN
 # (infer's first pass) and the other ablation networks keep the paper's data:
-# on data version 2 PixelCNN moves infer 0.1 mm nearer in four drawing
-# styles and 0.45 farther in the detailed one (docs/training.md).
+# on data version 2 PixelCNN moved infer 0.1 mm nearer in four drawing
+# styles and 0.45 farther in the detailed one; with the jaw outline as well,
+# the pair gains in the independent styles but reads a plain long face's
+# head outline as a jaw line (docs/training.md).
 faces="--fresh 16000 --no-interpolated --conventions"
 for n in $nets; do
   case "$n" in
