@@ -6,6 +6,20 @@
 
 namespace s2f::engine {
 
+namespace {
+
+// A string key that may be absent (then `fallback`) and must be `fallback`
+// or `other`; `what` names it in the error.
+bool read_choice(const nn::WeightsFile& f, const std::string& key, const std::string& fallback,
+                 const std::string& other, const std::string& what, std::string& out, std::string& error) {
+  out = fallback;
+  if (nn::weights_find_kv(f, key) && !nn::weights_get_str(f, key, out, error)) return false;
+  if (out != fallback && out != other) return error = "unknown " + what + " '" + out + "'", false;
+  return true;
+}
+
+}  // namespace
+
 bool face_regressor_load(const std::string& path, int threads, FaceRegressor& r, std::string& error) {
   nn::WeightsFile f;
   if (!nn::weights_open(path, f, error)) return false;
@@ -23,12 +37,12 @@ bool face_regressor_load(const std::string& path, int threads, FaceRegressor& r,
     error = "face_regressor_load: " + path + ": no face metadata (" + error + ")";
     return false;
   }
-  std::string input = "code";
-  if (nn::weights_find_kv(f, "face.shape_input") && !nn::weights_get_str(f, "face.shape_input", input, error))
+  std::string input, labels;
+  if (!read_choice(f, "face.shape_input", "code", "samples", "shape input", input, error) ||
+      !read_choice(f, "face.shape_labels", "exact", "snapped", "shape labels", labels, error))
     return error = "face_regressor_load: " + path + ": " + error, false;
   r.shape_samples = input == "samples";
-  if (input != "code" && input != "samples")
-    return error = "face_regressor_load: " + path + ": unknown shape input '" + input + "'", false;
+  r.snapped_labels = labels == "snapped";
   if (r.shape_samples) {  // a curve left out of a drawing is NaN: the network must say what it reads as
     if (n.config.shape_dim <= 0 || n.shape_fill.size() != size_t(n.config.shape_dim))
       return error = "face_regressor_load: " + path + ": reads curve samples but has no shape.fill of " +
@@ -37,12 +51,6 @@ bool face_regressor_load(const std::string& path, int threads, FaceRegressor& r,
     return error = "face_regressor_load: " + path + ": reads " + std::to_string(n.config.shape_dim) +
                    " shape numbers, the shape code has " + std::to_string(geom::kShapeCodeSize), false;
   }
-  std::string labels = "exact";
-  if (nn::weights_find_kv(f, "face.shape_labels") && !nn::weights_get_str(f, "face.shape_labels", labels, error))
-    return error = "face_regressor_load: " + path + ": " + error, false;
-  if (labels != "exact" && labels != "snapped")
-    return error = "face_regressor_load: " + path + ": unknown shape labels '" + labels + "'", false;
-  r.snapped_labels = labels == "snapped";
   r.net = std::move(n);
   r.path = path, r.variant = variant, r.wrinkles = wrinkles != 0, r.data_seed = seed;
   r.pool = threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr;
