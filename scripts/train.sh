@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Trains the shipped face networks into weights/ (about 80 min on 2 cores):
-# PixelShapeCNN (about 33 min) on the full budget, the ablation networks on a
+# Trains the shipped face networks into weights/ (about 2 hours on 2 cores):
+# PixelShapeCNN (about 67 min) on the full budget, the ablation networks on a
 # shorter one (9-14 min each; ShapeNN 10). Resumable: rerun after an interruption and each run continues
 # from its checkpoints (weights/<net>.s2fw.ckpt.*); finished networks are kept.
 # Needs the model folder (scripts/model.sh). Logs: weights/<net>.s2fw.log.csv.
@@ -18,7 +18,7 @@ train() {  # net epochs rates [more options]
 # PixelCNN first: PixelShapeCNN trains on the shape inputs it snaps.
 nets="${*:-pixel_cnn pixel_shape_cnn pixel_cnn_wrinkle pixel_cnn_single shape_nn}"
 # Step 3 starts with epochs of the FC layers on cached conv features (cheap):
-# PixelShapeCNN 120 on 8 sketches per model, then all layers for 4 more; the
+# PixelShapeCNN 120 on 8 sketches per model, then all layers for 24 more; the
 # image ablations 60 on 3 sketches per model and stop there (a shorter
 # budget). ShapeNN has no convs: 165 epochs on the shipped network's data.
 head="--head-epochs 60 --head-lr 0.01"
@@ -37,7 +37,7 @@ for n in $nets; do
   case "$n" in
     pixel_shape_cnn)
       if [ ! -f weights/pixel_cnn.s2fw ]; then echo "train: pixel_shape_cnn needs weights/pixel_cnn.s2fw first" >&2; exit 1; fi
-      train "$n" 3,5,4 0.01,0.01,0.001 --sketches 8 --head-epochs 120 --head-lr 0.01 $faces \
+      train "$n" 3,5,24 0.01,0.01,0.001 --sketches 8 --head-epochs 120 --head-lr 0.01 $faces \
         --jaw-outline 0.25 --snapped-from weights/pixel_cnn.s2fw
       # Shipped with its FC weights in bf16: half their bytes, the part of a
       # pass that waits on memory, for at most 0.005 mm (nn/README.md).

@@ -60,10 +60,11 @@ TEST_CASE("int8 PixelShapeCNN: calibrated on the training split only, close to f
   }
   INFO("code nMSE int8 vs f32 " << num / den);
   CHECK(num > 0);          // it ran in int8
-  // 6.4e-4 in the gcc release build for the network trained on snapped
-  // inputs (its labelled-input predecessor: 1.5e-4 there, 1.2e-3 in the clang
-  // sanitizer build with 8 calibration sketches; the compilers render the
-  // sketches a little apart, which moves the chosen activation steps); the
-  // bound keeps a margin over both builds.
-  CHECK(num / den < 3e-3);
+  // 5.6e-3 in the gcc release build for the shipped network (24 all-layer
+  // epochs; after 4 it was 6.4e-4, its labelled-input predecessor 1.5e-4,
+  // 1.2e-3 in the clang sanitizer build with 8 calibration sketches; the
+  // compilers render the sketches a little apart, which moves the chosen
+  // activation steps). On every test model that is +0.004 / +0.006 ICT mm
+  // (new faces / grid, nn/README.md). A broken quantiser is off by order 1.
+  CHECK(num / den < 1.5e-2);
 }
