@@ -9,6 +9,7 @@
 
 #include "engine/offline/face_eval.h"
 #include "engine/offline/run_util.h"
+#include "nn/train/adam.h"
 #include "nn/train/checkpoint.h"
 #include "nn/train/loss.h"
 #include "nn/train/sgd.h"
@@ -421,6 +422,8 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
     if (o.jaw_outline > 0) settings["jaw_outline_pct"] = int64_t(std::lround(100 * o.jaw_outline));
     if (o.extra_lines > 0) settings["extra_lines_pct"] = int64_t(std::lround(100 * o.extra_lines));
     if (sg.index >= 2) settings["shape_input_norm"] = 1;  // regressors train on standardised codes
+    const bool adam = o.adam && sg.index == 3 && !sg.head;
+    if (adam) settings["adam"] = 1;
     const bool resumed = file_exists(ckpt);
     if (resumed) {
       if (!tr::checkpoint_load(ckpt, t, st, error)) return false;
@@ -512,7 +515,10 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
       tr::train_backward(t, &pool);
       clipped += (o.clip_per_tensor ? clip_gradients_per_tensor(t, o.clip) : clip_gradients(t, o.clip)) ? 1 : 0;
       const float lr = lr_at(sg.lr, st.step, sg.total);
-      tr::sgd_step(t, {}, lr, &pool);
+      if (adam)
+        tr::adam_step(t, {}, lr, st.step + 1, &pool);
+      else
+        tr::sgd_step(t, {}, lr, &pool);
       ++st.step, ++steps_this_run;
       loss_avg = st.step - stage_step0 == 1 ? L : 0.98 * loss_avg + 0.02 * L;
       const double el = ts.seconds();

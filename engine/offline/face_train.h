@@ -56,6 +56,7 @@ struct FaceTrainOptions {
   int batch = 50;
   double clip = 5;         // global gradient-norm clip (0: none)
   bool clip_per_tensor = false;  // clip each tensor to clip / sqrt(tensors) instead
+  bool adam = false;       // step 3's all-layer epochs use Adam (nn/train/adam.h) at lr[2], not SGD
   int threads = 2;
   double handle_weight = 5;
   int checkpoint_every = 100;  // steps

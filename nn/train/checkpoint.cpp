@@ -13,6 +13,8 @@ bool checkpoint_save(const TrainNet& t, const TrainState& s, const std::string& 
   for (const auto& kv : s.counters) weights_builder_set_i64(b, "ckpt.i." + kv.first, kv.second);
   for (const TrainParam& p : t.params)
     weights_builder_add_f32(b, "momentum." + p.name, DType::f32, p.dims, p.momentum.data());
+  for (const TrainParam& p : t.params)
+    if (!p.second.empty()) weights_builder_add_f32(b, "adam_s." + p.name, DType::f32, p.dims, p.second.data());
   if (!weights_write(b, path, error)) {
     error = "checkpoint_save: " + error;
     return false;
@@ -40,14 +42,19 @@ bool checkpoint_load(const std::string& path, TrainNet& t, TrainState& s, std::s
   for (int i = 0; i < 4; ++i) ns.rng.s[i] = uint64_t(rng[i]);
   for (const WeightsKv& kv : f.kv)
     if (kv.key.compare(0, 7, "ckpt.i.") == 0 && kv.type == KvType::i64) ns.counters[kv.key.substr(7)] = kv.i;
-  // Check everything before touching t.
+  // Check everything before touching t. Adam's second moments are there
+  // only for a run under Adam.
+  size_t with_second = 0;
   for (const TrainParam& p : t.params)
-    for (const std::string& name : {p.name, "momentum." + p.name}) {
+    for (const std::string& name : {p.name, "momentum." + p.name, "adam_s." + p.name}) {
+      const bool optional = name.compare(0, 7, "adam_s.") == 0;
       const WeightsTensor* w = weights_find_tensor(f, name);
+      if (!w && optional) continue;
       if (!w) return fail("missing tensor '" + name + "'");
       if (w->dims != p.dims || w->dtype != DType::f32) return fail("tensor '" + name + "' does not match the network");
+      with_second += optional ? 1 : 0;
     }
-  if (f.tensors.size() != 2 * t.params.size()) return fail("holds tensors this network does not have");
+  if (f.tensors.size() != 2 * t.params.size() + with_second) return fail("holds tensors this network does not have");
   for (TrainParam& p : t.params) {
     const WeightsTensor* w = weights_find_tensor(f, p.name);
     const WeightsTensor* m = weights_find_tensor(f, "momentum." + p.name);
@@ -55,6 +62,11 @@ bool checkpoint_load(const std::string& path, TrainNet& t, TrainState& s, std::s
     const float* mv = static_cast<const float*>(m->data);
     p.value.assign(wv, wv + p.value.size());
     p.momentum.assign(mv, mv + p.momentum.size());
+    p.second.clear();
+    if (const WeightsTensor* a = weights_find_tensor(f, "adam_s." + p.name)) {
+      const float* av = static_cast<const float*>(a->data);
+      p.second.assign(av, av + p.value.size());
+    }
   }
   s = ns;
   return true;

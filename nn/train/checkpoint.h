@@ -2,7 +2,8 @@
 // trainer's RNG and any caller counters, in one .s2fw file (the weights
 // format, so it is checksummed and validated on load) written atomically
 // (temporary file, then rename): an interrupted write leaves the last good
-// checkpoint. Tensors: "<param>" and "momentum.<param>"; metadata: the net
+// checkpoint. Tensors: "<param>", "momentum.<param>" and, under Adam,
+// "adam_s.<param>" (its second moments); metadata: the net
 // config, ckpt.step, ckpt.rng (4 words), ckpt.i.<name> for caller counters.
 #pragma once
 #include <cstdint>

@@ -36,6 +36,7 @@ struct TrainParam {
   std::string name;
   std::vector<int64_t> dims;  // as net_config_params()
   std::vector<float> value, grad, momentum;
+  std::vector<float> second;  // Adam's second moments (adam.h); empty under SGD
   bool frozen = false;  // no gradient, no update (training step 2 freezes the convs)
   bool decay = true;    // weight decay applies (weights yes, biases no)
 };
@@ -96,6 +97,15 @@ bool train_net_load_params(const WeightsFile& f, bool required, TrainNet& t, std
 TrainParam* train_net_find(TrainNet& t, const std::string& name);
 // Freezes (or unfreezes) every parameter whose name starts with `prefix`.
 void train_net_freeze(TrainNet& t, const std::string& prefix, bool frozen);
+// fn(param) for every parameter that is not frozen, spread over the pool (the
+// optimisers' update loop).
+template <class F>
+void for_each_trainable(TrainNet& t, ThreadPool* pool, F fn) {
+  parallel_for(pool, int(t.params.size()), [&](int p0, int p1) {
+    for (int p = p0; p < p1; ++p)
+      if (!t.params[size_t(p)].frozen) fn(t.params[size_t(p)]);
+  });
+}
 
 // Forward pass of `batch` samples (images: batch x input_size^2, 1 = line;
 // shapes: batch x shape_dim; either null when the network has none).

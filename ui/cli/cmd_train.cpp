@@ -20,7 +20,7 @@ const char kHelp[] =
     "usage: sketch2face train [--net NAME] [--out FILE] [--model DIR] [--seed S] [--data-seed D]\n"
     "                         [--sketches K] [--epochs E1,E2,E3] [--lr R1,R2,R3] [--threads T]\n"
     "                         [--head-epochs H] [--head-lr R] [--clip C] [--handle-weight W]\n"
-    "                         [--clip-per-tensor] [--max-steps N] [--fresh F] [--no-interpolated]\n"
+    "                         [--clip-per-tensor] [--adam] [--max-steps N] [--fresh F] [--no-interpolated]\n"
     "                         [--conventions [--jaw-outline P] [--extra-lines P]] [--curve-samples]\n"
     "                         [--snapped-from PIXEL.s2fw] [--json]\n"
     "  Trains NAME (pixel_shape_cnn, the default and shipped network; pixel_cnn,\n"
@@ -34,7 +34,8 @@ const char kHelp[] =
     "  alone (convolutions still frozen, their features computed once; rate R,\n"
     "  default 0.01). Step 2 always trains on such cached features. Gradients are\n"
     "  clipped to a global norm of C (default 5; 0: no clipping); --clip-per-tensor\n"
-    "  clips each of the T trainable tensors to C / sqrt(T) instead.\n"
+    "  clips each of the T trainable tensors to C / sqrt(T) instead. --adam runs step 3's\n"
+    "  all-layer epochs with Adam (decoupled weight decay) at R3 instead of SGD.\n"
     "  Checkpoints go to FILE.ckpt.step1, .step2, .step3h, .step3; a rerun resumes;\n"
     "  --max-steps stops early. The training curve is appended to FILE.log.csv.\n"
     "  --limit-models N trains on the first N training models only (quick trials).\n"
@@ -97,7 +98,7 @@ int cmd_train(int argc, char** argv) {
                   {"--net", "--out", "--model", "--seed", "--data-seed", "--sketches", "--epochs", "--lr", "--threads",
                    "--handle-weight", "--max-steps", "--limit-models", "--head-epochs", "--head-lr", "--clip",
                    "--fresh", "--snapped-from", "--jaw-outline", "--extra-lines"},
-                  {"--clip-per-tensor", "--no-interpolated", "--conventions", "--curve-samples", "--json", "--help"}, a, error))
+                  {"--clip-per-tensor", "--adam", "--no-interpolated", "--conventions", "--curve-samples", "--json", "--help"}, a, error))
     return fail("train", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (!a.positional.empty()) return fail("train", "unexpected argument '" + a.positional[0] + "'", 2);
@@ -173,6 +174,7 @@ int cmd_train(int argc, char** argv) {
     return fail("train", "--jaw-outline goes with --conventions and --fresh (it needs the ICT landmarks)", 2);
   o.head_lr = float(head_lr);
   o.clip_per_tensor = a.has("--clip-per-tensor");
+  o.adam = a.has("--adam");
   if (!output_writable(o.out, error) || !output_writable(o.out + ".ckpt.step1", error) ||
       !output_writable(o.out + ".log.csv", error))
     return fail("train", error);
@@ -182,9 +184,9 @@ int cmd_train(int argc, char** argv) {
   if (o.extra_lines > 0) std::snprintf(extra_arg, sizeof extra_arg, " --extra-lines %g", o.extra_lines);
   char cmd[1024];
   std::snprintf(cmd, sizeof cmd, "sketch2face train --net %s --seed %llu --data-seed %llu --sketches %d --epochs %d,%d,%d --lr %g,%g,%g "
-                "--head-epochs %d --head-lr %g --clip %g%s --handle-weight %g%s%s%s%s%s%s%s",
+                "--head-epochs %d --head-lr %g --clip %g%s%s --handle-weight %g%s%s%s%s%s%s%s",
                 o.variant.c_str(), (unsigned long long)o.seed, (unsigned long long)o.data_seed, o.sketch_variants,
-                o.epochs[0], o.epochs[1], o.epochs[2], o.lr[0], o.lr[1], o.lr[2], o.head_epochs, o.head_lr, o.clip, o.clip_per_tensor ? " --clip-per-tensor" : "", o.handle_weight,
+                o.epochs[0], o.epochs[1], o.epochs[2], o.lr[0], o.lr[1], o.lr[2], o.head_epochs, o.head_lr, o.clip, o.clip_per_tensor ? " --clip-per-tensor" : "", o.adam ? " --adam" : "", o.handle_weight,
                 o.fresh_faces > 0 ? (" --fresh " + std::to_string(o.fresh_faces)).c_str() : "",
                 o.train_interpolated ? "" : " --no-interpolated", o.conventions ? " --conventions" : "",
                 jaw_arg, extra_arg,

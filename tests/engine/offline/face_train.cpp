@@ -181,6 +181,35 @@ TEST_CASE("face training stopped and resumed gives the same weights as one run",
   CHECK(error.find("other settings") != std::string::npos);
 }
 
+TEST_CASE("step 3 under Adam resumes bit for bit and refuses an SGD run's checkpoint", "[face_train]") {
+  const std::string dir = test_temp_dir("face_train_adam");
+  engine::FaceTrainOptions o = small_shape_nn(200, dir + "/one.s2fw");
+  o.epochs[2] = 2;
+  o.lr[2] = 1e-3f;
+  o.adam = true;
+  engine::FaceTrainReport r;
+  std::string error;
+  REQUIRE(engine::face_train(o, r, error));
+  REQUIRE(r.finished);
+  o.out = dir + "/two.s2fw";
+  o.max_steps = 25;  // step 2 is 18 steps: this stops inside step 3
+  REQUIRE(engine::face_train(o, r, error));
+  REQUIRE(!r.finished);
+  o.max_steps = -1;
+  REQUIRE(engine::face_train(o, r, error));
+  REQUIRE(r.finished);
+  CHECK(file_bytes(dir + "/one.s2fw") == file_bytes(dir + "/two.s2fw"));
+  // The same run under SGD ends elsewhere, and its step-3 checkpoint is not Adam's.
+  o.adam = false;
+  o.out = dir + "/sgd.s2fw";
+  REQUIRE(engine::face_train(o, r, error));
+  CHECK(file_bytes(dir + "/one.s2fw") != file_bytes(dir + "/sgd.s2fw"));
+  o.adam = true;
+  o.max_steps = 0;
+  CHECK_FALSE(engine::face_train(o, r, error));
+  CHECK(error.find("other settings") != std::string::npos);
+}
+
 TEST_CASE("the shape-code standardisation folded into the weights gives the trained outputs on raw codes", "[face_train]") {
   namespace tr = nn::train;
   tr::TrainNet t;

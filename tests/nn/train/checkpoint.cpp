@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "nn/train/adam.h"
 #include "nn/train/checkpoint.h"
 #include "nn/train/loss.h"
 #include "nn/train/sgd.h"
@@ -28,7 +29,7 @@ NetConfig tiny() {
 }
 
 // One training step whose data comes from the state's RNG (as a real run's shuffle does).
-void step(train::TrainNet& t, train::TrainState& s, ThreadPool* pool) {
+void step(train::TrainNet& t, train::TrainState& s, ThreadPool* pool, bool adam = false) {
   const int batch = 7, S = 11;
   std::vector<float> img(size_t(batch) * S * S), q(size_t(batch) * 4, 0.0f);
   for (float& x : img) x = s.rng.uniform() < 0.2 ? 1.0f : 0.0f;
@@ -36,40 +37,49 @@ void step(train::TrainNet& t, train::TrainState& s, ThreadPool* pool) {
   train::train_forward(t, batch, img.data(), nullptr, pool);
   train::softmax_xent(t.outputs[0].data(), q.data(), batch, 4, t.d_outputs[0].data());
   train::train_backward(t, pool);
-  train::sgd_step(t, {}, 0.05f, pool);
+  if (adam)
+    train::adam_step(t, {}, 0.01f, s.step + 1, pool);
+  else
+    train::sgd_step(t, {}, 0.05f, pool);
   ++s.step;
 }
 
 }  // namespace
 
-TEST_CASE("checkpoint resume continues bit-identically", "[train]") {
-  std::string error;
-  ThreadPool pool(2);
-  train::TrainNet a;
-  REQUIRE(train::train_net_init(tiny(), {}, 9, a, error));
-  train::TrainState sa;
-  sa.rng = train::TrainRng(42);
-  for (int i = 0; i < 5; ++i) step(a, sa, &pool);
-  const std::string path = s2f::binary_dir() + "/train_ckpt_test.s2fw";
-  sa.counters["epoch"] = 3;
-  REQUIRE(train::checkpoint_save(a, sa, path, error));
-  for (int i = 0; i < 5; ++i) step(a, sa, &pool);
+TEST_CASE("checkpoint resume continues bit-identically, under SGD and Adam", "[train]") {
+  for (const bool adam : {false, true}) {
+    INFO((adam ? "adam" : "sgd"));
+    std::string error;
+    ThreadPool pool(2);
+    train::TrainNet a;
+    REQUIRE(train::train_net_init(tiny(), {}, 9, a, error));
+    train::TrainState sa;
+    sa.rng = train::TrainRng(42);
+    for (int i = 0; i < 5; ++i) step(a, sa, &pool, adam);
+    const std::string path = s2f::binary_dir() + "/train_ckpt_test.s2fw";
+    sa.counters["epoch"] = 3;
+    REQUIRE(train::checkpoint_save(a, sa, path, error));
+    for (int i = 0; i < 5; ++i) step(a, sa, &pool, adam);
 
-  // A fresh process: a net initialised from another seed, resumed from the file.
-  train::TrainNet b;
-  REQUIRE(train::train_net_init(tiny(), {}, 1234, b, error));
-  train::TrainState sb;
-  REQUIRE(train::checkpoint_load(path, b, sb, error));
-  CHECK(sb.step == 5);
-  CHECK(sb.counters.at("epoch") == 3);
-  for (int i = 0; i < 5; ++i) step(b, sb, nullptr);  // other thread count, same bits
-  REQUIRE(sb.step == sa.step);
-  for (size_t p = 0; p < a.params.size(); ++p) {
-    INFO(a.params[p].name);
-    CHECK(std::memcmp(a.params[p].value.data(), b.params[p].value.data(), a.params[p].value.size() * 4) == 0);
-    CHECK(std::memcmp(a.params[p].momentum.data(), b.params[p].momentum.data(), a.params[p].value.size() * 4) == 0);
+    // A fresh process: a net initialised from another seed, resumed from the file.
+    train::TrainNet b;
+    REQUIRE(train::train_net_init(tiny(), {}, 1234, b, error));
+    train::TrainState sb;
+    REQUIRE(train::checkpoint_load(path, b, sb, error));
+    CHECK(sb.step == 5);
+    CHECK(sb.counters.at("epoch") == 3);
+    for (int i = 0; i < 5; ++i) step(b, sb, nullptr, adam);  // other thread count, same bits
+    REQUIRE(sb.step == sa.step);
+    for (size_t p = 0; p < a.params.size(); ++p) {
+      INFO(a.params[p].name);
+      CHECK(std::memcmp(a.params[p].value.data(), b.params[p].value.data(), a.params[p].value.size() * 4) == 0);
+      CHECK(std::memcmp(a.params[p].momentum.data(), b.params[p].momentum.data(), a.params[p].value.size() * 4) == 0);
+      REQUIRE(a.params[p].second.size() == (adam ? a.params[p].value.size() : 0));
+      REQUIRE(b.params[p].second.size() == a.params[p].second.size());
+      CHECK(a.params[p].second == b.params[p].second);
+    }
+    std::remove(path.c_str());
   }
-  std::remove(path.c_str());
 }
 
 TEST_CASE("checkpoint_load refuses a truncated file, another network and plain weights", "[train]") {

@@ -1,10 +1,13 @@
-// nn/train/sgd: a toy problem's loss falls; a trained-and-saved network loads
-// in nn::net_build and gives the trainer's outputs.
+// nn/train/sgd and adam: each step against its formula, a toy problem's loss
+// falls under both; a trained-and-saved network loads in nn::net_build and
+// gives the trainer's outputs.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 
 #include "nn/net.h"
+#include "nn/train/adam.h"
 #include "nn/train/loss.h"
 #include "nn/train/sgd.h"
 #include "nn/train/train_net.h"
@@ -44,26 +47,32 @@ NetConfig toy_config() {
 
 }  // namespace
 
-TEST_CASE("sgd with momentum lowers the loss of a toy classifier", "[train]") {
-  train::TrainNet t;
-  std::string error;
-  REQUIRE(train::train_net_init(toy_config(), {}, 1, t, error));
-  ThreadPool pool(2);
-  std::vector<float> img, q;
-  auto mean_loss = [&](uint64_t seed) {
-    toy_batch(50, seed, img, q);
-    train::train_forward(t, 50, img.data(), nullptr, &pool);
-    return train::softmax_xent(t.outputs[0].data(), q.data(), 50, 2, t.d_outputs[0].data());
-  };
-  const double before = mean_loss(999);
-  for (int step = 0; step < 60; ++step) {
-    mean_loss(uint64_t(step));
-    train::train_backward(t, &pool);
-    train::sgd_step(t, {}, 0.05f, &pool);
+TEST_CASE("sgd with momentum and adam lower the loss of a toy classifier", "[train]") {
+  for (const bool adam : {false, true}) {
+    INFO((adam ? "adam" : "sgd"));
+    train::TrainNet t;
+    std::string error;
+    REQUIRE(train::train_net_init(toy_config(), {}, 1, t, error));
+    ThreadPool pool(2);
+    std::vector<float> img, q;
+    auto mean_loss = [&](uint64_t seed) {
+      toy_batch(50, seed, img, q);
+      train::train_forward(t, 50, img.data(), nullptr, &pool);
+      return train::softmax_xent(t.outputs[0].data(), q.data(), 50, 2, t.d_outputs[0].data());
+    };
+    const double before = mean_loss(999);
+    for (int step = 0; step < 60; ++step) {
+      mean_loss(uint64_t(step));
+      train::train_backward(t, &pool);
+      if (adam)
+        train::adam_step(t, {}, 0.01f, step + 1, &pool);
+      else
+        train::sgd_step(t, {}, 0.05f, &pool);
+    }
+    const double after = mean_loss(999);
+    CHECK(after < 0.5 * before);
+    CHECK(after < 0.2);
   }
-  const double after = mean_loss(999);
-  CHECK(after < 0.5 * before);
-  CHECK(after < 0.2);
 }
 
 TEST_CASE("sgd step applies momentum and weight decay to weights, not to biases or frozen", "[train]") {
@@ -79,6 +88,33 @@ TEST_CASE("sgd step applies momentum and weight decay to weights, not to biases 
   train::sgd_step(t, {}, 0.1f, nullptr);  // momentum: second step 0.9x the first plus a new one
   CHECK(t.params[1].value[0] == Approx(b0 - 0.1f - (0.9f * 0.1f + 0.1f)));
   CHECK(train::train_net_find(t, "fc1.weight")->value[0] == f0);
+}
+
+TEST_CASE("adam step follows the bias-corrected formula, decays weights only, skips frozen", "[train]") {
+  train::TrainNet t;
+  std::string error;
+  REQUIRE(train::train_net_init(toy_config(), {}, 1, t, error));
+  train::train_net_freeze(t, "fc1", true);
+  const float w0 = t.params[0].value[0], b0 = t.params[1].value[0];
+  const float f0 = train::train_net_find(t, "fc1.weight")->value[0];
+  const train::AdamOptions o;
+  const float lr = 0.01f, g1 = 0.3f, g2 = -0.1f;
+  for (auto& p : t.params) std::fill(p.grad.begin(), p.grad.end(), g1);
+  train::adam_step(t, o, lr, 1, nullptr);
+  // Step 1: the corrected moments are g and g^2, so the step is lr * sign(g).
+  CHECK(t.params[0].value[0] == Approx(w0 - lr * (g1 / (std::fabs(g1) + o.eps) + o.weight_decay * w0)));
+  CHECK(t.params[1].value[0] == Approx(b0 - lr));
+  CHECK(train::train_net_find(t, "fc1.weight")->value[0] == f0);
+  CHECK(train::train_net_find(t, "fc1.weight")->second.empty());
+  // Step 2 with another gradient, computed by hand for the bias.
+  for (auto& p : t.params) std::fill(p.grad.begin(), p.grad.end(), g2);
+  train::adam_step(t, o, lr, 2, nullptr);
+  const double m = o.beta1 * (1 - o.beta1) * g1 + (1 - o.beta1) * g2;
+  const double v = o.beta2 * (1 - o.beta2) * g1 * g1 + (1 - o.beta2) * g2 * g2;
+  const double mh = m / (1 - std::pow(o.beta1, 2)), vh = v / (1 - std::pow(o.beta2, 2));
+  CHECK(t.params[1].value[0] == Approx(b0 - lr - lr * mh / (std::sqrt(vh) + o.eps)).epsilon(1e-5));
+  CHECK(t.params[1].momentum[0] == Approx(m));
+  CHECK(t.params[1].second[0] == Approx(v));
 }
 
 TEST_CASE("a trained and saved network loads in net_build and matches the trainer", "[train]") {
