@@ -10,10 +10,15 @@ the drawings test the networks on lines they were never trained on.
 
     python3 scripts/draw_faces_independent.py FACES.json OUT_DIR [--seed S]
         [--styles clean,sketchy,cartoon,detailed] [--montage DIR [--montage-faces N]]
+        [--ablate-detailed]
 
 Writes OUT_DIR/<style>/<face id>.png. Deterministic for a seed. --montage
 writes DIR/<style>.png: the first N faces of each style in a row at half
 size (and of any other style folder already in OUT_DIR, e.g. render's).
+--ablate-detailed also writes the detailed style with each of its extras
+left out in turn (OUT_DIR/detailed_no_<extra>/) and with none but the jaw and
+hairline (OUT_DIR/detailed_plain/), a diagnosis for `sketch2face eval
+--drawings OUT_DIR` (FACES.json copied in as OUT_DIR/faces.json).
 """
 import argparse
 import json
@@ -387,49 +392,66 @@ def style_cartoon(face, rng, cv):
     cv.stroke(face.mouth_mid(), w)
 
 
-def style_detailed(face, rng, cv):
+# The detailed style's extras, each of which --ablate-detailed leaves out in
+# turn: which of them the networks misread.
+DETAILED_EXTRAS = ("jaw", "hairline", "double_brows", "creases", "irises", "nostrils", "second_bridge", "folds")
+
+
+def style_detailed(face, rng, cv, leave_out=()):
     """A careful drawing with extras the renderer never draws: double brows, lid creases, irises,
-    nostrils, nasolabial folds, the jaw from the landmarks instead of the outline, a hairline arc."""
+    nostrils, nasolabial folds, the jaw from the landmarks instead of the outline, a hairline arc.
+    leave_out names extras to leave out (the jaw: the outline is drawn instead)."""
     w = 1.5
-    jaw = spline(face.jaw, per_px=0.5)
-    cv.stroke(jaw, w)
-    top = min(p[1] for p in face.brow_r + face.brow_l)
-    chin = face.jaw[8][1]
-    hair_y = top - 0.30 * (chin - top)
-    a, b = face.jaw[0], face.jaw[16]
-    temple_r = (a[0] + 0.02 * face.eye_dist, (a[1] + hair_y) / 2)
-    temple_l = (b[0] - 0.02 * face.eye_dist, (b[1] + hair_y) / 2)
-    cv.stroke(spline([a, temple_r, ((a[0] + b[0]) / 2, hair_y), temple_l, b], per_px=0.5), w)
+    if "jaw" in leave_out:
+        cv.stroke(face.outline_curve(), w)
+    else:
+        jaw = spline(face.jaw, per_px=0.5)
+        cv.stroke(jaw, w)
+        top = min(p[1] for p in face.brow_r + face.brow_l)
+        chin = face.jaw[8][1]
+        hair_y = top - 0.30 * (chin - top)
+        a, b = face.jaw[0], face.jaw[16]
+        temple_r = (a[0] + 0.02 * face.eye_dist, (a[1] + hair_y) / 2)
+        temple_l = (b[0] - 0.02 * face.eye_dist, (b[1] + hair_y) / 2)
+        if "hairline" not in leave_out:
+            cv.stroke(spline([a, temple_r, ((a[0] + b[0]) / 2, hair_y), temple_l, b], per_px=0.5), w)
     for br in (face.brow_r, face.brow_l):
         up = spline(br, per_px=0.6)
-        lo = spline([add(p, (0.0, 0.06 * face.eye_dist * (1 - abs(i - 2) / 3.0))) for i, p in enumerate(br)], per_px=0.6)
         cv.stroke(up, w)
-        cv.stroke(lo, w)
+        if "double_brows" not in leave_out:
+            lo = spline([add(p, (0.0, 0.06 * face.eye_dist * (1 - abs(i - 2) / 3.0))) for i, p in enumerate(br)],
+                        per_px=0.6)
+            cv.stroke(lo, w)
     for e in (face.eye_r, face.eye_l):
         cv.stroke(face.eye_contour(e), w, closed=True)
-        crease = [add(p, (0.0, -0.09 * face.eye_dist)) for p in e[0:4]]
-        cv.stroke(spline(crease, per_px=0.6)[2:-2], w)
-        c = mean(e)
-        r = 0.4 * dist(mean(e[1:3]), mean(e[4:6])) + 0.5
-        circle = [(c[0] + r * math.cos(t * math.pi / 8), c[1] + r * math.sin(t * math.pi / 8)) for t in range(16)]
-        cv.stroke(circle, w, closed=True)
+        if "creases" not in leave_out:
+            crease = [add(p, (0.0, -0.09 * face.eye_dist)) for p in e[0:4]]
+            cv.stroke(spline(crease, per_px=0.6)[2:-2], w)
+        if "irises" not in leave_out:
+            c = mean(e)
+            r = 0.4 * dist(mean(e[1:3]), mean(e[4:6])) + 0.5
+            circle = [(c[0] + r * math.cos(t * math.pi / 8), c[1] + r * math.sin(t * math.pi / 8)) for t in range(16)]
+            cv.stroke(circle, w, closed=True)
     cv.stroke(face.nose_base(), w)
     nw = dist(face.base[0], face.base[4])
-    for k, s in ((1, -1), (3, 1)):   # nostrils: small ovals above the base beside its middle
-        c = add(face.base[k], (0.05 * s * nw, -0.12 * nw))
-        cv.stroke([(c[0] + 0.12 * nw * math.cos(t * math.pi / 4), c[1] + 0.06 * nw * math.sin(t * math.pi / 4))
-                   for t in range(8)], 1.0, closed=True)
+    if "nostrils" not in leave_out:
+        for k, s in ((1, -1), (3, 1)):   # nostrils: small ovals above the base beside its middle
+            c = add(face.base[k], (0.05 * s * nw, -0.12 * nw))
+            cv.stroke([(c[0] + 0.12 * nw * math.cos(t * math.pi / 4), c[1] + 0.06 * nw * math.sin(t * math.pi / 4))
+                       for t in range(8)], 1.0, closed=True)
     cv.stroke(face.nose_bridge(-1), w)
-    cv.stroke(face.nose_bridge(1), w)
+    if "second_bridge" not in leave_out:
+        cv.stroke(face.nose_bridge(1), w)
     cv.stroke(face.lips(), w, closed=True)
     cv.stroke(face.mouth_line(), w)
     if face.mouth_open:
         cv.stroke(face.lower_inner(), w)
-    for wing, corner, s in ((face.base[0], face.L[48], -1), (face.base[4], face.L[54], 1)):   # nasolabial folds
-        p0 = add(wing, (s * 0.35 * nw, -0.1 * nw))
-        p2 = add(corner, (s * 0.3 * nw, 0.1 * nw))
-        p1 = add(lerp(p0, p2, 0.5), (s * 0.2 * nw, 0.0))
-        cv.stroke(spline([p0, p1, p2], per_px=0.5), 1.0)
+    if "folds" not in leave_out:
+        for wing, corner, s in ((face.base[0], face.L[48], -1), (face.base[4], face.L[54], 1)):   # nasolabial folds
+            p0 = add(wing, (s * 0.35 * nw, -0.1 * nw))
+            p2 = add(corner, (s * 0.3 * nw, 0.1 * nw))
+            p1 = add(lerp(p0, p2, 0.5), (s * 0.2 * nw, 0.0))
+            cv.stroke(spline([p0, p1, p2], per_px=0.5), 1.0)
 
 
 STYLES = {"clean": style_clean, "sketchy": style_sketchy, "cartoon": style_cartoon, "detailed": style_detailed}
@@ -465,6 +487,8 @@ def main():
     ap.add_argument("--styles", default=",".join(STYLES))
     ap.add_argument("--montage", default="")
     ap.add_argument("--montage-faces", type=int, default=8)
+    ap.add_argument("--ablate-detailed", action="store_true",
+                    help="also write detailed_no_<extra>/ for each extra, and detailed_plain/ with only the jaw and hairline")
     a = ap.parse_args()
     try:
         doc = json.load(open(a.faces))
@@ -477,14 +501,21 @@ def main():
     for s in styles:
         if s not in STYLES:
             sys.exit("draw_faces_independent: unknown style %r (have %s)" % (s, ", ".join(STYLES)))
-    for s in styles:
-        os.makedirs(os.path.join(a.out_dir, s), exist_ok=True)
+    jobs = [(s, s, ()) for s in styles]
+    if a.ablate_detailed:
+        jobs += [("detailed_no_" + x, "detailed", (x,)) for x in DETAILED_EXTRAS]
+        jobs.append(("detailed_plain", "detailed", DETAILED_EXTRAS[2:]))
+    for folder, s, leave_out in jobs:
+        os.makedirs(os.path.join(a.out_dir, folder), exist_ok=True)
         for rec in faces:
             rng = random.Random("%d/%s/%s" % (a.seed, s, rec["id"]))
             cv = Canvas(W, H)
-            STYLES[s](Face(rec), rng, cv)
-            write_png(os.path.join(a.out_dir, s, rec["id"] + ".png"), cv)
-        print("%s: %d faces" % (os.path.join(a.out_dir, s), len(faces)))
+            if leave_out:
+                style_detailed(Face(rec), rng, cv, leave_out)
+            else:
+                STYLES[s](Face(rec), rng, cv)
+            write_png(os.path.join(a.out_dir, folder, rec["id"] + ".png"), cv)
+        print("%s: %d faces" % (os.path.join(a.out_dir, folder), len(faces)))
     if a.montage:
         os.makedirs(a.montage, exist_ok=True)
         ids = [rec["id"] for rec in faces[:a.montage_faces]]

@@ -18,6 +18,6 @@ cd "$build"
 # took 701 s). The desktop app is left out
 # of this build (S2F_GUI=OFF): LeakSanitizer would report Mesa's and GLFW's
 # allocations, not ours.
-slow='linear probes: the handles|network trained on curve samples|network trained on snapped shape inputs|training sketches can carry the shape input|floor of a full-rank model|blendshape axis: the floor|face training stopped|fresh faces follow|eval_drawings|committed face networks load|held-out faces redrawn|Gram-matrix vertex loss|split holds out|AlexNet-width PixelShapeCNN'
+slow='linear probes: the handles|network trained on curve samples|network trained on snapped shape inputs|training sketches can carry the shape input|floor of a full-rank model|blendshape axis: the floor|face training stopped|step 3 under Adam|fresh faces follow|eval_drawings|committed face networks load|held-out faces redrawn|Gram-matrix vertex loss|split holds out|AlexNet-width PixelShapeCNN'
 ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}" UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}" \
   ctest --output-on-failure -j"${S2F_TEST_JOBS:-2}" --timeout 1500 -E "$slow"

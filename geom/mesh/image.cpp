@@ -54,6 +54,8 @@ namespace {
 
 // A PNG's chunks must lie within the file: a few bytes can claim a chunk of
 // gigabytes, which stb_image would allocate before finding the data missing.
+// That holds for a last chunk whose header is cut short too, so a PNG must
+// reach its IEND chunk (stb_image refuses one that does not, only later).
 // Image data chunks must not be empty.
 // Empty when they fit (or the bytes are not a PNG), else the reason.
 std::string png_chunk_problem(const std::string& bytes) {
@@ -71,7 +73,7 @@ std::string png_chunk_problem(const std::string& bytes) {
     if (std::memcmp(b + 4, "IEND", 4) == 0) return "";
     at += 12 + size_t(length);
   }
-  return "";  // truncated between chunks: stb_image says so
+  return "the file ends before its IEND chunk";
 }
 
 }  // namespace

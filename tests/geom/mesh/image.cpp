@@ -79,29 +79,47 @@ TEST_CASE("png with a header and no image data says why", "[image]") {
   CHECK(error.find("not a readable PNG (") != std::string::npos);
 }
 
+namespace {
+
+// read_png's message for a fixture of tests/cli/data/ (empty: it was read).
+std::string fixture_refusal(const std::string& name) {
+  Image r;
+  std::string error;
+  if (read_png(s2f::source_dir() + "/tests/cli/data/" + name, 1, r, error)) return "";
+  INFO(error);
+  CHECK(!error.empty());
+  return error;
+}
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+}  // namespace
+
 TEST_CASE("a PNG whose header claims a gigapixel is refused before decoding", "[image]") {
   // 98 bytes claiming 64 x 16,121,920 pixels (found by fuzz_png: stb_image
   // allocated and cleared 4 GB before noticing the data was missing).
-  Image r;
-  std::string error;
-  CHECK_FALSE(read_png(s2f::source_dir() + "/tests/cli/data/huge_dims.png", 1, r, error));
-  CHECK(error.find("64 x 16121920 pixels") != std::string::npos);
+  CHECK(has(fixture_refusal("huge_dims.png"), "64 x 16121920 pixels"));
 }
 
 TEST_CASE("a PNG chunk that claims more bytes than the file has is refused before decoding", "[image]") {
   // 141 bytes whose IDAT header claims 1.6 GB (found by fuzz_png: stb_image
   // allocated that much before noticing the data was missing).
-  Image r;
-  std::string error;
-  CHECK_FALSE(read_png(s2f::source_dir() + "/tests/cli/data/huge_chunk.png", 1, r, error));
-  CHECK(error.find("a chunk of 1677721684 bytes runs past the end of the file") != std::string::npos);
+  CHECK(has(fixture_refusal("huge_chunk.png"), "a chunk of 1677721684 bytes runs past the end of the file"));
 }
 
 TEST_CASE("a PNG with an empty image data chunk is refused before decoding", "[image]") {
   // Found by fuzz_png: stb_image copies an empty first IDAT into a null
   // buffer, which UBSan reports.
-  Image r;
-  std::string error;
-  CHECK_FALSE(read_png(s2f::source_dir() + "/tests/cli/data/empty_idat.png", 1, r, error));
-  CHECK(error.find("an empty IDAT chunk") != std::string::npos);
+  CHECK(has(fixture_refusal("empty_idat.png"), "an empty IDAT chunk"));
+}
+
+TEST_CASE("a PNG whose last chunk header is cut short is refused before decoding", "[image]") {
+  // A good picture, then 8 bytes of a chunk header claiming 1 GB (found by
+  // fuzz_png: stb_image allocated 2 GB for it before reading on).
+  CHECK(has(fixture_refusal("cut_chunk.png"), "the file ends before its IEND chunk"));
+}
+
+TEST_CASE("a PNG without its IEND chunk is refused, a whole one read", "[image]") {
+  CHECK(has(fixture_refusal("no_iend.png"), "the file ends before its IEND chunk"));
+  CHECK(fixture_refusal("small.png").empty());
 }
