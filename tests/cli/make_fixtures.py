@@ -78,7 +78,7 @@ open(f"{out}/huge_chunk.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", 
 # An empty IDAT chunk (fuzz_png: stb_image copied it into a null buffer).
 open(f"{out}/empty_idat.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 64, 64, 8, 0, 0, 0, 0))
                                       + chunk(b"IDAT", b"") + chunk(b"IDAT", zlib.compress(bytes(65 * 64))) + chunk(b"IEND", b""))
-# A last chunk header cut short after its length, which claims 1 GB
+# A last chunk cut off after its 8-byte header, whose length claims 1 GB
 # (fuzz_png: the decoder allocated 2 GB for it before reading on).
 open(f"{out}/cut_chunk.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 64, 64, 8, 0, 0, 0, 0))
                                      + chunk(b"IDAT", zlib.compress(bytes(65 * 64))) + struct.pack(">I", 0x41000000) + b"IDAT")
