@@ -501,19 +501,19 @@ def main():
     for s in styles:
         if s not in STYLES:
             sys.exit("draw_faces_independent: unknown style %r (have %s)" % (s, ", ".join(STYLES)))
-    jobs = [(s, s, ()) for s in styles]
+    # (folder, style whose seed it takes, drawing function)
+    jobs = [(s, s, STYLES[s]) for s in styles]
     if a.ablate_detailed:
-        jobs += [("detailed_no_" + x, "detailed", (x,)) for x in DETAILED_EXTRAS]
-        jobs.append(("detailed_plain", "detailed", DETAILED_EXTRAS[2:]))
-    for folder, s, leave_out in jobs:
+        def leaving_out(names):
+            return lambda face, rng, cv: style_detailed(face, rng, cv, names)
+        jobs += [("detailed_no_" + x, "detailed", leaving_out((x,))) for x in DETAILED_EXTRAS]
+        jobs.append(("detailed_plain", "detailed", leaving_out(DETAILED_EXTRAS[2:])))
+    for folder, s, draw in jobs:
         os.makedirs(os.path.join(a.out_dir, folder), exist_ok=True)
         for rec in faces:
             rng = random.Random("%d/%s/%s" % (a.seed, s, rec["id"]))
             cv = Canvas(W, H)
-            if leave_out:
-                style_detailed(Face(rec), rng, cv, leave_out)
-            else:
-                STYLES[s](Face(rec), rng, cv)
+            draw(Face(rec), rng, cv)
             write_png(os.path.join(a.out_dir, folder, rec["id"] + ".png"), cv)
         print("%s: %d faces" % (os.path.join(a.out_dir, folder), len(faces)))
     if a.montage:
