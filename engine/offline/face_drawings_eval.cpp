@@ -9,6 +9,8 @@
 #include "engine/model_folder.h"
 #include "engine/pictures.h"
 #include "geom/face/bilinear_model.h"
+#include "geom/sketch/ink_distance.h"
+#include "geom/sketch/render_sketch.h"
 
 namespace s2f::engine {
 
@@ -171,6 +173,11 @@ bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::str
       ev.faces[i].no_fit.push_back(mesh_error(ev.metric, r.V, truth[i]));
       ev.faces[i].infer.push_back(mesh_error(ev.metric, fitted, truth[i]));
       ev.faces[i].sketch_px.push_back(r.sketch_px);
+      double px = 0;
+      std::vector<double> by_curve;
+      if (!truth_to_ink_px(fi.handles, truth[i], sketch, px, error, &by_curve)) return error = path + ": " + error, false;
+      ev.faces[i].truth_px.push_back(px);
+      ev.faces[i].truth_px_by_curve.push_back(by_curve);
     }
   out = std::move(ev);
   return true;
@@ -190,6 +197,56 @@ MeshError drawings_mean(const DrawingsEval& e, int which, int group, int* count,
   if (n) m.mm /= n, m.face_mm /= n, m.ict_mm /= n, m.ict_plane_mm /= n, m.ict_depth_mm /= n;
   if (count) *count = n;
   return m;
+}
+
+double drawings_mean_truth_px(const DrawingsEval& e, int style) {
+  double s = 0;
+  for (const DrawingsFace& f : e.faces) s += f.truth_px[size_t(style)];
+  return e.faces.empty() ? 0 : s / double(e.faces.size());
+}
+
+bool truth_to_ink_px(const geom::CurveHandles& handles, const Eigen::MatrixXd& V, const geom::Image& sketch, double& px,
+                     std::string& error, std::vector<double>* per_curve) {
+  geom::SketchLines lines;
+  if (!geom::sketch_handle_lines(handles, V, lines, error)) return false;
+  const Eigen::MatrixXf d = geom::distance_to_ink(sketch);
+  // Mean distance over the ink pixels of `drawn`, and their count.
+  auto mean_over = [&](const geom::Image& drawn, long& n) {
+    double sum = 0;
+    n = 0;
+    for (int r = 0; r < drawn.height; ++r)
+      for (int c = 0; c < drawn.width; ++c)
+        if (drawn.pixels[size_t(r) * size_t(drawn.width) + size_t(c)] < 128) sum += double(d(r, c)), ++n;
+    return n ? sum / double(n) : 0.0;
+  };
+  geom::Image drawn = geom::sketch_canvas();
+  geom::rasterize_sketch_lines(lines, drawn);
+  long n = 0;
+  px = mean_over(drawn, n);
+  if (!n || !std::isfinite(px)) return error = "truth_to_ink_px: no true lines on the canvas, or no ink", false;
+  if (per_curve) {
+    per_curve->assign(handles.curves.size(), -1.0);
+    for (const geom::SketchCurve& c : lines) {
+      geom::Image one = geom::sketch_canvas();
+      geom::rasterize_sketch_lines({c}, one);
+      long m = 0;
+      const double x = mean_over(one, m);
+      if (m) (*per_curve)[size_t(c.handle)] = x;
+    }
+  }
+  return true;
+}
+
+std::vector<double> drawings_mean_truth_px_by_curve(const DrawingsEval& e, int style) {
+  std::vector<double> sum, n;
+  for (const DrawingsFace& f : e.faces) {
+    const std::vector<double>& x = f.truth_px_by_curve[size_t(style)];
+    sum.resize(x.size(), 0.0), n.resize(x.size(), 0.0);
+    for (size_t c = 0; c < x.size(); ++c)
+      if (x[c] >= 0) sum[c] += x[c], n[c] += 1;
+  }
+  for (size_t c = 0; c < sum.size(); ++c) sum[c] = n[c] > 0 ? sum[c] / n[c] : -1.0;
+  return sum;
 }
 
 double drawings_mean_sketch_px(const DrawingsEval& e, int style) {

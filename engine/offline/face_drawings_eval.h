@@ -38,6 +38,8 @@ struct DrawingsFace {
   std::vector<MeshError> infer;       // per style: infer's face (fitted to the drawing, its default)
   std::vector<MeshError> no_fit;      // per style: the networks' face (infer --no-fit)
   std::vector<double> sketch_px;      // per style: the face's curves to the drawn lines (face_infer)
+  std::vector<double> truth_px;       // per style: the true face's curves to the drawn ink (truth_to_ink_px)
+  std::vector<std::vector<double>> truth_px_by_curve;  // per style: the same per handle curve (-1: not a drawn line)
 };
 
 struct DrawingsEval {
@@ -69,5 +71,17 @@ bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::str
 constexpr int kMeanFace = -1, kFloor = -2;
 MeshError drawings_mean(const DrawingsEval& e, int which, int group, int* count = nullptr, bool no_fit = false);
 double drawings_mean_sketch_px(const DrawingsEval& e, int style);
+double drawings_mean_truth_px(const DrawingsEval& e, int style);
+std::vector<double> drawings_mean_truth_px_by_curve(const DrawingsEval& e, int style);  // per handle curve, -1: none
+
+// How exactly a drawing follows the true face V (#T by 3): the mean, over the
+// pixels of V's curve-handle lines (rasterized as sketches are), of the
+// distance to the drawing's nearest ink, canvas px. A curve left undrawn
+// counts at its distance from the nearest other line; lines drawn beyond the
+// handles (a hairline, wrinkles) do not count. `per_curve` (if given): the
+// same over each handle curve's own pixels, per handle curve (-1 for the
+// wrinkle-kind ones, which are not handle lines).
+bool truth_to_ink_px(const geom::CurveHandles& handles, const Eigen::MatrixXd& V, const geom::Image& sketch, double& px,
+                     std::string& error, std::vector<double>* per_curve = nullptr);
 
 }  // namespace s2f::engine

@@ -124,6 +124,21 @@ bool parse_int_list(const std::string& name, const std::string& text, std::vecto
   }
 }
 
+bool parse_float_list(const std::string& name, const std::string& text, std::vector<double>& out,
+                      std::string& error) {
+  out.clear();
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    double v = 0;
+    if (out.size() == 64) return error = name + " takes at most 64 numbers", false;
+    if (!parse_float(name, text.substr(start, comma - start), v, error)) return false;
+    out.push_back(v);
+    if (comma == std::string::npos) return true;
+    start = comma + 1;
+  }
+}
+
 bool output_writable(const std::string& path, std::string& error) {
   if (path.empty()) {
     error = "empty output path";

@@ -49,6 +49,9 @@ bool parse_int_list(const std::string& name, const std::string& text, std::vecto
 // Parses a finite decimal number (no hex, no inf / nan).
 bool parse_float(const std::string& name, const std::string& text, double& out,
                  std::string& error);
+// Parses "a,b,c" (1 to 64 finite numbers).
+bool parse_float_list(const std::string& name, const std::string& text, std::vector<double>& out,
+                      std::string& error);
 
 // True when `path` can be written: its folder exists and is writable and, if
 // the file exists, it is a writable regular file. Checked before long work.

@@ -1,13 +1,15 @@
-// sketch2face db build | linear | sample | gallery | floor
+// sketch2face db build | linear | sample | gallery | floor | front-floor
 #include <unistd.h>
 
 #include <cstdio>
+#include <sstream>
 #include <string>
 
 #include "engine/face_model.h"
 #include "engine/offline/db_build.h"
 #include "engine/offline/db_views.h"
 #include "engine/offline/face_floor.h"
+#include "engine/offline/face_front_floor.h"
 #include "engine/model_folder.h"
 #include "ui/cli/args.h"
 #include "ui/cli/commands.h"
@@ -267,6 +269,78 @@ int db_floor(int argc, char** argv) {
   return 0;
 }
 
+const char kFrontFloorHelp[] =
+    "usage: sketch2face db front-floor [--faces N | --set faces.json] [--noise-px A,B,..] [--blendshape-sd S]\n"
+    "                                  [--leave-out CURVE,CURVE] [--ict DIR] [--threads T] [--json]\n"
+    "  What a front view can tell: how near the best reader of an exact front-view\n"
+    "  drawing could come to the 3D face. For N faces of the new-face split (default\n"
+    "  1000; --set: a face set's faces, as `eval --drawings` reads), the reader is given the pose and sees, with Gaussian noise of each\n"
+    "  sigma in canvas px (default 0.25,0.5,1,2,4; 9 px per ICT cm), the curve handles'\n"
+    "  positions across their curves (curves), their x and y (handles), or x and y of\n"
+    "  every face vertex (all), with the expression given or not (prior N(0, S^2) on\n"
+    "  each blendshape weight, default S 0.3); it answers with the posterior mean of\n"
+    "  ICT's linear face under ICT's prior. Prints ICT mm over vertices 0..9408: all\n"
+    "  faces (and their plane and depth parts), the faces in ICT's space (identity\n"
+    "  N(0, 1), no exaggeration; with the expression given, no reader of those numbers\n"
+    "  can be nearer in RMS), and ICT's mean face for scale. --leave-out: handle curves\n"
+    "  not seen (curves, handles), e.g. ear_left,ear_right for drawings without ears.\n";
+
+int db_front_floor(int argc, char** argv) {
+  Args a;
+  std::string error;
+  if (!parse_args(argc, argv, 2, {"--faces", "--set", "--noise-px", "--blendshape-sd", "--leave-out", "--ict", "--threads"},
+                  {"--json", "--help", "-h"}, a, error, 0))
+    return fail("db front-floor", error, 2);
+  if (a.has("--help") || a.has("-h")) return std::printf("%s", kFrontFloorHelp), 0;
+  engine::FrontFloorOptions o;
+  o.ict_dir = a.get("--ict");
+  o.handles_path = engine::default_handles_path();
+  o.faces_json = a.get("--set");
+  {
+    std::stringstream ss(a.get("--leave-out"));
+    for (std::string name; std::getline(ss, name, ',');)
+      if (!name.empty()) o.leave_out.push_back(name);
+  }
+  if (!o.faces_json.empty() && a.values.count("--faces")) return fail("db front-floor", "--faces and --set exclude each other", 2);
+  long faces = o.faces, threads = o.threads;
+  if ((a.values.count("--faces") && !parse_int("--faces", a.get("--faces"), faces, error, 1, 100000)) ||
+      (a.values.count("--noise-px") && !parse_float_list("--noise-px", a.get("--noise-px"), o.noise_px, error)) ||
+      (a.values.count("--blendshape-sd") && !parse_float("--blendshape-sd", a.get("--blendshape-sd"), o.blendshape_sd, error)) ||
+      (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64)))
+    return fail("db front-floor", error, 2);
+  o.faces = int(faces), o.threads = int(threads);
+  engine::FrontFloorReport r;
+  auto progress = [](const std::string& s) { std::fprintf(stderr, "%s\n", s.c_str()); };
+  if (!engine::face_front_floor(o, r, error, progress))
+    return fail("db front-floor", error, r.bad_options ? kExitUsage : error.rfind(o.faces_json, 0) == 0 && !o.faces_json.empty() ? kExitBadInput : 1);
+  if (a.has("--json")) {
+    Json rows = Json::array();
+    for (const engine::FrontFloorRow& x : r.rows)
+      rows.push_back(Json{{"seen", engine::front_seen_name(x.seen)}, {"expression_given", x.expression_given},
+                          {"noise_px", x.noise_px}, {"mm", json_fixed(x.mm, 4)}, {"plane_mm", json_fixed(x.plane_mm, 4)},
+                          {"depth_mm", json_fixed(x.depth_mm, 4)}, {"in_space_mm", json_fixed(x.in_space_mm, 4)},
+                          {"in_space_rms_mm", json_fixed(x.in_space_rms_mm, 4)}});
+    print_json({{"faces", r.faces}, {"in_space", r.in_space},
+                {"observations", Json{{"curves", r.observations[0]}, {"handles", r.observations[1]},
+                                      {"all", r.observations[2]}}},
+                {"blendshape_sd", o.blendshape_sd}, {"leave_out", o.leave_out}, {"mean_face_mm", json_fixed(r.mean_face_mm, 4)},
+                {"mean_face_in_space_mm", json_fixed(r.mean_face_in_space_mm, 4)},
+                {"seconds", json_fixed(r.seconds, 1)}, {"rows", rows}});
+    return 0;
+  }
+  std::printf("%d %s faces (%d in ICT's space); numbers seen per face: curves %d, handles %d, all %d\n", r.faces,
+              o.faces_json.empty() ? "new" : o.faces_json.c_str(),
+              r.in_space, r.observations[0], r.observations[1], r.observations[2]);
+  std::printf("ICT's mean face: %.3f ICT mm (in ICT's space %.3f)\n", r.mean_face_mm, r.mean_face_in_space_mm);
+  std::printf("%-8s %-10s %8s %9s %9s %9s %11s %11s\n", "seen", "expression", "noise px", "ICT mm", "plane", "depth",
+              "in space", "its RMS");
+  for (const engine::FrontFloorRow& x : r.rows)
+    std::printf("%-8s %-10s %8.2f %9.3f %9.3f %9.3f %11.3f %11.3f\n", engine::front_seen_name(x.seen),
+                x.expression_given ? "given" : "read", x.noise_px, x.mm, x.plane_mm, x.depth_mm, x.in_space_mm,
+                x.in_space_rms_mm);
+  return 0;
+}
+
 }  // namespace
 
 int cmd_db(int argc, char** argv) {
@@ -276,10 +350,13 @@ int cmd_db(int argc, char** argv) {
   if (sub == "sample") return db_sample(argc, argv);
   if (sub == "gallery") return db_gallery(argc, argv);
   if (sub == "floor") return db_floor(argc, argv);
+  if (sub == "front-floor") return db_front_floor(argc, argv);
   if (sub == "--help" || sub == "-h")
-    return std::printf("%s\n%s\n%s\n%s\n%s", kBuildHelp, kLinearHelp, kSampleHelp, kGalleryHelp, kFloorHelp), 0;
-  return fail("db", sub.empty() ? "missing subcommand: build, linear, sample, gallery or floor (see --help)"
-                                : "unknown subcommand '" + sub + "' (build, linear, sample, gallery or floor)", 2);
+    return std::printf("%s\n%s\n%s\n%s\n%s\n%s", kBuildHelp, kLinearHelp, kSampleHelp, kGalleryHelp, kFloorHelp,
+                       kFrontFloorHelp),
+           0;
+  return fail("db", sub.empty() ? "missing subcommand: build, linear, sample, gallery, floor or front-floor (see --help)"
+                                : "unknown subcommand '" + sub + "' (build, linear, sample, gallery, floor or front-floor)", 2);
 }
 
 }  // namespace s2f::cli

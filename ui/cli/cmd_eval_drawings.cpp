@@ -27,13 +27,16 @@ const char kHelp[] =
     "  vertices and the face region, as eval reports) and in ICT millimetres over\n"
     "  vertices 0-9408 (face, ears, front of the neck), ordinary and strong\n"
     "  identities apart. Beside it: the mean face (ICT neutral) and the bilinear\n"
-    "  model's floor (u, v fitted to the true mesh).\n";
+    "  model's floor (u, v fitted to the true mesh). lines px: infer's face's curves\n"
+    "  to the drawing (symmetric); truth px: how far the drawing's ink lies from the\n"
+    "  true face's curves (mean over the true curves' pixels; what the drawing gets\n"
+    "  wrong before any reader).\n";
 
 void print_row(const char* name, int n, const engine::MeshError& all, const engine::MeshError& ord,
-               const engine::MeshError& strong, double px) {
+               const engine::MeshError& strong, double px, double truth_px) {
   std::printf("%-20s %5d %9.3f %9.3f %9.3f %9.3f %9.3f", name, n, all.mm, all.face_mm, ord.ict_mm, strong.ict_mm,
               all.ict_mm);
-  if (px >= 0) std::printf(" %9.2f", px);
+  if (px >= 0) std::printf(" %9.2f %9.2f", px, truth_px);
   std::printf("\n");
 }
 
@@ -55,6 +58,12 @@ Json style_json(const engine::DrawingsEval& ev, size_t s) {
   j.update(groups_json(ev, int(s)));
   j["no_fit"] = groups_json(ev, int(s), true);
   j["sketch_px"] = json_fixed(engine::drawings_mean_sketch_px(ev, int(s)), 3);
+  j["truth_px"] = json_fixed(engine::drawings_mean_truth_px(ev, int(s)), 3);
+  Json by_curve = Json::object();
+  const std::vector<double> px = engine::drawings_mean_truth_px_by_curve(ev, int(s));
+  for (size_t c = 0; c < px.size() && c < size_t(geom::kCurveCount); ++c)
+    if (px[c] >= 0) by_curve[geom::kCurveNames[c]] = json_fixed(px[c], 3);
+  j["truth_px_by_curve"] = by_curve;
   Json per_face = Json::array();
   for (const auto& f : ev.faces) per_face.push_back(json_fixed(f.infer[s].ict_mm, 3));
   j["per_face_ict_mm"] = per_face;
@@ -107,19 +116,19 @@ int cmd_eval_drawings(int argc, char** argv) {
   std::printf("%s: %zu faces (%d ordinary, %d strong); eval mm: face %.2f cm -> 200 mm; ICT mm over vertices 0-%d\n",
               ev.dir.c_str(), ev.faces.size(), n_ord, n_strong, ev.metric.face_height_cm,
               engine::kIctFrontVertices - 1);
-  std::printf("%-20s %5s %9s %9s %9s %9s %9s %9s\n", "style", "faces", "all mm", "face mm", "ICT ord", "ICT strong",
-              "ICT all", "lines px");
+  std::printf("%-20s %5s %9s %9s %9s %9s %9s %9s %9s\n", "style", "faces", "all mm", "face mm", "ICT ord", "ICT strong",
+              "ICT all", "lines px", "truth px");
   for (size_t s = 0; s < ev.styles.size(); ++s) {
     print_row(("infer: " + ev.styles[s]).c_str(), int(ev.faces.size()), engine::drawings_mean(ev, int(s), -1),
               engine::drawings_mean(ev, int(s), 0), engine::drawings_mean(ev, int(s), 1),
-              engine::drawings_mean_sketch_px(ev, int(s)));
+              engine::drawings_mean_sketch_px(ev, int(s)), engine::drawings_mean_truth_px(ev, int(s)));
     print_row(("  --no-fit: " + ev.styles[s]).c_str(), int(ev.faces.size()),
               engine::drawings_mean(ev, int(s), -1, nullptr, true), engine::drawings_mean(ev, int(s), 0, nullptr, true),
-              engine::drawings_mean(ev, int(s), 1, nullptr, true), -1);
+              engine::drawings_mean(ev, int(s), 1, nullptr, true), -1, -1);
   }
   for (int w : {engine::kMeanFace, engine::kFloor})
     print_row(w == engine::kMeanFace ? "mean face" : "bilinear floor", int(ev.faces.size()),
-              engine::drawings_mean(ev, w, -1), engine::drawings_mean(ev, w, 0), engine::drawings_mean(ev, w, 1), -1);
+              engine::drawings_mean(ev, w, -1), engine::drawings_mean(ev, w, 0), engine::drawings_mean(ev, w, 1), -1, -1);
   return 0;
 }
 

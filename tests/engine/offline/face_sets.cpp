@@ -7,6 +7,7 @@
 #include "base/file.h"
 #include "engine/face_model.h"
 #include "geom/sketch/rasterize_sketch.h"
+#include "geom/sketch/render_sketch.h"
 #include "test_util.h"
 
 using namespace s2f;
@@ -120,4 +121,39 @@ TEST_CASE("mesh_error: a uniform shift is its length in each unit", "[face_sets]
   CHECK(e.ict_mm == Approx(3.0));
   CHECK(e.face_mm == Approx(2.4));
   CHECK(e.mm == Approx(8.0 * (0.3 * kIctFrontVertices + 13.0) / (kIctFrontVertices + 10)));
+}
+
+TEST_CASE("truth_to_ink_px: 0 for the face's own lines, the shift for lines drawn a few pixels off", "[face_sets]") {
+  const geom::IctModel& ict = test_ict_model();
+  geom::CurveHandles h;
+  std::string error;
+  REQUIRE(read_curve_handles(default_handles_path(), geom::ict_template_faces(ict), h, error));
+  const Eigen::MatrixXd V =
+      geom::ict_synthesize(ict, Eigen::VectorXd::Zero(ict.n_identity), Eigen::VectorXd::Zero(ict.n_expression));
+  geom::SketchLines lines;
+  REQUIRE(geom::sketch_handle_lines(h, V, lines, error));
+  geom::Image own = geom::sketch_canvas();
+  geom::rasterize_sketch_lines(lines, own);
+  double px = -1;
+  std::vector<double> by_curve;
+  REQUIRE(truth_to_ink_px(h, V, own, px, error, &by_curve));
+  CHECK(px == 0.0);
+  REQUIRE(by_curve.size() == h.curves.size());
+  for (size_t c = 0; c < h.curves.size(); ++c)
+    CHECK(by_curve[c] == (h.curves[c].kind == geom::CurveKind::wrinkle ? -1.0 : 0.0));
+  // The same lines 4 px to the right: the true lines' pixels lie about 4 px from
+  // the ink, less where a line runs along the shift.
+  for (geom::SketchCurve& c : lines) c.points.col(0).array() += 4.0;
+  geom::Image moved = geom::sketch_canvas();
+  geom::rasterize_sketch_lines(lines, moved);
+  REQUIRE(truth_to_ink_px(h, V, moved, px, error, &by_curve));
+  CHECK(px > 1.5);
+  CHECK(px < 4.0);
+  // A curve drawn alone is scored on its own pixels: the silhouette's steep
+  // sides are about 4 px off, its top and chin less.
+  const int sil = h.find("silhouette");
+  REQUIRE(sil >= 0);
+  CHECK(by_curve[size_t(sil)] > 2.0);
+  CHECK(by_curve[size_t(sil)] < 4.0);
+  CHECK_FALSE(truth_to_ink_px(h, V, geom::sketch_canvas(), px, error));  // no ink at all
 }
