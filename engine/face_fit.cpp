@@ -8,12 +8,15 @@
 #include "geom/deform/handle_targets.h"
 #include "geom/face/linear_fit_lines.h"
 #include "geom/sketch/rasterize_sketch.h"
+#include "geom/sketch/ink_distance.h"
 #include "geom/sketch/render_sketch.h"
 #include "geom/sketch/snap_to_ink.h"
 
 namespace s2f::engine {
 
 namespace {
+
+constexpr double kOutlineCapPx = 20;  // an outline point farther from any ink counts this far
 
 // An ink pixel (darker than 128) within one pixel of p.
 bool near_ink(const geom::Image& s, const Eigen::Vector2d& p) {
@@ -206,11 +209,9 @@ void add_placement(FaceFit& fit) {
       a.scale / r3, a.roll_degrees * deg / r3, a.yaw_degrees * deg / r3, a.pitch_degrees * deg / r3;
 }
 
-}  // namespace
-
-bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) {
-  fit.handle_vertices = fi.handle_vertices;
-  const geom::LinearFaceModel& lin = fi.model.linear;
+// fit.handle_vertices' rows of the linear model (and the placement columns
+// after them, with params.placement).
+bool reading_rows(const geom::LinearFaceModel& lin, FaceFit& fit, std::string& error) {
   const long nh = long(fit.handle_vertices.size());
   fit.handle_linear.n_identity = lin.n_identity;
   fit.handle_linear.mean.resize(3 * nh);
@@ -224,6 +225,38 @@ bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) 
     }
   fit.placement_sd.resize(0);
   if (fit.params.placement) add_placement(fit);
+  return true;
+}
+
+// The jaw reading: fi's handles with the outline handle's vertices the jaw
+// contour (open, ear to ear through the chin).
+bool jaw_reading(const FaceInfer& fi, const FaceFit& main, FaceFit& jaw, std::string& error) {
+  jaw.params = main.params;
+  jaw.handles = fi.handles;
+  const int outline = jaw.handles.find("silhouette");
+  if (outline < 0) return error = "face_fit_precompute: the handles have no silhouette", false;
+  geom::CurveHandle& c = jaw.handles.curves[size_t(outline)];
+  c.vertices = fi.model.jaw;
+  c.closed = false;
+  for (const geom::CurveHandle& h : jaw.handles.curves) jaw.handle_vertices.insert(jaw.handle_vertices.end(), h.vertices.begin(), h.vertices.end());
+  std::sort(jaw.handle_vertices.begin(), jaw.handle_vertices.end());
+  jaw.handle_vertices.erase(std::unique(jaw.handle_vertices.begin(), jaw.handle_vertices.end()), jaw.handle_vertices.end());
+  return reading_rows(fi.model.linear, jaw, error);
+}
+
+}  // namespace
+
+bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) {
+  fit.handles = fi.handles;
+  fit.handle_vertices = fi.handle_vertices;
+  const geom::LinearFaceModel& lin = fi.model.linear;
+  if (!reading_rows(lin, fit, error)) return false;
+  fit.jaw.reset();
+  if (fit.params.jaw_reading && fi.model.jaw.size() >= 3) {
+    auto jaw = std::make_shared<FaceFit>();
+    if (!jaw_reading(fi, fit, *jaw, error)) return false;
+    fit.jaw = jaw;
+  }
   if (fit.params.network_kappa > 0) {
     if (lin.n() != fi.model.factor.n()) return error = "face_fit_precompute: the linear and bilinear models differ in size", false;
     const Eigen::MatrixXd Bt = lin.basis.transpose().cast<double>();
@@ -421,7 +454,7 @@ std::vector<geom::LineConstraint> line_constraints(const FaceInfer& fi, const Fa
                                                    double weight) {
   std::vector<geom::LineConstraint> out;
   const std::vector<int>& hv = fit.handle_vertices;
-  for (const geom::CurveHandle& c : fi.handles.curves) {
+  for (const geom::CurveHandle& c : fit.handles.curves) {
     const int n = int(c.vertices.size());
     for (int k = 0; k < n; ++k) {
       const auto it = std::lower_bound(hv.begin(), hv.end(), c.vertices[size_t(k)]);
@@ -452,13 +485,20 @@ Eigen::VectorXd face_fit_network_weights(const FaceInfer& fi, const FaceFit& fit
   return fit.project_factor.solve(fit.project_basis * z - fit.project_mean);
 }
 
-bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const Eigen::MatrixXd& V,
-                    const Eigen::VectorXd& centre, Eigen::MatrixXd& U, FaceFitReport& report, std::string& error) {
-  const FaceFitParams& p = fit.params;
+namespace {
+
+// face_fit_model of the reading `fit` (its handles and rows) under params p.
+bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, const geom::Image& sketch,
+               const Eigen::MatrixXd& V, const Eigen::VectorXd& centre, Eigen::MatrixXd& U, FaceFitReport& report,
+               std::string& error) {
   const geom::LinearFaceModel& m = fi.model.linear;
   if (m.n() != 3 * V.rows() || V.cols() != 3) return error = "face_fit_model: the face and the linear model differ in size", false;
   if (!V.allFinite()) return error = "face_fit_model: the face has non-finite vertices", false;
-  if (p.model_rounds > 0 && !fit_inputs_ok(fit, fi.handles, sketch, V, error)) return false;
+  if (p.model_rounds > 0) {
+    if (sketch.width != geom::kSketchSize || sketch.height != geom::kSketchSize || sketch.channels != 1)
+      return error = "face_fit: the sketch must be " + std::to_string(geom::kSketchSize) + " square grey", false;
+    if (fit.handles.n_vertices != V.rows()) return error = "face_fit: the face and the fit's handles differ in size", false;
+  }
   report = FaceFitReport();
   Eigen::VectorXd sd = prior_sd(p, m);
   if (!(sd.array() > 0).all()) return error = "face_fit_model: the prior spreads must be positive", false;
@@ -490,12 +530,12 @@ bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& 
   Eigen::VectorXd w;
   for (int round = 0; round < p.model_rounds; ++round) {
     geom::SketchLines own;
-    if (!geom::sketch_handle_lines(fi.handles, H, own, error)) return error = "face_fit_model: " + error, false;
+    if (!geom::sketch_handle_lines(fit.handles, H, own, error)) return error = "face_fit_model: " + error, false;
     geom::SketchLines lines = own;
     for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
     FaceFitTargets t;
     FaceFitReport r;
-    if (!targets_from(fit, targets, fi.handles, sketch, lines, own, H, t, r, error)) return false;
+    if (!targets_from(fit, targets, fit.handles, sketch, lines, own, H, t, r, error)) return false;
     if (r.trusted < p.model_min_points) break;
     w = geom::linear_fit_lines(fit.handle_linear, line_constraints(fi, fit, t, H, residual, weight), mean, sd);
     linear_handle_face(fit, w, residual, H);
@@ -512,6 +552,28 @@ bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& 
   return true;
 }
 
+// Mean distance to the ink (capped, px) along the whole projected outline of
+// U under `handles`. Measured on the project's own sketches, the whole
+// outline tells the readings apart and its stretch below the jaw's ends
+// does not: the silhouette reading pulls its lower part onto a drawn jaw,
+// and a drawn jaw outline leaves the top of the head without ink.
+double outline_ink_px(const geom::CurveHandles& handles, const geom::Image& ink, const Eigen::MatrixXd& U) {
+  geom::SketchLines lines;
+  std::string error;
+  const int outline = handles.find("silhouette");
+  if (outline < 0 || !geom::sketch_handle_lines(handles, U, lines, error)) return -1;
+  for (const geom::SketchCurve& c : lines)
+    if (c.handle == outline) return geom::polyline_ink_distance(ink, c.points, c.closed, kOutlineCapPx);
+  return -1;
+}
+
+}  // namespace
+
+bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const Eigen::MatrixXd& V,
+                    const Eigen::VectorXd& centre, Eigen::MatrixXd& U, FaceFitReport& report, std::string& error) {
+  return model_fit(fi, fit, fit.params, sketch, V, centre, U, report, error);
+}
+
 bool face_fit_drawing(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const FaceInferResult& r,
                       Eigen::MatrixXd& U, FaceFitReport& report, std::string& error) {
   const Timer timer;
@@ -520,8 +582,27 @@ bool face_fit_drawing(const FaceInfer& fi, const FaceFit& fit, const geom::Image
                        r.u.size() == fi.model.bilinear.r_id() && r.v.size() == fi.model.bilinear.r_ex();
   const Eigen::VectorXd centre = centred ? face_fit_network_weights(fi, fit, r.u, r.v) : Eigen::VectorXd();
   if (!face_fit_model(fi, fit, sketch, r.V, centre, M, report, error)) return false;
+  if (fit.jaw && fit.params.jaw_reading && report.model_rounds > 0) {
+    const geom::Image& ink = sketch;
+    const double outline = outline_ink_px(fit.handles, ink, M);
+    report.outline_px = outline;
+    if (outline > fit.params.jaw_margin_px) {  // else the jaw reading cannot lie nearer by the margin
+      Eigen::MatrixXd J;
+      FaceFitReport jr;
+      FaceFitParams jp = fit.params;
+      jp.model_rounds = fit.params.jaw_rounds;
+      if (!model_fit(fi, *fit.jaw, jp, sketch, r.V, centre, J, jr, error)) return false;
+      const double jaw = jr.model_rounds > 0 ? outline_ink_px(fit.jaw->handles, ink, J) : -1;
+      report.jaw_outline_px = jaw;
+      if (jaw >= 0 && jaw < outline - fit.params.jaw_margin_px) {
+        M = std::move(J);
+        jr.outline_px = outline, jr.jaw_outline_px = jaw, jr.jaw_outline = true;
+        report = jr;
+      }
+    }
+  }
   const int rounds = report.model_rounds;
-  if (fit.params.deform) {
+  if (fit.params.deform && !report.jaw_outline) {  // the deformation's handles are the silhouette reading's
     geom::SketchLines lines;
     if (!geom::sketch_handle_lines(fi.handles, M, lines, error)) return error = "face_fit_drawing: " + error, false;
     for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);

@@ -12,6 +12,7 @@
 #pragma once
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -97,11 +98,24 @@ struct FaceFitParams {
   // Then the deformation towards the trusted points (face_fit): after the
   // model fit it moved the faces by under 0.01 mm on average, so it is off.
   bool deform = false;
+  // A drawn outline may be the jaw (Multi-PIE landmarks 0-16, inside the
+  // head's silhouette, most at the chin) rather than the silhouette: a
+  // convention the network is trained on. When the model fit's outline lies
+  // more than jaw_margin_px from the ink on average, the fit is run again
+  // with the jaw contour as the outline handle, and that face kept if its
+  // outline lies nearer the ink by more than the margin. The margin was
+  // chosen on the project's own sketches (200 new faces, ICT mm: clean 2.99
+  // both; augmented 4.86 both; with drawing conventions 5.61 -> 5.41; with
+  // the jaw outline always 6.38 -> 5.62).
+  bool jaw_reading = true;
+  double jaw_margin_px = 1.0;
+  int jaw_rounds = 3;  // the jaw reading's model-fit rounds (own sketches: as near as with 5, at 3/5 the time)
 };
 
 constexpr int kPlacementWeights = 6;  // shift x, y (cm), scale, roll, yaw, pitch (radians)
 
 struct FaceFit {
+  geom::CurveHandles handles;        // the reading's handles: FaceInfer::handles (the jaw reading: its outline the jaw)
   std::vector<int> handle_vertices;  // the deformation's handles: FaceInfer::handle_vertices
   geom::LaplacianDeformData deform;  // factor of the template over params.region_cm (0: the whole mesh, as follow-up sketching's)
   FaceFitParams params;
@@ -119,6 +133,10 @@ struct FaceFit {
   Eigen::LLT<Eigen::MatrixXd> project_factor;
   Eigen::MatrixXd project_basis;  // k by the factor's rank
   Eigen::VectorXd project_mean;   // k
+  // The second reading of the outline (params.jaw_reading and a model with a
+  // jaw contour): handles, handle_vertices and handle_linear of its own; its
+  // model fit runs under this fit's params and centre.
+  std::shared_ptr<const FaceFit> jaw;
 };
 
 // Factorises the deformation for fi's curve-handle vertices on its template
@@ -134,6 +152,10 @@ struct FaceFitReport {
   double max_move_px = 0;
   double ms = 0;                // the fit's time, deformation included
   int model_rounds = 0;         // face_fit_model rounds run
+  // face_fit_drawing's outline: mean distance to the ink along the model
+  // fit's outline (px), the jaw reading's (-1: not run) and which was kept.
+  double outline_px = -1, jaw_outline_px = -1;
+  bool jaw_outline = false;
 };
 
 // U (#V by 3): V (#V by 3, the face of `snapped`'s last round, template
@@ -172,7 +194,8 @@ Eigen::VectorXd face_fit_network_weights(const FaceInfer& fi, const FaceFit& fit
                                          const Eigen::VectorXf& v);
 
 // infer's whole fit to the drawing: face_fit_model from r.V (centred on
-// r's codes with network_kappa > 0), then (with
+// r's codes with network_kappa > 0), the jaw reading beside it where the
+// outline lies off the ink (params.jaw_reading), then (with
 // params.deform) face_fit towards the points snapped from that face. U: the
 // fitted face; r is unchanged.
 bool face_fit_drawing(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const FaceInferResult& r,

@@ -1,5 +1,8 @@
 #include "engine/face_model.h"
 
+#include <algorithm>
+#include <sstream>
+
 #include "base/file.h"
 #include "geom/mesh/read_obj.h"
 #include "base/source_dirs.h"
@@ -46,9 +49,52 @@ bool face_model_load(const std::string& dir, FaceModel& model, std::string& erro
     error = dir + ": linear_model.bin and face_model.bin disagree on the vertex count";
     return false;
   }
+  if (!read_jaw_contour(dir + "/jaw.txt", m.V_template.rows(), m.jaw, error)) {
+    error += " (add it with `sketch2face db linear`, or rebuild the model with scripts/model.sh)";
+    return false;
+  }
   geom::bilinear_factor_half(m.factor, m.factor_half);
   m.linear_half = geom::linear_face_half(m.linear);
   model = std::move(m);
+  return true;
+}
+
+bool write_jaw_contour(const std::string& path, const std::vector<int>& jaw, long n_vertices, std::string& error) {
+  if (jaw.size() != size_t(kJawContourPoints)) return error = path + ": the jaw contour needs 17 vertices", false;
+  std::ostringstream out;
+  out << "# sketch2face model: the jaw contour's template vertex ids (Multi-PIE landmarks 0-16 of the ICT data)\n"
+      << "jaw 1 " << n_vertices << " " << jaw.size() << "\n";
+  for (size_t i = 0; i < jaw.size(); ++i) out << (i ? " " : "") << jaw[i];
+  out << "\n";
+  return write_file_atomically(path, out.str(), error);
+}
+
+bool read_jaw_contour(const std::string& path, long n_vertices, std::vector<int>& jaw, std::string& error) {
+  std::string text;
+  if (!read_whole_file(path, text, error)) return false;
+  if (text.size() > 4096) return error = path + ": too large for a jaw contour file", false;
+  std::istringstream in(text);
+  std::string line, word;
+  while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
+  }
+  std::istringstream head(line);
+  long version = 0, n = 0, count = 0;
+  if (!(head >> word >> version >> n >> count) || word != "jaw" || version != 1 || !(head >> std::ws).eof())
+    return error = path + ": not a jaw contour file (want \"jaw 1 <vertices> <count>\")", false;
+  if (n != n_vertices) return error = path + ": made for " + std::to_string(n) + " vertices, the template has " +
+                                        std::to_string(n_vertices), false;
+  if (count != kJawContourPoints) return error = path + ": " + std::to_string(count) + " jaw points, want 17", false;
+  std::vector<int> ids;
+  for (long v = 0; ids.size() < size_t(count) && in >> v;) {
+    if (v < 0 || v >= n_vertices) return error = path + ": vertex " + std::to_string(v) + " out of range", false;
+    ids.push_back(int(v));
+  }
+  if (ids.size() != size_t(count)) return error = path + ": truncated (" + std::to_string(ids.size()) + " of 17 ids)", false;
+  if (!(in >> std::ws).eof()) return error = path + ": text after the 17 ids", false;
+  std::vector<int> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return error = path + ": a vertex repeated", false;
+  jaw = std::move(ids);
   return true;
 }
 

@@ -8,6 +8,8 @@
 //   <model>/shape_model.bin  the 2D shape-code model (geom/sketch/shape_code.h)
 //   <model>/linear_model.bin ICT's linear face space on the template, what infer's fit moves in
 //                            (geom/face/linear_face_model.h)
+//   <model>/jaw.txt          the jaw contour's template vertex ids (Multi-PIE landmarks 0-16,
+//                            from the ICT data): the fit's second reading of a drawn outline
 //   <model>/db.json          what was built, with which settings, and its figures
 #pragma once
 #include <Eigen/Core>
@@ -29,6 +31,7 @@ struct FaceModel {
   Eigen::MatrixXi F;           // #F by 3 template triangles
   geom::LinearFaceModel linear;  // the fit to the drawing's face space
   geom::BilinearFactorHalf linear_half;  // its [mean, basis] in half precision: the fit's whole faces (made at load)
+  std::vector<int> jaw;        // the jaw contour, 17 template vertex ids from ear to ear through the chin
 };
 
 // The committed mode matrices in the checkout: <source>/weights/face_modes.txt,
@@ -39,6 +42,13 @@ std::string default_handles_path();
 std::string default_shape_modes_path();
 
 bool face_model_load(const std::string& model_dir, FaceModel& model, std::string& error);
+
+// <model>/jaw.txt: a comment line, "jaw 1 <template vertices> <count>", then
+// the ids. Written atomically; read refuses a wrong header, a count other
+// than 17, ids out of range or repeated, and anything after them.
+constexpr int kJawContourPoints = 17;
+bool write_jaw_contour(const std::string& path, const std::vector<int>& jaw, long n_vertices, std::string& error);
+bool read_jaw_contour(const std::string& path, long n_vertices, std::vector<int>& jaw, std::string& error);
 
 // #V by 3 positions of xyz-interleaved coordinates (a bilinear_eval result or a
 // database mesh).

@@ -20,6 +20,7 @@
 #include "base/hash.h"
 #include "geom/face/ict_model.h"
 #include "geom/mesh/read_obj.h"
+#include "geom/sketch/render_sketch.h"
 #include "geom/sketch/shape_code.h"
 #include "geom/mesh/write_mesh.h"
 
@@ -259,7 +260,8 @@ bool db_build(const BuildOptions& o, BuildReport& r, std::string& error,
       !geom::write_bilinear_factor(o.model_dir + "/face_factor.bin", factor, error) ||
       !geom::write_mesh_pack(o.model_dir + "/meshes.pack", db, error) ||
       !geom::write_obj(o.model_dir + "/template.obj", V0, F, error) ||
-      !geom::write_linear_face(o.model_dir + "/linear_model.bin", geom::linear_face_from_ict(ict), error))
+      !geom::write_linear_face(o.model_dir + "/linear_model.bin", geom::linear_face_from_ict(ict), error) ||
+      !write_jaw_contour(o.model_dir + "/jaw.txt", geom::jaw_landmarks(ict.landmarks68), V0.rows(), error))
     return false;
   say("shape-code model", 0);
   const Timer t3;
@@ -276,7 +278,8 @@ bool db_build_linear(const std::string& ict_dir, const std::string& model_dir, s
   std::string dir;
   geom::IctModel ict;
   return geom::ict_locate(ict_dir, dir, error) && geom::ict_load(dir, ict, error) && make_dir(model_dir, error) &&
-         geom::write_linear_face(model_dir + "/linear_model.bin", geom::linear_face_from_ict(ict), error);
+         geom::write_linear_face(model_dir + "/linear_model.bin", geom::linear_face_from_ict(ict), error) &&
+         write_jaw_contour(model_dir + "/jaw.txt", geom::jaw_landmarks(ict.landmarks68), geom::kTemplateVertices, error);
 }
 
 bool db_build_shape_model(const BuildOptions& o, const geom::FaceDatabase& db, const Eigen::MatrixXi& F,

@@ -87,4 +87,38 @@ double ink_distance(const Image& a, const Image& b) {
   return 0.5 * (ab + ba);
 }
 
+namespace {
+
+// Distance from (x, y) to the nearest ink pixel centre, at most `cap`.
+double ink_near(const Image& sketch, double x, double y, double cap) {
+  const int r = int(std::ceil(cap)), cx = int(std::lround(x)), cy = int(std::lround(y));
+  double best = cap * cap;
+  for (int py = std::max(0, cy - r); py <= std::min(sketch.height - 1, cy + r); ++py) {
+    const double dy2 = (py - y) * (py - y);
+    if (dy2 >= best) continue;
+    for (int px = std::max(0, cx - r); px <= std::min(sketch.width - 1, cx + r); ++px)
+      if (sketch.at(px, py)[0] < 128) best = std::min(best, (px - x) * (px - x) + dy2);
+  }
+  return std::sqrt(best);
+}
+
+}  // namespace
+
+double polyline_ink_distance(const Image& sketch, const Eigen::MatrixX2d& P, bool closed, double cap) {
+  const Eigen::Index n = P.rows();
+  if (n < 2 || !P.allFinite() || sketch.empty()) return -1;
+  double sum = 0;
+  long samples = 0;
+  for (Eigen::Index k = 0; k + 1 < n + (closed ? 1 : 0); ++k) {
+    const Eigen::RowVector2d a = P.row(k), b = P.row((k + 1) % n);
+    const int steps = std::max(1, int(std::ceil((b - a).norm())));
+    for (int j = 0; j < steps; ++j) {
+      const Eigen::RowVector2d x = a + (b - a) * (double(j) / steps);
+      sum += ink_near(sketch, x(0), x(1), cap), ++samples;
+    }
+  }
+  if (!closed) sum += ink_near(sketch, P(n - 1, 0), P(n - 1, 1), cap), ++samples;  // the last point
+  return sum / double(samples);
+}
+
 }  // namespace s2f::geom

@@ -17,4 +17,12 @@ Eigen::MatrixXf distance_to_ink(const Image& sketch);
 // a's (0: the same lines). +inf when either has no ink or the sizes differ.
 double ink_distance(const Image& a, const Image& b);
 
+// The mean distance from the polyline P (#P by 2 canvas points; `closed`:
+// last joined to first) to the sketch's nearest ink, sampled every pixel or
+// less, each sample's distance capped at `cap` (a stretch with no ink near
+// counts as cap, not as the distance to some far line). Each sample looks
+// only within `cap` of itself, so it costs no distance transform. -1 for
+// fewer than two points or non-finite ones.
+double polyline_ink_distance(const Image& sketch, const Eigen::MatrixX2d& P, bool closed, double cap);
+
 }  // namespace s2f::geom

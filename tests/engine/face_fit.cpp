@@ -420,3 +420,66 @@ TEST_CASE("face_fit_model: the drawing's placement is fitted beside the face, no
                               << " mm without; " << 10 * e_still << " mm on the drawing in place");
   CHECK(e_with - e_still < 0.5 * (e_without - e_still));
 }
+
+namespace {
+
+// V's silhouette and feature curves with the outline drawn as V's jaw
+// contour instead (as the jaw_outline convention draws it, without the
+// hairline arc over the top).
+Image jaw_outline_sketch(const Fixture& f, const Eigen::MatrixXd& V) {
+  SketchLines lines;
+  std::string error;
+  REQUIRE(sketch_handle_lines(f.fi.handles, V, lines, error));
+  const int outline = f.fi.handles.find("silhouette");
+  for (SketchCurve& c : lines)
+    if (c.handle == outline) {
+      c.points.resize(long(f.fi.model.jaw.size()), 2);
+      for (size_t k = 0; k < f.fi.model.jaw.size(); ++k)
+        c.points.row(long(k)) = canvas_from_model(V(f.fi.model.jaw[k], 0), V(f.fi.model.jaw[k], 1)).transpose();
+      c.closed = false;
+    }
+  Image img = sketch_canvas();
+  rasterize_sketch_lines(lines, img);
+  return img;
+}
+
+}  // namespace
+
+TEST_CASE("face_fit_drawing reads an outline drawn as the jaw as the jaw, and a silhouette as the silhouette", "[face_fit]") {
+  Fixture& f = fixture();
+  REQUIRE(f.fi.model.jaw.size() == size_t(engine::kJawContourPoints));
+  REQUIRE(f.fit.jaw);
+  engine::FaceFit off = f.fit;
+  off.params.jaw_reading = false;
+  std::string error;
+  double on_sum = 0, off_sum = 0;
+  for (uint64_t seed : {21, 22, 23}) {
+    const Eigen::MatrixXd truth = random_linear_face(f, seed);
+    for (int jaw_drawn = 0; jaw_drawn < 2; ++jaw_drawn) {
+      const Image sketch = jaw_drawn ? jaw_outline_sketch(f, truth) : curves_sketch(f, truth);
+      engine::FaceInferResult r;
+      REQUIRE(engine::face_infer(f.fi, sketch, r, error));
+      Eigen::MatrixXd U_on, U_off;
+      engine::FaceFitReport on, none;
+      REQUIRE(engine::face_fit_drawing(f.fi, f.fit, sketch, r, U_on, on, error));
+      REQUIRE(engine::face_fit_drawing(f.fi, off, sketch, r, U_off, none, error));
+      double e_on, e_off, z;
+      front_error(U_on, truth, e_on, z);
+      front_error(U_off, truth, e_off, z);
+      INFO("seed " << seed << (jaw_drawn ? ", jaw drawn" : ", silhouette drawn") << ": outline " << on.outline_px
+                   << " px, jaw reading " << on.jaw_outline_px << " px; " << 10 * e_off << " -> " << 10 * e_on << " mm");
+      CHECK(on.outline_px >= 0);
+      CHECK(none.outline_px == -1);  // the reading off: not measured
+      if (jaw_drawn) {
+        CHECK(on.jaw_outline);
+        CHECK(on.jaw_outline_px < on.outline_px - f.fit.params.jaw_margin_px);
+        on_sum += e_on, off_sum += e_off;
+      } else {
+        CHECK_FALSE(on.jaw_outline);
+        CHECK((U_on - U_off).cwiseAbs().maxCoeff() == 0.0);  // the silhouette reading, bit for bit
+      }
+    }
+  }
+  INFO("jaw drawn, mean over 3 faces: silhouette reading " << 10 * off_sum / 3 << " mm, with the jaw reading " << 10 * on_sum / 3);
+  CHECK(on_sum < 0.95 * off_sum);  // measured 3.42 -> 3.14 mm
+}

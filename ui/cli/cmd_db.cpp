@@ -36,9 +36,10 @@ const char kBuildHelp[] =
 
 const char kLinearHelp[] =
     "usage: sketch2face db linear [--ict DIR] [--out DIR]\n"
-    "  Writes only linear_model.bin into the model folder: ICT's linear face space\n"
-    "  on the template, which infer's fit to the drawing moves in (`db build`\n"
-    "  writes it too; this adds it to a folder built before it existed).\n";
+    "  Writes only linear_model.bin and jaw.txt into the model folder: ICT's linear\n"
+    "  face space on the template, which infer's fit to the drawing moves in, and the\n"
+    "  jaw contour, its second reading of a drawn outline (`db build` writes both;\n"
+    "  this adds them to a folder built before they existed).\n";
 
 const char kSampleHelp[] =
     "usage: sketch2face db sample --identity I --expression E --level L -o face.obj|.ply [--model DIR] [--json]\n"
@@ -55,7 +56,7 @@ int db_linear(int argc, char** argv) {
   if (a.has("--help") || a.has("-h")) return std::printf("%s", kLinearHelp), 0;
   const std::string dir = engine::model_folder(a.get("--out", a.get("--model")));
   if (!engine::db_build_linear(a.get("--ict"), dir, error)) return fail("db linear", error);
-  std::printf("wrote %s/linear_model.bin\n", dir.c_str());
+  std::printf("wrote %s/linear_model.bin and %s/jaw.txt\n", dir.c_str(), dir.c_str());
   return 0;
 }
 

@@ -41,9 +41,12 @@ const char kHelp[] =
     "  After the networks the face is fitted to the drawing: refitted in ICT's linear\n"
     "  face space (the model folder's linear_model.bin) so its projected curve\n"
     "  handles lie on the drawn lines they snap to, point to line, under ICT's prior\n"
-    "  centred on the networks' face, 4 rounds of snapping (only points on ink, bad\n"
+    "  centred on the networks' face, 5 rounds of snapping (only points on ink, bad\n"
     "  snaps refused; engine/face_fit.h). Depth follows what the drawn x, y say of\n"
-    "  it. It is the default (it brought the faces nearer in every independent\n"
+    "  it. Where the drawn outline lies off the face's silhouette by over 1 px, the\n"
+    "  fit is also run with the jaw contour as the outline, and kept when its outline\n"
+    "  lies nearer the ink by 1 px (a face drawn with its jaw line as the outline).\n"
+    "  It is the default (it brought the faces nearer in every independent\n"
     "  drawing style); --no-fit keeps the networks' face, --fit says the default\n"
     "  explicitly; with --pixel-only the PixelCNN's face is fitted the same way.\n"
     "  --json adds u, v, the curves found on the drawing and the stage times (ms).\n";
@@ -126,7 +129,11 @@ int cmd_infer(int argc, char** argv) {
   } else {
     std::printf("wrote %s (%s%s); its curve handles lie %.2f px from the sketch's lines (the template face's: %.2f)\n",
                 out.c_str(), two_pass ? "PixelCNN, then PixelShapeCNN with its shape code" : "PixelCNN",
-                fit_face ? ", fitted to the drawing" : "", r.sketch_px, r.template_px);
+                !fit_face ? ""
+                : fit_json.contains("outline") && fit_json["outline"].value("read_as", "") == "jaw"
+                    ? ", fitted to the drawing, its outline read as the jaw"
+                    : ", fitted to the drawing",
+                r.sketch_px, r.template_px);
   }
   return 0;
 }

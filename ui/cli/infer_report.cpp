@@ -33,6 +33,9 @@ bool infer_fit_face(const engine::FaceInfer& fi, const engine::FaceFit& fit, con
               {"model_rounds", rep.model_rounds}, {"vertices_moved", rep.vertices_moved}, {"mean_move_px", json_fixed(rep.mean_move_px, 3)},
               {"max_move_px", json_fixed(rep.max_move_px, 3)}, {"sketch_distance_px_before", json_fixed(before, 3)},
               {"ms", json_fixed(rep.ms, 3)}};
+  // The outline's reading: the silhouette, or the jaw where the drawn outline lies inside the head.
+  fit_json["outline"] = {{"read_as", rep.jaw_outline ? "jaw" : "silhouette"},
+                         {"silhouette_px", json_fixed(rep.outline_px, 3)}, {"jaw_px", json_fixed(rep.jaw_outline_px, 3)}};
   return true;
 }
 

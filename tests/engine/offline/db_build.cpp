@@ -148,3 +148,47 @@ TEST_CASE("interpolated faces blend two database codes and their file is checked
   CHECK_FALSE(engine::read_interpolated(bad, U2, W2, error));
   CHECK(error.find("truncated") != std::string::npos);
 }
+
+TEST_CASE("the model folder's jaw contour: written and read back, malformed files refused, a folder without it told how to add it", "[model]") {
+  const std::string dir = test_temp_dir("jaw");
+  std::string error;
+  std::vector<int> jaw(17), back;
+  for (int i = 0; i < 17; ++i) jaw[size_t(i)] = 100 + 7 * i;
+  REQUIRE(engine::write_jaw_contour(dir + "/jaw.txt", jaw, 11248, error));
+  REQUIRE(engine::read_jaw_contour(dir + "/jaw.txt", 11248, back, error));
+  CHECK(back == jaw);
+  CHECK_FALSE(engine::read_jaw_contour(dir + "/jaw.txt", 5000, back, error));  // another template
+  CHECK(error.find("11248") != std::string::npos);
+  CHECK_FALSE(engine::write_jaw_contour(dir + "/short.txt", std::vector<int>(16, 1), 11248, error));
+  std::string good;
+  REQUIRE(read_whole_file(dir + "/jaw.txt", good, error));
+  const std::string head = good.substr(0, good.find("jaw 1"));
+  const std::string ids = good.substr(good.find('\n', good.find("jaw 1")) + 1);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {head + "jaw 2 11248 17\n" + ids, "not a jaw contour file"},
+      {head + "jaw 1 11248 16\n" + ids, "16 jaw points"},
+      {head + "jaw 1 11248 17\n" + ids.substr(0, ids.size() / 2), "truncated"},
+      {head + "jaw 1 11248 17\n" + ids + "5\n", "text after"},
+      {head + "jaw 1 11248 17\n100 100" + ids.substr(ids.find(' ', 4)), "repeated"},
+      {head + "jaw 1 11248 17\n99999" + ids.substr(3), "out of range"},
+      {"", "not a jaw contour file"}};
+  for (const auto& [text, why] : bad) {
+    REQUIRE(write_file_atomically(dir + "/bad.txt", text, error));
+    CHECK_FALSE(engine::read_jaw_contour(dir + "/bad.txt", 11248, back, error));
+    INFO(text);
+    CHECK(error.find(why) != std::string::npos);
+  }
+  // A model folder made before the jaw contour: refused, with how to add it.
+  const std::string src = engine::model_folder(""), old = test_temp_dir("model_no_jaw");
+  for (const char* name : {"face_model.bin", "face_factor.bin", "template.obj", "linear_model.bin"}) {
+    std::string bytes;
+    REQUIRE(read_whole_file(src + "/" + name, bytes, error));
+    REQUIRE(write_file_atomically(old + "/" + name, bytes, error));
+  }
+  engine::FaceModel m;
+  CHECK_FALSE(engine::face_model_load(old, m, error));
+  CHECK(error.find("jaw.txt") != std::string::npos);
+  CHECK(error.find("db linear") != std::string::npos);
+  REQUIRE(engine::face_model_load(src, m, error));
+  CHECK(m.jaw.size() == 17);
+}

@@ -71,3 +71,36 @@ TEST_CASE("ink_distance is zero for the same lines and grows with a shift", "[in
   CHECK(ink_distance(vertical_line(110), a) == d10);  // symmetric
   CHECK(std::isinf(ink_distance(a, Image(10, 10, 1, kPaper))));  // sizes differ
 }
+
+TEST_CASE("polyline_ink_distance: the mean distance to the ink along a line, capped, as the distance transform gives it", "[ink_distance]") {
+  Image img = sketch_canvas();
+  Eigen::MatrixX2d ink(2, 2);
+  ink << 40, 100, 200, 100;  // a horizontal line at row 100
+  const uint8_t black[3] = {0, 0, 0};
+  rasterize_polyline(ink, false, 1.0, img, black);
+  Eigen::MatrixX2d along(2, 2);
+  along << 60, 100, 180, 100;  // on the line
+  CHECK(polyline_ink_distance(img, along, false, 20) == 0.0);
+  along << 60, 106, 180, 106;  // 6 px below it
+  CHECK(polyline_ink_distance(img, along, false, 20) == Approx(6.0));
+  CHECK(polyline_ink_distance(img, along, false, 4) == Approx(4.0));  // capped
+  along << 60, 140, 180, 140;  // 40 px away: every sample at the cap
+  CHECK(polyline_ink_distance(img, along, false, 20) == Approx(20.0));
+  // Half on the line, half far off: the mean of both.
+  Eigen::MatrixX2d bent(3, 2);
+  bent << 100, 100, 200, 100, 200, 200;
+  const double m = polyline_ink_distance(img, bent, false, 20);
+  CHECK(m > 8.0);
+  CHECK(m < 12.0);
+  // Each sample's distance is the distance transform's there.
+  const Eigen::MatrixXf d = distance_to_ink(img);
+  Eigen::MatrixX2d probe(2, 2);
+  probe << 120, 93, 121, 93;
+  CHECK(polyline_ink_distance(img, probe, false, 20) == Approx(0.5 * (d(93, 120) + d(93, 121))));
+  // Off the canvas counts as the cap; too few or non-finite points: -1.
+  along << -50, 100, -10, 100;
+  CHECK(polyline_ink_distance(img, along, false, 20) == Approx(20.0));
+  CHECK(polyline_ink_distance(img, Eigen::MatrixX2d(1, 2), false, 20) == -1);
+  along(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  CHECK(polyline_ink_distance(img, along, false, 20) == -1);
+}
