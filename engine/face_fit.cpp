@@ -557,13 +557,13 @@ bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, 
 // outline tells the readings apart and its stretch below the jaw's ends
 // does not: the silhouette reading pulls its lower part onto a drawn jaw,
 // and a drawn jaw outline leaves the top of the head without ink.
-double outline_ink_px(const geom::CurveHandles& handles, const geom::Image& ink, const Eigen::MatrixXd& U) {
+double outline_ink_px(const geom::CurveHandles& handles, const geom::Image& sketch, const Eigen::MatrixXd& U) {
   geom::SketchLines lines;
   std::string error;
   const int outline = handles.find("silhouette");
   if (outline < 0 || !geom::sketch_handle_lines(handles, U, lines, error)) return -1;
   for (const geom::SketchCurve& c : lines)
-    if (c.handle == outline) return geom::polyline_ink_distance(ink, c.points, c.closed, kOutlineCapPx);
+    if (c.handle == outline) return geom::polyline_ink_distance(sketch, c.points, c.closed, kOutlineCapPx);
   return -1;
 }
 
@@ -583,8 +583,7 @@ bool face_fit_drawing(const FaceInfer& fi, const FaceFit& fit, const geom::Image
   const Eigen::VectorXd centre = centred ? face_fit_network_weights(fi, fit, r.u, r.v) : Eigen::VectorXd();
   if (!face_fit_model(fi, fit, sketch, r.V, centre, M, report, error)) return false;
   if (fit.jaw && fit.params.jaw_reading && report.model_rounds > 0) {
-    const geom::Image& ink = sketch;
-    const double outline = outline_ink_px(fit.handles, ink, M);
+    const double outline = outline_ink_px(fit.handles, sketch, M);
     report.outline_px = outline;
     if (outline > fit.params.jaw_margin_px) {  // else the jaw reading cannot lie nearer by the margin
       Eigen::MatrixXd J;
@@ -592,7 +591,7 @@ bool face_fit_drawing(const FaceInfer& fi, const FaceFit& fit, const geom::Image
       FaceFitParams jp = fit.params;
       jp.model_rounds = fit.params.jaw_rounds;
       if (!model_fit(fi, *fit.jaw, jp, sketch, r.V, centre, J, jr, error)) return false;
-      const double jaw = jr.model_rounds > 0 ? outline_ink_px(fit.jaw->handles, ink, J) : -1;
+      const double jaw = jr.model_rounds > 0 ? outline_ink_px(fit.jaw->handles, sketch, J) : -1;
       report.jaw_outline_px = jaw;
       if (jaw >= 0 && jaw < outline - fit.params.jaw_margin_px) {
         M = std::move(J);
