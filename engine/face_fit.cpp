@@ -238,9 +238,7 @@ bool jaw_reading(const FaceInfer& fi, const FaceFit& main, FaceFit& jaw, std::st
   geom::CurveHandle& c = jaw.handles.curves[size_t(outline)];
   c.vertices = fi.model.jaw;
   c.closed = false;
-  for (const geom::CurveHandle& h : jaw.handles.curves) jaw.handle_vertices.insert(jaw.handle_vertices.end(), h.vertices.begin(), h.vertices.end());
-  std::sort(jaw.handle_vertices.begin(), jaw.handle_vertices.end());
-  jaw.handle_vertices.erase(std::unique(jaw.handle_vertices.begin(), jaw.handle_vertices.end()), jaw.handle_vertices.end());
+  jaw.handle_vertices = geom::curve_handle_vertices(jaw.handles);
   return reading_rows(fi.model.linear, jaw, error);
 }
 

@@ -34,11 +34,7 @@ bool face_infer_load(const std::string& model_dir, const std::string& pixel_path
   if (!face_model_load(model_dir, fi.model, error) ||
       !geom::read_curve_handles(default_handles_path(), fi.model.F, fi.handles, error))
     return false;
-  fi.handle_vertices.clear();
-  for (const geom::CurveHandle& c : fi.handles.curves)
-    fi.handle_vertices.insert(fi.handle_vertices.end(), c.vertices.begin(), c.vertices.end());
-  std::sort(fi.handle_vertices.begin(), fi.handle_vertices.end());
-  fi.handle_vertices.erase(std::unique(fi.handle_vertices.begin(), fi.handle_vertices.end()), fi.handle_vertices.end());
+  fi.handle_vertices = geom::curve_handle_vertices(fi.handles);
   const geom::BilinearFactor& factor = fi.model.factor;
   fi.handle_basis.resize(Eigen::Index(3 * fi.handle_vertices.size()), factor.rank());
   for (size_t k = 0; k < fi.handle_vertices.size(); ++k)

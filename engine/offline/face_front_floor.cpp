@@ -64,14 +64,6 @@ std::vector<Probe> xy_probes(const std::vector<int>& vertices) {
   return out;
 }
 
-std::vector<int> handle_vertices(const geom::CurveHandles& h) {
-  std::vector<int> v;
-  for (const geom::CurveHandle& c : h.curves) v.insert(v.end(), c.vertices.begin(), c.vertices.end());
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-  return v;
-}
-
 // The probes' rows of the linear face: A (probes by k) and the mean's part a0.
 void probe_rows(const geom::LinearFaceModel& m, const std::vector<Probe>& p, Eigen::MatrixXd& A,
                 Eigen::VectorXd& a0) {
@@ -221,7 +213,7 @@ bool face_front_floor(const FrontFloorOptions& o, FrontFloorReport& r, std::stri
   // The fixed probes' rows: handles' x, y and every face vertex's.
   std::vector<int> face_vertices(static_cast<size_t>(n_ict));
   for (long i = 0; i < n_ict; ++i) face_vertices[size_t(i)] = int(i);
-  const std::vector<Probe> fixed[2] = {xy_probes(handle_vertices(handles)), xy_probes(face_vertices)};
+  const std::vector<Probe> fixed[2] = {xy_probes(geom::curve_handle_vertices(handles)), xy_probes(face_vertices)};
   Eigen::MatrixXd A_fixed[2], G_fixed[2];
   Eigen::VectorXd a0_fixed[2];
   for (int i = 0; i < 2; ++i) {

@@ -27,6 +27,14 @@ CurveKind curve_kind(int i) {
 }
 bool curve_closed(int i) { return i == 0 || i == kCurveCount - 1; }
 
+std::vector<int> curve_handle_vertices(const CurveHandles& handles) {
+  std::vector<int> v;
+  for (const CurveHandle& c : handles.curves) v.insert(v.end(), c.vertices.begin(), c.vertices.end());
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
 int CurveHandles::find(const std::string& name) const {
   for (size_t i = 0; i < curves.size(); ++i)
     if (curves[i].name == name) return int(i);

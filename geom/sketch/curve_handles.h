@@ -42,6 +42,9 @@ extern const char* const kCurveNames[kCurveCount];
 CurveKind curve_kind(int i);
 bool curve_closed(int i);
 
+// The vertices of every curve of `handles`, ascending, each once.
+std::vector<int> curve_handle_vertices(const CurveHandles& handles);
+
 // Checks `handles` against the template faces F (#F by 3; adjacency only
 // checked when F is non-empty): all kCurveNames present in order with their
 // kind and closedness, ids in range, at least 2 vertices (3 when closed),

@@ -133,3 +133,10 @@ TEST_CASE("handle loader refuses malformed files", "[handles]") {
     CHECK_FALSE(curve_handles_validate(h, Eigen::MatrixXi(), error));
   }
 }
+
+TEST_CASE("curve_handle_vertices: every curve's vertices, ascending, each once", "[handles]") {
+  CurveHandles h;
+  h.curves = {{"a", CurveKind::silhouette, true, {5, 3, 9}}, {"b", CurveKind::feature, false, {9, 1, 3}}};
+  CHECK(curve_handle_vertices(h) == std::vector<int>{1, 3, 5, 9});
+  CHECK(curve_handle_vertices(CurveHandles{}).empty());
+}
