@@ -457,14 +457,12 @@ std::vector<geom::LineConstraint> line_constraints(const FaceInfer& fi, const Fa
     for (int k = 0; k < n; ++k) {
       const auto it = std::lower_bound(hv.begin(), hv.end(), c.vertices[size_t(k)]);
       if (it == hv.end() || *it != c.vertices[size_t(k)] || !t.trusted[size_t(it - hv.begin())]) continue;
-      const int a = c.closed ? (k + n - 1) % n : std::max(k - 1, 0), b = c.closed ? (k + 1) % n : std::min(k + 1, n - 1);
-      const Eigen::Vector2d tangent(V(c.vertices[size_t(b)], 0) - V(c.vertices[size_t(a)], 0),
-                                    V(c.vertices[size_t(b)], 1) - V(c.vertices[size_t(a)], 1));
-      if (!(tangent.norm() > 1e-9)) continue;
+      const Eigen::Vector2d normal = geom::curve_handle_normal(c, V, k);
+      if (normal.isZero()) continue;
       const long h = long(it - hv.begin());
       geom::LineConstraint lc;
       lc.vertex = int(h);
-      lc.normal = Eigen::Vector2d(-tangent.y(), tangent.x()).normalized();
+      lc.normal = normal;
       // The residual is part of the face, not of the fit: its share of the target comes off.
       lc.offset = lc.normal.dot(t.xy.row(h).transpose()) -
                   (lc.normal.x() * residual(3 * h) + lc.normal.y() * residual(3 * h + 1));

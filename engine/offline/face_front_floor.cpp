@@ -40,21 +40,16 @@ struct Probe {
   double nx, ny;
 };
 
-// Across each handle curve of V (#T by 3) at each of its vertices: the unit
-// normal of the projected curve there (neighbours' chord; one-sided at the
-// ends of an open curve).
+// Across each handle curve of V (#T by 3) at each of its vertices, along
+// the projected curve's normal there (geom::curve_handle_normal).
 std::vector<Probe> curve_probes(const geom::CurveHandles& h, const Eigen::MatrixXd& V) {
   std::vector<Probe> out;
-  for (const geom::CurveHandle& c : h.curves) {
-    const int n = int(c.vertices.size());
-    for (int i = 0; i < n; ++i) {
-      const int a = c.vertices[size_t(c.closed ? (i + n - 1) % n : std::max(i - 1, 0))];
-      const int b = c.vertices[size_t(c.closed ? (i + 1) % n : std::min(i + 1, n - 1))];
-      const double tx = V(b, 0) - V(a, 0), ty = V(b, 1) - V(a, 1), len = std::hypot(tx, ty);
-      if (!(len > 1e-9)) continue;  // no direction: says nothing across
-      out.push_back({c.vertices[size_t(i)], -ty / len, tx / len});
+  for (const geom::CurveHandle& c : h.curves)
+    for (int i = 0; i < int(c.vertices.size()); ++i) {
+      const Eigen::Vector2d n = geom::curve_handle_normal(c, V, i);
+      if (n.isZero()) continue;  // no direction: says nothing across
+      out.push_back({c.vertices[size_t(i)], n.x(), n.y()});
     }
-  }
   return out;
 }
 
@@ -79,9 +74,13 @@ void probe_rows(const geom::LinearFaceModel& m, const std::vector<Probe>& p, Eig
 // What one face shows through one kind of probes: the Gram matrix A'A, A'
 // times the noiseless observation's offset from the mean face, and A' times
 // a standard normal vector (the noise at sigma = 1 cm).
+// The Gram matrix is shared by every face for the fixed probes, the face's own
+// for the curves'.
 struct Seen {
-  Eigen::MatrixXd G;
+  const Eigen::MatrixXd* shared_G = nullptr;
+  Eigen::MatrixXd own_G;
   Eigen::VectorXd u_true, u_noise;
+  const Eigen::MatrixXd& G() const { return shared_G ? *shared_G : own_G; }
 };
 
 Seen see(const Eigen::MatrixXd& A, const Eigen::VectorXd& a0, const std::vector<Probe>& p, const Eigen::MatrixXd& V,
@@ -93,7 +92,8 @@ Seen see(const Eigen::MatrixXd& A, const Eigen::VectorXd& a0, const std::vector<
     t[long(i)] = p[i].nx * V(p[i].vertex, 0) + p[i].ny * V(p[i].vertex, 1) - a0[long(i)];
     z[long(i)] = rng.normal();
   }
-  s.G = G ? *G : Eigen::MatrixXd(A.transpose() * A);
+  s.shared_G = G;
+  if (!G) s.own_G = A.transpose() * A;
   s.u_true = A.transpose() * t;
   s.u_noise = A.transpose() * z;
   return s;
@@ -103,19 +103,20 @@ Seen see(const Eigen::MatrixXd& A, const Eigen::VectorXd& a0, const std::vector<
 // sigma (cm); with the expression given, of the identity alone.
 Eigen::VectorXd read_weights(const Seen& s, int n_id, const Eigen::VectorXd& expression, bool given, double sigma,
                              double blendshape_sd) {
-  const long k = s.G.rows(), n_ex = k - n_id;
+  const Eigen::MatrixXd& G = s.G();
+  const long k = G.rows(), n_ex = k - n_id;
   const double s2 = sigma * sigma;
   Eigen::VectorXd w(k);
   if (given) {
-    Eigen::MatrixXd M = s.G.topLeftCorner(n_id, n_id);
+    Eigen::MatrixXd M = G.topLeftCorner(n_id, n_id);
     M.diagonal().array() += s2;
-    const Eigen::VectorXd rhs = s.u_true.head(n_id) - s.G.topRightCorner(n_id, n_ex) * expression +
+    const Eigen::VectorXd rhs = s.u_true.head(n_id) - G.topRightCorner(n_id, n_ex) * expression +
                                 sigma * s.u_noise.head(n_id);
     w.head(n_id) = M.llt().solve(rhs);
     w.tail(n_ex) = expression;
     return w;
   }
-  Eigen::MatrixXd M = s.G;
+  Eigen::MatrixXd M = G;
   M.diagonal().head(n_id).array() += s2;
   M.diagonal().tail(n_ex).array() += s2 / (blendshape_sd * blendshape_sd);
   return M.llt().solve(s.u_true + sigma * s.u_noise);

@@ -35,6 +35,15 @@ std::vector<int> curve_handle_vertices(const CurveHandles& handles) {
   return v;
 }
 
+Eigen::Vector2d curve_handle_normal(const CurveHandle& c, const Eigen::MatrixXd& V, int k) {
+  const int n = int(c.vertices.size());
+  const int a = c.closed ? (k + n - 1) % n : std::max(k - 1, 0), b = c.closed ? (k + 1) % n : std::min(k + 1, n - 1);
+  const Eigen::Vector2d tangent(V(c.vertices[size_t(b)], 0) - V(c.vertices[size_t(a)], 0),
+                                V(c.vertices[size_t(b)], 1) - V(c.vertices[size_t(a)], 1));
+  if (!(tangent.norm() > 1e-9)) return Eigen::Vector2d::Zero();
+  return Eigen::Vector2d(-tangent.y(), tangent.x()).normalized();
+}
+
 int CurveHandles::find(const std::string& name) const {
   for (size_t i = 0; i < curves.size(); ++i)
     if (curves[i].name == name) return int(i);

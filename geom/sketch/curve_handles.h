@@ -45,6 +45,11 @@ bool curve_closed(int i);
 // The vertices of every curve of `handles`, ascending, each once.
 std::vector<int> curve_handle_vertices(const CurveHandles& handles);
 
+// The unit normal of curve c's front-view projection (V's x, y) at its k-th
+// vertex: the chord of its neighbours turned a quarter left (one-sided at an
+// open curve's ends); zero where that chord has no length.
+Eigen::Vector2d curve_handle_normal(const CurveHandle& c, const Eigen::MatrixXd& V, int k);
+
 // Checks `handles` against the template faces F (#F by 3; adjacency only
 // checked when F is non-empty): all kCurveNames present in order with their
 // kind and closedness, ids in range, at least 2 vertices (3 when closed),

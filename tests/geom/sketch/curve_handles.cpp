@@ -140,3 +140,16 @@ TEST_CASE("curve_handle_vertices: every curve's vertices, ascending, each once",
   CHECK(curve_handle_vertices(h) == std::vector<int>{1, 3, 5, 9});
   CHECK(curve_handle_vertices(CurveHandles{}).empty());
 }
+
+TEST_CASE("curve_handle_normal: the neighbours' chord turned a quarter left, one-sided at open ends", "[handles]") {
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(4, 3);
+  V << 0, 0, 0, 1, 0, 0, 2, 0, 0, 2, 1, 0;
+  const CurveHandle open{"a", CurveKind::feature, false, {0, 1, 2, 3}};
+  CHECK(curve_handle_normal(open, V, 1).isApprox(Eigen::Vector2d(0, 1)));   // chord 0 -> 2 along +x
+  CHECK(curve_handle_normal(open, V, 0).isApprox(Eigen::Vector2d(0, 1)));   // one-sided: 0 -> 1
+  CHECK(curve_handle_normal(open, V, 3).isApprox(Eigen::Vector2d(-1, 0)));  // one-sided: 2 -> 3 along +y
+  const CurveHandle closed{"b", CurveKind::silhouette, true, {0, 1, 3}};
+  CHECK(curve_handle_normal(closed, V, 0).isApprox(Eigen::Vector2d(1, -1).normalized()));  // chord 3 -> 1
+  const CurveHandle flat{"c", CurveKind::feature, false, {1, 1, 1}};
+  CHECK(curve_handle_normal(flat, V, 1).isZero());
+}
