@@ -285,10 +285,15 @@ bool face_fit_precompute(const FaceInfer& fi, FaceFit& fit, std::string& error) 
 namespace {
 
 // The sketch and the face a fit can read.
-bool fit_inputs_ok(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
-                   const Eigen::MatrixXd& V, std::string& error) {
+bool sketch_ok(const geom::Image& sketch, std::string& error) {
   if (sketch.width != geom::kSketchSize || sketch.height != geom::kSketchSize || sketch.channels != 1)
     return error = "face_fit: the sketch must be " + std::to_string(geom::kSketchSize) + " square grey", false;
+  return true;
+}
+
+bool fit_inputs_ok(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
+                   const Eigen::MatrixXd& V, std::string& error) {
+  if (!sketch_ok(sketch, error)) return false;
   if (V.rows() != fit.deform.n_vertices || V.cols() != 3 || handles.n_vertices != fit.deform.n_vertices)
     return error = "face_fit: the face and the fit's template differ in size", false;
   if (!V.allFinite()) return error = "face_fit: the face has non-finite vertices", false;
@@ -491,8 +496,7 @@ bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, 
   if (m.n() != 3 * V.rows() || V.cols() != 3) return error = "face_fit_model: the face and the linear model differ in size", false;
   if (!V.allFinite()) return error = "face_fit_model: the face has non-finite vertices", false;
   if (p.model_rounds > 0) {
-    if (sketch.width != geom::kSketchSize || sketch.height != geom::kSketchSize || sketch.channels != 1)
-      return error = "face_fit: the sketch must be " + std::to_string(geom::kSketchSize) + " square grey", false;
+    if (!sketch_ok(sketch, error)) return false;
     if (fit.handles.n_vertices != V.rows()) return error = "face_fit: the face and the fit's handles differ in size", false;
   }
   report = FaceFitReport();

@@ -105,8 +105,8 @@ struct FaceFitParams {
   // with the jaw contour as the outline handle, and that face kept if its
   // outline lies nearer the ink by more than the margin. The margin was
   // chosen on the project's own sketches (200 new faces, ICT mm: clean 2.99
-  // both; augmented 4.86 both; with drawing conventions 5.61 -> 5.41; with
-  // the jaw outline always 6.38 -> 5.62).
+  // both; augmented 4.86 -> 4.87; with drawing conventions 5.61 -> 5.37;
+  // with the jaw outline always 6.38 -> 5.67).
   bool jaw_reading = true;
   double jaw_margin_px = 1.0;
   int jaw_rounds = 3;  // the jaw reading's model-fit rounds (own sketches: as near as with 5, at 3/5 the time)

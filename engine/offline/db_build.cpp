@@ -172,6 +172,17 @@ void bilinear_model_error(const geom::BilinearModel& model, const geom::FaceData
   }
 }
 
+namespace {
+
+// What infer's fit reads from the model folder: ICT's linear face space and
+// the jaw contour (`db build` and `db linear` both write them).
+bool write_fit_files(const geom::IctModel& ict, const std::string& dir, std::string& error) {
+  return geom::write_linear_face(dir + "/linear_model.bin", geom::linear_face_from_ict(ict), error) &&
+         write_jaw_contour(dir + "/jaw.txt", geom::jaw_landmarks(ict.landmarks68), geom::kTemplateVertices, error);
+}
+
+}  // namespace
+
 bool db_build(const BuildOptions& o, BuildReport& r, std::string& error,
                       const geom::Progress& progress) {
   const Timer t0;
@@ -260,8 +271,7 @@ bool db_build(const BuildOptions& o, BuildReport& r, std::string& error,
       !geom::write_bilinear_factor(o.model_dir + "/face_factor.bin", factor, error) ||
       !geom::write_mesh_pack(o.model_dir + "/meshes.pack", db, error) ||
       !geom::write_obj(o.model_dir + "/template.obj", V0, F, error) ||
-      !geom::write_linear_face(o.model_dir + "/linear_model.bin", geom::linear_face_from_ict(ict), error) ||
-      !write_jaw_contour(o.model_dir + "/jaw.txt", geom::jaw_landmarks(ict.landmarks68), V0.rows(), error))
+      !write_fit_files(ict, o.model_dir, error))
     return false;
   say("shape-code model", 0);
   const Timer t3;
@@ -278,8 +288,7 @@ bool db_build_linear(const std::string& ict_dir, const std::string& model_dir, s
   std::string dir;
   geom::IctModel ict;
   return geom::ict_locate(ict_dir, dir, error) && geom::ict_load(dir, ict, error) && make_dir(model_dir, error) &&
-         geom::write_linear_face(model_dir + "/linear_model.bin", geom::linear_face_from_ict(ict), error) &&
-         write_jaw_contour(model_dir + "/jaw.txt", geom::jaw_landmarks(ict.landmarks68), geom::kTemplateVertices, error);
+         write_fit_files(ict, model_dir, error);
 }
 
 bool db_build_shape_model(const BuildOptions& o, const geom::FaceDatabase& db, const Eigen::MatrixXi& F,
