@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 
 namespace s2f::cli {
 
@@ -122,6 +123,14 @@ bool parse_int_list(const std::string& name, const std::string& text, std::vecto
     if (comma == std::string::npos) return true;
     start = comma + 1;
   }
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
 }
 
 bool parse_float_list(const std::string& name, const std::string& text, std::vector<double>& out,

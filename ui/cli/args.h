@@ -49,6 +49,8 @@ bool parse_int_list(const std::string& name, const std::string& text, std::vecto
 // Parses a finite decimal number (no hex, no inf / nan).
 bool parse_float(const std::string& name, const std::string& text, double& out,
                  std::string& error);
+// "a,b,,c" as {"a", "b", "c"}: the comma-separated items, empty ones left out.
+std::vector<std::string> split_list(const std::string& text);
 // Parses "a,b,c" (1 to 64 finite numbers).
 bool parse_float_list(const std::string& name, const std::string& text, std::vector<double>& out,
                       std::string& error);

@@ -2,7 +2,6 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <sstream>
 #include <string>
 
 #include "engine/face_model.h"
@@ -297,11 +296,7 @@ int db_front_floor(int argc, char** argv) {
   o.ict_dir = a.get("--ict");
   o.handles_path = engine::default_handles_path();
   o.faces_json = a.get("--set");
-  {
-    std::stringstream ss(a.get("--leave-out"));
-    for (std::string name; std::getline(ss, name, ',');)
-      if (!name.empty()) o.leave_out.push_back(name);
-  }
+  o.leave_out = split_list(a.get("--leave-out"));
   if (!o.faces_json.empty() && a.values.count("--faces")) return fail("db front-floor", "--faces and --set exclude each other", 2);
   long faces = o.faces, threads = o.threads;
   if ((a.values.count("--faces") && !parse_int("--faces", a.get("--faces"), faces, error, 1, 100000)) ||

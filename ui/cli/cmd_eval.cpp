@@ -1,7 +1,6 @@
 // sketch2face eval: the paper's ablation table (7.3) on the held-out models.
 #include <cstdio>
 #include <map>
-#include <sstream>
 #include <string>
 #include <tuple>
 #include <sys/stat.h>
@@ -90,9 +89,7 @@ int cmd_eval(int argc, char** argv) {
     return fail("eval", "--error-maps: " + error);
   std::vector<std::string> paths;
   if (a.values.count("--weights")) {
-    std::stringstream ss(a.get("--weights"));
-    for (std::string p; std::getline(ss, p, ',');)
-      if (!p.empty()) paths.push_back(p);
+    paths = split_list(a.get("--weights"));
   } else {
     for (const char* n : engine::kFaceVariants) {
       const std::string p = engine::weights_folder() + "/" + n + ".s2fw";

@@ -1,7 +1,6 @@
 // sketch2face eval --drawings: the product path on drawings of new faces made
 // outside the project, per drawing style (docs/independent_faces.md).
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -93,9 +92,7 @@ int cmd_eval_drawings(int argc, char** argv) {
     return fail("eval", error, kExitUsage);
   o.dir = a.get("--drawings"), o.model_dir = a.get("--model"), o.ict_dir = a.get("--ict");
   o.pixel_path = a.get("--pixel"), o.full_path = a.get("--full"), o.threads = int(threads);
-  std::stringstream ss(a.get("--styles"));
-  for (std::string s; std::getline(ss, s, ',');)
-    if (!s.empty()) o.styles.push_back(s);
+  o.styles = split_list(a.get("--styles"));
   engine::DrawingsEval ev;
   if (!engine::drawings_evaluate(o, ev, error))  // the set's own faults are bad input; the model's, a failure
     return fail("eval", error, error.rfind(o.dir, 0) == 0 ? kExitBadInput : kExitFailed);

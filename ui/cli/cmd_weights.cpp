@@ -1,6 +1,5 @@
 // sketch2face weights: look into a .s2fw file; make its int8 or bf16 version.
 #include <cstdio>
-#include <sstream>
 #include <string>
 
 #include "engine/model_folder.h"
@@ -84,9 +83,7 @@ int cmd_weights(int argc, char** argv) {
   if (a.values.count("--threads") && !parse_int("--threads", a.get("--threads"), threads, error, 1, 64))
     return fail("weights", error, kExitUsage);
   if (const int rc = refuse_files(a.positional[1], out_path)) return rc;
-  std::stringstream ss(a.get("--keep"));
-  for (std::string k; std::getline(ss, k, ',');)
-    if (!k.empty()) o.keep.push_back(k);
+  o.keep = split_list(a.get("--keep"));
   const std::string clip = a.get("--clip", "mse");
   if (clip != "mse" && clip != "max") return fail("weights", "--clip must be mse or max", kExitUsage);
   o.clip = clip == "max" ? nn::QuantizeClip::max : nn::QuantizeClip::mse;
