@@ -89,14 +89,25 @@ double ink_distance(const Image& a, const Image& b) {
 
 namespace {
 
-// Distance from (x, y) to the nearest ink pixel centre, at most `cap`.
+// Distance from (x, y) to the nearest ink pixel centre, at most `cap`. Rows
+// are visited from the point's outwards, so that once ink is found near it
+// the farther rows are skipped unread, and a row is read only as far across
+// as could come nearer (the minimum is the same in any order).
 double ink_near(const Image& sketch, double x, double y, double cap) {
   const int r = int(std::ceil(cap)), cx = int(std::lround(x)), cy = int(std::lround(y));
+  const int y0 = std::max(0, cy - r), y1 = std::min(sketch.height - 1, cy + r);
+  const int x0 = std::max(0, cx - r), x1 = std::min(sketch.width - 1, cx + r);
   double best = cap * cap;
-  for (int py = std::max(0, cy - r); py <= std::min(sketch.height - 1, cy + r); ++py) {
+  for (int step = 0; step <= 2 * r; ++step) {
+    const int py = step % 2 ? cy - (step + 1) / 2 : cy + step / 2;  // cy, cy - 1, cy + 1, cy - 2, ...
+    if (py < y0 || py > y1) continue;
     const double dy2 = (py - y) * (py - y);
     if (dy2 >= best) continue;
-    for (int px = std::max(0, cx - r); px <= std::min(sketch.width - 1, cx + r); ++px)
+    // Columns farther across than best allows cannot come nearer (one more
+    // either side for the square root's rounding).
+    const double span = std::sqrt(best - dy2);
+    const int a = std::max(x0, int(std::ceil(x - span)) - 1), b = std::min(x1, int(std::floor(x + span)) + 1);
+    for (int px = a; px <= b; ++px)
       if (sketch.at(px, py)[0] < 128) best = std::min(best, (px - x) * (px - x) + dy2);
   }
   return std::sqrt(best);

@@ -1,5 +1,6 @@
 #include "geom/sketch/ink_distance.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -103,4 +104,33 @@ TEST_CASE("polyline_ink_distance: the mean distance to the ink along a line, cap
   CHECK(polyline_ink_distance(img, Eigen::MatrixX2d(1, 2), false, 20) == -1);
   along(0, 0) = std::numeric_limits<double>::quiet_NaN();
   CHECK(polyline_ink_distance(img, along, false, 20) == -1);
+}
+
+TEST_CASE("polyline_ink_distance: each sample is the nearest ink within the cap, as a scan of the whole window gives it", "[ink_distance]") {
+  // Scattered ink and two-point lines at fractional positions: every sample's
+  // distance (the rows read from the point outwards, each only as far across
+  // as could come nearer) must be the full window's minimum, bit for bit.
+  Image img = sketch_canvas();
+  Rng rng(7);
+  for (int i = 0; i < 300; ++i) {
+    const int x = int(rng.uniform() * img.width), y = int(rng.uniform() * img.height);
+    img.at(std::min(x, img.width - 1), std::min(y, img.height - 1))[0] = 0;
+  }
+  auto window_min = [&](double x, double y, double cap) {
+    const int r = int(std::ceil(cap)), cx = int(std::lround(x)), cy = int(std::lround(y));
+    double best = cap * cap;
+    for (int py = std::max(0, cy - r); py <= std::min(img.height - 1, cy + r); ++py)
+      for (int px = std::max(0, cx - r); px <= std::min(img.width - 1, cx + r); ++px)
+        if (img.at(px, py)[0] < 128) best = std::min(best, (px - x) * (px - x) + (py - y) * (py - y));
+    return std::sqrt(best);
+  };
+  for (double cap : {3.0, 7.5, 20.0})
+    for (int t = 0; t < 200; ++t) {
+      Eigen::MatrixX2d P(2, 2);
+      P << rng.uniform() * 280 - 12, rng.uniform() * 280 - 12, 0, 0;
+      P.row(1) = P.row(0) + Eigen::RowVector2d(rng.uniform() * 0.7, rng.uniform() * 0.7);  // under 1 px: one sample and the end
+      const double want = 0.5 * (window_min(P(0, 0), P(0, 1), cap) + window_min(P(1, 0), P(1, 1), cap));
+      INFO("cap " << cap << " at " << P.row(0));
+      CHECK(polyline_ink_distance(img, P, false, cap) == want);
+    }
 }
