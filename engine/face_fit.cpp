@@ -488,6 +488,63 @@ Eigen::VectorXd face_fit_network_weights(const FaceInfer& fi, const FaceFit& fit
 
 namespace {
 
+// The drawing's placement read with the face held at H (prealign_*): the six
+// placement weights (fit.handle_linear's last columns) fitted to every
+// prealign_stride-th handle point snapped within prealign_radius_px, point to
+// line, each weighted down by its distance (Cauchy, prealign_cauchy_px) and
+// the outline's by prealign_outline_weight, under the placement prior.
+// H's handle vertices are moved by the placement read, which is returned.
+Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const geom::Image& sketch,
+                               Eigen::MatrixXd& H) {
+  using Vec = Eigen::Matrix<double, kPlacementWeights, 1>;
+  using Mat = Eigen::Matrix<double, kPlacementWeights, kPlacementWeights>;
+  const int k0 = fit.handle_linear.k() - kPlacementWeights;
+  const Vec precision = fit.placement_sd.array().square().inverse();
+  const std::vector<int>& hv = fit.handle_vertices;
+  auto column = [&](long h, int axis) -> Vec {  // the placement columns' x or y row of handle vertex h
+    return fit.handle_linear.basis.row(3 * h + axis).segment(k0, kPlacementWeights).cast<double>().transpose();
+  };
+  const Eigen::MatrixXd H0 = H;
+  const double ppc = geom::kSketchPixelsPerCm, c2 = std::pow(p.prealign_cauchy_px / ppc, 2);
+  const int stride = std::max(1, p.prealign_stride), outline = fit.handles.find("silhouette");
+  Vec place = Vec::Zero();
+  for (int round = 0; round < p.prealign_rounds; ++round) {
+    geom::SketchLines own;
+    std::string error;
+    if (!geom::sketch_handle_lines(fit.handles, H, own, error)) break;
+    Mat N = precision.asDiagonal();
+    Vec rhs = -precision.cwiseProduct(place);
+    int used = 0;
+    for (const geom::SketchCurve& o : own) {
+      const geom::CurveHandle& c = fit.handles.curves[size_t(o.handle)];
+      const double curve_weight = o.handle == outline ? p.prealign_outline_weight : 1.0;
+      if (!(curve_weight > 0)) continue;
+      for (int k = 0; k < int(o.points.rows()); k += stride) {
+        Eigen::MatrixX2d P = o.points.row(k);
+        if (geom::snap_to_ink(sketch, p.prealign_radius_px, P) == 0) continue;  // no ink near
+        const Eigen::Vector2d d_px = (P.row(0) - o.points.row(k)).transpose();
+        const auto it = std::lower_bound(hv.begin(), hv.end(), c.vertices[size_t(k)]);
+        if (d_px.norm() > p.prealign_radius_px || it == hv.end() || *it != c.vertices[size_t(k)]) continue;
+        const Eigen::Vector2d n = geom::curve_handle_normal(c, H, k);
+        if (n.isZero()) continue;
+        const long h = long(it - hv.begin());
+        const double e = (n.x() * d_px.x() - n.y() * d_px.y()) / ppc;  // cm across the line (rows grow downwards)
+        const Vec J = n.x() * column(h, 0) + n.y() * column(h, 1);
+        const double w = curve_weight / (1 + e * e / c2);
+        N.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
+        rhs += (w * e) * J;
+        ++used;
+      }
+    }
+    if (used < p.model_min_points) break;
+    place += N.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
+    H = H0;
+    for (size_t i = 0; i < hv.size(); ++i)
+      for (int a = 0; a < 2; ++a) H(hv[i], a) += column(long(i), a).dot(place);
+  }
+  return place;
+}
+
 // face_fit_model of the reading `fit` (its handles and rows) under params p.
 bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, const geom::Image& sketch,
                const Eigen::MatrixXd& V, const Eigen::VectorXd& centre, Eigen::MatrixXd& U, FaceFitReport& report,
@@ -527,6 +584,13 @@ bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, 
   FaceFitParams targets = p;  // the model fit's own targets and trust tests
   targets.smooth_window = p.model_smooth_window, targets.dead_px = p.model_dead_px;
   targets.outlier_px = p.model_outlier_px, targets.min_run = p.model_min_run;
+  // The first round's curves moved onto a drawing off the canvas convention;
+  // the placement weights' prior stays centred on none (centred on what was
+  // read, the face absorbed less of a drawing in place: 3.30 against 3.13
+  // ICT mm on the own clean sketches).
+  Eigen::VectorXd placed;
+  if (p.prealign_radius_px > 0 && extra == kPlacementWeights && p.model_rounds > 0)
+    placed = read_placement(fit, p, sketch, H);
   Eigen::VectorXd w;
   for (int round = 0; round < p.model_rounds; ++round) {
     geom::SketchLines own;
@@ -542,6 +606,7 @@ bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, 
     report = r;
     report.model_rounds = round + 1;
   }
+  report.prealign = placed;
   if (!w.size()) {
     U = V;
     return true;

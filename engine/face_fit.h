@@ -95,6 +95,23 @@ struct FaceFitParams {
   // (first 300 of the augmented new-face split: 6.09 against 6.91 ICT mm;
   // on drawings in the canvas's frame it costs 2-4%).
   bool placement = true;
+  // Before the rounds, the drawing's placement alone is read, the face held
+  // (prealign_rounds of every prealign_stride-th handle point snapped within
+  // prealign_radius_px and the six placement weights fitted to them, point
+  // to line, Cauchy weights at prealign_cauchy_px, the outline's points at
+  // prealign_outline_weight), so that the rounds' 5 px snapping starts from
+  // curves moved onto a drawing that is off the canvas convention. 0: off.
+  // Chosen on the own sketches (first 300 new faces, ICT mm, clean /
+  // augmented / conventions / jaw outline always: 3.13 / 4.98 / 5.27 / 5.93
+  // without, 3.13 / 4.62 / 5.05 / 5.66 with; the outline at full weight
+  // 3.13 / 4.55 / 5.01 / 5.73, but the freehand smile's egg-shaped head then
+  // read as a drawing 4 px higher and smaller, its face 2.94 px from its
+  // lines against 2.21; docs/training.md).
+  double prealign_radius_px = 10;
+  int prealign_rounds = 6;
+  int prealign_stride = 2;
+  double prealign_cauchy_px = 4;
+  double prealign_outline_weight = 0.3;
   // Then the deformation towards the trusted points (face_fit): after the
   // model fit it moved the faces by under 0.01 mm on average, so it is off.
   bool deform = false;
@@ -155,6 +172,9 @@ struct FaceFitReport {
   // face_fit_drawing's outline: mean distance to the ink along the model
   // fit's outline (px), the jaw reading's (-1: not run) and which was kept.
   double outline_px = -1, jaw_outline_px = -1;
+  // The placement read before the rounds (prealign_radius_px; empty when
+  // off): shift x, y (cm), scale, roll, yaw, pitch (radians).
+  Eigen::VectorXd prealign;
   bool jaw_outline = false;
 };
 

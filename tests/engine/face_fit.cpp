@@ -421,6 +421,43 @@ TEST_CASE("face_fit_model: the drawing's placement is fitted beside the face, no
   CHECK(e_with - e_still < 0.5 * (e_without - e_still));
 }
 
+TEST_CASE("face_fit_model: a drawing's placement is read before the rounds, none from one in place", "[face_fit]") {
+  Fixture& f = fixture();
+  const Eigen::MatrixXd truth = random_linear_face(f, 15);
+  Eigen::MatrixXd moved = truth;  // drawn 6 px right, 4 px up and 4% larger
+  moved.col(0) = moved.col(0) * 1.04 + Eigen::VectorXd::Constant(moved.rows(), 6.0 / kSketchPixelsPerCm);
+  moved.col(1) = (moved.col(1).array() - kSketchModelY0) * 1.04 + kSketchModelY0 + 4.0 / kSketchPixelsPerCm;
+  std::string error;
+  engine::FaceFitReport rep;
+  Eigen::MatrixXd U;
+  REQUIRE(f.fit.params.prealign_radius_px > 0);  // on by default
+  REQUIRE(engine::face_fit_model(f.fi, f.fit, curves_sketch(f, moved), truth, {}, U, rep, error));
+  REQUIRE(rep.prealign.size() == engine::kPlacementWeights);
+  const Eigen::VectorXd read = rep.prealign;
+  INFO("read: shift " << read(0) * kSketchPixelsPerCm << ", " << read(1) * kSketchPixelsPerCm << " px, scale "
+                      << read(2) << ", roll " << read(3) << ", yaw " << read(4) << ", pitch " << read(5));
+  CHECK(read(0) * kSketchPixelsPerCm > 3.0);
+  CHECK(read(0) * kSketchPixelsPerCm < 7.5);
+  CHECK(read(1) * kSketchPixelsPerCm > 2.0);
+  CHECK(read(1) * kSketchPixelsPerCm < 5.0);
+  CHECK(read(2) > 0.02);
+  CHECK(read(2) < 0.06);
+  // In place: (nearly) nothing is read.
+  REQUIRE(engine::face_fit_model(f.fi, f.fit, curves_sketch(f, truth), truth, {}, U, rep, error));
+  REQUIRE(rep.prealign.size() == engine::kPlacementWeights);
+  CHECK(std::abs(rep.prealign(0)) * kSketchPixelsPerCm < 0.5);
+  CHECK(std::abs(rep.prealign(1)) * kSketchPixelsPerCm < 0.5);
+  CHECK(std::abs(rep.prealign(2)) < 0.005);
+  // Off: nothing read, and a blank canvas reads nothing either.
+  engine::FaceFit off = f.fit;
+  off.params.prealign_radius_px = 0;
+  REQUIRE(engine::face_fit_precompute(f.fi, off, error));
+  REQUIRE(engine::face_fit_model(f.fi, off, curves_sketch(f, moved), truth, {}, U, rep, error));
+  CHECK(rep.prealign.size() == 0);
+  REQUIRE(engine::face_fit_model(f.fi, f.fit, sketch_canvas(), truth, {}, U, rep, error));
+  CHECK(rep.prealign.isZero());
+}
+
 namespace {
 
 // V's silhouette and feature curves with the outline drawn as V's jaw
