@@ -5,6 +5,8 @@
 #include <limits>
 #include <vector>
 
+#include "geom/sketch/outward_row.h"
+
 namespace s2f::geom {
 
 namespace {
@@ -99,7 +101,7 @@ double ink_near(const Image& sketch, double x, double y, double cap) {
   const int x0 = std::max(0, cx - r), x1 = std::min(sketch.width - 1, cx + r);
   double best = cap * cap;
   for (int step = 0; step <= 2 * r; ++step) {
-    const int py = step % 2 ? cy - (step + 1) / 2 : cy + step / 2;  // cy, cy - 1, cy + 1, cy - 2, ...
+    const int py = outward_row(cy, step);
     if (py < y0 || py > y1) continue;
     const double dy2 = (py - y) * (py - y);
     if (dy2 >= best) continue;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geom/sketch/outward_row.h"
+
 namespace s2f::geom {
 
 int snap_to_ink(const Image& sketch, double radius, Eigen::MatrixX2d& P) {
@@ -22,7 +24,7 @@ int snap_to_ink(const Image& sketch, double radius, Eigen::MatrixX2d& P) {
     const int y0 = std::max(0, cy - r), y1 = std::min(sketch.height - 1, cy + r);
     const int x0 = std::max(0, cx - r), x1 = std::min(sketch.width - 1, cx + r);
     for (int step = 0; step <= 2 * r; ++step) {
-      const int py = step % 2 ? cy - (step + 1) / 2 : cy + step / 2;  // cy, cy - 1, cy + 1, cy - 2, ...
+      const int py = outward_row(cy, step);
       if (py < y0 || py > y1) continue;
       const double dy2 = (py - y) * (py - y);
       if (dy2 > best) continue;
