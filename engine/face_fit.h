@@ -172,10 +172,10 @@ struct FaceFitReport {
   // face_fit_drawing's outline: mean distance to the ink along the model
   // fit's outline (px), the jaw reading's (-1: not run) and which was kept.
   double outline_px = -1, jaw_outline_px = -1;
+  bool jaw_outline = false;
   // The placement read before the rounds (prealign_radius_px; empty when
   // off): shift x, y (cm), scale, roll, yaw, pitch (radians).
   Eigen::VectorXd prealign;
-  bool jaw_outline = false;
 };
 
 // U (#V by 3): V (#V by 3, the face of `snapped`'s last round, template
