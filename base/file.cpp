@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -23,9 +24,29 @@ bool read_whole_file(const std::string& path, std::string& bytes, std::string& e
     error = path + ": cannot open";
     return false;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  bytes = ss.str();
+  // A regular file is read once into a string of its length (a 2 GB pack is
+  // not copied through a growing stream); anything else is streamed.
+  std::error_code ec;
+  std::streamoff size = -1;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    in.seekg(0, std::ios::end);
+    size = in.tellg();
+  }
+  if (size < 0) {
+    in.clear();
+    in.seekg(0);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    bytes = ss.str();
+    return true;
+  }
+  in.seekg(0);
+  bytes.resize(size_t(size));
+  if (size > 0 && !in.read(&bytes[0], size)) {
+    bytes.clear();
+    error = path + ": read failed";
+    return false;
+  }
   return true;
 }
 
@@ -58,7 +79,7 @@ bool write_file_atomically(const std::string& path, const std::string& bytes, st
 }
 
 bool write_framed_file(const std::string& path, std::string bytes, size_t header, std::string& error) {
-  const uint64_t sum = fnv1a64(bytes.data() + header, bytes.size() - header);
+  const uint64_t sum = file_checksum(bytes.data() + header, bytes.size() - header);
   bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
   return write_file_atomically(path, bytes, error);
 }
@@ -72,7 +93,7 @@ bool check_framed_file(const std::string& path, const std::string& bytes, size_t
   }
   uint64_t sum;
   std::memcpy(&sum, bytes.data() + need - sizeof sum, sizeof sum);
-  if (sum != fnv1a64(bytes.data() + header, need - header - sizeof sum)) {
+  if (!file_checksum_ok(bytes.data() + header, need - header - sizeof sum, sum)) {
     error = path + ": checksum mismatch (corrupt file)";
     return false;
   }

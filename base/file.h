@@ -20,11 +20,12 @@ bool write_file_atomically(const std::string& path, const std::string& bytes, st
 
 // The binary model files' framing: `bytes` (the whole file at `path`) must be
 // exactly `need` bytes, a header of `header` bytes, a body, and the body's
-// fnv1a64 (base/hash.h) as the last 8. False with "PATH: why" otherwise.
+// checksum (base/hash.h, file_checksum_ok) as the last 8. False with "PATH:
+// why" otherwise.
 bool check_framed_file(const std::string& path, const std::string& bytes, size_t header, size_t need,
                        std::string& error);
 // The same framing written: `bytes` (a header of `header` bytes, then the
-// body) with the body's fnv1a64 appended, atomically.
+// body) with the body's file_checksum appended, atomically.
 bool write_framed_file(const std::string& path, std::string bytes, size_t header, std::string& error);
 
 }  // namespace s2f

@@ -75,4 +75,10 @@ uint64_t fnv1a64(const void* data, size_t n, uint64_t h) {
   return h;
 }
 
+uint64_t file_checksum(const void* data, size_t n) { return hash64(data, n); }
+
+bool file_checksum_ok(const void* data, size_t n, uint64_t stored) {
+  return hash64(data, n) == stored || fnv1a64(data, n) == stored;
+}
+
 }  // namespace s2f

@@ -508,6 +508,7 @@ Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const
   const double ppc = geom::kSketchPixelsPerCm, c2 = std::pow(p.prealign_cauchy_px / ppc, 2);
   const int stride = std::max(1, p.prealign_stride), outline = fit.handles.find("silhouette");
   Vec place = Vec::Zero();
+  Eigen::MatrixX2d P(1, 2);  // the point being snapped, one allocation for all
   for (int round = 0; round < p.prealign_rounds; ++round) {
     geom::SketchLines own;
     std::string error;
@@ -520,7 +521,7 @@ Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const
       const double curve_weight = o.handle == outline ? p.prealign_outline_weight : 1.0;
       if (!(curve_weight > 0)) continue;
       for (int k = 0; k < int(o.points.rows()); k += stride) {
-        Eigen::MatrixX2d P = o.points.row(k);
+        P = o.points.row(k);
         if (geom::snap_to_ink(sketch, p.prealign_radius_px, P) == 0) continue;  // no ink near
         const Eigen::Vector2d d_px = (P.row(0) - o.points.row(k)).transpose();
         const auto it = std::lower_bound(hv.begin(), hv.end(), c.vertices[size_t(k)]);
@@ -633,6 +634,14 @@ double outline_ink_px(const geom::CurveHandles& handles, const geom::Image& sket
 }
 
 }  // namespace
+
+bool face_fit_placement_read(const Eigen::VectorXd& p, PlacementRead& out) {
+  if (p.size() != kPlacementWeights) return false;
+  const double px = geom::kSketchPixelsPerCm, deg = 180 / 3.14159265358979323846;
+  out.shift_px[0] = p(0) * px, out.shift_px[1] = -p(1) * px;
+  out.scale = 1 + p(2), out.roll_deg = p(3) * deg, out.yaw_deg = p(4) * deg, out.pitch_deg = p(5) * deg;
+  return true;
+}
 
 bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const Eigen::MatrixXd& V,
                     const Eigen::VectorXd& centre, Eigen::MatrixXd& U, FaceFitReport& report, std::string& error) {

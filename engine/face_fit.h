@@ -178,6 +178,14 @@ struct FaceFitReport {
   Eigen::VectorXd prealign;
 };
 
+// The placement read in canvas terms: the drawing's shift (px, rows growing
+// downwards), its scale, and roll, yaw, pitch in degrees. False when
+// `prealign` holds no read (the option off).
+struct PlacementRead {
+  double shift_px[2] = {0, 0}, scale = 1, roll_deg = 0, yaw_deg = 0, pitch_deg = 0;
+};
+bool face_fit_placement_read(const Eigen::VectorXd& prealign, PlacementRead& out);
+
 // U (#V by 3): V (#V by 3, the face of `snapped`'s last round, template
 // order) deformed so the trusted snapped points (canvas pixels, one per
 // handle vertex, as face_infer_staged returns them) land where they were

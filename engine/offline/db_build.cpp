@@ -346,7 +346,7 @@ bool write_interpolated(const std::string& path, const Eigen::MatrixXf& U, const
   const size_t head = bytes.size();
   bytes.append(reinterpret_cast<const char*>(U.data()), sizeof(float) * size_t(U.size()));
   bytes.append(reinterpret_cast<const char*>(W.data()), sizeof(float) * size_t(W.size()));
-  const uint64_t sum = fnv1a64(bytes.data() + head, bytes.size() - head);
+  const uint64_t sum = file_checksum(bytes.data() + head, bytes.size() - head);
   bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
   return write_file_atomically(path, bytes, error);
 }
@@ -369,7 +369,7 @@ bool read_interpolated(const std::string& path, Eigen::MatrixXf& U, Eigen::Matri
   }
   uint64_t sum;
   std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
-  if (sum != fnv1a64(bytes.data() + head, bytes.size() - head - sizeof sum)) {
+  if (!file_checksum_ok(bytes.data() + head, bytes.size() - head - sizeof sum, sum)) {
     error = path + ": checksum mismatch (corrupt file)";
     return false;
   }

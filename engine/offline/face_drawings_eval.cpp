@@ -44,6 +44,22 @@ bool list_styles(const std::string& dir, std::vector<std::string>& styles, std::
   return true;
 }
 
+// Reads one style's drawing of a face, as infer would take it.
+bool read_style_drawing(const std::string& dir, const std::string& style, const std::string& id,
+                        std::vector<Image>& drawings, std::string& error) {
+  const std::string path = dir + "/" + style + "/" + id + ".png";
+  if (!file_exists(path)) {
+    error = dir + "/" + style + ": no drawing " + id + ".png (every style draws every face of faces.json)";
+    return false;
+  }
+  Image sketch;
+  std::string note;
+  if (!read_image(path, 1, sketch, error)) return false;
+  if (!sketch_check_plausible(sketch, note, error)) return error = path + ": " + error, false;
+  drawings.push_back(std::move(sketch));
+  return true;
+}
+
 // The bilinear model's floor: its best u, v for a mesh by least squares over
 // all coordinates (geom::bilinear_fit_gram, 10 rounds from the mean code)
 // through the core's Gram matrix C'C, formed once.
@@ -105,12 +121,12 @@ bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::str
   if (!face_set_read(ev.dir + "/faces.json", set, error)) return false;
   ev.styles = o.styles;
   if (ev.styles.empty() && !list_styles(ev.dir, ev.styles, error)) return false;
-  for (const std::string& s : ev.styles)
+  // Every drawing is read and checked before the minutes of setup, so that a
+  // bad one is refused at once.
+  std::vector<std::vector<Image>> sketches(ev.styles.size());
+  for (size_t s = 0; s < ev.styles.size(); ++s)
     for (const FaceSetFace& f : set.faces)
-      if (!file_exists(ev.dir + "/" + s + "/" + f.id + ".png")) {
-        error = ev.dir + "/" + s + ": no drawing " + f.id + ".png (every style draws every face of faces.json)";
-        return false;
-      }
+      if (!read_style_drawing(ev.dir, ev.styles[s], f.id, sketches[s], error)) return false;
 
   geom::IctModel ict;
   Eigen::MatrixXd V0;
@@ -154,18 +170,15 @@ bool drawings_evaluate(const DrawingsEvalOptions& o, DrawingsEval& out, std::str
     df.mean_face = mesh_error(ev.metric, mean_face, truth[size_t(i)]);
     df.floor = mesh_error(ev.metric, bilinear_floor(fi.model.bilinear, gram, truth[size_t(i)]), truth[size_t(i)]);
   });
-  for (const std::string& s : ev.styles)
+  for (size_t s = 0; s < ev.styles.size(); ++s)
     for (size_t i = 0; i < set.faces.size(); ++i) {
-      const std::string path = ev.dir + "/" + s + "/" + set.faces[i].id + ".png";
-      Image sketch;
-      std::string note;
+      const std::string path = ev.dir + "/" + ev.styles[s] + "/" + set.faces[i].id + ".png";
+      const Image& sketch = sketches[s][i];
       FaceInferResult r;
       FaceInferStages stages;
       Eigen::MatrixXd fitted;
       FaceFitReport fr;
-      if (!read_image(path, 1, sketch, error)) return false;
-      if (!sketch_check_plausible(sketch, note, error) ||
-          !face_infer_staged(fi, sketch, true, r, stages, nullptr, error) ||
+      if (!face_infer_staged(fi, sketch, true, r, stages, nullptr, error) ||
           !face_fit_drawing(fi, fit, sketch, r, fitted, fr, error)) {
         error = path + ": " + error;
         return false;

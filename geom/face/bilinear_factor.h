@@ -37,7 +37,7 @@ void bilinear_factor_error(const BilinearModel& model, const BilinearFactor& f, 
                            double& max);
 
 // One binary file: header (magic, version, n, rank, r_id, k), basis, coeffs,
-// FNV-1a checksum. Written atomically.
+// checksum (base/hash.h file_checksum). Written atomically.
 bool write_bilinear_factor(const std::string& path, const BilinearFactor& f, std::string& error);
 bool read_bilinear_factor(const std::string& path, BilinearFactor& f, std::string& error);
 

@@ -135,7 +135,7 @@ bool write_mesh_pack(const std::string& path, const FaceDatabase& db, std::strin
   h.n_interpolated = db.spec.n_interpolated;
   for (size_t l = 0; l < db.spec.exaggeration.size(); ++l) h.exaggeration[l] = db.spec.exaggeration[l];
   const size_t bytes = db.vertices.size() * sizeof(float);
-  const uint64_t sum = fnv1a64(db.vertices.data(), bytes);
+  const uint64_t sum = file_checksum(db.vertices.data(), bytes);
   return write_file_atomically(
       path,
       [&](FILE* f) {
@@ -211,7 +211,7 @@ bool read_mesh_pack(const std::string& path, FaceDatabase& db, std::string& erro
     error = path + ": read failed";
     return false;
   }
-  if (sum != fnv1a64(out.vertices.data(), n_floats * sizeof(float))) {
+  if (!file_checksum_ok(out.vertices.data(), n_floats * sizeof(float), sum)) {
     error = path + ": checksum mismatch (corrupt file)";
     return false;
   }

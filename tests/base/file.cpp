@@ -1,10 +1,12 @@
 // Atomic writes: the new bytes or the old ones, never a half file, no
-// temporary left behind.
+// temporary left behind; the model files' framing and its checksums.
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "base/file.h"
+#include "base/hash.h"
 
 using namespace s2f;
 
@@ -35,5 +37,30 @@ TEST_CASE("a failed atomic write keeps the old file and says why", "[file]") {
   CHECK_FALSE(write_file_atomically("/nonexistent-dir/x.txt", std::string("x"), error));
   CHECK(error.find("cannot open for writing") != std::string::npos);
   CHECK_FALSE(read_whole_file("/nonexistent-dir/x.txt", back, error));
+  std::remove(p.c_str());
+}
+
+TEST_CASE("framed files are written with hash64 and read with it or with an older file's FNV-1a", "[file]") {
+  const std::string p = temp_path("framed.bin");
+  const std::string head = "HEAD", body = "a model file's body, any bytes";
+  std::string error, back;
+  REQUIRE(write_framed_file(p, head + body, head.size(), error));
+  REQUIRE(read_whole_file(p, back, error));
+  uint64_t sum;
+  std::memcpy(&sum, back.data() + back.size() - 8, 8);
+  CHECK(sum == hash64(body.data(), body.size()));
+  CHECK(check_framed_file(p, back, head.size(), back.size(), error));
+  // The same body framed as files were before, with its FNV-1a: still read.
+  std::string old = head + body;
+  const uint64_t fnv = fnv1a64(body.data(), body.size());
+  old.append(reinterpret_cast<const char*>(&fnv), 8);
+  CHECK(check_framed_file(p, old, head.size(), old.size(), error));
+  // One flipped bit of the body is refused under either sum.
+  for (std::string* f : {&back, &old}) {
+    (*f)[head.size() + 3] ^= 1;
+    error.clear();
+    CHECK_FALSE(check_framed_file(p, *f, head.size(), f->size(), error));
+    CHECK(error.find("checksum mismatch") != std::string::npos);
+  }
   std::remove(p.c_str());
 }

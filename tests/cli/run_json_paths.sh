@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # --json echoes paths as they were given: one holding a quote and a backslash
 # (and one that is not UTF-8) still gives one valid JSON object, and the path
-# reads back as given.
+# reads back as given. Also: infer --json reports the fit's placement read.
 #   run_json_paths.sh SKETCH2FACE SOURCE_DIR OUT_DIR
 set -euo pipefail
 bin=$1 src=$2 out=$3
@@ -24,6 +24,16 @@ mesh="$out/with\"quote\\back/face \"1\"\\.obj"
 [ -s "$mesh" ] || { echo "FAIL: infer wrote no $mesh"; exit 1; }
 check out "$mesh" < infer.json
 echo "ok   infer -o with a quote and a backslash: valid JSON, the path as given"
+# The fit's report carries the placement read: six finite figures, the scale near 1.
+python3 -c '
+import json, math, sys
+p = json.load(open(sys.argv[1]))["fit"]["placement_read"]
+vals = p["shift_px"] + [p[k] for k in ("scale", "roll_deg", "yaw_deg", "pitch_deg")]
+if len(vals) != 6 or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in vals):
+    sys.exit("FAIL: placement_read %r" % p)
+if not 0.8 < p["scale"] < 1.25: sys.exit("FAIL: placement_read scale %r" % p["scale"])
+' infer.json
+echo "ok   infer --json reports the placement read"
 session="$out/with\"quote\\back/session\\\"x\".json"
 cp "$src/tests/data/sessions/initial.json" "$session"
 "$bin" session check "$session" --json > check.json

@@ -442,6 +442,13 @@ TEST_CASE("face_fit_model: a drawing's placement is read before the rounds, none
   CHECK(read(1) * kSketchPixelsPerCm < 5.0);
   CHECK(read(2) > 0.02);
   CHECK(read(2) < 0.06);
+  // In canvas terms: right (+x) and up (rows grow downwards: -y), larger.
+  engine::PlacementRead canvas;
+  REQUIRE(engine::face_fit_placement_read(read, canvas));
+  CHECK(canvas.shift_px[0] == Approx(read(0) * kSketchPixelsPerCm));
+  CHECK(canvas.shift_px[1] == Approx(-read(1) * kSketchPixelsPerCm));
+  CHECK(canvas.scale == Approx(1 + read(2)));
+  CHECK(canvas.roll_deg == Approx(read(3) * 180 / 3.14159265358979323846));
   // In place: (nearly) nothing is read.
   REQUIRE(engine::face_fit_model(f.fi, f.fit, curves_sketch(f, truth), truth, {}, U, rep, error));
   REQUIRE(rep.prealign.size() == engine::kPlacementWeights);
@@ -454,6 +461,7 @@ TEST_CASE("face_fit_model: a drawing's placement is read before the rounds, none
   REQUIRE(engine::face_fit_precompute(f.fi, off, error));
   REQUIRE(engine::face_fit_model(f.fi, off, curves_sketch(f, moved), truth, {}, U, rep, error));
   CHECK(rep.prealign.size() == 0);
+  CHECK_FALSE(engine::face_fit_placement_read(rep.prealign, canvas));
   REQUIRE(engine::face_fit_model(f.fi, f.fit, sketch_canvas(), truth, {}, U, rep, error));
   CHECK(rep.prealign.isZero());
 }

@@ -50,7 +50,9 @@ const char kHelp[] =
     "  It is the default (it brought the faces nearer in every independent\n"
     "  drawing style); --no-fit keeps the networks' face, --fit says the default\n"
     "  explicitly; with --pixel-only the PixelCNN's face is fitted the same way.\n"
-    "  --json adds u, v, the curves found on the drawing and the stage times (ms).\n";
+    "  --json adds u, v, the curves found on the drawing and the stage times (ms),\n"
+    "  and the fit's report: its points, the outline's reading, and the placement\n"
+    "  read (shift in canvas px, scale, roll, yaw and pitch in degrees).\n";
 
 std::string weights_path(const char* name) { return engine::weights_folder() + "/" + name; }
 

@@ -36,6 +36,12 @@ bool infer_fit_face(const engine::FaceInfer& fi, const engine::FaceFit& fit, con
   // The outline's reading: the silhouette, or the jaw where the drawn outline lies inside the head.
   fit_json["outline"] = {{"read_as", rep.jaw_outline ? "jaw" : "silhouette"},
                          {"silhouette_px", json_fixed(rep.outline_px, 3)}, {"jaw_px", json_fixed(rep.jaw_outline_px, 3)}};
+  // The drawing's placement read before the rounds.
+  engine::PlacementRead p;
+  if (engine::face_fit_placement_read(rep.prealign, p))
+    fit_json["placement_read"] = {{"shift_px", {json_fixed(p.shift_px[0], 2), json_fixed(p.shift_px[1], 2)}},
+                                  {"scale", json_fixed(p.scale, 4)}, {"roll_deg", json_fixed(p.roll_deg, 2)},
+                                  {"yaw_deg", json_fixed(p.yaw_deg, 2)}, {"pitch_deg", json_fixed(p.pitch_deg, 2)}};
   return true;
 }
 

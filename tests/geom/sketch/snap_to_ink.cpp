@@ -78,7 +78,7 @@ TEST_CASE("snap_to_ink picks the pixel a row-major scan of its window picks, tie
   }
   Eigen::MatrixX2d P(3000, 2);
   for (Eigen::Index i = 0; i < P.rows(); ++i) P.row(i) << 0.5 * next(512), 0.5 * next(512);
-  for (double radius : {1.5, 5.0, 7.0}) {
+  for (double radius : {1.5, 5.0, 7.0, 10.0}) {  // the rounds' 5 px, the placement read's 10
     Eigen::MatrixX2d Q = P;
     snap_to_ink(img, radius, Q);
     int moved = 0;
