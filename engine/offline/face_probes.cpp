@@ -66,7 +66,9 @@ bool probe(const FaceData& d, const std::vector<int>& train, int variants, const
   for (long r = 0; r < X.rows(); ++r) Xs.row(r / variants) += X.row(r);
   Eigen::MatrixXd A = (X.transpose() * X).cast<double>();
   A.diagonal().array() += o.ridge * std::max(1e-12, A.trace() / double(m));
-  const Eigen::MatrixXf K = A.ldlt().solve((Xs.transpose() * Y).cast<double>()).cast<float>();
+  // A^-1 (Xs' Y) as (A^-1 Xs') Y: the solve takes the faces' few columns, not the mesh's coordinates.
+  const Eigen::MatrixXf S = A.ldlt().solve(Xs.transpose().cast<double>()).cast<float>();
+  const Eigen::MatrixXf K = S * Y;
   const std::vector<int>& test = d.test_new;
   std::vector<Eigen::VectorXf> xt(test.size());
   for (size_t i = 0; i < test.size() && ok; ++i) {
