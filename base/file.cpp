@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,6 +19,25 @@ bool file_exists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0;
 }
 
+namespace {
+
+// A file whose length cannot be told (not a regular file): streamed.
+bool stream_whole_file(std::ifstream& in, std::string& bytes) {
+  in.clear();
+  in.seekg(0);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  bytes = ss.str();
+  return true;
+}
+
+bool fits_in_memory(std::streamoff size) {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  return pages <= 0 || page <= 0 || double(size) <= double(pages) * double(page);
+}
+
+}  // namespace
+
 bool read_whole_file(const std::string& path, std::string& bytes, std::string& error) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -25,27 +45,26 @@ bool read_whole_file(const std::string& path, std::string& bytes, std::string& e
     return false;
   }
   // A regular file is read once into a string of its length (a 2 GB pack is
-  // not copied through a growing stream); anything else is streamed.
+  // not copied through a growing stream).
   std::error_code ec;
-  std::streamoff size = -1;
-  if (std::filesystem::is_regular_file(path, ec)) {
-    in.seekg(0, std::ios::end);
-    size = in.tellg();
-  }
-  if (size < 0) {
-    in.clear();
-    in.seekg(0);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    bytes = ss.str();
-    return true;
-  }
+  if (!std::filesystem::is_regular_file(path, ec)) return stream_whole_file(in, bytes);
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) return stream_whole_file(in, bytes);
   in.seekg(0);
-  bytes.resize(size_t(size));
+  bytes.clear();
+  // More than the machine's memory is refused before any allocation, and an
+  // allocation that fails anyway is refused too: a message, not a crash.
+  const std::string too_large = path + ": too large to read (" + std::to_string(size) + " bytes)";
+  if (!fits_in_memory(size)) return error = too_large, false;
+  try {
+    bytes.resize(size_t(size));
+  } catch (const std::exception&) {
+    return error = too_large, false;
+  }
   if (size > 0 && !in.read(&bytes[0], size)) {
     bytes.clear();
-    error = path + ": read failed";
-    return false;
+    return error = path + ": read failed", false;
   }
   return true;
 }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include "base/file.h"
@@ -62,5 +63,24 @@ TEST_CASE("framed files are written with hash64 and read with it or with an olde
     CHECK_FALSE(check_framed_file(p, *f, head.size(), f->size(), error));
     CHECK(error.find("checksum mismatch") != std::string::npos);
   }
+  std::remove(p.c_str());
+}
+
+TEST_CASE("read_whole_file refuses a file too large to hold, and reads an empty one", "[file]") {
+  const std::string p = temp_path("huge.bin");
+  std::string error, bytes;
+  {
+    std::FILE* f = std::fopen(p.c_str(), "wb");
+    REQUIRE(f);
+    std::fclose(f);
+  }
+  CHECK(read_whole_file(p, bytes, error));
+  CHECK(bytes.empty());
+  // 4 TiB, sparse: no disk is used, and no memory can hold it.
+  std::error_code ec;
+  std::filesystem::resize_file(p, uintmax_t(4) << 40, ec);
+  REQUIRE_FALSE(ec);
+  CHECK_FALSE(read_whole_file(p, bytes, error));
+  CHECK(error.find("too large to read") != std::string::npos);
   std::remove(p.c_str());
 }
