@@ -21,7 +21,8 @@ bool file_exists(const std::string& path) {
 
 namespace {
 
-// A file whose length cannot be told (not a regular file): streamed.
+// A file whose length cannot be told (not a regular file, or one that says
+// it is empty): streamed.
 bool stream_whole_file(std::ifstream& in, std::string& bytes) {
   in.clear();
   in.seekg(0);
@@ -50,7 +51,7 @@ bool read_whole_file(const std::string& path, std::string& bytes, std::string& e
   if (!std::filesystem::is_regular_file(path, ec)) return stream_whole_file(in, bytes);
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
-  if (size < 0) return stream_whole_file(in, bytes);
+  if (size <= 0) return stream_whole_file(in, bytes);  // also /proc's files, which say 0 bytes
   in.seekg(0);
   bytes.clear();
   // More than the machine's memory is refused before any allocation, and an

@@ -66,7 +66,7 @@ TEST_CASE("framed files are written with hash64 and read with it or with an olde
   std::remove(p.c_str());
 }
 
-TEST_CASE("read_whole_file refuses a file too large to hold, and reads an empty one", "[file]") {
+TEST_CASE("read_whole_file refuses a file too large to hold, and reads an empty one and /proc's", "[file]") {
   const std::string p = temp_path("huge.bin");
   std::string error, bytes;
   {
@@ -76,6 +76,9 @@ TEST_CASE("read_whole_file refuses a file too large to hold, and reads an empty 
   }
   CHECK(read_whole_file(p, bytes, error));
   CHECK(bytes.empty());
+  // A file that says 0 bytes but has some (/proc's) is streamed.
+  REQUIRE(read_whole_file("/proc/self/status", bytes, error));
+  CHECK(bytes.find("Name:") != std::string::npos);
   // 4 TiB, sparse: no disk is used, and no memory can hold it.
   std::error_code ec;
   std::filesystem::resize_file(p, uintmax_t(4) << 40, ec);
