@@ -18,6 +18,12 @@ namespace {
 
 constexpr double kOutlineCapPx = 20;  // an outline point farther from any ink counts this far
 
+// The row of `vertex` among the fit's sorted handle vertices, -1 if it is none of them.
+long handle_row(const std::vector<int>& hv, int vertex) {
+  const auto it = std::lower_bound(hv.begin(), hv.end(), vertex);
+  return it == hv.end() || *it != vertex ? -1 : long(it - hv.begin());
+}
+
 // An ink pixel (darker than 128) within one pixel of p.
 bool near_ink(const geom::Image& s, const Eigen::Vector2d& p) {
   const int cx = int(std::lround(p.x())), cy = int(std::lround(p.y()));
@@ -383,9 +389,9 @@ bool targets_from(const FaceFit& fit, const FaceFitParams& p, const geom::CurveH
   for (const CurveFit& c : curves) {
     const std::vector<int>& vs = handles.curves[size_t(c.handle)].vertices;
     for (Eigen::Index k = 0; k < c.P.rows(); ++k) {
-      const auto it = std::lower_bound(hv.begin(), hv.end(), vs[size_t(k)]);
-      if (it == hv.end() || *it != vs[size_t(k)]) return error = "face_fit: a handle vertex outside the fit's handles", false;
-      const size_t h = size_t(it - hv.begin());
+      const long row = handle_row(hv, vs[size_t(k)]);
+      if (row < 0) return error = "face_fit: a handle vertex outside the fit's handles", false;
+      const size_t h = size_t(row);
       if (c.trust[size_t(k)]) sum_t.row(Eigen::Index(h)) += c.d.row(k), n_t[h]++;
       else sum_f.row(Eigen::Index(h)) += c.d.row(k), n_f[h]++;
     }
@@ -460,11 +466,10 @@ std::vector<geom::LineConstraint> line_constraints(const FaceInfer& fi, const Fa
   for (const geom::CurveHandle& c : fit.handles.curves) {
     const int n = int(c.vertices.size());
     for (int k = 0; k < n; ++k) {
-      const auto it = std::lower_bound(hv.begin(), hv.end(), c.vertices[size_t(k)]);
-      if (it == hv.end() || *it != c.vertices[size_t(k)] || !t.trusted[size_t(it - hv.begin())]) continue;
+      const long h = handle_row(hv, c.vertices[size_t(k)]);
+      if (h < 0 || !t.trusted[size_t(h)]) continue;
       const Eigen::Vector2d normal = geom::curve_handle_normal(c, V, k);
       if (normal.isZero()) continue;
-      const long h = long(it - hv.begin());
       geom::LineConstraint lc;
       lc.vertex = int(h);
       lc.normal = normal;
@@ -504,7 +509,8 @@ Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const
   auto column = [&](long h, int axis) -> Vec {  // the placement columns' x or y row of handle vertex h
     return fit.handle_linear.basis.row(3 * h + axis).segment(k0, kPlacementWeights).cast<double>().transpose();
   };
-  const Eigen::MatrixXd H0 = H;
+  Eigen::MatrixX2d held(Eigen::Index(hv.size()), 2);  // H's handle rows, x and y, as given
+  for (size_t i = 0; i < hv.size(); ++i) held.row(Eigen::Index(i)) = H.row(hv[i]).head<2>();
   const double ppc = geom::kSketchPixelsPerCm, c2 = std::pow(p.prealign_cauchy_px / ppc, 2);
   const int stride = std::max(1, p.prealign_stride), outline = fit.handles.find("silhouette");
   Vec place = Vec::Zero();
@@ -524,11 +530,10 @@ Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const
         P = o.points.row(k);
         if (geom::snap_to_ink(sketch, p.prealign_radius_px, P) == 0) continue;  // no ink near
         const Eigen::Vector2d d_px = (P.row(0) - o.points.row(k)).transpose();
-        const auto it = std::lower_bound(hv.begin(), hv.end(), c.vertices[size_t(k)]);
-        if (d_px.norm() > p.prealign_radius_px || it == hv.end() || *it != c.vertices[size_t(k)]) continue;
+        const long h = handle_row(hv, c.vertices[size_t(k)]);
+        if (d_px.norm() > p.prealign_radius_px || h < 0) continue;
         const Eigen::Vector2d n = geom::curve_handle_normal(c, H, k);
         if (n.isZero()) continue;
-        const long h = long(it - hv.begin());
         const double e = (n.x() * d_px.x() - n.y() * d_px.y()) / ppc;  // cm across the line (rows grow downwards)
         const Vec J = n.x() * column(h, 0) + n.y() * column(h, 1);
         const double w = curve_weight / (1 + e * e / c2);
@@ -539,9 +544,8 @@ Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const
     }
     if (used < p.model_min_points) break;
     place += N.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
-    H = H0;
     for (size_t i = 0; i < hv.size(); ++i)
-      for (int a = 0; a < 2; ++a) H(hv[i], a) += column(long(i), a).dot(place);
+      for (int a = 0; a < 2; ++a) H(hv[i], a) = held(Eigen::Index(i), a) + column(long(i), a).dot(place);
   }
   return place;
 }

@@ -17,7 +17,6 @@
 #include "geom/face/expressions.h"
 #include "base/file.h"
 #include "base/timer.h"
-#include "base/hash.h"
 #include "geom/face/ict_model.h"
 #include "geom/mesh/read_obj.h"
 #include "geom/sketch/render_sketch.h"
@@ -346,9 +345,7 @@ bool write_interpolated(const std::string& path, const Eigen::MatrixXf& U, const
   const size_t head = bytes.size();
   bytes.append(reinterpret_cast<const char*>(U.data()), sizeof(float) * size_t(U.size()));
   bytes.append(reinterpret_cast<const char*>(W.data()), sizeof(float) * size_t(W.size()));
-  const uint64_t sum = file_checksum(bytes.data() + head, bytes.size() - head);
-  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
-  return write_file_atomically(path, bytes, error);
+  return write_framed_file(path, std::move(bytes), head, error);
 }
 
 bool read_interpolated(const std::string& path, Eigen::MatrixXf& U, Eigen::MatrixXf& W,
@@ -367,12 +364,7 @@ bool read_interpolated(const std::string& path, Eigen::MatrixXf& U, Eigen::Matri
     error = path + ": size does not match its header (truncated?)";
     return false;
   }
-  uint64_t sum;
-  std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
-  if (!file_checksum_ok(bytes.data() + head, bytes.size() - head - sizeof sum, sum)) {
-    error = path + ": checksum mismatch (corrupt file)";
-    return false;
-  }
+  if (!check_framed_file(path, bytes, head, bytes.size(), error)) return false;
   U.resize(dims[0], dims[1]);
   W.resize(dims[0], dims[2]);
   std::memcpy(U.data(), bytes.data() + head, sizeof(float) * size_t(U.size()));
