@@ -18,22 +18,42 @@ namespace {
 
 constexpr double kOutlineCapPx = 20;  // an outline point farther from any ink counts this far
 
-// The row of `vertex` among the fit's sorted handle vertices, -1 if it is none of them.
-long handle_row(const std::vector<int>& hv, int vertex) {
-  const auto it = std::lower_bound(hv.begin(), hv.end(), vertex);
-  return it == hv.end() || *it != vertex ? -1 : long(it - hv.begin());
+// The row of `vertex` among the fit's handle vertices, -1 if it is none of them.
+long handle_row(const FaceFit& fit, int vertex) {
+  return vertex >= 0 && size_t(vertex) < fit.handle_row_of.size() ? fit.handle_row_of[size_t(vertex)] : -1;
 }
 
 // An ink pixel (darker than 128) within one pixel of p.
-bool near_ink(const geom::Image& s, const Eigen::Vector2d& p) {
+bool near_ink(const geom::InkMask& m, const Eigen::Vector2d& p) {
   const int cx = int(std::lround(p.x())), cy = int(std::lround(p.y()));
-  for (int y = std::max(0, cy - 1); y <= std::min(s.height - 1, cy + 1); ++y)
-    for (int x = std::max(0, cx - 1); x <= std::min(s.width - 1, cx + 1); ++x)
-      if (s.at(x, y)[0] < 128) return true;
+  const int x0 = std::max(0, cx - 1), x1 = std::min(m.width - 1, cx + 1);
+  for (int y = std::max(0, cy - 1); y <= std::min(m.height - 1, cy + 1); ++y)
+    if (geom::ink_at_or_after(m, y, x0, x1, x0) >= 0) return true;
   return false;
 }
 
+// Up to nine values sorted by a fixed network of 25 compare-exchanges (min
+// and max, no branches: the trend test's windows are this small), padded at
+// both ends so that the values' middle stays at the middle.
+double median_of_few(const std::vector<double>& v) {
+  static constexpr int kNet[25][2] = {{0, 3}, {1, 7}, {2, 5}, {4, 8}, {0, 7}, {2, 4}, {3, 8}, {5, 6}, {0, 2},
+                                      {1, 3}, {4, 5}, {7, 8}, {1, 4}, {3, 6}, {5, 7}, {0, 1}, {2, 4}, {3, 5},
+                                      {6, 8}, {2, 3}, {4, 5}, {6, 7}, {1, 2}, {3, 4}, {5, 6}};
+  const int n = int(v.size()), below = (9 - n) / 2;
+  double a[9];
+  for (int i = 0; i < 9; ++i)
+    a[i] = i < below ? -HUGE_VAL : i < below + n ? v[size_t(i - below)] : HUGE_VAL;
+  for (const auto& c : kNet) {
+    const double lo = std::min(a[c[0]], a[c[1]]), hi = std::max(a[c[0]], a[c[1]]);
+    a[c[0]] = lo, a[c[1]] = hi;
+  }
+  const double hi = a[below + n / 2];
+  return n % 2 ? hi : 0.5 * (hi + a[below + n / 2 - 1]);
+}
+
+// The median (of an even count, the mean of the middle two); v is reordered.
 double median(std::vector<double>& v) {
+  if (v.size() <= 9) return median_of_few(v);
   std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
   const double hi = v[v.size() / 2];
   if (v.size() % 2) return hi;
@@ -219,13 +239,15 @@ void add_placement(FaceFit& fit) {
 // after them, with params.placement).
 bool reading_rows(const geom::LinearFaceModel& lin, FaceFit& fit, std::string& error) {
   const long nh = long(fit.handle_vertices.size());
+  fit.handle_row_of.assign(size_t(lin.n() / 3), -1);
   fit.handle_linear.n_identity = lin.n_identity;
   fit.handle_linear.mean.resize(3 * nh);
   fit.handle_linear.basis.resize(3 * nh, lin.k());
   for (long k = 0; k < nh; ++k)
     for (int c = 0; c < 3; ++c) {
       const long row = 3L * fit.handle_vertices[size_t(k)] + c;
-      if (row >= lin.n()) return error = "face_fit_precompute: a handle vertex outside the linear model", false;
+      if (row < 0 || row >= lin.n()) return error = "face_fit_precompute: a handle vertex outside the linear model", false;
+      fit.handle_row_of[size_t(fit.handle_vertices[size_t(k)])] = int(k);
       fit.handle_linear.mean(3 * k + c) = lin.mean(row);
       fit.handle_linear.basis.row(3 * k + c) = lin.basis.row(row);
     }
@@ -310,7 +332,7 @@ bool fit_inputs_ok(const FaceFit& fit, const geom::CurveHandles& handles, const 
 // p, with the face's own projected curves given (`own`: sketch_handle_lines
 // of V), which face_fit_model has already made to snap.
 bool targets_from(const FaceFit& fit, const FaceFitParams& p, const geom::CurveHandles& handles,
-                  const geom::Image& sketch, const geom::SketchLines& snapped, const geom::SketchLines& own,
+                  const geom::InkMask& ink, const geom::SketchLines& snapped, const geom::SketchLines& own,
                   const Eigen::MatrixXd& V, FaceFitTargets& out, FaceFitReport& report, std::string& error) {
   report = FaceFitReport();
   out = FaceFitTargets();
@@ -332,7 +354,7 @@ bool targets_from(const FaceFit& fit, const FaceFitParams& p, const geom::CurveH
     c.trust.assign(size_t(c.P.rows()), 0);
     for (Eigen::Index k = 0; k < c.P.rows(); ++k) {
       const Eigen::Vector2d pk = c.P.row(k).transpose();
-      const bool ok = pk.allFinite() && c.d.row(k).norm() <= p.max_move_px && near_ink(sketch, pk);
+      const bool ok = pk.allFinite() && c.d.row(k).norm() <= p.max_move_px && near_ink(ink, pk);
       c.trust[size_t(k)] = ok;
       if (!ok) c.d.row(k).setZero();
       report.points++, report.on_ink += ok;
@@ -389,7 +411,7 @@ bool targets_from(const FaceFit& fit, const FaceFitParams& p, const geom::CurveH
   for (const CurveFit& c : curves) {
     const std::vector<int>& vs = handles.curves[size_t(c.handle)].vertices;
     for (Eigen::Index k = 0; k < c.P.rows(); ++k) {
-      const long row = handle_row(hv, vs[size_t(k)]);
+      const long row = handle_row(fit, vs[size_t(k)]);
       if (row < 0) return error = "face_fit: a handle vertex outside the fit's handles", false;
       const size_t h = size_t(row);
       if (c.trust[size_t(k)]) sum_t.row(Eigen::Index(h)) += c.d.row(k), n_t[h]++;
@@ -422,7 +444,7 @@ bool face_fit_targets(const FaceFit& fit, const geom::CurveHandles& handles, con
   // The face's own projected handles, smoothed as the snapped ones were.
   geom::SketchLines own;
   if (!geom::sketch_handle_lines(handles, V, own, error)) return error = "face_fit: " + error, false;
-  return targets_from(fit, fit.params, handles, sketch, snapped, own, V, out, report, error);
+  return targets_from(fit, fit.params, handles, geom::ink_mask(sketch), snapped, own, V, out, report, error);
 }
 
 bool face_fit(const FaceFit& fit, const geom::CurveHandles& handles, const geom::Image& sketch,
@@ -462,11 +484,10 @@ std::vector<geom::LineConstraint> line_constraints(const FaceInfer& fi, const Fa
                                                    const Eigen::MatrixXd& V, const Eigen::VectorXf& residual,
                                                    double weight) {
   std::vector<geom::LineConstraint> out;
-  const std::vector<int>& hv = fit.handle_vertices;
   for (const geom::CurveHandle& c : fit.handles.curves) {
     const int n = int(c.vertices.size());
     for (int k = 0; k < n; ++k) {
-      const long h = handle_row(hv, c.vertices[size_t(k)]);
+      const long h = handle_row(fit, c.vertices[size_t(k)]);
       if (h < 0 || !t.trusted[size_t(h)]) continue;
       const Eigen::Vector2d normal = geom::curve_handle_normal(c, V, k);
       if (normal.isZero()) continue;
@@ -499,7 +520,7 @@ namespace {
 // line, each weighted down by its distance (Cauchy, prealign_cauchy_px) and
 // the outline's by prealign_outline_weight, under the placement prior.
 // H's handle vertices are moved by the placement read, which is returned.
-Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const geom::Image& sketch,
+Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const geom::InkMask& ink,
                                Eigen::MatrixXd& H) {
   using Vec = Eigen::Matrix<double, kPlacementWeights, 1>;
   using Mat = Eigen::Matrix<double, kPlacementWeights, kPlacementWeights>;
@@ -528,9 +549,9 @@ Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const
       if (!(curve_weight > 0)) continue;
       for (int k = 0; k < int(o.points.rows()); k += stride) {
         P = o.points.row(k);
-        if (geom::snap_to_ink(sketch, p.prealign_radius_px, P) == 0) continue;  // no ink near
+        if (geom::snap_to_ink(ink, p.prealign_radius_px, P) == 0) continue;  // no ink near
         const Eigen::Vector2d d_px = (P.row(0) - o.points.row(k)).transpose();
-        const long h = handle_row(hv, c.vertices[size_t(k)]);
+        const long h = handle_row(fit, c.vertices[size_t(k)]);
         if (d_px.norm() > p.prealign_radius_px || h < 0) continue;
         const Eigen::Vector2d n = geom::curve_handle_normal(c, H, k);
         if (n.isZero()) continue;
@@ -550,10 +571,31 @@ Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const
   return place;
 }
 
-// face_fit_model of the reading `fit` (its handles and rows) under params p.
+// What a model fit found: its weights (empty: no round ran), and the face
+// of its last round at the reading's handle vertices (V elsewhere), which is
+// all a reading's outline test reads.
+struct ModelFit {
+  Eigen::VectorXd w;
+  Eigen::MatrixXd H;
+  bool keep = false;  // the networks' residual kept
+};
+
+// The whole face of a model fit of V: the linear face of w, or (keep) V
+// moved by the fit, B (w - centre) added.
+void model_face(const FaceInfer& fi, const Eigen::MatrixXd& V, const Eigen::VectorXd& centre, const ModelFit& f,
+                Eigen::MatrixXd& U) {
+  const long k = fi.model.linear.k();
+  if (!f.w.size()) U = V;
+  else if (f.keep) U = V + geom::linear_face_half_offsets(fi.model.linear_half, f.w.head(k) - centre);
+  else U = geom::linear_face_half_vertices(fi.model.linear_half, f.w.head(k));
+}
+
+// face_fit_model of the reading `fit` (its handles and rows) under params p,
+// but for its whole face (model_face).
 bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, const geom::Image& sketch,
-               const Eigen::MatrixXd& V, const Eigen::VectorXd& centre, Eigen::MatrixXd& U, FaceFitReport& report,
-               std::string& error) {
+               const geom::InkMask& ink, const Eigen::MatrixXd& V, const Eigen::VectorXd& centre, ModelFit& out,
+               FaceFitReport& report, std::string& error) {
+  out = ModelFit();
   const geom::LinearFaceModel& m = fi.model.linear;
   if (m.n() != 3 * V.rows() || V.cols() != 3) return error = "face_fit_model: the face and the linear model differ in size", false;
   if (!V.allFinite()) return error = "face_fit_model: the face has non-finite vertices", false;
@@ -595,16 +637,16 @@ bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, 
   // ICT mm on the own clean sketches).
   Eigen::VectorXd placed;
   if (p.prealign_radius_px > 0 && extra == kPlacementWeights && p.model_rounds > 0)
-    placed = read_placement(fit, p, sketch, H);
+    placed = read_placement(fit, p, ink, H);
   Eigen::VectorXd w;
   for (int round = 0; round < p.model_rounds; ++round) {
     geom::SketchLines own;
     if (!geom::sketch_handle_lines(fit.handles, H, own, error)) return error = "face_fit_model: " + error, false;
     geom::SketchLines lines = own;
-    for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
+    for (geom::SketchCurve& c : lines) geom::snap_to_ink(ink, fi.snap_radius_px, c.points);
     FaceFitTargets t;
     FaceFitReport r;
-    if (!targets_from(fit, targets, fit.handles, sketch, lines, own, H, t, r, error)) return false;
+    if (!targets_from(fit, targets, fit.handles, ink, lines, own, H, t, r, error)) return false;
     if (r.trusted < p.model_min_points) break;
     w = geom::linear_fit_lines(fit.handle_linear, line_constraints(fi, fit, t, H, residual, weight), mean, sd);
     linear_handle_face(fit, w, residual, H);
@@ -612,13 +654,9 @@ bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, 
     report.model_rounds = round + 1;
   }
   report.prealign = placed;
-  if (!w.size()) {
-    U = V;
-    return true;
-  }
-  // Kept residual: V + B (w - centre), the networks' face moved by the fit.
-  if (keep) U = V + geom::linear_face_half_offsets(fi.model.linear_half, w.head(m.k()) - centre);
-  else U = geom::linear_face_half_vertices(fi.model.linear_half, w.head(m.k()));
+  out.w = std::move(w);
+  out.H = std::move(H);
+  out.keep = keep;
   return true;
 }
 
@@ -627,7 +665,7 @@ bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, 
 // outline tells the readings apart and its stretch below the jaw's ends
 // does not: the silhouette reading pulls its lower part onto a drawn jaw,
 // and a drawn jaw outline leaves the top of the head without ink.
-double outline_ink_px(const geom::CurveHandles& handles, const geom::Image& sketch, const Eigen::MatrixXd& U) {
+double outline_ink_px(const geom::CurveHandles& handles, const geom::InkMask& sketch, const Eigen::MatrixXd& U) {
   geom::SketchLines lines;
   std::string error;
   const int outline = handles.find("silhouette");
@@ -649,40 +687,46 @@ bool face_fit_placement_read(const Eigen::VectorXd& p, PlacementRead& out) {
 
 bool face_fit_model(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const Eigen::MatrixXd& V,
                     const Eigen::VectorXd& centre, Eigen::MatrixXd& U, FaceFitReport& report, std::string& error) {
-  return model_fit(fi, fit, fit.params, sketch, V, centre, U, report, error);
+  ModelFit f;
+  if (!model_fit(fi, fit, fit.params, sketch, geom::ink_mask(sketch), V, centre, f, report, error)) return false;
+  model_face(fi, V, centre, f, U);
+  return true;
 }
 
 bool face_fit_drawing(const FaceInfer& fi, const FaceFit& fit, const geom::Image& sketch, const FaceInferResult& r,
                       Eigen::MatrixXd& U, FaceFitReport& report, std::string& error) {
   const Timer timer;
-  Eigen::MatrixXd M;
   const bool centred = fit.params.network_kappa > 0 && fit.project_factor.rows() == fi.model.linear.k() &&
                        r.u.size() == fi.model.bilinear.r_id() && r.v.size() == fi.model.bilinear.r_ex();
   const Eigen::VectorXd centre = centred ? face_fit_network_weights(fi, fit, r.u, r.v) : Eigen::VectorXd();
-  if (!face_fit_model(fi, fit, sketch, r.V, centre, M, report, error)) return false;
+  const geom::InkMask ink = geom::ink_mask(sketch);  // read by every snap below
+  ModelFit main, jaw_fit;
+  if (!model_fit(fi, fit, fit.params, sketch, ink, r.V, centre, main, report, error)) return false;
   if (fit.jaw && fit.params.jaw_reading && report.model_rounds > 0) {
-    const double outline = outline_ink_px(fit.handles, sketch, M);
+    // Both readings' outlines are read from their last round's faces (the
+    // handle rows, in single precision): only the winner's whole face is made.
+    const double outline = outline_ink_px(fit.handles, ink, main.H);
     report.outline_px = outline;
     if (outline > fit.params.jaw_margin_px) {  // else the jaw reading cannot lie nearer by the margin
-      Eigen::MatrixXd J;
       FaceFitReport jr;
       FaceFitParams jp = fit.params;
       jp.model_rounds = fit.params.jaw_rounds;
-      if (!model_fit(fi, *fit.jaw, jp, sketch, r.V, centre, J, jr, error)) return false;
-      const double jaw = jr.model_rounds > 0 ? outline_ink_px(fit.jaw->handles, sketch, J) : -1;
+      if (!model_fit(fi, *fit.jaw, jp, sketch, ink, r.V, centre, jaw_fit, jr, error)) return false;
+      const double jaw = jr.model_rounds > 0 ? outline_ink_px(fit.jaw->handles, ink, jaw_fit.H) : -1;
       report.jaw_outline_px = jaw;
       if (jaw >= 0 && jaw < outline - fit.params.jaw_margin_px) {
-        M = std::move(J);
         jr.outline_px = outline, jr.jaw_outline_px = jaw, jr.jaw_outline = true;
         report = jr;
       }
     }
   }
+  Eigen::MatrixXd M;
+  model_face(fi, r.V, centre, report.jaw_outline ? jaw_fit : main, M);
   const int rounds = report.model_rounds;
   if (fit.params.deform && !report.jaw_outline) {  // the deformation's handles are the silhouette reading's
     geom::SketchLines lines;
     if (!geom::sketch_handle_lines(fi.handles, M, lines, error)) return error = "face_fit_drawing: " + error, false;
-    for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
+    for (geom::SketchCurve& c : lines) geom::snap_to_ink(ink, fi.snap_radius_px, c.points);
     if (!face_fit(fit, fi.handles, sketch, lines, M, U, report, error)) return false;
   } else {
     U = std::move(M);

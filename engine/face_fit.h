@@ -123,7 +123,9 @@ struct FaceFitParams {
   // outline lies nearer the ink by more than the margin. The margin was
   // chosen on the project's own sketches (200 new faces, ICT mm: clean 2.99
   // both; augmented 4.86 -> 4.87; with drawing conventions 5.61 -> 5.37;
-  // with the jaw outline always 6.38 -> 5.67).
+  // with the jaw outline always 6.38 -> 5.67). Each outline is that of the
+  // reading's last round, placed as the drawing was read (the handle rows
+  // with the placement weights): only the kept reading's whole face is made.
   bool jaw_reading = true;
   double jaw_margin_px = 1.0;
   int jaw_rounds = 3;  // the jaw reading's model-fit rounds (own sketches: as near as with 5, at 3/5 the time)
@@ -134,6 +136,7 @@ constexpr int kPlacementWeights = 6;  // shift x, y (cm), scale, roll, yaw, pitc
 struct FaceFit {
   geom::CurveHandles handles;        // the reading's handles: FaceInfer::handles (the jaw reading: its outline the jaw)
   std::vector<int> handle_vertices;  // the deformation's handles: FaceInfer::handle_vertices
+  std::vector<int> handle_row_of;    // per template vertex, its row in handle_vertices, -1 for none
   geom::LaplacianDeformData deform;  // factor of the template over params.region_cm (0: the whole mesh, as follow-up sketching's)
   FaceFitParams params;
   // fi.model.linear's rows of the handle vertices (handle_vertices order):
@@ -170,7 +173,8 @@ struct FaceFitReport {
   double ms = 0;                // the fit's time, deformation included
   int model_rounds = 0;         // face_fit_model rounds run
   // face_fit_drawing's outline: mean distance to the ink along the model
-  // fit's outline (px), the jaw reading's (-1: not run) and which was kept.
+  // fit's outline (px), the jaw reading's (-1: not run) and which was kept;
+  // each placed as the reading read the drawing.
   double outline_px = -1, jaw_outline_px = -1;
   bool jaw_outline = false;
   // The placement read before the rounds (prealign_radius_px; empty when

@@ -61,7 +61,8 @@ bool face_infer_first_labels(FaceInfer& fi, const geom::Image& sketch, const flo
   if (!face_regress(fi.pixel, x, nullptr, u, v, error) ||
       !geom::sketch_handle_lines(fi.handles, handle_face(fi, u, v), lines, error))
     return false;
-  for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
+  const geom::InkMask ink = geom::ink_mask(sketch);
+  for (geom::SketchCurve& c : lines) geom::snap_to_ink(ink, fi.snap_radius_px, c.points);
   return true;
 }
 
@@ -186,6 +187,7 @@ bool face_infer_staged(FaceInfer& fi, const geom::Image& sketch, bool distances,
   st.networks += t.ms();
   out.shape_fit_rms_px = -1;
   if (snapped) snapped->clear();
+  geom::InkMask ink_bits;  // made once, for the rounds' snapping
   for (int round = 0; fi.two_pass && round < std::max(1, fi.snap_rounds); ++round) {
     geom::SketchLines lines;
     std::vector<float> shape_in;
@@ -194,8 +196,10 @@ bool face_infer_staged(FaceInfer& fi, const geom::Image& sketch, bool distances,
     st.bilinear += t.ms();
     t.reset();
     if (!geom::sketch_handle_lines(fi.handles, Vr, lines, error)) return false;
-    if (fi.snap_rounds > 0)
-      for (geom::SketchCurve& c : lines) geom::snap_to_ink(sketch, fi.snap_radius_px, c.points);
+    if (fi.snap_rounds > 0) {
+      if (ink_bits.empty()) ink_bits = geom::ink_mask(sketch);
+      for (geom::SketchCurve& c : lines) geom::snap_to_ink(ink_bits, fi.snap_radius_px, c.points);
+    }
     st.snap += t.ms();
     t.reset();
     if (!face_shape_input(fi.full, fi.shape, lines, shape_in, &out.shape_fit_rms_px, error)) return false;

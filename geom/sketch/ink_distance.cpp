@@ -94,12 +94,15 @@ namespace {
 // Distance from (x, y) to the nearest ink pixel centre, at most `cap`. Rows
 // are visited from the point's outwards, so that once ink is found near it
 // the farther rows are skipped unread, and a row is read only as far across
-// as could come nearer (the minimum is the same in any order).
-double ink_near(const Image& sketch, double x, double y, double cap) {
+// as could come nearer, where only the ink nearest on either side of x can
+// (the minimum is the same in any order).
+double ink_near(const InkMask& m, double x, double y, double cap) {
   const int r = int(std::ceil(cap)), cx = int(std::lround(x)), cy = int(std::lround(y));
-  const int y0 = std::max(0, cy - r), y1 = std::min(sketch.height - 1, cy + r);
-  const int x0 = std::max(0, cx - r), x1 = std::min(sketch.width - 1, cx + r);
+  const int y0 = std::max(0, cy - r), y1 = std::min(m.height - 1, cy + r);
+  const int x0 = std::max(0, cx - r), x1 = std::min(m.width - 1, cx + r);
   double best = cap * cap;
+  if (x0 > x1) return std::sqrt(best);
+  const int split = int(std::clamp(std::floor(x), double(x0 - 1), double(x1)));  // columns at or left of x
   for (int step = 0; step <= 2 * r; ++step) {
     const int py = outward_row(cy, step);
     if (py < y0 || py > y1) continue;
@@ -109,8 +112,8 @@ double ink_near(const Image& sketch, double x, double y, double cap) {
     // either side for the square root's rounding).
     const double span = std::sqrt(best - dy2);
     const int a = std::max(x0, int(std::ceil(x - span)) - 1), b = std::min(x1, int(std::floor(x + span)) + 1);
-    for (int px = a; px <= b; ++px)
-      if (sketch.at(px, py)[0] < 128) best = std::min(best, (px - x) * (px - x) + dy2);
+    for (const int px : {ink_at_or_before(m, py, a, b, split), ink_at_or_after(m, py, a, b, split + 1)})
+      if (px >= 0) best = std::min(best, (px - x) * (px - x) + dy2);
   }
   return std::sqrt(best);
 }
@@ -118,6 +121,11 @@ double ink_near(const Image& sketch, double x, double y, double cap) {
 }  // namespace
 
 double polyline_ink_distance(const Image& sketch, const Eigen::MatrixX2d& P, bool closed, double cap) {
+  if (P.rows() < 2 || !P.allFinite() || sketch.empty()) return -1;
+  return polyline_ink_distance(ink_mask(sketch), P, closed, cap);
+}
+
+double polyline_ink_distance(const InkMask& sketch, const Eigen::MatrixX2d& P, bool closed, double cap) {
   const Eigen::Index n = P.rows();
   if (n < 2 || !P.allFinite() || sketch.empty()) return -1;
   double sum = 0;

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "geom/mesh/image.h"
+#include "geom/sketch/ink_mask.h"
 
 namespace s2f::geom {
 
@@ -24,5 +25,7 @@ double ink_distance(const Image& a, const Image& b);
 // only within `cap` of itself, so it costs no distance transform. -1 for
 // fewer than two points or non-finite ones.
 double polyline_ink_distance(const Image& sketch, const Eigen::MatrixX2d& P, bool closed, double cap);
+// The same on the sketch's ink_mask (made once for many lines).
+double polyline_ink_distance(const InkMask& ink, const Eigen::MatrixX2d& P, bool closed, double cap);
 
 }  // namespace s2f::geom

@@ -294,7 +294,10 @@ bool render_sketch_precompute(const Eigen::MatrixXd& V0, const Eigen::MatrixXi& 
 
 bool sketch_handle_lines(const CurveHandles& handles, const Eigen::MatrixXd& V, SketchLines& lines,
                          std::string& error) {
-  if (!check_mesh(V, handles.n_vertices, error)) return false;
+  // Only the handles' vertices are read, so only they must be finite: the
+  // fit projects a face some twenty times, and the whole mesh's check cost
+  // more than the projections.
+  if (V.rows() != handles.n_vertices || V.cols() != 3) return check_mesh(V, handles.n_vertices, error);
   lines.clear();
   for (size_t i = 0; i < handles.curves.size(); ++i) {
     const CurveHandle& c = handles.curves[i];
@@ -304,6 +307,10 @@ bool sketch_handle_lines(const CurveHandles& handles, const Eigen::MatrixXd& V, 
     sc.handle = int(i);
     sc.closed = c.closed;
     sc.points = project(V, c.vertices, c.closed);
+    if (!sc.points.allFinite()) {
+      lines.clear();
+      return error = "mesh has non-finite vertex coordinates on curve handle '" + c.name + "'", false;
+    }
     lines.push_back(std::move(sc));
   }
   return true;

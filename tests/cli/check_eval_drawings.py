@@ -20,7 +20,7 @@ STYLES = ["cartoon", "clean", "detailed", "render", "sketchy"]
 # space, its default) with the shipped weights (PixelShapeCNN of data version
 # 2, trained on the shape inputs infer makes); a retrained network or a
 # better fit may beat them, not lose 5% on one.
-MEASURED_ICT_MM = {"cartoon": 4.706, "clean": 4.116, "detailed": 6.747, "render": 3.142, "sketchy": 4.445}
+MEASURED_ICT_MM = {"cartoon": 4.683, "clean": 4.065, "detailed": 6.634, "render": 3.146, "sketchy": 4.447}
 
 
 def main():

@@ -9,6 +9,7 @@
 #include "base/rng.h"
 #include "engine/face_fixture.h"
 #include "engine/model_folder.h"
+#include "geom/sketch/ink_distance.h"
 #include "geom/sketch/rasterize_sketch.h"
 #include "geom/sketch/render_sketch.h"
 #include "geom/sketch/snap_to_ink.h"
@@ -527,4 +528,34 @@ TEST_CASE("face_fit_drawing reads an outline drawn as the jaw as the jaw, and a 
   }
   INFO("jaw drawn, mean over 3 faces: silhouette reading " << 10 * off_sum / 3 << " mm, with the jaw reading " << 10 * on_sum / 3);
   CHECK(on_sum < 0.95 * off_sum);  // measured 3.42 -> 3.14 mm
+}
+
+TEST_CASE("face_fit_drawing judges a reading's outline as placed on the drawing: a moved silhouette is no jaw", "[face_fit]") {
+  Fixture& f = fixture();
+  REQUIRE(f.fit.jaw);
+  std::string error;
+  for (uint64_t seed : {31, 32}) {
+    Eigen::MatrixXd moved = random_linear_face(f, seed);  // drawn 6 px right, 4 px up and 4% larger
+    moved.col(0) = moved.col(0) * 1.04 + Eigen::VectorXd::Constant(moved.rows(), 6.0 / kSketchPixelsPerCm);
+    moved.col(1) = (moved.col(1).array() - kSketchModelY0) * 1.04 + kSketchModelY0 + 4.0 / kSketchPixelsPerCm;
+    const Image sketch = curves_sketch(f, moved);
+    engine::FaceInferResult r;
+    REQUIRE(engine::face_infer(f.fi, sketch, r, error));
+    Eigen::MatrixXd U;
+    engine::FaceFitReport rep;
+    REQUIRE(engine::face_fit_drawing(f.fi, f.fit, sketch, r, U, rep, error));
+    // The face itself stays on the canvas convention, its outline off the moved ink.
+    SketchLines lines;
+    REQUIRE(sketch_handle_lines(f.fi.handles, U, lines, error));
+    double unplaced = -1;
+    for (const SketchCurve& c : lines)
+      if (c.handle == f.fi.handles.find("silhouette")) unplaced = polyline_ink_distance(sketch, c.points, c.closed, 20);
+    INFO("seed " << seed << ": placed outline " << rep.outline_px << " px, unplaced " << unplaced << " px, jaw reading "
+                 << rep.jaw_outline_px << " px");
+    CHECK(unplaced > f.fit.params.jaw_margin_px);  // judged so, the jaw reading would run
+    CHECK(rep.outline_px >= 0);
+    CHECK(rep.outline_px < f.fit.params.jaw_margin_px);
+    CHECK(rep.jaw_outline_px == -1);  // not run
+    CHECK_FALSE(rep.jaw_outline);
+  }
 }

@@ -1,5 +1,6 @@
 #include "geom/sketch/render_sketch.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -134,6 +135,28 @@ TEST_CASE("sketch rendering refuses bad meshes", "[sketch]") {
   CHECK_FALSE(render_sketch(fx.render, Eigen::MatrixXd(), SketchOptions(), sk, error));
   SketchRenderData d;
   CHECK_FALSE(render_sketch_precompute(fx.V0.topRows(1000), fx.F, fx.handles, d, error));
+}
+
+TEST_CASE("sketch_handle_lines refuses a non-finite handle vertex and reads no other", "[sketch]") {
+  const auto& fx = fixture();
+  std::string error;
+  SketchLines want, lines;
+  REQUIRE(sketch_handle_lines(fx.handles, fx.V0, want, error));
+  const std::vector<int> hv = curve_handle_vertices(fx.handles);
+  int other = 0;  // a vertex on no curve handle
+  while (std::binary_search(hv.begin(), hv.end(), other)) ++other;
+  Eigen::MatrixXd V = fx.V0;
+  V(other, 0) = NAN;
+  REQUIRE(sketch_handle_lines(fx.handles, V, lines, error));
+  REQUIRE(lines.size() == want.size());
+  for (size_t i = 0; i < lines.size(); ++i) CHECK(lines[i].points == want[i].points);
+  V = fx.V0;
+  V(fx.handles.curves[size_t(fx.handles.find("silhouette"))].vertices[3], 1) = INFINITY;
+  CHECK_FALSE(sketch_handle_lines(fx.handles, V, lines, error));
+  CHECK(error.find("non-finite") != std::string::npos);
+  CHECK(lines.empty());
+  CHECK_FALSE(sketch_handle_lines(fx.handles, fx.V0.topRows(1000), lines, error));
+  CHECK(error.find("vertices") != std::string::npos);
 }
 
 TEST_CASE("augmented sketches are deterministic per seed and differ between seeds",

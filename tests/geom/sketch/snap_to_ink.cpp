@@ -66,21 +66,26 @@ Eigen::Vector2d snap_reference(const Image& s, double radius, Eigen::Vector2d p)
 
 TEST_CASE("snap_to_ink picks the pixel a row-major scan of its window picks, ties included", "[snap_to_ink]") {
   // Specks and crossing lines, and points at pixel centres and halfway
-  // between them, where several ink pixels lie at one distance.
-  Image img = sketch_canvas();
+  // between them, where several ink pixels lie at one distance; on the
+  // canvas and on an image whose rows end inside a 64-pixel word of the mask.
+  const int width = GENERATE(256, 150);
+  Image img(width, 256, 1, 255);
   uint64_t h = 12345;
   auto next = [&h](int n) { return int((h = h * 6364136223846793005ULL + 1442695040888963407ULL) >> 33) % n; };
-  for (int k = 0; k < 400; ++k) img.at(next(256), next(256))[0] = 0;
+  for (int k = 0; k < 400; ++k) img.at(next(width), next(256))[0] = 0;
   for (int k = 0; k < 12; ++k) {
     Eigen::MatrixX2d line(2, 2);
-    line << next(256), next(256), next(256), next(256);
+    line << next(width), next(256), next(width), next(256);
     rasterize_stroke(line, false, img);
   }
   Eigen::MatrixX2d P(3000, 2);
-  for (Eigen::Index i = 0; i < P.rows(); ++i) P.row(i) << 0.5 * next(512), 0.5 * next(512);
+  for (Eigen::Index i = 0; i < P.rows(); ++i) P.row(i) << 0.5 * next(2 * width + 20) - 5, 0.5 * next(532) - 5;
+  const InkMask mask = ink_mask(img);
   for (double radius : {1.5, 5.0, 7.0, 10.0}) {  // the rounds' 5 px, the placement read's 10
-    Eigen::MatrixX2d Q = P;
+    Eigen::MatrixX2d Q = P, R = P;
     snap_to_ink(img, radius, Q);
+    snap_to_ink(mask, radius, R);
+    CHECK(Q == R);
     int moved = 0;
     for (Eigen::Index i = 0; i < P.rows(); ++i) {
       const Eigen::Vector2d want = snap_reference(img, radius, P.row(i).transpose());
