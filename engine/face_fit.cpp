@@ -482,9 +482,12 @@ void linear_handle_face(const FaceFit& fit, const Eigen::VectorXd& w, const Eige
 // on the vertex's row in fit.handle_linear.
 std::vector<geom::LineConstraint> line_constraints(const FaceInfer& fi, const FaceFit& fit, const FaceFitTargets& t,
                                                    const Eigen::MatrixXd& V, const Eigen::VectorXf& residual,
-                                                   double weight) {
+                                                   double weight, double outline_weight) {
   std::vector<geom::LineConstraint> out;
-  for (const geom::CurveHandle& c : fit.handles.curves) {
+  const int outline = fit.handles.find("silhouette");
+  for (size_t ci = 0; ci < fit.handles.curves.size(); ++ci) {
+    const geom::CurveHandle& c = fit.handles.curves[ci];
+    const double curve_weight = int(ci) == outline ? weight * outline_weight : weight;
     const int n = int(c.vertices.size());
     for (int k = 0; k < n; ++k) {
       const long h = handle_row(fit, c.vertices[size_t(k)]);
@@ -497,7 +500,7 @@ std::vector<geom::LineConstraint> line_constraints(const FaceInfer& fi, const Fa
       // The residual is part of the face, not of the fit: its share of the target comes off.
       lc.offset = lc.normal.dot(t.xy.row(h).transpose()) -
                   (lc.normal.x() * residual(3 * h) + lc.normal.y() * residual(3 * h + 1));
-      lc.weight = weight;
+      lc.weight = curve_weight;
       out.push_back(lc);
     }
   }
@@ -648,7 +651,7 @@ bool model_fit(const FaceInfer& fi, const FaceFit& fit, const FaceFitParams& p, 
     FaceFitReport r;
     if (!targets_from(fit, targets, fit.handles, ink, lines, own, H, t, r, error)) return false;
     if (r.trusted < p.model_min_points) break;
-    w = geom::linear_fit_lines(fit.handle_linear, line_constraints(fi, fit, t, H, residual, weight), mean, sd);
+    w = geom::linear_fit_lines(fit.handle_linear, line_constraints(fi, fit, t, H, residual, weight, p.model_outline_weight), mean, sd);
     linear_handle_face(fit, w, residual, H);
     report = r;
     report.model_rounds = round + 1;

@@ -62,6 +62,7 @@ struct FaceFitParams {
   // 3.29 / 5.18).
   int model_rounds = 5;
   double model_sigma_px = 4;  // a trusted point's noise across its line
+  double model_outline_weight = 1;  // the outline's points' weight against the other curves'
   double identity_sd = 1.3, expression_sd = 0.15;
   // The model fit's targets are neither averaged along the curve nor
   // shortened (smooth_window and dead_px above are the deformation's): each
