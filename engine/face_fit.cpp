@@ -51,7 +51,8 @@ double median_of_few(const std::vector<double>& v) {
   return n % 2 ? hi : 0.5 * (hi + a[below + n / 2 - 1]);
 }
 
-// The median (of an even count, the mean of the middle two); v is reordered.
+// The median (of an even count, the mean of the middle two); a v of more
+// than nine values is reordered.
 double median(std::vector<double>& v) {
   if (v.size() <= 9) return median_of_few(v);
   std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
@@ -706,8 +707,9 @@ bool face_fit_drawing(const FaceInfer& fi, const FaceFit& fit, const geom::Image
   ModelFit main, jaw_fit;
   if (!model_fit(fi, fit, fit.params, sketch, ink, r.V, centre, main, report, error)) return false;
   if (fit.jaw && fit.params.jaw_reading && report.model_rounds > 0) {
-    // Both readings' outlines are read from their last round's faces (the
-    // handle rows, in single precision): only the winner's whole face is made.
+    // Each reading's outline is its last round's, as placed on the drawing
+    // (the handle rows, with the placement weights): what the reading made
+    // of the ink. Only the kept reading's whole face is made, after.
     const double outline = outline_ink_px(fit.handles, ink, main.H);
     report.outline_px = outline;
     if (outline > fit.params.jaw_margin_px) {  // else the jaw reading cannot lie nearer by the margin
