@@ -81,7 +81,9 @@ TEST_CASE("snap_to_ink picks the pixel a row-major scan of its window picks, tie
   Eigen::MatrixX2d P(3000, 2);
   for (Eigen::Index i = 0; i < P.rows(); ++i) P.row(i) << 0.5 * next(2 * width + 20) - 5, 0.5 * next(532) - 5;
   const InkMask mask = ink_mask(img);
-  for (double radius : {1.5, 5.0, 7.0, 10.0}) {  // the rounds' 5 px, the placement read's 10
+  // The rounds' 5 px, the placement read's 10, and 40: a window wider than a
+  // 64-pixel word of the mask, which is searched word by word.
+  for (double radius : {1.5, 5.0, 7.0, 10.0, 40.0}) {
     Eigen::MatrixX2d Q = P, R = P;
     snap_to_ink(img, radius, Q);
     snap_to_ink(mask, radius, R);
