@@ -107,38 +107,70 @@ long ink_pixels(const geom::Image& img) {
   return n;
 }
 
-// Labels strokes by the snapped curve handles: each snapped point votes for
-// the stroke nearest to it within `radius`; a stroke takes the curve with
-// most votes, or is a wrinkle line. The nearest stroke per pixel is stamped
-// once into an index map so voting is a look-up.
-void label_strokes(const geom::SketchLines& snapped, double radius, std::vector<Stroke>& strokes) {
-  const int S = geom::kSketchSize;
-  std::vector<int> owner(size_t(S) * S, -1);
-  std::vector<float> dist(size_t(S) * S, std::numeric_limits<float>::infinity());
-  const int r = int(std::ceil(radius));
-  for (size_t k = 0; k < strokes.size(); ++k) {
-    const Eigen::MatrixX2d& P = strokes[k].points;
-    for (Eigen::Index i = 0; i < P.rows(); ++i) {
-      const Eigen::Vector2d a = P.row(i).transpose(), b = P.row(std::min(i + 1, P.rows() - 1)).transpose();
-      const int x0 = std::max(0, int(std::floor(std::min(a.x(), b.x()))) - r);
-      const int x1 = std::min(S - 1, int(std::ceil(std::max(a.x(), b.x()))) + r);
-      const int y0 = std::max(0, int(std::floor(std::min(a.y(), b.y()))) - r);
-      const int y1 = std::min(S - 1, int(std::ceil(std::max(a.y(), b.y()))) + r);
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-          const float d = float(std::sqrt(seg_distance2({double(x), double(y)}, a, b)));
-          const size_t q = size_t(y) * S + x;
-          if (d <= radius && d < dist[q]) dist[q] = d, owner[q] = int(k);
-        }
+// The stroke nearest a pixel within a radius, over the strokes' segments
+// bucketed by 16-pixel cells of the canvas: only the pixels the snapped
+// points fall on are asked, so nothing is stamped over the whole drawing.
+class NearestStroke {
+ public:
+  NearestStroke(const std::vector<Stroke>& strokes, double radius) : radius_(radius) {
+    const int r = int(std::ceil(radius));
+    for (size_t k = 0; k < strokes.size(); ++k) {
+      const Eigen::MatrixX2d& P = strokes[k].points;
+      for (Eigen::Index i = 0; i < P.rows(); ++i) {
+        Segment g;
+        g.stroke = int(k);
+        g.a = P.row(i).transpose(), g.b = P.row(std::min(i + 1, P.rows() - 1)).transpose();
+        g.x0 = std::max(0, int(std::floor(std::min(g.a.x(), g.b.x()))) - r);
+        g.x1 = std::min(kS - 1, int(std::ceil(std::max(g.a.x(), g.b.x()))) + r);
+        g.y0 = std::max(0, int(std::floor(std::min(g.a.y(), g.b.y()))) - r);
+        g.y1 = std::min(kS - 1, int(std::ceil(std::max(g.a.y(), g.b.y()))) + r);
+        if (g.x0 > g.x1 || g.y0 > g.y1) continue;
+        const int id = int(segments_.size());
+        segments_.push_back(g);
+        for (int cy = g.y0 / kCell; cy <= g.y1 / kCell; ++cy)
+          for (int cx = g.x0 / kCell; cx <= g.x1 / kCell; ++cx) cells_[size_t(cy * kCells + cx)].push_back(id);
+      }
     }
   }
+
+  // -1 for none. Segments are tried in stroke and point order and the first
+  // of equal distances kept: what stamping them in that order gave.
+  int at(int x, int y) const {
+    float best = std::numeric_limits<float>::infinity();
+    int owner = -1;
+    for (int id : cells_[size_t((y / kCell) * kCells + x / kCell)]) {
+      const Segment& g = segments_[size_t(id)];
+      if (x < g.x0 || x > g.x1 || y < g.y0 || y > g.y1) continue;
+      const float d = float(std::sqrt(seg_distance2({double(x), double(y)}, g.a, g.b)));
+      if (d <= radius_ && d < best) best = d, owner = g.stroke;
+    }
+    return owner;
+  }
+
+ private:
+  static constexpr int kS = geom::kSketchSize, kCell = 16, kCells = (kS + kCell - 1) / kCell;
+  struct Segment {
+    int stroke, x0, x1, y0, y1;
+    Eigen::Vector2d a, b;
+  };
+  double radius_;
+  std::vector<Segment> segments_;
+  std::vector<std::vector<int>> cells_ = std::vector<std::vector<int>>(size_t(kCells) * kCells);
+};
+
+// Labels strokes by the snapped curve handles: each snapped point votes for
+// the stroke nearest to it within `radius`; a stroke takes the curve with
+// most votes, or is a wrinkle line.
+void label_strokes(const geom::SketchLines& snapped, double radius, std::vector<Stroke>& strokes) {
+  const int S = geom::kSketchSize;
+  const NearestStroke nearest(strokes, radius);
   std::vector<std::vector<int>> votes(strokes.size(), std::vector<int>(geom::kCurveCount, 0));
   for (const geom::SketchCurve& c : snapped) {
     if (c.handle < 0 || c.handle >= geom::kCurveCount) continue;
     for (Eigen::Index i = 0; i < c.points.rows(); ++i) {
       const long x = std::lround(c.points(i, 0)), y = std::lround(c.points(i, 1));
       if (x < 0 || y < 0 || x >= S || y >= S) continue;
-      const int k = owner[size_t(y) * S + x];
+      const int k = nearest.at(int(x), int(y));
       if (k >= 0) ++votes[size_t(k)][size_t(c.handle)];
     }
   }
