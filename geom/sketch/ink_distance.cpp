@@ -112,7 +112,9 @@ double ink_near(const InkMask& m, double x, double y, double cap) {
     // either side for the square root's rounding).
     const double span = std::sqrt(best - dy2);
     const int a = std::max(x0, int(std::ceil(x - span)) - 1), b = std::min(x1, int(std::floor(x + span)) + 1);
-    for (const int px : {ink_at_or_before(m, py, a, b, split), ink_at_or_after(m, py, a, b, split + 1)})
+    int left, right;
+    ink_either_side(m, py, a, b, split, left, right);
+    for (const int px : {left, right})
       if (px >= 0) best = std::min(best, (px - x) * (px - x) + dy2);
   }
   return std::sqrt(best);

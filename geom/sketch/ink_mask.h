@@ -32,10 +32,33 @@ inline uint64_t ink_window(const InkMask& m, int y, int lo) {
   return w;
 }
 
+// Columns lo..hi of row y (hi - lo < 64) as bits, bit i column lo + i.
+inline uint64_t ink_columns(const InkMask& m, int y, int lo, int hi) {
+  const uint64_t w = ink_window(m, y, lo);
+  return hi - lo == 63 ? w : w & ((1ULL << (hi - lo + 1)) - 1);
+}
+
 // The ink pixel of row y in columns lo..hi (inclusive, within the row)
 // nearest below or at `at` (the highest such column), -1 if none; and the
 // nearest above or at it (the lowest), -1 if none.
 int ink_at_or_before(const InkMask& m, int y, int lo, int hi, int at);
 int ink_at_or_after(const InkMask& m, int y, int lo, int hi, int at);
+
+// Both at once about a point between columns split and split + 1: the ink
+// in lo..hi at or left of split and right of it, nearest it (-1 for none).
+// In a row only these two can be nearest the point. A window of up to 64
+// columns is one word's bits.
+inline void ink_either_side(const InkMask& m, int y, int lo, int hi, int split, int& left, int& right) {
+  left = right = -1;
+  if (lo > hi) return;
+  if (hi - lo >= 64) {
+    left = ink_at_or_before(m, y, lo, hi, split), right = ink_at_or_after(m, y, lo, hi, split + 1);
+    return;
+  }
+  const uint64_t w = ink_columns(m, y, lo, hi);
+  const uint64_t at_or_left = split < lo ? 0 : split - lo >= 63 ? ~0ULL : (2ULL << (split - lo)) - 1;
+  if (const uint64_t l = w & at_or_left) left = lo + 63 - __builtin_clzll(l);
+  if (const uint64_t r = w & ~at_or_left) right = lo + __builtin_ctzll(r);
+}
 
 }  // namespace s2f::geom

@@ -9,12 +9,6 @@ namespace s2f::geom {
 
 namespace {
 
-// Columns lo..hi of row y as bits from lo (hi - lo < 64).
-uint64_t window_bits(const InkMask& m, int y, int lo, int hi) {
-  const uint64_t w = ink_window(m, y, lo);
-  return hi - lo == 63 ? w : w & ((1ULL << (hi - lo + 1)) - 1);
-}
-
 // The nearest ink pixel to (x, y) within r pixels (ties to the first in
 // row-major order), or false. Rows are visited from the point's outwards, so
 // that once ink is found near it the farther rows are skipped; in a row only
@@ -27,9 +21,6 @@ bool nearest_ink(const InkMask& m, double radius, int r, double x, double y, int
   if (x0 > x1 || y0 > y1) return false;
   // Columns up to `split` lie at or left of x; clamped, so a far x converts safely.
   const int split = int(std::clamp(std::floor(x), double(x0 - 1), double(x1)));
-  const bool narrow = x1 - x0 < 64;  // the window's row in one word
-  // Window bits at or left of split, and right of it.
-  const uint64_t left = split < x0 ? 0 : split - x0 >= 63 ? ~0ULL : (2ULL << (split - x0)) - 1;
   double best = radius * radius + 1e-9;
   bx = -1, by = -1;
   auto consider = [&](int px, int py, double dy2) {
@@ -42,16 +33,10 @@ bool nearest_ink(const InkMask& m, double radius, int r, double x, double y, int
     if (py < y0 || py > y1) continue;
     const double dy2 = (py - y) * (py - y);
     if (dy2 > best) continue;
-    if (narrow) {
-      const uint64_t w = window_bits(m, py, x0, x1);
-      if (!w) continue;
-      const uint64_t l = w & left, rr = w & ~left;
-      if (l) consider(x0 + 63 - __builtin_clzll(l), py, dy2);
-      if (rr) consider(x0 + __builtin_ctzll(rr), py, dy2);
-    } else {
-      consider(ink_at_or_before(m, py, x0, x1, split), py, dy2);
-      consider(ink_at_or_after(m, py, x0, x1, split + 1), py, dy2);
-    }
+    int left, right;
+    ink_either_side(m, py, x0, x1, split, left, right);
+    consider(left, py, dy2);
+    consider(right, py, dy2);
   }
   return bx >= 0;
 }
@@ -64,7 +49,7 @@ void centre_on_stroke(const InkMask& m, int bx, int by, double& mx, double& my) 
     int sx = 0, sy = 0, n = 0;
     const int lo = std::max(0, bx - 2), hi = std::min(m.width - 1, bx + 3);
     for (int py = std::max(0, by - 2); py <= std::min(m.height - 1, by + 2); ++py)
-      for (uint64_t w = window_bits(m, py, lo, hi); w; w &= w - 1) {
+      for (uint64_t w = ink_columns(m, py, lo, hi); w; w &= w - 1) {
         const int px = lo + __builtin_ctzll(w), dx = px - bx, dy = py - by;
         if (dx * dx + dy * dy <= 4) sx += px, sy += py, ++n;
       }
@@ -75,7 +60,7 @@ void centre_on_stroke(const InkMask& m, int bx, int by, double& mx, double& my) 
   int n = 0;
   const int lo = std::max(0, int(mx) - 2), hi = std::min(m.width - 1, int(mx) + 3);
   for (int py = std::max(0, int(my) - 2); py <= std::min(m.height - 1, int(my) + 3); ++py)
-    for (uint64_t w = window_bits(m, py, lo, hi); w; w &= w - 1) {
+    for (uint64_t w = ink_columns(m, py, lo, hi); w; w &= w - 1) {
       const int px = lo + __builtin_ctzll(w);
       if ((px - mx) * (px - mx) + (py - my) * (py - my) <= 4) sx += px, sy += py, ++n;
     }

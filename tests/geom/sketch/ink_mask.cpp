@@ -1,5 +1,6 @@
 #include "geom/sketch/ink_mask.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 using namespace s2f::geom;
@@ -55,5 +56,27 @@ TEST_CASE("ink_at_or_before / after find the nearest ink column within bounds", 
     INFO("row " << y << " columns " << lo << ".." << hi << " at " << at);
     REQUIRE(ink_at_or_before(m, y, lo, hi, at) == before);
     REQUIRE(ink_at_or_after(m, y, lo, hi, at) == after);
+  }
+}
+
+TEST_CASE("ink_either_side finds the nearest ink at or left of a split and right of it, in one word or many", "[ink_mask]") {
+  const Image img = random_image(200, 3, 1, 42);
+  const InkMask m = ink_mask(img);
+  uint64_t h = 11;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int y = int(lcg(h) % 3), lo = int(lcg(h) % 200);
+    const int hi = trial % 2 ? std::min(199, lo + int(lcg(h) % 64)) : int(lcg(h) % 200);  // narrow, or any
+    const int split = int(lcg(h) % 220) - 10;
+    int want_left = -1, want_right = -1;
+    for (int x = lo; x <= hi; ++x)
+      if (img.at(x, y)[0] < 128) {
+        if (x <= split) want_left = x;
+        if (x > split && want_right < 0) want_right = x;
+      }
+    int left, right;
+    ink_either_side(m, y, lo, hi, split, left, right);
+    INFO("row " << y << " columns " << lo << ".." << hi << " split " << split);
+    REQUIRE(left == want_left);
+    REQUIRE(right == want_right);
   }
 }
