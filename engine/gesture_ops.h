@@ -37,14 +37,20 @@ struct RefineState {
   Eigen::MatrixXd V_ref;     // #V by 3 reference for the Laplacian (the template)
   Eigen::Matrix3d view = Eigen::Matrix3d::Identity();  // ortho_view(yaw)
   std::vector<int> handles;  // marked handle vertices, ascending
-  std::vector<int> region;   // region of interest, ascending (empty: whole mesh)
+  std::vector<int> region;   // region of interest, ascending (empty: around the handles, below)
   EditHistory history;
   int rotation_iterations = 1;      // ARAP rounds per Laplacian edit
   double silhouette_max_distance = 3.0;  // cm from the silhouette to a line's ends
+  // With no lasso, an edit reaches this far (geodesic cm on V_ref) beyond its
+  // handles and the rest stays: over the whole mesh the Laplacian carries the
+  // handles' move to every vertex (bulging the nose tip moved the back of the
+  // head by 1.8 cm, and a line dragged the whole head along).
+  double auto_region_cm = 3.0;
   // Factor cache: reused while the handle set and region stay the same.
   geom::LaplacianDeformData deform;
   std::vector<int> deform_handles, deform_region;
   bool deform_valid = false;
+  std::vector<int> auto_handles, auto_region;  // the last automatic region and its handles
 };
 
 // Applies gesture `g` drawn as `stroke` (#P by 2 screen points in cm, in the

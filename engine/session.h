@@ -72,7 +72,7 @@ struct SessionState {
   std::vector<FollowUpCurve> curves;      // kCurveCount when follow-up was entered, else empty
   std::vector<Stroke> wrinkles;           // follow-up wrinkle lines
   std::vector<int> refine_handles;        // marked handle vertices (ascending)
-  std::vector<int> refine_region;         // region of interest (ascending; empty: whole mesh)
+  std::vector<int> refine_region;         // region of interest (ascending; empty: around the edit's handles)
 };
 
 // One logged operation (what a session file stores, in order).

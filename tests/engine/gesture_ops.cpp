@@ -168,3 +168,53 @@ TEST_CASE("bulge without handles and a lasso around nothing are refused, state k
   CHECK_FALSE(gesture_apply(Gesture::line, nan, s, error));
   CHECK(s.V == base_state().V);
 }
+
+TEST_CASE("with no lasso, bulges and lines move only the neighbourhood of the marked handles", "[gesture]") {
+  // Over the whole mesh a bulge of the nose tip moved every vertex of the
+  // head by about 1.8 cm, and a line dragged the whole head along.
+  RefineState s0 = base_state();
+  std::string error;
+  const int tip = nose_tip(s0.V);
+  REQUIRE(region_around(s0.V, s0.F, {tip}, 0.6, s0.handles, error));
+  REQUIRE(s0.region.empty());
+  std::vector<int> reach;  // a little beyond the automatic region
+  REQUIRE(region_around(s0.V_ref, s0.F, s0.handles, s0.auto_region_cm + 0.01, reach, error));
+  REQUIRE(reach.size() < size_t(s0.V.rows()) / 4);
+  std::vector<char> near(size_t(s0.V.rows()), 0);
+  for (int v : reach) near[size_t(v)] = 1;
+  auto far_move = [&](const RefineState& s) {
+    double m = 0;
+    for (Eigen::Index v = 0; v < s.V.rows(); ++v)
+      if (!near[size_t(v)]) m = std::max(m, (s.V.row(v) - s0.V.row(v)).norm());
+    return m;
+  };
+
+  RefineState bulged = s0;
+  REQUIRE(gesture_apply(Gesture::up_roll_2, Eigen::MatrixXd::Zero(2, 2), bulged, error));
+  const Eigen::MatrixXd N = per_vertex_normals(s0.V, s0.F);
+  double along = 0;
+  for (int h : s0.handles) along += (bulged.V.row(h) - s0.V.row(h)).dot(N.row(h).normalized());
+  CHECK(along / double(s0.handles.size()) == Approx(2 * kBulgeStepCm).epsilon(0.02));
+  CHECK(far_move(bulged) == 0.0);
+  // The same handles again reuse the region and its factor.
+  REQUIRE(gesture_apply(Gesture::down_roll_1, Eigen::MatrixXd::Zero(2, 2), bulged, error));
+  CHECK(bulged.auto_handles == s0.handles);
+  CHECK(far_move(bulged) == 0.0);
+
+  RefineState moved = s0;
+  Eigen::MatrixXd line(2, 2);
+  line << 0.0, 0.0, 0.4, -0.2;
+  REQUIRE(gesture_apply(Gesture::line, line, moved, error));
+  for (int h : s0.handles) CHECK((moved.V.row(h) - s0.V.row(h)).head<2>().norm() == Approx(std::hypot(0.4, 0.2)));
+  CHECK(far_move(moved) == 0.0);
+  // Halfway out, the neighbourhood follows the handles part of the way.
+  std::vector<int> inner;
+  REQUIRE(region_around(s0.V_ref, s0.F, s0.handles, 0.6 + 0.5 * s0.auto_region_cm, inner, error));
+  double mid = 0;
+  int n_mid = 0;
+  for (int v : inner)
+    if (!std::binary_search(s0.handles.begin(), s0.handles.end(), v)) mid += (moved.V.row(v) - s0.V.row(v)).norm(), ++n_mid;
+  REQUIRE(n_mid > 0);
+  CHECK(mid / n_mid > 0.05);
+  CHECK(mid / n_mid < std::hypot(0.4, 0.2));
+}
