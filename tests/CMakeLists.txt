@@ -106,11 +106,15 @@ add_test(NAME cli/json_paths
           ${CMAKE_BINARY_DIR}/json_paths)
 set_tests_properties(cli/json_paths PROPERTIES TIMEOUT 900)
 
-# The independent face drawings (docs/independent_faces.md): the set read whole,
+# The face drawings made outside the project (docs/independent_faces.md): the
+# independent set and the held-out one, each read whole,
 # figures finite, infer nearer than the mean face, each style within its guard.
 add_test(NAME cli/eval_drawings
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_eval_drawings.py $<TARGET_FILE:sketch2face>)
 set_tests_properties(cli/eval_drawings PROPERTIES TIMEOUT 900)
+add_test(NAME cli/eval_drawings_heldout
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_eval_drawings.py $<TARGET_FILE:sketch2face> heldout)
+set_tests_properties(cli/eval_drawings_heldout PROPERTIES TIMEOUT 900)
 
 # Every bad input of docs/reliability.md: exit code, message, no hang, no
 # sanitizer report (tests/cli/bad_inputs.tsv, data in tests/cli/data).

@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""Checks `sketch2face eval --drawings --json` on the committed independent set
-(tests/data/faces_independent, docs/independent_faces.md).
+"""Checks `sketch2face eval --drawings --json` on a committed set of drawings of
+new faces (docs/independent_faces.md): the independent set
+(tests/data/faces_independent, the default) or the held-out one
+(tests/data/faces_heldout, drawn later by another drawer and never used to
+choose a setting).
 
-    check_eval_drawings.py SKETCH2FACE
+    check_eval_drawings.py SKETCH2FACE [independent|heldout]
 
-Fails when the set is not read whole (60 faces, the five styles), a figure is
+Fails when the set is not read whole (60 faces, its five styles), a figure is
 not finite, the true meshes do not rebuild (landmarks), the bilinear floor is
 not below every style, infer is not nearer than the mean face on render's
 sketches and on the average over the styles, or a style is worse than the
@@ -15,16 +18,29 @@ import math
 import subprocess
 import sys
 
-STYLES = ["cartoon", "clean", "detailed", "render", "sketchy"]
-# ICT mm (vertices 0-9408, all 60 faces) of infer (fitted in ICT's linear face
+import os
+
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")
+# Per set: its folder (None: eval's default), its styles, and the ICT mm
+# (vertices 0-9408, all 60 faces) of infer (fitted in ICT's linear face
 # space, its default) with the shipped weights (PixelShapeCNN of data version
 # 2, trained on the shape inputs infer makes); a retrained network or a
 # better fit may beat them, not lose 5% on one.
-MEASURED_ICT_MM = {"cartoon": 4.683, "clean": 4.065, "detailed": 6.634, "render": 3.146, "sketchy": 4.447}
+SETS = {
+    "independent": (None, ["cartoon", "clean", "detailed", "render", "sketchy"],
+                    {"cartoon": 4.683, "clean": 4.065, "detailed": 6.634, "render": 3.146, "sketchy": 4.447}),
+    "heldout": (os.path.join(DATA, "faces_heldout"), ["minimal", "offguide", "pencil", "portrait", "render"],
+                {"minimal": 4.057, "offguide": 5.746, "pencil": 4.139, "portrait": 4.707, "render": 3.130}),
+}
 
 
 def main():
-    out = subprocess.run([sys.argv[1], "eval", "--drawings", "--json"], capture_output=True, text=True)
+    name = sys.argv[2] if len(sys.argv) > 2 else "independent"
+    if name not in SETS:
+        sys.exit("unknown set %s (independent or heldout)" % name)
+    folder, STYLES, MEASURED_ICT_MM = SETS[name]
+    cmd = [sys.argv[1], "eval", "--drawings"] + ([folder] if folder else []) + ["--json"]
+    out = subprocess.run(cmd, capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit("eval --drawings failed (%d): %s" % (out.returncode, out.stderr.strip()))
     r = json.loads(out.stdout)
