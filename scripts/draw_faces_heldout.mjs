@@ -26,7 +26,14 @@
 //              and turn (<= 4 degrees), redrawn when ink would leave the
 //              canvas; written to offguide/placement.json.
 //
-// Usage: node scripts/draw_faces_heldout.mjs FACES.json OUTDIR [--seed S] [--styles a,b]
+// --ablate-portrait additionally writes OUTDIR/<name>/<id>.png for each portrait
+// ablation: portrait_no_hair, _no_neck, _no_ears, _no_irises, _no_creases,
+// _no_bridge, _no_nostrils, portrait_single_brows (centre-line brows) and
+// portrait_plain (all of these at once).  Each is the portrait drawing with the
+// same random draws, only the named part's rasterisation skipped (or swapped),
+// so every part kept is pixel-identical to the full portrait.
+//
+// Usage: node scripts/draw_faces_heldout.mjs FACES.json OUTDIR [--seed S] [--styles a,b] [--ablate-portrait]
 // Deterministic: the same seed gives the same bytes.  Node built-ins only.
 
 import fs from 'node:fs';
@@ -695,19 +702,19 @@ function drawMinimal(face) {
 function cleanCurves(face) {
   const L = face.landmarks;
   const out = headOutline(face);
-  const curves = [{ pts: out.pts, closed: out.closed }];
+  const curves = [{ pts: out.pts, closed: out.closed, part: 'outline' }];
   for (const side of ['right', 'left']) {
-    curves.push({ pts: browShape(L, side), closed: true });
+    curves.push({ pts: browShape(L, side), closed: true, part: 'brows', side });
     const lids = eyeLids(L, side);
-    curves.push({ pts: lids.upper, closed: false });
-    curves.push({ pts: lids.lower, closed: false });
+    curves.push({ pts: lids.upper, closed: false, part: 'lids' });
+    curves.push({ pts: lids.lower, closed: false, part: 'lids' });
   }
-  curves.push({ pts: noseBase(L), closed: false });
-  for (const n of nostrils(L)) curves.push({ pts: n, closed: false });
-  for (const b of bridgeSides(L)) curves.push({ pts: b, closed: false });
+  curves.push({ pts: noseBase(L), closed: false, part: 'nosebase' });
+  for (const n of nostrils(L)) curves.push({ pts: n, closed: false, part: 'nostrils' });
+  for (const b of bridgeSides(L)) curves.push({ pts: b, closed: false, part: 'bridge' });
   const lips = lipHalves(L);
-  for (const k of ['upperOuter', 'lowerOuter', 'upperInner', 'lowerInner']) curves.push({ pts: lips[k], closed: false });
-  for (const e of ears(out.pts, L)) curves.push({ pts: e, closed: false });
+  for (const k of ['upperOuter', 'lowerOuter', 'upperInner', 'lowerInner']) curves.push({ pts: lips[k], closed: false, part: 'lips' });
+  for (const e of ears(out.pts, L)) curves.push({ pts: e, closed: false, part: 'ears' });
   return { curves, outline: out.pts };
 }
 
@@ -795,14 +802,37 @@ function neckLines(outline, L) {
   return res;
 }
 
-function drawPortrait(face, rng) {
+// Portrait ablations: name -> parts left out ('singleBrows' swaps the closed
+// brow shapes for single centre lines).
+const PORTRAIT_ABLATIONS = [
+  ['portrait_no_hair', ['hair']],
+  ['portrait_no_neck', ['neck']],
+  ['portrait_no_ears', ['ears']],
+  ['portrait_no_irises', ['irises']],
+  ['portrait_no_creases', ['creases']],
+  ['portrait_no_bridge', ['bridge']],
+  ['portrait_no_nostrils', ['nostrils']],
+  ['portrait_single_brows', ['singleBrows']],
+  ['portrait_plain', ['hair', 'neck', 'ears', 'irises', 'creases', 'bridge', 'nostrils', 'singleBrows']],
+];
+
+// `omit` only skips rasterisation: every curve is still computed and every
+// random value drawn in the same order, so the parts kept match the full
+// portrait pixel for pixel.
+function drawPortrait(face, rng, omit = new Set()) {
   const cv = new Canvas();
   const L = face.landmarks;
   const r = 0.875; // 1.75 px pen
   const { curves, outline } = cleanCurves(face);
-  for (const c of curves) cv.polyline(c.pts, r, c.closed);
+  for (const c of curves) {
+    if (omit.has(c.part)) continue;
+    if (c.part === 'brows' && omit.has('singleBrows')) cv.polyline(browCentre(L, c.side), r, false);
+    else cv.polyline(c.pts, r, c.closed);
+  }
   for (const side of ['right', 'left']) {
-    cv.polyline(lidCrease(L, side), r);
+    const crease = lidCrease(L, side);
+    if (!omit.has('creases')) cv.polyline(crease, r);
+    if (omit.has('irises')) continue;
     // iris circle and pupil, hidden where the lids cover them
     const lids = eyeLids(L, side);
     const eyePoly = lids.upper.concat(lids.lower);
@@ -830,8 +860,10 @@ function drawPortrait(face, rng) {
             cv.px[y * W + x] = 0;
     }
   }
-  for (const h of hairCurves(outline, L, rng)) cv.polyline(h, r);
-  for (const nk of neckLines(outline, L)) cv.polyline(nk, r);
+  const hair = hairCurves(outline, L, rng);
+  if (!omit.has('hair')) for (const h of hair) cv.polyline(h, r);
+  const neck = neckLines(outline, L);
+  if (!omit.has('neck')) for (const nk of neck) cv.polyline(nk, r);
   return cv;
 }
 
@@ -883,16 +915,18 @@ function parseArgs(argv) {
   const pos = [];
   let seed = '1';
   let styles = ALL_STYLES.slice();
+  let ablatePortrait = false;
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
-    if (a === '--seed') seed = argv[++i];
+    if (a === '--ablate-portrait') ablatePortrait = true;
+    else if (a === '--seed') seed = argv[++i];
     else if (a.startsWith('--seed=')) seed = a.slice(7);
     else if (a === '--styles') styles = argv[++i].split(',').map((s) => s.trim()).filter(Boolean);
     else if (a.startsWith('--styles=')) styles = a.slice(9).split(',').map((s) => s.trim()).filter(Boolean);
     else pos.push(a);
   }
   if (pos.length !== 2 || seed === undefined) {
-    console.error('usage: node draw_faces_heldout.mjs FACES.json OUTDIR [--seed S] [--styles a,b]');
+    console.error('usage: node draw_faces_heldout.mjs FACES.json OUTDIR [--seed S] [--styles a,b] [--ablate-portrait]');
     process.exit(2);
   }
   for (const s of styles) {
@@ -903,11 +937,11 @@ function parseArgs(argv) {
   }
   const n = Number(seed);
   if (seed.trim() !== '' && Number.isFinite(n)) seed = String(n);
-  return { facesPath: pos[0], outDir: pos[1], seed, styles };
+  return { facesPath: pos[0], outDir: pos[1], seed, styles, ablatePortrait };
 }
 
 function main() {
-  const { facesPath, outDir, seed, styles } = parseArgs(process.argv.slice(2));
+  const { facesPath, outDir, seed, styles, ablatePortrait } = parseArgs(process.argv.slice(2));
   const data = JSON.parse(fs.readFileSync(facesPath, 'utf8'));
   const faces = data.faces;
   for (const style of styles) {
@@ -939,7 +973,20 @@ function main() {
       fs.writeFileSync(path.join(dir, 'placement.json'), JSON.stringify(doc, null, 1) + '\n');
     }
   }
-  console.log(`wrote ${faces.length} faces x ${styles.length} styles to ${outDir}`);
+  if (ablatePortrait) {
+    for (const [name, parts] of PORTRAIT_ABLATIONS) {
+      const dir = path.join(outDir, name);
+      fs.mkdirSync(dir, { recursive: true });
+      const omit = new Set(parts);
+      for (const face of faces) {
+        // the portrait's own stream, so hair and everything else kept match it
+        const rng = mulberry32(hashString(`${seed}|portrait|${face.id}`));
+        const cv = drawPortrait(face, rng, omit);
+        fs.writeFileSync(path.join(dir, `${face.id}.png`), encodePNG(cv.px));
+      }
+    }
+    console.log(`wrote ${faces.length} faces x ${styles.length} styles + ${PORTRAIT_ABLATIONS.length} portrait ablations to ${outDir}`);
+  } else console.log(`wrote ${faces.length} faces x ${styles.length} styles to ${outDir}`);
 }
 
 main();
