@@ -518,11 +518,14 @@ Eigen::VectorXd face_fit_network_weights(const FaceInfer& fi, const FaceFit& fit
 
 namespace {
 
+bool is_ear(const geom::CurveHandle& c) { return c.name == "ear_left" || c.name == "ear_right"; }
+
 // The drawing's placement read with the face held at H (prealign_*): the six
 // placement weights (fit.handle_linear's last columns) fitted to every
 // prealign_stride-th handle point snapped within prealign_radius_px, point to
-// line, each weighted down by its distance (Cauchy, prealign_cauchy_px) and
-// the outline's by prealign_outline_weight, under the placement prior.
+// line, each weighted down by its distance (Cauchy, prealign_cauchy_px), the
+// outline's by prealign_outline_weight and the ears' by prealign_ear_weight,
+// under the placement prior.
 // H's handle vertices are moved by the placement read, which is returned.
 Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const geom::InkMask& ink,
                                Eigen::MatrixXd& H) {
@@ -549,7 +552,9 @@ Eigen::VectorXd read_placement(const FaceFit& fit, const FaceFitParams& p, const
     int used = 0;
     for (const geom::SketchCurve& o : own) {
       const geom::CurveHandle& c = fit.handles.curves[size_t(o.handle)];
-      const double curve_weight = o.handle == outline ? p.prealign_outline_weight : 1.0;
+      const double curve_weight = o.handle == outline ? p.prealign_outline_weight
+                                  : is_ear(c)           ? p.prealign_ear_weight
+                                                        : 1.0;
       if (!(curve_weight > 0)) continue;
       for (int k = 0; k < int(o.points.rows()); k += stride) {
         P = o.points.row(k);

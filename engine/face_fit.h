@@ -113,6 +113,14 @@ struct FaceFitParams {
   int prealign_stride = 2;
   double prealign_cauchy_px = 4;
   double prealign_outline_weight = 0.3;
+  // The ears' points in the read, at this weight against the other curves'.
+  // Left out (0), the read was nearer on the own sketches (first 300 new
+  // faces, ICT mm, clean / augmented / conventions / jaw outline: 3.131 /
+  // 4.610 / 5.031 / 5.626 at 1, 3.127 / 4.594 / 5.024 / 5.548 at 0; the
+  // first independent set's four styles 4.957 / 4.950), but the freehand
+  // smile's fitted face lay 2.92 px from its lines against 2.27, the trade
+  // that keeps the outline at 0.3 (docs/independent_faces.md).
+  double prealign_ear_weight = 1;
   // Then the deformation towards the trusted points (face_fit): after the
   // model fit it moved the faces by under 0.01 mm on average, so it is off.
   bool deform = false;

@@ -376,6 +376,8 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
     return error = "sketch_set_make: the jaw outline's share must be in 0..1", false;
   if (!(o.extra_lines >= 0 && o.extra_lines <= 1))
     return error = "sketch_set_make: the extra lines' probability must be in 0..1", false;
+  if (!(o.rule_ears >= 0 && o.rule_ears <= 1))
+    return error = "sketch_set_make: the rule ears' probability must be in 0..1", false;
   if (o.jaw_outline > 0 && d.render.jaw.empty())
     return error = "sketch_set_make: the jaw outline needs the ICT landmarks (loaded with fresh faces)", false;
   out = SketchSet{};
@@ -405,6 +407,7 @@ bool sketch_set_make(const FaceData& d, const std::vector<int>& models, const Sk
       so.conventions = o.conventions;
       so.convention_params.jaw_outline = o.jaw_outline;
       so.convention_params.extra_lines = o.extra_lines;
+      so.convention_params.rule_ears = o.rule_ears;
       so.seed = seed_mix(seed_mix(o.seed, uint64_t(m)), uint64_t(v));
       geom::SketchLines lines;
       std::string err;

@@ -158,6 +158,7 @@ struct SketchSetOptions {
   bool conventions = false;  // with augment: drawing conventions (geom/sketch/drawing_conventions.h)
   double jaw_outline = 0;    // with conventions: ConventionParams::jaw_outline (needs d.render.jaw)
   double extra_lines = 0;    // with conventions: ConventionParams::extra_lines
+  double rule_ears = 0;      // with conventions: ConventionParams::rule_ears (ears by the common rule)
   uint64_t seed = 1;  // entry seeds derive from (seed, model, variant)
   int threads = 2;
   // The shape input: the labelled curves' samples (NaN where a curve is

@@ -157,6 +157,34 @@ void jaw_outline(const CurveHandles& h, const Eigen::MatrixX2d& jaw, double dept
   lines.push_back(wrinkle_line(ring, true));
 }
 
+// Ears by the common rule: a C-shaped arc on each side against the outline,
+// from the brows' height to the nose base's (each end moved by up to
+// `jitter` rows), bulging outwards by `bulge` of its height.
+void rule_ears(const CurveHandles& h, double jitter_top, double jitter_bottom, double bulge, SketchLines& lines) {
+  const SketchCurve* s = find_line(h, lines, "silhouette");
+  const SketchCurve* nose = find_line(h, lines, "nose");
+  double brow = 0;
+  int brows = 0;
+  for (const char* b : {"brow_left", "brow_right"})
+    if (const SketchCurve* c = find_line(h, lines, b)) brow += c->points.col(1).mean(), ++brows;
+  if (!s || !nose || brows == 0 || s->points.rows() < 8) return;
+  const double top = brow / brows + jitter_top, bottom = nose->points.col(1).maxCoeff() + jitter_bottom;
+  if (bottom - top < 8) return;
+  double left = 1e30, right = -1e30;
+  for (long i = 0; i < s->points.rows(); ++i)
+    if (s->points(i, 1) >= top && s->points(i, 1) <= bottom)
+      left = std::min(left, s->points(i, 0)), right = std::max(right, s->points(i, 0));
+  if (!(left < right)) return;
+  Eigen::MatrixX2d ears[2];
+  for (int side = 0; side < 2; ++side) {
+    const double x = side == 0 ? left : right, out = side == 0 ? -1 : 1;
+    const Eigen::Vector2d a(x, top), b(x, bottom), mid(x + out * 2 * bulge * (bottom - top), 0.5 * (top + bottom) - 0.1 * (bottom - top));
+    ears[side] = bezier(a, mid, b, 16);
+  }
+  remove_named(h, lines, {"ear_left", "ear_right"});
+  for (Eigen::MatrixX2d& e : ears) lines.push_back(wrinkle_line(std::move(e)));
+}
+
 // The mean of the middle third of a curve's points.
 Eigen::Vector2d middle(const SketchCurve& c) {
   const long n = c.points.rows(), a = n / 3, len = std::max(1L, n - 2 * a);
@@ -251,7 +279,8 @@ void extra_lines(double p, const ExtraAnchors& a, Rng& rng, SketchLines& extra) 
 const std::vector<std::string>& convention_names() {
   static const std::vector<std::string> names = {"face_only", "hairline", "no_ears", "nose_base", "nostrils",
                                                  "single_line_eyes", "eye_creases", "single_line_lips", "broken",
-                                                 "overdrawn", "misplaced", "thin_pen", "thick_pen", "jaw_outline", "extra_lines"};
+                                                 "overdrawn", "misplaced", "thin_pen", "thick_pen", "jaw_outline", "extra_lines",
+                                                 "rule_ears"};
   return names;
 }
 
@@ -275,6 +304,7 @@ bool convention_params_only(const std::string& name, ConventionParams& p) {
   else if (name == "thick_pen") q.width[0] = q.width[1] = 4.2;
   else if (name == "jaw_outline") q.jaw_outline = 1;
   else if (name == "extra_lines") q.extra_lines = 1;
+  else if (name == "rule_ears") q.rule_ears = 1;
   else return false;
   p = q;
   return true;
@@ -292,6 +322,11 @@ void drawing_conventions(const ConventionParams& p, const CurveHandles& handles,
   if (p.jaw_outline > 0 && jaw.rows() >= 3) {  // drawn last: the draws above stay as they were
     const double u_jaw = rng.uniform(), jaw_depth = rng.uniform(0.3, 0.6);
     if (u_jaw < p.jaw_outline) jaw_outline(handles, jaw, jaw_depth, lines);
+  }
+  if (p.rule_ears > 0) {  // drawn last: the draws above stay as they were
+    const double u_ears_rule = rng.uniform(), jt = rng.uniform(-4.0, 4.0), jb = rng.uniform(-4.0, 4.0),
+                 bulge = rng.uniform(0.12, 0.22);
+    if (u_ears_rule < p.rule_ears) rule_ears(handles, jt, jb, bulge, lines);
   }
 }
 

@@ -46,6 +46,12 @@ struct ConventionParams {
   // probability. Off by default and drawn from the stream only when on, after
   // every other draw (train --extra-lines).
   double extra_lines = 0;
+  // The ears drawn by the common rule for drawing heads, between the brows'
+  // and the nose base's height against the outline (C-shaped arcs), instead
+  // of where ICT's ears project (lower: from below the upper lids to near
+  // the mouth); the ears leave the labels. Off by default and drawn from
+  // the stream only when on, after the jaw outline (eval and experiments).
+  double rule_ears = 0;
 };
 
 // Parameters with every convention off but `name` (one of convention_names(),

@@ -422,6 +422,36 @@ TEST_CASE("face_fit_model: the drawing's placement is fitted beside the face, no
   CHECK(e_with - e_still < 0.5 * (e_without - e_still));
 }
 
+TEST_CASE("face_fit_model: prealign_ear_weight 0 leaves the ears out of the placement read", "[face_fit]") {
+  Fixture& f = fixture();
+  const Eigen::MatrixXd truth = random_linear_face(f, 16);
+  // The face's curves in place, its ears drawn 15 px higher (as the common rule puts them).
+  SketchLines lines;
+  std::string error;
+  REQUIRE(sketch_handle_lines(f.fi.handles, truth, lines, error));
+  int ears = 0;
+  for (SketchCurve& c : lines) {
+    const std::string& name = f.fi.handles.curves[size_t(c.handle)].name;
+    if (name == "ear_left" || name == "ear_right") c.points.col(1).array() -= 15, ++ears;
+  }
+  REQUIRE(ears == 2);
+  Image sketch = sketch_canvas();
+  rasterize_sketch_lines(lines, sketch);
+  auto read_shift_px = [&](double ear_weight) {
+    engine::FaceFit fit = f.fit;
+    fit.params.prealign_ear_weight = ear_weight;
+    engine::FaceFitReport rep;
+    Eigen::MatrixXd U;
+    REQUIRE(engine::face_fit_model(f.fi, fit, sketch, truth, {}, U, rep, error));
+    REQUIRE(rep.prealign.size() == engine::kPlacementWeights);
+    return std::hypot(rep.prealign(0), rep.prealign(1)) * kSketchPixelsPerCm + 100 * std::abs(rep.prealign(2));
+  };
+  const double with = read_shift_px(1), without = read_shift_px(0);
+  INFO("the read's shift plus 100 x its scale change: " << with << " with the ears, " << without << " without");
+  CHECK(without < 0.5);       // the rest of the face is in place: nothing to read
+  CHECK(with > without + 0.3);  // the raised ears pull the read
+}
+
 TEST_CASE("face_fit_model: a drawing's placement is read before the rounds, none from one in place", "[face_fit]") {
   Fixture& f = fixture();
   const Eigen::MatrixXd truth = random_linear_face(f, 15);

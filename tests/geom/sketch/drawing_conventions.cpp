@@ -161,6 +161,45 @@ TEST_CASE("drawing_conventions: the jaw as the outline, closed by a hairline; si
   CHECK(named(data, no_jaw_ids, "silhouette"));
 }
 
+TEST_CASE("drawing_conventions: rule ears replace the ears' labels by arcs from the brows' to the nose base's height",
+          "[conventions]") {
+  const SketchRenderData& data = sketch_test::fixture().render;
+  const SketchLines plain = template_lines(data);
+  ConventionParams on;
+  REQUIRE(convention_params_only("rule_ears", on));
+  ConventionParams off = on;
+  off.rule_ears = 0;
+  SketchLines with = plain, without = plain;
+  Rng ra(5), rb(5);
+  drawing_conventions(on, data.handles, Eigen::MatrixX2d(), ra, with);
+  drawing_conventions(off, data.handles, Eigen::MatrixX2d(), rb, without);
+  REQUIRE(without.size() == plain.size());  // off: nothing changes
+  CHECK_FALSE(named(data, with, "ear_left"));
+  CHECK_FALSE(named(data, with, "ear_right"));
+  REQUIRE(with.size() == plain.size());  // two ears out, two arcs in
+  const SketchCurve* s = named(data, plain, "silhouette");
+  const SketchCurve* nose = named(data, plain, "nose");
+  const SketchCurve* brow = named(data, plain, "brow_left");
+  const SketchCurve* ear = named(data, plain, "ear_left");
+  REQUIRE((s && nose && brow && ear));
+  const double brow_y = brow->points.col(1).mean(), nose_y = nose->points.col(1).maxCoeff();
+  int arcs = 0;
+  for (const SketchCurve& c : with) {
+    if (c.handle >= 0) continue;
+    ++arcs;
+    CHECK(c.kind == CurveKind::wrinkle);
+    CHECK_FALSE(c.closed);
+    CHECK(c.points.allFinite());
+    CHECK(std::abs(c.points(0, 1) - brow_y) <= 4.01);  // the common rule's heights, up to the jitter
+    CHECK(std::abs(c.points(c.points.rows() - 1, 1) - nose_y) <= 4.01);
+    const double mid_x = c.points(c.points.rows() / 2, 0), centre = s->points.col(0).mean();
+    CHECK(std::abs(mid_x - centre) > std::abs(c.points(0, 0) - centre));  // bulging outwards
+  }
+  CHECK(arcs == 2);
+  // ICT's own ear hangs lower than the rule puts it.
+  CHECK(ear->points.col(1).minCoeff() > brow_y + 8);
+}
+
 TEST_CASE("drawing_strokes: extra lines (pupils, double brows, folds) for the picture only, drawn after the rest",
           "[conventions]") {
   const SketchRenderData& data = sketch_test::fixture().render;
