@@ -161,14 +161,24 @@ TEST_CASE("drawing_conventions: the jaw as the outline, closed by a hairline; si
   CHECK(named(data, no_jaw_ids, "silhouette"));
 }
 
+namespace {
+
+// The convention `name` drawn alone, and the same with its probability 0.
+std::pair<ConventionParams, ConventionParams> alone_and_off(const std::string& name, double ConventionParams::*p) {
+  ConventionParams on;
+  REQUIRE(convention_params_only(name, on));
+  ConventionParams off = on;
+  off.*p = 0;
+  return {on, off};
+}
+
+}  // namespace
+
 TEST_CASE("drawing_conventions: rule ears replace the ears' labels by arcs from the brows' to the nose base's height",
           "[conventions]") {
   const SketchRenderData& data = sketch_test::fixture().render;
   const SketchLines plain = template_lines(data);
-  ConventionParams on;
-  REQUIRE(convention_params_only("rule_ears", on));
-  ConventionParams off = on;
-  off.rule_ears = 0;
+  const auto [on, off] = alone_and_off("rule_ears", &ConventionParams::rule_ears);
   SketchLines with = plain, without = plain;
   Rng ra(5), rb(5);
   drawing_conventions(on, data.handles, Eigen::MatrixX2d(), ra, with);
@@ -204,10 +214,7 @@ TEST_CASE("drawing_strokes: extra lines (pupils, double brows, folds) for the pi
           "[conventions]") {
   const SketchRenderData& data = sketch_test::fixture().render;
   const SketchLines plain = template_lines(data);
-  ConventionParams on;
-  REQUIRE(convention_params_only("extra_lines", on));
-  ConventionParams off = on;
-  off.extra_lines = 0;
+  const auto [on, off] = alone_and_off("extra_lines", &ConventionParams::extra_lines);
   SketchLines with = plain, without = plain;
   Rng ra(9), rb(9);
   drawing_strokes(on, data.handles, ra, with);
