@@ -258,6 +258,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   so.conventions = o.conventions;
   so.jaw_outline = o.conventions ? o.jaw_outline : 0;
   so.extra_lines = o.conventions ? o.extra_lines : 0;
+  so.rule_ears = o.conventions ? o.rule_ears : 0;
   so.seed = o.data_seed;
   so.threads = o.threads;
   so.shape_samples = o.shape_samples && var.shape();
@@ -421,6 +422,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
         {"conventions", o.conventions ? 1 : 0}};
     if (o.jaw_outline > 0) settings["jaw_outline_pct"] = int64_t(std::lround(100 * o.jaw_outline));
     if (o.extra_lines > 0) settings["extra_lines_pct"] = int64_t(std::lround(100 * o.extra_lines));
+    if (o.rule_ears > 0) settings["rule_ears_pct"] = int64_t(std::lround(100 * o.rule_ears));
     if (sg.index >= 2) settings["shape_input_norm"] = 1;  // regressors train on standardised codes
     const bool adam = o.adam && sg.index == 3 && !sg.head;
     if (adam) settings["adam"] = 1;
@@ -569,6 +571,7 @@ bool face_train(const FaceTrainOptions& o, FaceTrainReport& report, std::string&
   nn::weights_builder_set_i64(b, "face.conventions", o.conventions ? 1 : 0);
   if (o.conventions && o.jaw_outline > 0) nn::weights_builder_set_f64(b, "face.jaw_outline", o.jaw_outline);
   if (o.conventions && o.extra_lines > 0) nn::weights_builder_set_f64(b, "face.extra_lines", o.extra_lines);
+  if (o.conventions && o.rule_ears > 0) nn::weights_builder_set_f64(b, "face.rule_ears", o.rule_ears);
   nn::weights_builder_set_str(b, "face.shape_input", so.shape_samples ? "samples" : "code");
   // Which labels the shape input was made from: eval scores a network on the
   // inputs it was trained on.

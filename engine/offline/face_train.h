@@ -67,6 +67,7 @@ struct FaceTrainOptions {
   bool conventions = false;    // drawing conventions in the training sketches (drawing_conventions.h)
   double jaw_outline = 0;      // with conventions: the share drawn with the jaw as the outline (needs fresh faces)
   double extra_lines = 0;      // with conventions: ConventionParams::extra_lines (pupils, double brows, folds)
+  double rule_ears = 0;        // with conventions: ConventionParams::rule_ears (ears by the common rule)
   bool shape_samples = false;  // the shape input is the curves' samples, not the code (FaceRegressor)
   std::string snapped_from;    // a PixelCNN: shape inputs as infer's first round makes them (sketch_set_snap)
   int val_models = 500;        // test models scored at the end of each epoch (the curve):

@@ -1,6 +1,7 @@
 // sketch2face train: trains a face regression network (paper 4.4) in the
 // paper's three steps, resumable from its checkpoints.
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <string>
 
@@ -21,7 +22,7 @@ const char kHelp[] =
     "                         [--sketches K] [--epochs E1,E2,E3] [--lr R1,R2,R3] [--threads T]\n"
     "                         [--head-epochs H] [--head-lr R] [--clip C] [--handle-weight W]\n"
     "                         [--clip-per-tensor] [--adam] [--max-steps N] [--fresh F] [--no-interpolated]\n"
-    "                         [--conventions [--jaw-outline P] [--extra-lines P]] [--curve-samples]\n"
+    "                         [--conventions [--jaw-outline P] [--extra-lines P] [--rule-ears P]] [--curve-samples]\n"
     "                         [--snapped-from PIXEL.s2fw] [--json]\n"
     "  Trains NAME (pixel_shape_cnn, the default and shipped network; pixel_cnn,\n"
     "  pixel_cnn_wrinkle, shape_nn, pixel_cnn_single for the ablation table) on the\n"
@@ -48,7 +49,9 @@ const char kHelp[] =
     "  draws a share P (0..1) of them with the jaw inside the silhouette as the outline,\n"
     "  closed by a hairline, the silhouette and ears left out of the labels (needs --fresh);\n"
     "  --extra-lines P draws each of pupils, double brows and nasolabial folds, lines no\n"
-    "  curve handle describes, with probability P (0..1) into the pictures.\n"
+    "  curve handle describes, with probability P (0..1) into the pictures; --rule-ears P\n"
+    "  draws a share P of them with the ears where the common rule for drawing heads puts\n"
+    "  them (brows to nose base; ICT's project lower), the ears left out of the labels.\n"
     "  --curve-samples: the shape input is the labelled curves' samples (2 per point,\n"
     "  40 on the silhouette, 8 on each feature line) instead of the 66-number code.\n"
     "  --snapped-from: the shape input of each training sketch as infer's first round\n"
@@ -97,7 +100,7 @@ int cmd_train(int argc, char** argv) {
   if (!parse_args(argc, argv, 1,
                   {"--net", "--out", "--model", "--seed", "--data-seed", "--sketches", "--epochs", "--lr", "--threads",
                    "--handle-weight", "--max-steps", "--limit-models", "--head-epochs", "--head-lr", "--clip",
-                   "--fresh", "--snapped-from", "--jaw-outline", "--extra-lines"},
+                   "--fresh", "--snapped-from", "--jaw-outline", "--extra-lines", "--rule-ears"},
                   {"--clip-per-tensor", "--adam", "--no-interpolated", "--conventions", "--curve-samples", "--json", "--help"}, a, error))
     return fail("train", error, 2);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
@@ -167,9 +170,11 @@ int cmd_train(int argc, char** argv) {
       !float_opt("--clip", 0, true, 1e6, "--clip must be 0 (none) .. 1e6", o.clip) ||
       !float_opt("--handle-weight", 1, true, 100, "--handle-weight must be 1..100", o.handle_weight) ||
       !float_opt("--jaw-outline", 0, true, 1, "--jaw-outline must be 0..1", o.jaw_outline) ||
-      !float_opt("--extra-lines", 0, true, 1, "--extra-lines must be 0..1", o.extra_lines))
+      !float_opt("--extra-lines", 0, true, 1, "--extra-lines must be 0..1", o.extra_lines) ||
+      !float_opt("--rule-ears", 0, true, 1, "--rule-ears must be 0..1", o.rule_ears))
     return fail("train", error, 2);
   if (o.extra_lines > 0 && !o.conventions) return fail("train", "--extra-lines goes with --conventions", 2);
+  if (o.rule_ears > 0 && !o.conventions) return fail("train", "--rule-ears goes with --conventions", 2);
   if (o.jaw_outline > 0 && (!o.conventions || o.fresh_faces == 0))
     return fail("train", "--jaw-outline goes with --conventions and --fresh (it needs the ICT landmarks)", 2);
   o.head_lr = float(head_lr);
@@ -180,8 +185,10 @@ int cmd_train(int argc, char** argv) {
     return fail("train", error);
   char jaw_arg[40] = "";
   if (o.jaw_outline > 0) std::snprintf(jaw_arg, sizeof jaw_arg, " --jaw-outline %g", o.jaw_outline);
-  char extra_arg[40] = "";
+  char extra_arg[80] = "";
   if (o.extra_lines > 0) std::snprintf(extra_arg, sizeof extra_arg, " --extra-lines %g", o.extra_lines);
+  if (o.rule_ears > 0)
+    std::snprintf(extra_arg + std::strlen(extra_arg), sizeof extra_arg - std::strlen(extra_arg), " --rule-ears %g", o.rule_ears);
   char cmd[1024];
   std::snprintf(cmd, sizeof cmd, "sketch2face train --net %s --seed %llu --data-seed %llu --sketches %d --epochs %d,%d,%d --lr %g,%g,%g "
                 "--head-epochs %d --head-lr %g --clip %g%s%s --handle-weight %g%s%s%s%s%s%s%s",
