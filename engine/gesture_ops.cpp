@@ -39,33 +39,32 @@ GestureAction gesture_action(Gesture g, bool handles_marked) {
 
 namespace {
 
-// Deforms s.V so `handles` reach `targets`, inside s.region (plus the handles),
-// and records the edit.
-// The region an edit of `handles` works in: the lasso's, or with none the
-// vertices within auto_region_cm of the handles (kept while they stay).
+// The region an edit of `handles` works in: the lasso's with the handles
+// added (they always move), or with no lasso the vertices within
+// auto_region_cm of the handles (kept while the handles stay).
 bool edit_region(RefineState& s, const std::vector<int>& handles, std::vector<int>& region, std::string& error) {
-  if (s.region.empty()) {
-    if (s.auto_handles != handles || s.auto_region.empty()) {
-      std::vector<int> r;
-      if (!geom::region_around(s.V_ref, s.F, handles, s.auto_region_cm, r, error)) return false;
-      s.auto_region = std::move(r), s.auto_handles = handles;
-    }
-    region = s.auto_region;
+  if (!s.region.empty()) {
+    region = s.region;
+    region.insert(region.end(), handles.begin(), handles.end());
+    std::sort(region.begin(), region.end());
+    region.erase(std::unique(region.begin(), region.end()), region.end());
     return true;
   }
-  region = s.region;
+  if (s.auto_handles != handles || s.auto_region.empty()) {
+    std::vector<int> r;
+    if (!geom::region_around(s.V_ref, s.F, handles, s.auto_region_cm, r, error)) return false;
+    s.auto_region = std::move(r), s.auto_handles = handles;
+  }
+  region = s.auto_region;
   return true;
 }
 
+// Deforms s.V so `handles` reach `targets` inside their edit_region, and
+// records the edit.
 bool deform(RefineState& s, const std::vector<int>& handles, const Eigen::MatrixXd& targets,
             const std::string& label, std::string& error) {
   std::vector<int> region;
   if (!edit_region(s, handles, region, error)) return false;
-  if (!s.region.empty()) {  // handles always move, so they belong to the region
-    region.insert(region.end(), handles.begin(), handles.end());
-    std::sort(region.begin(), region.end());
-    region.erase(std::unique(region.begin(), region.end()), region.end());
-  }
   if (!s.deform_valid || s.deform_handles != handles || s.deform_region != region) {
     geom::LaplacianDeformData d;
     if (!geom::laplacian_deform_precompute(s.V_ref, s.F, handles, region, d, error)) return false;

@@ -158,8 +158,8 @@ void jaw_outline(const CurveHandles& h, const Eigen::MatrixX2d& jaw, double dept
 }
 
 // Ears by the common rule: a C-shaped arc on each side against the outline,
-// from the brows' height to the nose base's (each end moved by up to
-// `jitter` rows), bulging outwards by `bulge` of its height.
+// from the brows' height to the nose base's (each end moved by its jitter in
+// rows), bulging outwards by `bulge` of its height.
 void rule_ears(const CurveHandles& h, double jitter_top, double jitter_bottom, double bulge, SketchLines& lines) {
   const SketchCurve* s = find_line(h, lines, "silhouette");
   const SketchCurve* nose = find_line(h, lines, "nose");

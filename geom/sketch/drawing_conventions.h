@@ -50,7 +50,7 @@ struct ConventionParams {
   // and the nose base's height against the outline (C-shaped arcs), instead
   // of where ICT's ears project (lower: from below the upper lids to near
   // the mouth); the ears leave the labels. Off by default and drawn from
-  // the stream only when on, after the jaw outline (eval and experiments).
+  // the stream only when on, after the jaw outline (train --rule-ears).
   double rule_ears = 0;
 };
 

@@ -34,7 +34,7 @@ const char kHelp[] =
     "  single_line_eyes, eye_creases, single_line_lips, broken, overdrawn,\n"
     "  misplaced, thin_pen, thick_pen, jaw_outline, extra_lines: pupils, double brows\n"
     "  and nasolabial folds, which training draws only with --extra-lines; rule_ears:\n"
-    "  the ears where the common rule for drawing heads puts them, no training draws).\n"
+    "  the ears where the common rule for drawing heads puts them, only with --rule-ears).\n"
     "  --make-handles generates the curve handles on the ICT template (and a picture of\n"
     "  them); --gallery writes meshes beside their plain and augmented sketches;\n"
     "  --shape-model builds the 2D shape-code model from the database in the model\n"
