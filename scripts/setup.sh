@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev                      # strict JSON: session files, stroke files, ICT vertex_indices.json, the independent gesture set
   libtinygltf-dev                         # .glb face meshes (engine/mesh_glb.cpp)
   catch2                                  # unit tests
+  python3                                 # tests only: the tests/cli/*.py checks (standard library only)
   xvfb xauth libgl1-mesa-dri              # the desktop app's window tests: virtual X server, Mesa's software OpenGL
   clang libclang-rt-14-dev                # the sanitizer build: ASan, UBSan, libFuzzer targets (scripts/test_sanitized.sh)
 )
