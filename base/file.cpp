@@ -48,6 +48,7 @@ bool read_whole_file(const std::string& path, std::string& bytes, std::string& e
   // A regular file is read once into a string of its length (a 2 GB pack is
   // not copied through a growing stream).
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return error = path + ": is a folder, not a file", false;
   if (!std::filesystem::is_regular_file(path, ec)) return stream_whole_file(in, bytes);
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();

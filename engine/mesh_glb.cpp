@@ -37,6 +37,11 @@ int add_accessor(tinygltf::Model& m, int view, int component, size_t count, int 
 
 }  // namespace
 
+// .gltf: the JSON form with its buffer embedded; anything else is written as .glb.
+static bool is_gltf_json(const std::string& path) {
+  return path.size() > 5 && path.compare(path.size() - 5, 5, ".gltf") == 0;
+}
+
 bool write_face_glb(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, std::string& error) {
   if (V.rows() == 0 || V.cols() != 3 || F.rows() == 0 || F.cols() != 3 || !V.allFinite() || F.minCoeff() < 0 ||
       F.maxCoeff() >= V.rows()) {
@@ -86,7 +91,7 @@ bool write_face_glb(const std::string& path, const Eigen::MatrixXd& V, const Eig
   m.defaultScene = 0;
   std::ostringstream out;
   tinygltf::TinyGLTF gltf;
-  if (!gltf.WriteGltfSceneToStream(&m, out, false, true)) {
+  if (!gltf.WriteGltfSceneToStream(&m, out, false, !is_gltf_json(path))) {
     error = path + ": tinygltf could not write the model";
     return false;
   }
@@ -98,8 +103,9 @@ bool read_face_glb(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXd&
   tinygltf::Model m;
   tinygltf::TinyGLTF gltf;
   std::string err, warn;
-  if (!gltf.LoadBinaryFromFile(&m, &err, &warn, path)) {
-    error = path + ": " + (err.empty() ? "not a glTF binary" : err);
+  const bool json = is_gltf_json(path);
+  if (!(json ? gltf.LoadASCIIFromFile(&m, &err, &warn, path) : gltf.LoadBinaryFromFile(&m, &err, &warn, path))) {
+    error = path + ": " + (err.empty() ? (json ? "not a glTF file" : "not a glTF binary") : err);
     return false;
   }
   if (m.meshes.empty() || m.meshes[0].primitives.empty()) {

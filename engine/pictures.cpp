@@ -2,6 +2,8 @@
 
 #include "engine/mesh_glb.h"
 
+#include <cstring>
+
 #include "geom/mesh/write_mesh.h"
 #include "geom/sketch/rasterize_sketch.h"
 
@@ -17,8 +19,14 @@ bool write_image(const std::string& path, const Image& image, std::string& error
 
 bool write_face_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                      std::string& error) {
-  if (path.size() > 4 && path.compare(path.size() - 4, 4, ".glb") == 0) return write_face_glb(path, V, F, error);
-  return geom::write_mesh(path, V, F, error);
+  auto ends = [&](const char* e) {
+    const size_t n = std::strlen(e);
+    return path.size() > n && path.compare(path.size() - n, n, e) == 0;
+  };
+  if (ends(".glb") || ends(".gltf")) return write_face_glb(path, V, F, error);
+  if (ends(".obj") || ends(".ply")) return geom::write_mesh(path, V, F, error);
+  error = path + ": unknown mesh format (use .obj, .ply, .glb or .gltf)";
+  return false;
 }
 
 Image shaded_view(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int width, int height,

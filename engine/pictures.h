@@ -17,8 +17,9 @@ using geom::ShadedView;  // camera of a shaded view (yaw, centre, scale)
 // PNG files; `channels` 1 reads grey, 3 RGB.
 bool read_image(const std::string& path, int channels, Image& image, std::string& error);
 bool write_image(const std::string& path, const Image& image, std::string& error);
-// A mesh (#V by 3, #F by 3) with per-vertex normals, OBJ, PLY or glTF binary
-// (.glb, engine/mesh_glb.h) by extension; written atomically.
+// A mesh (#V by 3, #F by 3) with per-vertex normals, OBJ, PLY or glTF
+// (.glb binary or .gltf JSON, engine/mesh_glb.h) by extension; written
+// atomically. Any other extension is refused with the four named.
 bool write_face_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                      std::string& error);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
@@ -722,9 +723,19 @@ bool session_draw(Session& s, const Stroke& stroke, std::string& error) {
       if (!gesture_classify_stroke(s.engine->gestures, stroke.points, r, error)) return false;
     }
     if (r.cls < 0) {
-      error = "session_draw: not a gesture (best " + std::string(gesture_name(Gesture(r.best))) + " at " +
-              std::to_string(r.confidence) + ", below the threshold " + std::to_string(s.engine->gestures.threshold) +
-              "); ignored";
+      // Say which of the two tests refused it: the kind's confidence, or the stroke's shape.
+      const GestureClassifier& gc = s.engine->gestures;
+      const double needed = r.clear ? gc.clear_kind_threshold : gc.kind_threshold;
+      char b[240];
+      if (r.confidence < needed)
+        std::snprintf(b, sizeof b, "not a gesture: the classifier is unsure (most like %s, confidence %.2f, needs %.2f)",
+                      gesture_name(Gesture(r.best)), r.confidence, needed);
+      else
+        std::snprintf(b, sizeof b,
+                      "not a gesture: most like %s (confidence %.2f), but the stroke lacks that gesture's shape "
+                      "(its loops, turns or closure)",
+                      gesture_name(Gesture(r.best)), r.confidence);
+      error = std::string("session_draw: ") + b + "; ignored, nothing changed";
       return false;
     }
     const Gesture g = Gesture(r.cls);
@@ -817,6 +828,34 @@ bool session_erase_stroke(Session& s, int index, std::string& error) {
   SessionOp op;
   op.kind = SessionOpKind::erase_stroke;
   op.index = index;
+  if (!commit(s, std::move(next), op, error)) return false;
+  tm.normals = s.timings.normals;
+  tm.total = total.ms();
+  s.timings = tm;
+  return true;
+}
+
+bool session_clear(Session& s, std::string& error) {
+  if (!need_engine(s, error)) return false;
+  SessionState next = s.state;
+  std::vector<Stroke>* list = next.mode == SessionMode::initial   ? &next.strokes
+                              : next.mode == SessionMode::follow_up ? &next.wrinkles
+                                                                    : nullptr;
+  if (!list) {
+    error = "session_clear: nothing to clear in refine mode (undo, or start from the template)";
+    return false;
+  }
+  if (list->empty()) {
+    error = std::string("session_clear: no ") + (next.mode == SessionMode::initial ? "strokes" : "wrinkle lines") +
+            " to clear";
+    return false;
+  }
+  list->clear();
+  SessionTimings tm;
+  Timer total;
+  if (next.mode == SessionMode::initial && !initial_face(*s.engine, next, tm, error)) return false;
+  SessionOp op;
+  op.kind = SessionOpKind::clear;
   if (!commit(s, std::move(next), op, error)) return false;
   tm.normals = s.timings.normals;
   tm.total = total.ms();
@@ -1013,6 +1052,7 @@ bool session_apply(Session& s, const SessionOp& op, std::string& error) {
     case SessionOpKind::bulge: return session_bulge(s, op.strength, error);
     case SessionOpKind::undo: return session_undo(s, error);
     case SessionOpKind::redo: return session_redo(s, error);
+    case SessionOpKind::clear: return session_clear(s, error);
   }
   error = "session_apply: unknown operation";
   return false;

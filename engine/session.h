@@ -76,7 +76,7 @@ struct SessionState {
 };
 
 // One logged operation (what a session file stores, in order).
-enum class SessionOpKind { stroke, erase, erase_stroke, mode, view, gesture, brush, lasso, bulge, undo, redo };
+enum class SessionOpKind { stroke, erase, erase_stroke, mode, view, gesture, brush, lasso, bulge, undo, redo, clear };
 const char* session_op_name(SessionOpKind k);
 struct SessionOp {
   SessionOpKind kind = SessionOpKind::stroke;
@@ -155,6 +155,10 @@ bool session_draw(Session& s, const Stroke& stroke, std::string& error);
 bool session_erase(Session& s, const Eigen::MatrixX2d& path, double radius, std::string& error);
 // Removes stroke `index` (initial mode: of strokes; follow-up: of wrinkles).
 bool session_erase_stroke(Session& s, int index, std::string& error);
+// Removes every stroke (initial mode) or every wrinkle line (follow-up) as
+// one operation, so one undo brings them all back. False when there is none
+// or in refine mode.
+bool session_clear(Session& s, std::string& error);
 bool session_set_mode(Session& s, SessionMode mode, std::string& error);
 bool session_set_view(Session& s, double yaw_degrees, std::string& error);
 // Refinement with a known gesture class (what replay and a toolbar use).

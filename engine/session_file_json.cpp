@@ -123,7 +123,7 @@ struct Reader {
     if (it == j.end() || !it->is_string()) return fail(k, "'op' must be a string");
     const std::string name = it->get<std::string>();
     bool known = false;
-    for (int i = 0; i <= int(SessionOpKind::redo); ++i)
+    for (int i = 0; i <= int(SessionOpKind::clear); ++i)
       if (name == session_op_name(SessionOpKind(i))) o.kind = SessionOpKind(i), known = true;
     if (!known) return fail(k, "unknown op '" + name + "'");
     long x = 0;
@@ -163,7 +163,8 @@ struct Reader {
         o.strength = int(x);
         return true;
       case SessionOpKind::undo:
-      case SessionOpKind::redo: return true;
+      case SessionOpKind::redo:
+      case SessionOpKind::clear: return true;
     }
     return fail(k, "unknown op");
   }

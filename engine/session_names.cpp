@@ -35,6 +35,7 @@ const char* session_op_name(SessionOpKind k) {
     case SessionOpKind::bulge: return "bulge";
     case SessionOpKind::undo: return "undo";
     case SessionOpKind::redo: return "redo";
+    case SessionOpKind::clear: return "clear";
   }
   return "unknown";
 }

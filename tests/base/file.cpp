@@ -66,7 +66,7 @@ TEST_CASE("framed files are written with hash64 and read with it or with an olde
   std::remove(p.c_str());
 }
 
-TEST_CASE("read_whole_file refuses a file too large to hold, and reads an empty one and /proc's", "[file]") {
+TEST_CASE("read_whole_file refuses a file too large to hold and a folder, and reads an empty one and /proc's", "[file]") {
   const std::string p = temp_path("huge.bin");
   std::string error, bytes;
   {
@@ -86,4 +86,7 @@ TEST_CASE("read_whole_file refuses a file too large to hold, and reads an empty 
   CHECK_FALSE(read_whole_file(p, bytes, error));
   CHECK(error.find("too large to read") != std::string::npos);
   std::remove(p.c_str());
+  // A folder is said to be one, not read as an empty file.
+  CHECK_FALSE(read_whole_file("/tmp", bytes, error));
+  CHECK(error.find("is a folder") != std::string::npos);
 }

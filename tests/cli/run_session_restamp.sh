@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # sketch2face session restamp (docs/session_format.md, "Checksums"): a session
 # whose checksum was altered checks again after a restamp and is then the
-# committed file byte for byte; a malformed file is refused (exit 2) unchanged.
+# committed file byte for byte; a malformed file is refused (exit 3) unchanged.
 #   run_session_restamp.sh SKETCH2FACE SOURCE_DIR OUT_DIR
 set -euo pipefail
 bin=$1 src=$2 out=$3
@@ -19,6 +19,6 @@ set +e
 "$bin" session restamp malformed.json
 rc=$?
 set -e
-[ $rc -eq 2 ] || { echo "FAIL: restamp of a malformed file exited $rc, not 2"; exit 1; }
+[ $rc -eq 3 ] || { echo "FAIL: restamp of a malformed file exited $rc, not 3"; exit 1; }
 cmp malformed.json "$src/tests/data/session_malformed.json" || { echo "FAIL: the malformed file was changed"; exit 1; }
 echo "ok   malformed file refused (exit 2), left as it was"

@@ -9,7 +9,9 @@
 
 #include "base/timer.h"
 #include "engine/session_driver.h"
+#include "engine/session_file.h"
 #include "engine/session_live.h"
+#include "test_util.h"
 
 using namespace s2f;
 using namespace s2f::engine;
@@ -112,6 +114,30 @@ TEST_CASE("session: the eraser cuts a stroke in two, and erasing everything give
   while (!s.state.strokes.empty()) REQUIRE(session_erase_stroke(s, 0, error));
   CHECK_FALSE(s.state.has_face);
   CHECK(s.state.V == test_engine().infer.model.V_template);
+}
+
+TEST_CASE("session: clear removes every stroke as one operation, which replays and undoes as one", "[session]") {
+  Session s = fresh();
+  std::string error;
+  const std::vector<Stroke> strokes = face_strokes(test_engine().infer.model.V_template);
+  for (size_t k = 0; k < 3; ++k) REQUIRE(session_draw(s, strokes[k], error));
+  const uint64_t drawn = session_state_hash(s.state);
+  REQUIRE(session_clear(s, error));
+  CHECK(s.state.strokes.empty());
+  CHECK(s.state.V == test_engine().infer.model.V_template);
+  CHECK(s.log.back().kind == SessionOpKind::clear);
+  CHECK_FALSE(session_clear(s, error));  // nothing left to clear
+  CHECK(error.find("no strokes") != std::string::npos);
+  // Written and read back: the file spells it "clear" and replays to the same state.
+  const std::string path = test_temp_dir("session_clear") + "/clear.json";
+  REQUIRE(session_save(s, path, error));
+  Session t = fresh();
+  REQUIRE(session_load(test_engine(), path, t, error));
+  CHECK(session_state_hash(t.state) == session_state_hash(s.state));
+  REQUIRE(session_undo(s, error));
+  CHECK(session_state_hash(s.state) == drawn);
+  REQUIRE(session_set_mode(s, SessionMode::refine, error));
+  CHECK_FALSE(session_clear(s, error));
 }
 
 TEST_CASE("session: follow-up erases a connected part of the silhouette and snaps the next stroke into the gap",

@@ -17,7 +17,7 @@ namespace s2f::cli {
 namespace {
 
 const char kHelp[] =
-    "usage: sketch2face session replay FILE [-o MESH.obj|ply|glb] [--model DIR] [--json]\n"
+    "usage: sketch2face session replay FILE [-o MESH.obj|ply|glb|gltf] [--model DIR] [--json]\n"
     "       sketch2face session check FILE [--model DIR] [--json]\n"
     "       sketch2face session restamp FILE... [--model DIR] [--json]\n"
     "  FILE is a session file (docs/session_format.md): the operations of a sketching\n"
@@ -36,11 +36,11 @@ int session_restamp(const Args& a) {
   if (a.positional.size() < 2) return fail("session restamp", "give one or more session files", 2);
   if (a.values.count("-o") || a.values.count("--out")) return fail("session restamp", "restamp writes only FILE", 2);
   std::string error;
-  // Every file is read and validated before the engine loads (a malformed one is bad input, exit 2).
+  // Every file is read and validated before the engine loads (a malformed one is bad input, exit 3).
   for (size_t k = 1; k < a.positional.size(); ++k) {
     std::vector<engine::SessionOp> ops;
     uint64_t hash = 0;
-    if (!engine::session_file_read(a.positional[k], ops, hash, error)) return fail("session restamp", error, 2);
+    if (!engine::session_file_read(a.positional[k], ops, hash, error)) return fail("session restamp", error, 3);
   }
   engine::SessionEngine e;
   if (!engine::session_engine_load(engine::model_folder(a.get("--model")), engine::weights_folder(), e, error))

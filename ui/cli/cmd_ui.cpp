@@ -18,7 +18,7 @@ namespace {
 const char kHelp[] =
     "usage: sketch2face ui [--model DIR] [--open SESSION.json] [--kiosk [--idle-reset S] [--export-dir DIR]]\n"
     "                      [--record EVENTS.json | --replay EVENTS.json [--hold]] [--screenshot OUT.png] [--layout OUT.json]\n"
-    "                      [--save-session OUT.json] [--export FACE.obj|ply|glb] [--frame-stats]\n"
+    "                      [--save-session OUT.json] [--export FACE.obj|ply|glb|gltf] [--frame-stats]\n"
     "                      [--autosave FILE | --no-autosave] [--no-live] [--size WxH] [--timeout S]\n"
     "  Opens the sketching window: the canvas and the 3D face side by side (Tab: one of them full size),\n"
     "  the three modes and their tools; F1 lists every shortcut. Needs a display (xvfb-run works).\n"

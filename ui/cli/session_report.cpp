@@ -15,7 +15,7 @@ int session_replay_file(const char* cmd, const std::string& path, const std::str
   std::string error;
   std::vector<engine::SessionOp> ops;
   uint64_t hash = 0;
-  if (!engine::session_file_read(path, ops, hash, error)) return fail(cmd, error, 2);
+  if (!engine::session_file_read(path, ops, hash, error)) return fail(cmd, error, 3);  // an input file refused
   if (!engine::session_engine_load(engine::model_folder(model_dir), engine::weights_folder(), e, error))
     return fail(cmd, error);
   const auto t0 = std::chrono::steady_clock::now();
@@ -65,7 +65,7 @@ int infer_session(int argc, char** argv) {
   if (!parse_args(argc, argv, 1, {"-o", "--out", "--model"}, {"--json", "--help"}, a, error))
     return fail("infer", error, 2);
   const std::string out = a.get("-o", a.get("--out"));
-  if (out.empty()) return fail("infer", "give the output mesh with -o FACE.obj|.ply|.glb", 2);
+  if (out.empty()) return fail("infer", "give the output mesh with -o FACE.obj|.ply|.glb|.gltf", 2);
   engine::SessionEngine e;
   engine::Session s;
   double ms = 0;

@@ -28,7 +28,7 @@ inline bool is_session_file(const std::string& path) {
   return path.size() > 5 && path.compare(path.size() - 5, 5, ".json") == 0;
 }
 
-// `sketch2face infer SESSION.json -o FACE.obj|ply|glb [--model DIR] [--json]`.
+// `sketch2face infer SESSION.json -o FACE.obj|ply|glb|gltf [--model DIR] [--json]`.
 int infer_session(int argc, char** argv);
 
 }  // namespace s2f::cli

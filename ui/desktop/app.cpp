@@ -117,7 +117,25 @@ void app_recover(App& app, bool accept) {
   app.dialog = Dialog::none;
 }
 
+namespace {
+
+// New, From template and Open replace the work: unsaved work is asked about first.
+bool ask_before_discarding(App& app, Action a) {
+  if (!app.view.dirty || app.opt.kiosk) return false;
+  app.confirm_action = a;
+  open_dialog(app, Dialog::confirm_new, "");
+  return true;
+}
+
+}  // namespace
+
 void app_action(App& app, Action a) {
+  if ((a == Action::new_session || a == Action::from_template || a == Action::open) && ask_before_discarding(app, a))
+    return;
+  app_action_discarding(app, a);
+}
+
+void app_action_discarding(App& app, Action a) {
   UiCommand c;
   switch (a) {
     case Action::mode_initial: return set_mode(app, SessionMode::initial);
@@ -158,7 +176,6 @@ void app_action(App& app, Action a) {
       app.camera.yaw = float(c.yaw), app.camera.pitch = 0;
       return app_post(app, c);
     case Action::new_session:
-      if (app.view.dirty && !app.opt.kiosk) return open_dialog(app, Dialog::confirm_new, "");
       c.kind = UiCommand::new_session, app.mode = SessionMode::initial;
       tools_mode_changed(app.tools, app.mode);
       return app_post(app, c);

@@ -60,6 +60,7 @@ struct App {
   bool dialog_focus = false;          // the path field takes the keyboard on the next frame
   std::string popup_open;             // title of the ImGui popup now open ("" none)
   std::string dialog_path;
+  Action confirm_action = Action::none;  // confirm_new: what the unsaved work would be discarded for
   bool help = false, frame_readout = false;
   // What the window does after the frame.
   bool should_close = false;
@@ -99,6 +100,8 @@ void app_frame(App& app, const std::vector<Event>& events, double now, double dt
 // work is unsaved; never in kiosk mode.
 void app_request_close(App& app);
 void app_action(App& app, Action a);
+// The same with the unsaved-work question already answered ("discard").
+void app_action_discarding(App& app, Action a);
 // The recovery offer's two answers (its buttons and keys): recover the
 // autosave as unsaved work, or start blank and remove the autosave file.
 void app_recover(App& app, bool accept);

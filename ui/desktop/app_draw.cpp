@@ -285,7 +285,7 @@ void draw_canvas(App& app) {
   dl->AddText(nullptr, ImGui::GetFontSize() * 1.3f, ImVec2(c.x, std::max(a.y + 2, c.y - 22 * (app.opt.kiosk ? 1.6f : 1.f))),
               mode_colour(st.mode), mode_title(st.mode));
   if (app.now < app.gesture_until && !app.view.gesture.empty()) {
-    const std::string g = "gesture: " + app.view.gesture;
+    const std::string g = gesture_title(app.view.gesture);
     const float fs = ImGui::GetFontSize() * 2.f;
     const ImVec2 sz = ImGui::GetFont()->CalcTextSizeA(fs, 1e9f, 0, g.c_str());
     const ImVec2 p(c.x + (c.w - sz.x) / 2, c.y + 12);
@@ -364,7 +364,8 @@ void draw_status(App& app) {
     line += b;
   }
   if (app.view.state.mode == SessionMode::refine) line += "  strength " + std::to_string(ts.strength);
-  line += "   " + std::to_string(app.view.ops) + " ops" + (app.view.dirty ? " (unsaved)" : "");
+  line += "   " + std::to_string(app.view.ops) + (app.view.ops == 1 ? " operation" : " operations") +
+          (app.view.dirty ? " (unsaved)" : "");
   if (!app.view.session_path.empty() && !app.opt.kiosk) line += "   " + app.view.session_path;
   ImGui::TextUnformatted(line.c_str());
   ImGui::SameLine();
@@ -379,7 +380,7 @@ void draw_status(App& app) {
   const std::string& msg = local ? app.local_message : app.view.message;
   const bool err = local ? app.local_is_error : app.view.message_is_error;
   if (!msg.empty() && (local || app.now < app.message_until)) {
-    ImGui::TextColored(err ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.9f, 0.75f, 1), "  %s", msg.c_str());
+    ImGui::TextColored(err ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.9f, 0.75f, 1), "  %s", user_message(msg).c_str());
     ImGui::SameLine();
   }
   if (app.frame_readout && !app.frame_ms.empty()) {
@@ -457,7 +458,7 @@ void draw_dialogs(App& app) {
   switch (d) {
     case Dialog::open: path_dialog(app, title, "Session file to open (.json):"); break;
     case Dialog::save: path_dialog(app, title, "Save the session as (.json):"); break;
-    case Dialog::export_mesh: path_dialog(app, title, "Export the face as (.obj, .ply or .glb):"); break;
+    case Dialog::export_mesh: path_dialog(app, title, "Export the face as (.obj, .ply, .glb or .gltf):"); break;
     case Dialog::screenshot: path_dialog(app, title, "Save a screenshot as (.png):"); break;
     case Dialog::confirm_close:
       ImGui::TextUnformatted("The session has unsaved work. Close anyway?");
@@ -475,19 +476,24 @@ void draw_dialogs(App& app) {
       ImGui::SameLine();
       if (button(app, "Cancel", "dialog_cancel")) app.dialog = Dialog::none;
       break;
-    case Dialog::confirm_new:
-      ImGui::TextUnformatted("The session has unsaved work. Start a new one anyway?");
-      if (button(app, "Discard and start new", "dialog_discard")) {
-        UiCommand c;
-        c.kind = UiCommand::new_session;
-        app_post(app, c);
-        app.mode = SessionMode::initial;
-        tools_mode_changed(app.tools, app.mode);
+    case Dialog::confirm_new: {
+      const Action a = app.confirm_action;
+      ImGui::TextUnformatted(a == Action::open            ? "The session has unsaved work. Open another one anyway?"
+                             : a == Action::from_template ? "The session has unsaved work. Start from the template anyway?"
+                                                          : "The session has unsaved work. Start a new one anyway?");
+      if (button(app, "Save first", "dialog_save")) {
+        app.dialog = Dialog::save;
+        app.dialog_path = app.view.session_path.empty() ? "session.json" : app.view.session_path;
+      }
+      ImGui::SameLine();
+      if (button(app, a == Action::open ? "Discard and open..." : "Discard and start", "dialog_discard")) {
         app.dialog = Dialog::none;
+        app_action_discarding(app, a == Action::none ? Action::new_session : a);  // open: its path dialog follows
       }
       ImGui::SameLine();
       if (button(app, "Cancel", "dialog_cancel")) app.dialog = Dialog::none;
       break;
+    }
     case Dialog::recover:
       ImGui::TextUnformatted("The last session was not closed. Recover it from the autosave?");
       ImGui::TextDisabled("%s", app.opt.recover_path.c_str());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #if defined(__linux__)
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -88,8 +89,9 @@ void run(SessionWorker* w) {
     } else {
       const Eigen::MatrixXd before = w->session.state.V;
       run_ui_command(w->session, c, w->config.autosave_path, message, is_error, gesture);
-      if (c.kind == UiCommand::new_session || c.kind == UiCommand::from_template || c.kind == UiCommand::open ||
-          (c.kind == UiCommand::save && !is_error))
+      // A failed open leaves the work as it was, saved or not.
+      if (c.kind == UiCommand::new_session || c.kind == UiCommand::from_template ||
+          ((c.kind == UiCommand::open || c.kind == UiCommand::save) && !is_error))
         w->saved_ops = w->session.log.size();
       if ((c.kind == UiCommand::open || c.kind == UiCommand::save) && !is_error) w->session_path = c.path;
       if (c.kind == UiCommand::new_session || c.kind == UiCommand::from_template) w->session_path.clear();
@@ -109,6 +111,27 @@ void run(SessionWorker* w) {
 }  // namespace
 
 const char* ui_command_name(UiCommand::Kind k) { return kKindNames[int(k)]; }
+
+std::string gesture_title(const std::string& g) {
+  if (g == "line") return "line: move the marked handles";
+  if (g == "region") return "lasso: region of interest";
+  for (const char* kind : {"up_roll_", "down_roll_"}) {
+    const size_t n = std::strlen(kind);
+    if (g.size() == n + 1 && g.compare(0, n, kind) == 0 && g[n] >= '1' && g[n] <= '3') {
+      const bool up = kind[0] == 'u';
+      return std::string(up ? "bulge x" : "depress x") + g[n] + (up ? " (up roll, " : " (down roll, ") + g[n] +
+             (g[n] == '1' ? " loop)" : " loops)");
+    }
+  }
+  return g;  // "left arrow: undo", "right arrow: redo" are already words
+}
+
+std::string user_message(const std::string& m) {
+  size_t k = 0;
+  while (k < m.size() && ((m[k] >= 'a' && m[k] <= 'z') || (m[k] >= '0' && m[k] <= '9') || m[k] == '_')) ++k;
+  const bool function_name = k > 0 && m.find('_') < k && m.compare(k, 2, ": ") == 0;
+  return function_name ? m.substr(k + 2) : m;
+}
 
 void lower_thread_priority() {
 #if defined(__linux__)
@@ -135,33 +158,34 @@ bool run_ui_command(Session& s, const UiCommand& c, const std::string& autosave_
     case UiCommand::redo: ok = engine::session_redo(s, error); break;
     case UiCommand::clear: {
       const bool initial = s.state.mode == SessionMode::initial;
-      if (s.state.mode == SessionMode::refine) {
-        error = "clear: nothing to clear in refine mode (undo, or start from the template)";
-        break;
-      }
-      int n = 0;
-      for (;;) {
-        const size_t left = initial ? s.state.strokes.size() : s.state.wrinkles.size();
-        if (left == 0 || !engine::session_erase_stroke(s, int(left) - 1, error)) break;
-        ++n;
-      }
-      ok = n > 0;
-      if (ok) message = "cleared " + std::to_string(n) + (initial ? " strokes" : " wrinkle lines");
-      else if (error.empty()) error = "clear: the canvas is already empty";
+      const size_t n = initial ? s.state.strokes.size() : s.state.wrinkles.size();
+      ok = engine::session_clear(s, error);  // one operation: one undo brings them back
+      if (ok)
+        message = "cleared " + std::to_string(n) + (initial ? " stroke" : " wrinkle line") + (n == 1 ? "" : "s") +
+                  " (Ctrl+Z brings them back)";
       break;
     }
     case UiCommand::new_session:
     case UiCommand::from_template:
       engine::session_start(*s.engine, s);
       s.autosave_path = autosave_path;
+      // The autosave held the work just discarded: a crash now must not offer it back.
+      if (!autosave_path.empty()) std::remove(autosave_path.c_str());
       ok = true;
       if (c.kind == UiCommand::from_template) ok = engine::session_set_mode(s, SessionMode::follow_up, error);
       message = c.kind == UiCommand::new_session ? "new session" : "started from the template face (follow-up mode)";
       break;
     case UiCommand::open:
       ok = engine::session_load(*s.engine, c.path, s, error);
+      // The opened file is the work now; the autosave held what it replaced.
+      if (ok && !autosave_path.empty()) std::remove(autosave_path.c_str());
       if (ok) message = "opened " + c.path + " (" + std::to_string(s.log.size()) + " operations)";
-      else error = "could not open " + c.path + ": " + error + " (the current work stays open)";
+      else {
+        // The reader's message may begin with the path already: say it once.
+        const std::string own = c.path + ": ";
+        if (error.compare(0, own.size(), own) == 0) error = error.substr(own.size());
+        error = "could not open " + c.path + ": " + error + " (the current work stays open)";
+      }
       break;
     case UiCommand::save:
       ok = engine::session_save(s, c.path, error);
@@ -185,7 +209,7 @@ bool run_ui_command(Session& s, const UiCommand& c, const std::string& autosave_
   }
   if (s.state.mode == SessionMode::refine && c.kind == UiCommand::draw && ok) {
     gesture = applied_gesture(s, ops_before);
-    if (message.empty()) message = "gesture: " + gesture;
+    if (message.empty()) message = "gesture: " + gesture_title(gesture);
   }
   if (!ok) {
     is_error = true;

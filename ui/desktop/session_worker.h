@@ -41,6 +41,12 @@ struct UiCommand {
   std::string path;               // open, save, export_mesh, recover
 };
 const char* ui_command_name(UiCommand::Kind k);
+// What a user reads for an applied gesture (SessionView::gesture holds the
+// class name, e.g. "up_roll_2" -> "bulge x2 (up roll, 2 loops)").
+std::string gesture_title(const std::string& gesture);
+// An engine message as a user reads it: without the leading function name
+// ("session_undo: nothing to undo" -> "nothing to undo").
+std::string user_message(const std::string& message);
 
 // What the frame draws: a copy of the session's state and facts about it.
 struct SessionView {

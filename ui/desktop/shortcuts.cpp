@@ -49,7 +49,7 @@ const std::vector<Shortcut>& shortcuts() {
       {Action::open, K_O, kModControl, "Ctrl+O", "open a session file", false},
       {Action::save, K_S, kModControl, "Ctrl+S", "save the session", false},
       {Action::save_as, K_S, kModControl | kModShift, "Ctrl+Shift+S", "save the session as", false},
-      {Action::export_mesh, K_E, kModControl, "Ctrl+E", "export the face (.obj, .ply, .glb)", true},
+      {Action::export_mesh, K_E, kModControl, "Ctrl+E", "export the face (.obj, .ply, .glb, .gltf)", true},
       {Action::screenshot, K_F12, 0, "F12", "save a screenshot (.png)", false},
       {Action::help, K_F1, 0, "F1", "this help", true},
       {Action::help, K_SLASH, kModShift, "?", "this help", true},

@@ -103,8 +103,24 @@ static Eigen::RowVector2d clamp_canvas(const Eigen::RowVector2d& p) {
   return {std::clamp(p.x(), 0.0, kCanvasPx), std::clamp(p.y(), 0.0, kCanvasPx)};
 }
 
+static bool on_canvas(const Eigen::RowVector2d& p) {
+  return p.x() >= 0 && p.y() >= 0 && p.x() <= kCanvasPx && p.y() <= kCanvasPx;
+}
+
+// Where the segment from `a` (on the canvas) towards `b` (off it) crosses the border.
+static Eigen::RowVector2d border_crossing(const Eigen::RowVector2d& a, const Eigen::RowVector2d& b) {
+  double t = 1;
+  for (int k = 0; k < 2; ++k) {
+    const double d = b(k) - a(k);
+    if (b(k) < 0 && d < 0) t = std::min(t, (0 - a(k)) / d);
+    if (b(k) > kCanvasPx && d > 0) t = std::min(t, (kCanvasPx - a(k)) / d);
+  }
+  return clamp_canvas(a + std::max(0.0, t) * (b - a));
+}
+
 void tools_press(ToolState& ts, const Eigen::RowVector2d& p, double t, bool unmark, double pressure) {
   ts.drawing = true;
+  ts.left_canvas = false;
   ts.unmark = unmark;
   ts.partial = engine::Stroke();
   ts.partial.points.resize(1, 2);
@@ -115,9 +131,13 @@ void tools_press(ToolState& ts, const Eigen::RowVector2d& p, double t, bool unma
 }
 
 void tools_move(ToolState& ts, const Eigen::RowVector2d& p, double t, double pressure) {
-  if (!ts.drawing) return;
-  const Eigen::RowVector2d q = clamp_canvas(p);
+  if (!ts.drawing || ts.left_canvas) return;
   const Eigen::Index n = ts.partial.points.rows();
+  Eigen::RowVector2d q = clamp_canvas(p);
+  if (!on_canvas(p) && ts.tool != Tool::lasso && n > 0) {
+    q = border_crossing(ts.partial.points.row(n - 1), p);
+    ts.left_canvas = true;
+  }
   if (n > 0 && ts.partial.points.row(n - 1) == q) return;  // no zero-length steps
   ts.partial.points.conservativeResize(n + 1, 2);
   ts.partial.points.row(n) = q;
@@ -158,6 +178,7 @@ bool tools_release(ToolState& ts, SessionMode m, UiCommand& out) {
 
 void tools_cancel(ToolState& ts) {
   ts.drawing = false;
+  ts.left_canvas = false;
   ts.pressure = false;
   ts.partial = engine::Stroke();
 }

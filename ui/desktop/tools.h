@@ -49,6 +49,7 @@ struct ToolState {
   bool unmark = false;    // brush with the right button or shift: remove from the selection
   engine::Stroke partial; // the stroke being drawn, canvas pixels
   bool pressure = false;  // every point of `partial` so far had a pressure
+  bool left_canvas = false;  // the pointer left the canvas: the stroke ended at its border
 };
 constexpr double kMinRadius = 1, kMaxRadius = 40;
 
@@ -59,8 +60,10 @@ void tools_mode_changed(ToolState& ts, engine::SessionMode m);
 void tools_radius_step(ToolState& ts, double factor);
 void tools_strength_step(ToolState& ts, int delta);
 
-// Pointer on the canvas (canvas pixels, clamped to the canvas), time in
-// seconds, pen pressure in [0, 1] or -1 for none (Event::pressure).
+// Pointer on the canvas (canvas pixels), time in seconds, pen pressure in
+// [0, 1] or -1 for none (Event::pressure). A stroke that leaves the canvas
+// ends where it crosses the border (moves after that are ignored until the
+// release), so no ink is drawn along the border; a lasso is clamped instead.
 void tools_press(ToolState& ts, const Eigen::RowVector2d& p, double t, bool unmark, double pressure = -1);
 void tools_move(ToolState& ts, const Eigen::RowVector2d& p, double t, double pressure = -1);
 // Ends the stroke: true with the command to send (pen and gesture strokes

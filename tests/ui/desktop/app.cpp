@@ -219,9 +219,22 @@ TEST_CASE("events drive the session through the worker: the renderer gets each n
   key(q, 261);  // Delete: clear
   settle(app, q);
   CHECK(app.view.state.strokes.empty());
-  CHECK(app.view.message.find("cleared 1 strokes") != std::string::npos);
-  key(q, 84);   // T: from the template
+  CHECK(app.view.message.find("cleared 1 stroke (") != std::string::npos);
+  key(q, 84);   // T: from the template; the work is unsaved, so it asks first
   settle(app, q);
+  CHECK(app.dialog == Dialog::confirm_new);
+  CHECK(app.view.state.mode == s2f::engine::SessionMode::initial);
+  frames(app, q, 2);
+  REQUIRE(app.controls.count("dialog_discard") == 1);
+  const Rect discard = app.controls["dialog_discard"];
+  m.x = discard.x + discard.w / 2, m.y = discard.y + discard.h / 2;
+  q.push(m);
+  b.action = 1;
+  q.push(b);
+  b.action = 0;
+  q.push(b);
+  settle(app, q);
+  CHECK(app.dialog == Dialog::none);
   CHECK(app.view.state.mode == s2f::engine::SessionMode::follow_up);
   CHECK_FALSE(app.view.state.has_face);
   key(q, 83);   // S: side view
@@ -249,7 +262,7 @@ TEST_CASE("events drive the session through the worker: the renderer gets each n
   frames(app, q, 2);
 }
 
-TEST_CASE("the worker autosaves after each operation, a bad session file leaves the work open, a clean close removes the autosave") {
+TEST_CASE("the worker autosaves after each operation, a bad session file leaves the work open and unsaved, a clean close removes the autosave") {
   const std::string dir = fresh_dir("test_ui_autosave");
   const std::string autosave = dir + "/autosave.json";
   SessionWorker w;
@@ -273,6 +286,33 @@ TEST_CASE("the worker autosaves after each operation, a bad session file leaves 
   CHECK(v.message_is_error);
   CHECK(v.message.find("the current work stays open") != std::string::npos);
   CHECK(v.state.strokes.size() == 1);
+  CHECK(v.dirty);  // a failed open saved nothing: closing must still ask
+  // Clear is one operation: one undo brings every stroke back.
+  worker_post(w, oval_draw());
+  worker_wait_idle(w);
+  UiCommand c;
+  c.kind = UiCommand::clear;
+  worker_post(w, c);
+  worker_wait_idle(w);
+  worker_take_view(w, v);
+  CHECK(v.state.strokes.empty());
+  c.kind = UiCommand::undo;
+  worker_post(w, c);
+  worker_wait_idle(w);
+  worker_take_view(w, v);
+  CHECK(v.state.strokes.size() == 2);
+  // New discards the work, and its autosave with it: a crash now offers nothing back.
+  c.kind = UiCommand::new_session;
+  worker_post(w, c);
+  worker_wait_idle(w);
+  worker_take_view(w, v);
+  CHECK(v.state.strokes.empty());
+  CHECK_FALSE(v.dirty);
+  f = std::fopen(autosave.c_str(), "rb");
+  CHECK(f == nullptr);
+  if (f) std::fclose(f);
+  worker_post(w, oval_draw());
+  worker_wait_idle(w);
   UiCommand discard;
   discard.kind = UiCommand::discard_autosave;
   worker_post(w, discard);

@@ -64,6 +64,36 @@ TEST_CASE("tools follow the mode: a stroke becomes one command on release") {
   CHECK(ts.strength == 3);
 }
 
+TEST_CASE("a stroke that leaves the canvas ends at the border; it draws nothing along it") {
+  ToolState ts;
+  tools_press(ts, {60, 200}, 0, false);
+  tools_move(ts, {200, 180}, 0.01);
+  tools_move(ts, {312, 172}, 0.02);  // off the right edge: the stroke ends where it crosses
+  tools_move(ts, {330, 40}, 0.03);   // up outside the canvas: ignored, no ink up the border
+  tools_move(ts, {240, 30}, 0.04);   // back on the canvas: still ignored until the release
+  UiCommand c;
+  REQUIRE(tools_release(ts, SessionMode::initial, c));
+  REQUIRE(c.stroke.points.rows() == 3);
+  CHECK(c.stroke.points(2, 0) == 256);
+  CHECK(c.stroke.points(2, 1) == Approx(176));  // on the segment (200, 180) -> (312, 172)
+  CHECK(c.stroke.times.size() == 3);
+  // The next stroke starts afresh.
+  tools_press(ts, {10, 10}, 1, false);
+  tools_move(ts, {20, 20}, 1.01);
+  REQUIRE(tools_release(ts, SessionMode::initial, c));
+  CHECK(c.stroke.points.rows() == 2);
+  // A lasso keeps being clamped: a region may run along the border.
+  tools_mode_changed(ts, SessionMode::refine);
+  REQUIRE(tools_select(ts, Tool::lasso, SessionMode::refine));
+  tools_press(ts, {200, 100}, 2, false);
+  tools_move(ts, {300, 100}, 2.01);
+  tools_move(ts, {300, 200}, 2.02);
+  tools_move(ts, {200, 200}, 2.03);
+  REQUIRE(tools_release(ts, SessionMode::refine, c));
+  CHECK(c.stroke.points.rows() == 4);
+  CHECK(c.stroke.points(1, 0) == 256);
+}
+
 TEST_CASE("a pen stroke carries its points' pressure; a point without any leaves the stroke without") {
   ToolState ts;
   tools_press(ts, {10, 10}, 0, false, 0.2);
