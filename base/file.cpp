@@ -21,14 +21,28 @@ bool file_exists(const std::string& path) {
 
 namespace {
 
+// A stream of no stated length (/dev/zero, a pipe) is read at most this far:
+// every input the project reads from such a file (a sketch, a session, a
+// stroke file, /proc's figures) is far smaller.
+constexpr size_t kMaxStreamedBytes = size_t(256) << 20;
+
 // A file whose length cannot be told (not a regular file, or one that says
-// it is empty): streamed.
-bool stream_whole_file(std::ifstream& in, std::string& bytes) {
+// it is empty): streamed, in blocks, up to kMaxStreamedBytes.
+bool stream_whole_file(const std::string& path, std::ifstream& in, std::string& bytes, std::string& error) {
   in.clear();
   in.seekg(0);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  bytes = ss.str();
+  in.clear();  // a pipe cannot seek: read it from where it is
+  bytes.clear();
+  char block[1 << 16];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    if (bytes.size() + size_t(in.gcount()) > kMaxStreamedBytes) {
+      bytes.clear();
+      error = path + ": not a regular file, and more than " + std::to_string(kMaxStreamedBytes >> 20) +
+              " MB long (or endless)";
+      return false;
+    }
+    bytes.append(block, size_t(in.gcount()));
+  }
   return true;
 }
 
@@ -49,10 +63,10 @@ bool read_whole_file(const std::string& path, std::string& bytes, std::string& e
   // not copied through a growing stream).
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) return error = path + ": is a folder, not a file", false;
-  if (!std::filesystem::is_regular_file(path, ec)) return stream_whole_file(in, bytes);
+  if (!std::filesystem::is_regular_file(path, ec)) return stream_whole_file(path, in, bytes, error);
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
-  if (size <= 0) return stream_whole_file(in, bytes);  // also /proc's files, which say 0 bytes
+  if (size <= 0) return stream_whole_file(path, in, bytes, error);  // also /proc's files, which say 0 bytes
   in.seekg(0);
   bytes.clear();
   // More than the machine's memory is refused before any allocation, and an
@@ -73,12 +87,22 @@ bool read_whole_file(const std::string& path, std::string& bytes, std::string& e
 
 bool write_file_atomically(const std::string& path, const std::function<bool(FILE*)>& body,
                            std::string& error, bool binary) {
-  const std::string tmp = path + ".tmp";
+  // A link is written through: its file gets the new bytes and the link stays.
+  std::string target = path;
+  std::error_code ec;
+  if (std::filesystem::is_symlink(path, ec)) {
+    const std::filesystem::path real = std::filesystem::canonical(path, ec);
+    if (!ec) target = real.string();
+  }
+  const std::string tmp = target + ".tmp";
   FILE* f = std::fopen(tmp.c_str(), binary ? "wb" : "w");
   if (!f) {
     error = path + ": cannot open for writing (" + std::strerror(errno) + ")";
     return false;
   }
+  // A file written again keeps its permissions (a private file stays private).
+  struct stat old;
+  if (::stat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode)) ::fchmod(fileno(f), old.st_mode & 07777);
   bool ok = body(f) && !std::ferror(f) && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
   ok = std::fclose(f) == 0 && ok;
   if (!ok) {
@@ -86,7 +110,7 @@ bool write_file_atomically(const std::string& path, const std::function<bool(FIL
     error = path + ": write failed";
     return false;
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
     std::remove(tmp.c_str());
     error = path + ": cannot rename the temporary file into place";
     return false;

@@ -72,8 +72,10 @@ struct Reader {
   bool integer(const json& j, const char* key, size_t k, long lo, long hi, long& out) {
     auto it = j.find(key);
     if (it == j.end() || !it->is_number_integer()) return fail(k, std::string("'") + key + "' must be an integer");
-    const long x = it->get<long>();
-    if (x < lo || x > hi)
+    // An unsigned value above LONG_MAX would wrap to a negative one in range.
+    const bool huge = it->is_number_unsigned() && it->get<unsigned long long>() > (unsigned long long)(hi);
+    const long x = huge ? hi : it->get<long>();
+    if (huge || x < lo || x > hi)
       return fail(k, std::string("'") + key + "' must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     out = x;
     return true;

@@ -1,6 +1,7 @@
 #include "nn/quantize.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "nn/layout_int8.h"
@@ -132,6 +133,14 @@ bool net_round_fc(const WeightsFile& f, DType type, WeightsBuilder& out, std::st
     if (w->dtype == DType::i8) return error = fn + "'" + w->name + "' is int8", false;
     std::vector<float> v(size_t(w->numel()));
     for (size_t j = 0; j < v.size(); ++j) v[j] = weights_tensor_get(*w, int64_t(j));
+    // f16 tops out at 65504: a larger weight would be written as inf, which the loader refuses.
+    constexpr float kF16Max = 65504.f;
+    if (type == DType::f16)
+      for (float x : v)
+        if (std::fabs(x) > kF16Max)
+          return error = fn + "'" + w->name + "' holds " + std::to_string(x) +
+                         ", beyond f16's range (65504); round to bf16 instead",
+                 false;
     weights_builder_add_f32(out, w->name, type, w->dims, v.data());
   }
   return true;

@@ -26,6 +26,25 @@ TEST_CASE("write_file_atomically replaces the file and leaves no temporary", "[f
   std::remove(p.c_str());
 }
 
+TEST_CASE("write_file_atomically writes through a link and keeps the file's permissions", "[file]") {
+  namespace fs = std::filesystem;
+  const std::string real = temp_path("linked.txt"), link = temp_path("link.txt");
+  std::string error, back;
+  std::remove(link.c_str());
+  REQUIRE(write_file_atomically(real, std::string("first"), error));
+  fs::permissions(real, fs::perms::owner_read | fs::perms::owner_write);  // 0600
+  fs::create_symlink(real, link);
+  REQUIRE(write_file_atomically(link, std::string("second"), error));
+  CHECK(fs::is_symlink(link));  // still a link
+  REQUIRE(read_whole_file(real, back, error));
+  CHECK(back == "second");      // its file got the bytes
+  CHECK((fs::status(real).permissions() & fs::perms::all) == (fs::perms::owner_read | fs::perms::owner_write));
+  CHECK_FALSE(file_exists(real + ".tmp"));
+  CHECK_FALSE(file_exists(link + ".tmp"));
+  std::remove(link.c_str());
+  std::remove(real.c_str());
+}
+
 TEST_CASE("a failed atomic write keeps the old file and says why", "[file]") {
   const std::string p = temp_path("keep.txt");
   std::string error, back;
@@ -89,4 +108,8 @@ TEST_CASE("read_whole_file refuses a file too large to hold and a folder, and re
   // A folder is said to be one, not read as an empty file.
   CHECK_FALSE(read_whole_file("/tmp", bytes, error));
   CHECK(error.find("is a folder") != std::string::npos);
+  // An endless device is read only so far, then refused.
+  CHECK_FALSE(read_whole_file("/dev/zero", bytes, error));
+  CHECK(error.find("endless") != std::string::npos);
+  CHECK(bytes.empty());
 }

@@ -196,6 +196,8 @@ TEST_CASE("session files: malformed files are refused with the reason, the open 
       {head + R"([{"op":"lasso",)" + pts + "}]", "'points'"},
       {head + R"([{"op":"bulge","strength":0}])", "'strength'"},
       {head + R"([{"op":"bulge","strength":7}])", "'strength'"},
+      {head + R"([{"op":"bulge","strength":18446744073709551615}])", "'strength'"},  // 2^64 - 1 would wrap to -1
+      {head + R"([{"op":"erase_stroke","index":18446744073709551615}])", "'index'"},
       // Valid syntax that does not replay or does not match its checksum.
       {head + R"([{"op":"undo"}])", "nothing to undo"},
       {head + R"([{"op":"mode","mode":"refine"},{"op":"bulge","strength":1}])", "mark handles"},

@@ -439,4 +439,16 @@ TEST_CASE("FC weights rounded to bf16: every FC stored so, the convs untouched, 
   CHECK(error.find("is int8") != std::string::npos);
   CHECK(!net_round_fc(ff, DType::f32, r, error));
   CHECK(error.find("bf16 or f16") != std::string::npos);
+  // A weight beyond f16's range is refused for f16 (it would be written as
+  // inf, which the loader refuses), and bf16 takes it.
+  const WeightsTensor* w = weights_find_tensor(ff, "fc1.weight");
+  REQUIRE(w);
+  REQUIRE(w->dtype == DType::f32);
+  const float big = 1e6f;
+  std::memcpy(const_cast<void*>(static_cast<const void*>(w->data)), &big, sizeof big);  // ff reads fimg's bytes
+  WeightsBuilder h;
+  CHECK(!net_round_fc(ff, DType::f16, h, error));
+  CHECK(error.find("beyond f16's range") != std::string::npos);
+  WeightsBuilder bf;
+  CHECK(net_round_fc(ff, DType::bf16, bf, error));
 }

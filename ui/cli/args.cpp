@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <sstream>
 
 namespace s2f::cli {
@@ -176,6 +178,22 @@ bool output_writable(const std::string& path, std::string& error) {
     return false;
   }
   return true;
+}
+
+bool mesh_output_writable(const std::string& path, std::string& error) {
+  if (!output_writable(path, error)) return false;
+  for (const char* e : {".obj", ".ply", ".glb", ".gltf"}) {
+    const size_t n = std::strlen(e);
+    if (path.size() > n && path.compare(path.size() - n, n, e) == 0) return true;
+  }
+  error = path + ": unknown mesh format (use .obj, .ply, .glb or .gltf)";
+  return false;
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec) && !ec;
 }
 
 bool output_folder_writable(const std::string& dir, std::string& error) {

@@ -58,6 +58,12 @@ bool parse_float_list(const std::string& name, const std::string& text, std::vec
 // True when `path` can be written: its folder exists and is writable and, if
 // the file exists, it is a writable regular file. Checked before long work.
 bool output_writable(const std::string& path, std::string& error);
+// output_writable, and an extension engine::write_face_mesh takes (.obj,
+// .ply, .glb, .gltf): a bad name is refused before the work, not after.
+bool mesh_output_writable(const std::string& path, std::string& error);
+// True when `a` and `b` name the same file: the same path, or one existing
+// file reached through links or another spelling. Inputs are never overwritten.
+bool same_file(const std::string& a, const std::string& b);
 
 // True when folder `dir` is writable, or does not exist and can be made in a
 // writable parent folder.

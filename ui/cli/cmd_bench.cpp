@@ -44,6 +44,8 @@ int cmd_bench(int argc, char** argv) {
   bench::BenchOptions opt;
   opt.json = args.has("--json");
   opt.isa = args.get("--isa");
+  if (!opt.isa.empty() && opt.isa != "scalar" && opt.isa != "avx2" && opt.isa != "avx512" && opt.isa != "neon")
+    return fail("bench", "--isa must be scalar, avx2, avx512 or neon, got '" + opt.isa + "'", 2);
   if (args.values.count("--runs")) {
     if (!parse_int("--runs", args.get("--runs"), opt.runs, error, 10, 100000)) return fail("bench", error, 2);
   }

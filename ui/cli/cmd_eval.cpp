@@ -1,4 +1,5 @@
 // sketch2face eval: the paper's ablation table (7.3) on the held-out models.
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -90,6 +91,8 @@ int cmd_eval(int argc, char** argv) {
   std::vector<std::string> paths;
   if (a.values.count("--weights")) {
     paths = split_list(a.get("--weights"));
+    paths.erase(std::remove(paths.begin(), paths.end(), std::string()), paths.end());
+    if (paths.empty()) return fail("eval", "--weights names no file", 2);
   } else {
     for (const char* n : engine::kFaceVariants) {
       const std::string p = engine::weights_folder() + "/" + n + ".s2fw";

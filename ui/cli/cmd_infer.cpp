@@ -72,8 +72,11 @@ int cmd_infer(int argc, char** argv) {
   if (out.empty()) return fail("infer", "give the output mesh with -o FACE.obj", 2);
   if (a.values.count("-o") && a.values.count("--out")) return fail("infer", "give -o or --out, not both", 2);
   const std::string pic = a.get("--picture");
-  if (!output_writable(out, error) || (!pic.empty() && !output_writable(pic, error))) return fail("infer", error);
-  if (!pic.empty() && pic == out) return fail("infer", "--picture and -o name the same file", 2);
+  if (!mesh_output_writable(out, error) || (!pic.empty() && !output_writable(pic, error))) return fail("infer", error);
+  if (!pic.empty() && same_file(pic, out)) return fail("infer", "--picture and -o name the same file", 2);
+  for (const std::string& o : {out, pic})
+    if (!o.empty() && same_file(o, a.positional[0]))
+      return fail("infer", o + " is the input sketch: choose another output name", 2);
   engine::Image sketch;
   if (!engine::read_image(a.positional[0], 1, sketch, error)) return fail("infer", error, kExitBadInput);
   // A --scan picture of any size is mapped onto the canvas first, then checked.

@@ -74,6 +74,10 @@ int cmd_session(int argc, char** argv) {
   const std::string cmd = "session " + a.positional[0];
   const std::string out = a.get("-o", a.get("--out"));
   if (!replay && !out.empty()) return fail(cmd, "check writes nothing; use replay -o", 2);
+  if (a.values.count("-o") && a.values.count("--out")) return fail(cmd, "give -o or --out, not both", 2);
+  if (!out.empty() && same_file(out, a.positional[1]))
+    return fail(cmd, out + " is the input session: choose another output name", 2);
+  if (!out.empty() && !mesh_output_writable(out, error)) return fail(cmd, error);
   engine::SessionEngine e;
   engine::Session s;
   double ms = 0;
