@@ -96,6 +96,14 @@ bool session_file_restamp(SessionEngine& e, const std::string& path, uint64_t& o
   char hex[24];
   std::snprintf(hex, sizeof hex, "%016" PRIx64, new_hash);
   text.replace(at, 16, hex);
+  // The digits found must be the file's own checksum, not a field of the same
+  // spelling inside an op: read back, the file has to carry the new one.
+  std::vector<SessionOp> check;
+  uint64_t stamped = 0;
+  if (!session_file_parse(text, check, stamped, error) || stamped != new_hash) {
+    error = path + ": the \"mesh_hash\" in the text is not the file's checksum (written with escapes?); not restamped";
+    return false;
+  }
   return write_file_atomically(path, text, error);
 }
 

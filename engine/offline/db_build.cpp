@@ -372,6 +372,10 @@ bool read_interpolated(const std::string& path, Eigen::MatrixXf& U, Eigen::Matri
   return true;
 }
 
+bool db_check_pack(const std::string& dir, std::string& error) {
+  return geom::check_mesh_pack(dir + "/meshes.pack", error);
+}
+
 bool db_read_mesh(const std::string& dir, int identity, int expression, int level,
                     Eigen::MatrixXd& V, std::string& error) {
   const std::string path = dir + "/meshes.pack";

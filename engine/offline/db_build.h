@@ -82,6 +82,9 @@ bool write_interpolated(const std::string& path, const Eigen::MatrixXf& U, const
 bool read_interpolated(const std::string& path, Eigen::MatrixXf& U, Eigen::MatrixXf& W,
                        std::string& error);
 
+// <model>/meshes.pack's checksum, streamed: run once before db_read_mesh
+// (which reads one mesh in place and cannot tell a damaged pack).
+bool db_check_pack(const std::string& model_dir, std::string& error);
 // One database mesh (#V by 3) straight from <model>/meshes.pack, without
 // reading the rest. row = identity * levels + level.
 bool db_read_mesh(const std::string& model_dir, int identity, int expression, int level,

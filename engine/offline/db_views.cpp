@@ -58,7 +58,7 @@ bool db_gallery_render(const std::string& dir, const std::string& ict_dir_cli, i
     F = geom::ict_template_faces(ict);
   } else {
     FaceModel model;
-    if (!face_model_load(dir, model, error)) return false;
+    if (!face_model_load(dir, model, error) || !db_check_pack(dir, error)) return false;
     F = model.F;
   }
   const int columns[] = {0, 1, 2, 3, 5, 9, 11, 13, 14, 16, 19, 24};

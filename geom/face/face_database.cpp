@@ -219,6 +219,39 @@ bool read_mesh_pack(const std::string& path, FaceDatabase& db, std::string& erro
   return true;
 }
 
+bool check_mesh_pack(const std::string& path, std::string& error) {
+  FILE* f = nullptr;
+  FaceDatabase meta;
+  if (!open_pack(path, f, meta, error)) return false;
+  const size_t body = size_t(meta.n_meshes()) * size_t(meta.n_coords) * sizeof(float);
+  uint64_t sum = 0;
+  std::vector<unsigned char> buf(size_t(4) << 20);
+  // One pass over the body: hash64 (packs written now), or fnv1a64 (written before).
+  auto pass = [&](bool fnv, uint64_t& out) {
+    if (std::fseek(f, long(sizeof(PackHeader)), SEEK_SET) != 0) return false;
+    Hash64State h;
+    hash64_init(h);
+    uint64_t v = 0xcbf29ce484222325ull;
+    for (size_t left = body; left > 0;) {
+      const size_t n = std::min(left, buf.size());
+      if (std::fread(buf.data(), 1, n, f) != n) return false;
+      if (fnv) v = fnv1a64(buf.data(), n, v);
+      else hash64_update(h, buf.data(), n);
+      left -= n;
+    }
+    out = fnv ? v : hash64_final(h);
+    return fnv || std::fread(&sum, sizeof sum, 1, f) == 1;
+  };
+  uint64_t got = 0, got_fnv = 0;
+  bool ok = pass(false, got);
+  const bool matches = ok && (got == sum || (pass(true, got_fnv) && got_fnv == sum));
+  std::fclose(f);
+  if (!ok) return error = path + ": read failed", false;
+  if (!matches)
+    return error = path + ": checksum mismatch (corrupt file; rebuild it with `sketch2face db build`)", false;
+  return true;
+}
+
 bool read_mesh_pack_entry(const std::string& path, int row, int expression, Eigen::MatrixXd& V,
                          std::string& error) {
   FILE* f = nullptr;

@@ -65,6 +65,9 @@ bool write_mesh_pack(const std::string& path, const FaceDatabase& db, std::strin
 bool read_mesh_pack(const std::string& path, FaceDatabase& db, std::string& error);
 // The pack's settings and sizes only (db.vertices left empty); checks the file size.
 bool read_mesh_pack_header(const std::string& path, FaceDatabase& db, std::string& error);
+// The whole pack's checksum, streamed (no 2 GB held): what a reader of single
+// entries runs once before them, so a damaged pack is not read as faces.
+bool check_mesh_pack(const std::string& path, std::string& error);
 // One mesh (#V by 3) of the pack, read in place (no checksum over the whole file).
 bool read_mesh_pack_entry(const std::string& path, int row, int expression, Eigen::MatrixXd& V,
                          std::string& error);

@@ -121,6 +121,10 @@ TEST_CASE("session files: restamp rewrites only the checksum and refuses a malfo
       {R"({"format":"sketch2face-session","version":1,"canvas":256,"ops":[],"x":{"mesh_hash":"0000000000000000"},)"
        R"("mesh_hash":"0000000000000000"})",
        "checksum"},
+      // The file's own key spelled with an escape, a decoy of the plain spelling inside another field.
+      {R"({"format":"sketch2face-session","version":1,"canvas":256,"ops":[],"x":{"mesh_hash":"0000000000000000"},)"
+       R"("mesh_h\u0061sh":"0000000000000000"})",
+       "not the file's checksum"},
   };
   for (const auto& [body, why] : bad) {
     INFO(body.substr(0, 80));

@@ -174,7 +174,7 @@ int db_sample(int argc, char** argv) {
   const std::string dir = engine::model_folder(a.get("--model"));
   engine::FaceModel model;
   Eigen::MatrixXd V;
-  if (!engine::db_read_mesh(dir, int(identity), expression, int(level), V, error))
+  if (!engine::db_check_pack(dir, error) || !engine::db_read_mesh(dir, int(identity), expression, int(level), V, error))
     return fail("db sample", error);
   if (!engine::face_model_load(dir, model, error)) return fail("db sample", error);
   const std::string out = a.get("-o");

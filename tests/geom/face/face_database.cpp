@@ -78,7 +78,7 @@ TEST_CASE("the database is deterministic for a seed and level 1 is the original"
   CHECK(interp2[7].t_ex == interp[7].t_ex);
 }
 
-TEST_CASE("mesh pack round-trips and refuses truncation and corruption", "[database]") {
+TEST_CASE("mesh pack round-trips and refuses truncation and corruption, also streamed", "[database]") {
   const IctModel& m = test_ict_model();
   FaceDatabase a, r;
   std::string error;
@@ -94,6 +94,7 @@ TEST_CASE("mesh pack round-trips and refuses truncation and corruption", "[datab
   REQUIRE(read_mesh_pack_entry(path, 1, 7, V, error));
   CHECK(V(10, 2) == Approx(a.mesh(1, 7)[3 * 10 + 2]));
   CHECK_FALSE(read_mesh_pack_entry(path, 2, 0, V, error));
+  CHECK(check_mesh_pack(path, error));
 
   std::string bytes;
   REQUIRE(read_whole_file(path, bytes, error));
@@ -106,6 +107,9 @@ TEST_CASE("mesh pack round-trips and refuses truncation and corruption", "[datab
   REQUIRE(write_file_atomically(path, bad, error));
   CHECK_FALSE(read_mesh_pack(path, r, error));
   CHECK(error.find("checksum") != std::string::npos);
+  // A single entry reads in place either way; the streamed check tells.
+  CHECK_FALSE(check_mesh_pack(path, error));
+  CHECK(error.find("checksum mismatch") != std::string::npos);
   REQUIRE(write_file_atomically(path, bytes.substr(0, 20), error));
   CHECK_FALSE(read_mesh_pack(path, r, error));
   CHECK(error.find("truncated header") != std::string::npos);
