@@ -661,7 +661,15 @@ bool in_canvas(const Eigen::MatrixX2d& P, std::string& error) {
 }
 
 // Applies a stroke to a copy of the state (what draw and preview share).
+bool within_stroke_cap(const Session& s, size_t strokes, std::string& error) {
+  if (strokes <= s.max_strokes) return true;
+  error = "session_draw: the sketch holds at most " + std::to_string(s.max_strokes) +
+          " strokes; erase some or start a new sketch (nothing changed)";
+  return false;
+}
+
 bool draw_on(const Session& s, const Stroke& stroke, SessionState& next, SessionTimings& tm, std::string& error) {
+  if (!within_stroke_cap(s, next.strokes.size() + next.wrinkles.size() + 1, error)) return false;
   if (next.mode == SessionMode::initial) {
     Stroke st = stroke;
     st.label = kLabelNone;
@@ -793,6 +801,12 @@ bool session_erase(Session& s, const Eigen::MatrixX2d& path, double radius, std:
     for (const Stroke& st : next.strokes) cut |= erase_from(st, path, radius, kept);
     if (!cut) {
       error = "session_erase: nothing under the eraser";
+      return false;
+    }
+    // Cutting strokes in two can grow the sketch past its cap; removing never does.
+    if (kept.size() > next.strokes.size() && kept.size() + next.wrinkles.size() > s.max_strokes) {
+      error = "session_erase: this cut would leave more than " + std::to_string(s.max_strokes) +
+              " strokes; erase whole strokes first (nothing changed)";
       return false;
     }
     next.strokes = std::move(kept);

@@ -124,11 +124,17 @@ bool session_engine_load(const std::string& model_dir, const std::string& weight
 // the 11,248 x 3 mesh: about 270 kB, so 54 MB at the cap); the oldest go.
 constexpr size_t kSessionHistoryDepth = 200;
 
+// A sketch holds at most this many strokes (face lines and wrinkles together):
+// each stroke redraws the whole sketch for the network, so a longer one only
+// slows every later stroke (1,000 replay in about 11 s); faces take tens.
+constexpr size_t kSessionMaxStrokes = 1000;
+
 struct Session {
   SessionEngine* engine = nullptr;
   SessionState state;
   std::vector<SessionState> undo_stack, redo_stack;  // back() is restored next
   size_t history_depth = kSessionHistoryDepth;
+  size_t max_strokes = kSessionMaxStrokes;
   std::vector<SessionOp> log;     // every applied operation, undo/redo included
   Eigen::MatrixXd N;              // #V by 3 vertex normals of state.V
   SessionTimings timings;         // of the last command that made a face

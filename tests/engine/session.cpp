@@ -311,6 +311,24 @@ TEST_CASE("session: the history keeps at most its depth", "[session]") {
   CHECK_FALSE(session_undo(s, error));
 }
 
+TEST_CASE("session: a sketch holds at most its stroke cap; erasing and cutting below it work", "[session]") {
+  Session s = fresh();
+  s.max_strokes = 3;
+  std::string error;
+  for (int k = 0; k < 3; ++k) REQUIRE(session_draw(s, line_stroke(60, 100 + 20 * k, 196, 100 + 20 * k, 137), error));
+  const std::vector<SessionOp> log = s.log;
+  CHECK_FALSE(session_draw(s, line_stroke(60, 180, 196, 180, 137), error));
+  CHECK(error.find("at most 3 strokes") != std::string::npos);
+  // Cutting one in two would make four: refused; the sketch is as it was.
+  CHECK_FALSE(session_erase(s, dab(128, 100), 4.0, error));
+  CHECK(error.find("erase whole strokes") != std::string::npos);
+  CHECK(s.state.strokes.size() == 3);
+  CHECK(s.log.size() == log.size());
+  REQUIRE(session_erase_stroke(s, 0, error));
+  REQUIRE(session_erase(s, dab(128, 120), 4.0, error));
+  CHECK(s.state.strokes.size() == 3);
+}
+
 TEST_CASE("session: every refused command leaves the session byte-identical", "[session]") {
   Session s = fresh();
   std::string error;
