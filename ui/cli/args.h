@@ -5,6 +5,7 @@
 // unknown options and stray arguments are refused at parse time.
 #pragma once
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <vector>
@@ -71,5 +72,8 @@ bool output_folder_writable(const std::string& dir, std::string& error);
 
 // Prints "sketch2face <cmd>: <message>" to stderr (one line) and returns `code`.
 int fail(const std::string& cmd, const std::string& message, int code = kExitFailed);
+// kExitBadInput when `error` names one of the input files or folders first
+// (readers say "PATH: why", "DIR/FILE: why"), else kExitFailed: a refused input is told from a failed run.
+int exit_for(const std::string& error, std::initializer_list<std::string> inputs);
 
 }  // namespace s2f::cli

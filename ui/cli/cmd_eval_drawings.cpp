@@ -95,7 +95,7 @@ int cmd_eval_drawings(int argc, char** argv) {
   o.styles = split_list(a.get("--styles"));
   engine::DrawingsEval ev;
   if (!engine::drawings_evaluate(o, ev, error))  // the set's own faults are bad input; the model's, a failure
-    return fail("eval", error, error.rfind(o.dir, 0) == 0 ? kExitBadInput : kExitFailed);
+    return fail("eval", error, exit_for(error, {o.dir}));
   int n_ord = 0, n_strong = 0;
   engine::drawings_mean(ev, engine::kMeanFace, 0, &n_ord);
   engine::drawings_mean(ev, engine::kMeanFace, 1, &n_strong);

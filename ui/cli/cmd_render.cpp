@@ -62,8 +62,9 @@ int gallery(const Args& a) {
   std::string error;
   engine::Image out;
   if (!output_writable(a.get("--gallery"), error)) return fail("render", error);
-  if (!engine::sketch_gallery_render(a.get("--ict"), a.get("--handles", engine::default_handles_path()), out, error))
-    return fail("render", error);
+  const std::string handles = a.get("--handles", engine::default_handles_path());
+  if (!engine::sketch_gallery_render(a.get("--ict"), handles, out, error))
+    return fail("render", error, exit_for(error, {handles}));
   const std::string path = a.get("--gallery");
   if (!engine::write_image(path, out, error)) return fail("render", error);
   std::printf("wrote %s (rows: %s ...; columns: mesh, sketch, two augmented sketches)\n", path.c_str(), "neutral");
@@ -81,7 +82,8 @@ int shape_model(const Args& a) {
   if (!output_writable(o.model_dir + "/shape_model.bin", error) || !output_writable(o.shape_modes_path, error))
     return fail("render", error);
   engine::ShapeModelReport r;
-  if (!engine::db_rebuild_shape_model(dir, o, r, error)) return fail("render", error);
+  if (!engine::db_rebuild_shape_model(dir, o, r, error))
+    return fail("render", error, exit_for(error, {o.handles_path, o.shape_modes_path}));
   const std::string& out = o.model_dir;
   const std::string& modes = o.shape_modes_path;
   if (a.has("--json"))
@@ -132,7 +134,7 @@ int cmd_render(int argc, char** argv) {
   const std::string out = a.get("-o");
   if (!output_writable(out, error)) return fail("render", error);
   if (!engine::mesh_sketch_render(a.positional[0], o, sk, error))
-    return fail("render", error, error.rfind(a.positional[0], 0) == 0 ? kExitBadInput : kExitFailed);
+    return fail("render", error, exit_for(error, {a.positional[0], o.handles_path}));
   if (!engine::write_image(out, sk.sketch, error)) return fail("render", error);
   if (a.has("--json"))
     print_json({{"sketch", out}, {"width", sk.sketch.width}, {"height", sk.sketch.height}, {"lines", sk.lines},
