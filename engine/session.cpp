@@ -762,6 +762,17 @@ bool session_draw(Session& s, const Stroke& stroke, std::string& error) {
   return true;
 }
 
+std::vector<SessionGap> session_gaps(const Session& s) {
+  std::vector<SessionGap> out;
+  if (!s.engine || s.state.mode != SessionMode::follow_up) return out;
+  for (const Gap& g : gaps_of(*s.engine, s.state)) {
+    SessionGap o;
+    o.curve = g.curve, o.a = g.a, o.b = g.b, o.has_a = g.has_a, o.has_b = g.has_b;
+    out.push_back(o);
+  }
+  return out;
+}
+
 bool session_preview(const Session& s, const Stroke& partial, SessionPreview& out, std::string& error) {
   if (!need_engine(s, error) || !stroke_valid(partial, 2, "session_preview", error) || !in_canvas(partial.points, error))
     return false;

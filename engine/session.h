@@ -178,6 +178,16 @@ bool session_bulge(Session& s, int strength, std::string& error);
 bool session_undo(Session& s, std::string& error);
 bool session_redo(Session& s, std::string& error);
 
+// Follow-up mode's open gaps, where a redrawn stroke snaps: the erased run
+// of a curve and the kept points it joins (a stroke end within snap_gap_px of
+// them fills it; with none, the stroke must lie along the erased curve).
+struct SessionGap {
+  int curve = -1;                  // index into the curve handles (geom kCurveNames order)
+  Eigen::Vector2d a{0, 0}, b{0, 0};  // canvas pixels: before and after the erased run
+  bool has_a = false, has_b = false;
+};
+std::vector<SessionGap> session_gaps(const Session& s);
+
 // Applies one logged operation (replay).
 bool session_apply(Session& s, const SessionOp& op, std::string& error);
 

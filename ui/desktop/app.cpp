@@ -273,6 +273,10 @@ void apply_event(App& app, const Event& e) {
         if (e.key == 256 /* Escape */) app.dialog = Dialog::none;
         break;
       }
+      if (app.help && e.key == 256 /* Escape */) {
+        app.help = false;
+        break;
+      }
       // No dialog open means no text field: ImGui's WantTextInput may still be
       // set for a frame after a dialog closed, and would eat the next shortcut.
       const Action a = shortcut_action(e.key, e.mods, app.opt.kiosk);

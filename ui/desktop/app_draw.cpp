@@ -253,6 +253,14 @@ void draw_canvas(App& app) {
       }
     }
     for (const engine::Stroke& s : st.wrinkles) ink(dl, l, s, label_colour(engine::kLabelWrinkle), thick);
+    // A gap's ends as circles of the snap radius: a stroke from one to the other redraws the curve.
+    const float r = float(app.view.snap_gap_px * l.scale);
+    for (const engine::SessionGap& g : app.view.gaps)
+      for (int k = 0; k < 2; ++k) {
+        if (!(k == 0 ? g.has_a : g.has_b)) continue;
+        const Eigen::Vector2d& p = k == 0 ? g.a : g.b;
+        dl->AddCircle(to_window(l, p.x(), p.y()), r, label_colour(g.curve), 24, 1.5f);
+      }
   }
   if (st.mode == SessionMode::refine && st.V.rows() > 0 && app.worker) {
     // Refinement reads strokes in the current view: its curve handles as the face now has them.
@@ -521,26 +529,48 @@ void draw_help(App& app) {
   }
   const Rect& r = app.layout.view3d.w > 0 ? app.layout.view3d : app.layout.canvas_area;
   ImGui::SetNextWindowPos(ImVec2(r.x + 20, r.y + 20), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(std::min(r.w - 40, 560.f), r.h - 60), ImGuiCond_Always);
-  ImGui::Begin("Keyboard shortcuts (F1 or ? to close)", &app.help, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                                                     ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoCollapse);
+  ImGui::SetNextWindowSize(ImVec2(std::min(r.w - 40, 640.f), r.h - 60), ImGuiCond_Always);
+  ImGui::Begin("Keyboard shortcuts (F1, ? or Escape to close)", &app.help,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoCollapse);
   const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
   app.controls["help"] = Rect{p.x, p.y, s.x, s.y};
-  if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg)) {
-    for (const Shortcut& k : shortcuts()) {
-      if (app.opt.kiosk && !k.kiosk) continue;
-      ImGui::TableNextRow();
-      ImGui::TableNextColumn();
-      ImGui::TextUnformatted(k.keys);
-      ImGui::TableNextColumn();
-      ImGui::TextUnformatted(k.what);
-    }
+  // The keys as wide as the widest, the descriptions the rest, wrapped.
+  float keys_w = 0;
+  for (const Shortcut& k : shortcuts()) keys_w = std::max(keys_w, ImGui::CalcTextSize(k.keys).x);
+  const auto two_columns = [&](const char* id) {
+    if (!ImGui::BeginTable(id, 2, ImGuiTableFlags_RowBg)) return false;
+    ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthFixed, keys_w + 8);
+    ImGui::TableSetupColumn("what", ImGuiTableColumnFlags_WidthStretch);
+    return true;
+  };
+  const auto row = [](const char* a, const char* b) {
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    ImGui::TextUnformatted(a);
+    ImGui::TableNextColumn();
+    ImGui::TextWrapped("%s", b);
+  };
+  if (two_columns("keys")) {
+    for (const Shortcut& k : shortcuts())
+      if (!app.opt.kiosk || k.kiosk) row(k.keys, k.what);
     ImGui::EndTable();
   }
   ImGui::Separator();
   ImGui::TextWrapped("Canvas: draw with the left button. Initial mode: each stroke makes a new face. Follow-up mode: "
-                     "erase a curve and redraw it; the face deforms to the drawing. Refine mode: gestures (lines, "
-                     "loops, arrows), the handle brush and the lasso.");
+                     "erase a curve and redraw it from one circle to the other; the face deforms to the drawing. "
+                     "Refine mode: the gestures below (G), the handle brush and the lasso.");
+  ImGui::Separator();
+  ImGui::TextUnformatted("Refinement gestures (one stroke each, in the current view)");
+  if (two_columns("gestures")) {
+    row("line", "moves the marked handles from its start to its end; with none marked, pulls the silhouette to it");
+    row("closed loop", "the region of interest: outside it nothing moves");
+    row("<", "undo");
+    row(">", "redo");
+    row("1-3 loops above", "bulges the marked handles (more loops, stronger)");
+    row("1-3 loops below", "depresses the marked handles (more loops, stronger)");
+    ImGui::EndTable();
+  }
   ImGui::End();
 }
 

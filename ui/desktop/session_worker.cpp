@@ -49,6 +49,8 @@ void publish(SessionWorker& w, const Eigen::MatrixXd* V_before, const std::strin
   v.ops = s.log.size();
   v.dirty = s.log.size() != w.saved_ops;
   v.mesh_hash = engine::session_mesh_hash(s.state.V);
+  v.gaps = engine::session_gaps(s);
+  v.snap_gap_px = s.snap_gap_px;
   v.session_path = w.session_path;
   v.last_ms = ms;
   if (!message.empty()) v.message = message, v.message_is_error = is_error, ++v.message_serial;
@@ -141,14 +143,83 @@ void lower_thread_priority() {
 #endif
 }
 
+namespace {
+
+// A curve's name as the user reads it: "eye_left_upper" -> "upper left eye line".
+std::string curve_title(int curve) {
+  std::string n = engine::session_label_name(curve);
+  for (char& ch : n)
+    if (ch == '_') ch = ' ';
+  return n;
+}
+
+// Follow-up strokes either fill a gap or become wrinkle lines; say which, and
+// when a redraw missed the gaps say why, so it is not taken for a lost stroke.
+bool follow_up_draw(Session& s, const engine::Stroke& stroke, std::string& message, std::string& error) {
+  const std::vector<engine::SessionGap> before = engine::session_gaps(s);
+  const size_t wrinkles = s.state.wrinkles.size();
+  if (!engine::session_draw(s, stroke, error)) return false;
+  if (s.state.wrinkles.size() > wrinkles) {
+    char b[200];
+    if (before.empty())
+      std::snprintf(b, sizeof b, "drew a wrinkle line");
+    else
+      std::snprintf(b, sizeof b,
+                    "drew a wrinkle line: its ends were not within %.0f px of a gap's ends (the circles); "
+                    "Ctrl+Z, then draw from one circle to the other to redraw the curve",
+                    s.snap_gap_px);
+    message = b;
+    return true;
+  }
+  const std::vector<engine::SessionGap> after = engine::session_gaps(s);
+  for (const engine::SessionGap& g : before) {
+    const auto same = [&](const engine::SessionGap& h) {
+      return h.curve == g.curve && h.has_a == g.has_a && h.has_b == g.has_b && h.a == g.a && h.b == g.b;
+    };
+    if (std::none_of(after.begin(), after.end(), same)) {
+      message = "redrew the " + curve_title(g.curve);
+      return true;
+    }
+  }
+  message = "redrew a curve";
+  return true;
+}
+
+// What a follow-up erase took, and how to draw it back.
+std::string follow_up_erased(const engine::SessionState& before, const engine::SessionState& after) {
+  if (after.wrinkles.size() < before.wrinkles.size()) return "erased a wrinkle line";
+  for (size_t c = 0; c < after.curves.size() && c < before.curves.size(); ++c) {
+    const std::vector<uint8_t>& was = before.curves[c].erased;
+    const std::vector<uint8_t>& now = after.curves[c].erased;
+    if (was == now) continue;
+    if (std::all_of(now.begin(), now.end(), [](uint8_t e) { return e != 0; }))
+      return "erased the " + curve_title(int(c)) + ": draw it again along its grey line";
+    return "erased part of the " + curve_title(int(c)) + ": draw from one circle to the other to redraw it";
+  }
+  return "erased";
+}
+
+}  // namespace
+
 bool run_ui_command(Session& s, const UiCommand& c, const std::string& autosave_path, std::string& message,
                     bool& is_error, std::string& gesture) {
   std::string error;
   bool ok = false;
   const size_t ops_before = s.log.size();
   switch (c.kind) {
-    case UiCommand::draw: ok = engine::session_draw(s, c.stroke, error); break;
-    case UiCommand::erase: ok = engine::session_erase(s, c.stroke.points, c.radius, error); break;
+    case UiCommand::draw:
+      if (s.state.mode == SessionMode::follow_up) {
+        ok = follow_up_draw(s, c.stroke, message, error);
+        break;
+      }
+      ok = engine::session_draw(s, c.stroke, error);
+      break;
+    case UiCommand::erase: {
+      const engine::SessionState before = s.state;
+      ok = engine::session_erase(s, c.stroke.points, c.radius, error);
+      if (ok && s.state.mode == SessionMode::follow_up) message = follow_up_erased(before, s.state);
+      break;
+    }
     case UiCommand::brush: ok = engine::session_brush(s, c.stroke, c.radius, c.erase_selection, error); break;
     case UiCommand::lasso: ok = engine::session_lasso(s, c.stroke, error); break;
     case UiCommand::bulge: ok = engine::session_bulge(s, c.strength, error); break;

@@ -65,6 +65,8 @@ struct SessionView {
   uint64_t message_serial = 0;     // bumps with each message (the UI times its display)
   std::string gesture;             // the last recognised gesture ("" none)
   uint64_t gesture_serial = 0;
+  std::vector<engine::SessionGap> gaps;  // follow-up: where a redrawn stroke snaps
+  double snap_gap_px = 0;          // how near a gap's end a stroke must start or end
   uint64_t mesh_hash = 0;          // session_mesh_hash(state.V)
   double last_ms = 0;              // the last command's time
   bool live_ready = false;         // the live updater runs (posting to it is safe)

@@ -188,6 +188,13 @@ TEST_CASE("events drive the session through the worker: the renderer gets each n
   frames(app, q, 3);
   CHECK(app.help);
   CHECK(app.controls.count("help") == 1);
+  key(q, 256);  // Escape closes it
+  frames(app, q, 3);
+  CHECK_FALSE(app.help);
+  CHECK(app.controls.count("help") == 0);
+  key(q, 290);
+  frames(app, q, 3);
+  REQUIRE(app.help);
   key(q, 258);  // Tab: canvas full size
   frames(app, q, 3);
   CHECK(app.panes == Panes::canvas);
@@ -364,4 +371,53 @@ TEST_CASE("the recovery offer: Enter recovers the autosave as unsaved work with 
     }
     if (f) std::fclose(f);
   }
+}
+
+TEST_CASE("follow-up: the gaps' ends are published, a redraw between them is named, one that misses says why") {
+  SessionWorker w;
+  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
+  worker_wait_idle(w);
+  SessionView v;
+  auto post = [&](const UiCommand& c) {
+    worker_post(w, c);
+    worker_wait_idle(w);
+    worker_take_view(w, v);
+  };
+  UiCommand c;
+  c.kind = UiCommand::from_template;
+  post(c);
+  REQUIRE(v.load_error.empty());
+  REQUIRE(v.state.mode == s2f::engine::SessionMode::follow_up);
+  CHECK(v.gaps.empty());
+  // Erase a dab of the silhouette (curve 0) halfway along it.
+  const Eigen::MatrixX2d& sil = v.state.curves[0].points;
+  UiCommand erase;
+  erase.kind = UiCommand::erase, erase.radius = 6;
+  erase.stroke.points = sil.row(sil.rows() / 2);
+  post(erase);
+  REQUIRE(v.gaps.size() == 1);
+  CHECK(v.message == "erased part of the silhouette: draw from one circle to the other to redraw it");
+  const s2f::engine::SessionGap g = v.gaps[0];
+  CHECK(g.curve == 0);
+  REQUIRE((g.has_a && g.has_b));
+  CHECK(v.snap_gap_px > 0);
+  // A stroke nowhere near the gap's ends becomes a wrinkle line, and the status says why.
+  UiCommand draw;
+  draw.kind = UiCommand::draw;
+  draw.stroke.points.resize(2, 2);
+  draw.stroke.points << 120, 150, 136, 150;
+  post(draw);
+  CHECK_FALSE(v.message_is_error);
+  CHECK(v.message.find("drew a wrinkle line: its ends were not within") != std::string::npos);
+  CHECK(v.state.wrinkles.size() == 1);
+  CHECK(v.gaps.size() == 1);
+  c.kind = UiCommand::undo;
+  post(c);
+  // From one end to the other: the silhouette is redrawn and the gap closes.
+  draw.stroke.points.resize(5, 2);
+  for (int k = 0; k < 5; ++k) draw.stroke.points.row(k) = (g.a + (g.b - g.a) * (k / 4.0)).transpose();
+  post(draw);
+  CHECK(v.message == "redrew the silhouette");
+  CHECK(v.gaps.empty());
+  CHECK(v.state.wrinkles.empty());
 }
