@@ -383,7 +383,7 @@ void app_frame(App& app, const std::vector<Event>& events, double now, double dt
       if (!queued) app.mode = app.view.state.mode, tools_mode_changed(app.tools, app.mode);
     }
   }
-  app.layout = layout_compute(app.width, app.height, app.panes, app.opt.kiosk);
+  app.layout = layout_compute(app.width, app.height, app.panes, app.opt.kiosk, app.toolbar_h);
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(app.width), float(app.height));
   io.DeltaTime = float(std::max(dt, 1e-4));

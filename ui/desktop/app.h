@@ -46,6 +46,7 @@ struct App {
   int width = 1600, height = 900;
   Panes panes = Panes::both;
   Layout layout;
+  float toolbar_h = 0;                // the toolbar's rows last frame (they wrap when narrow)
   ToolState tools;
   Camera camera;
   DrawOptions draw;

@@ -77,8 +77,25 @@ void ink(ImDrawList* dl, const Layout& l, const engine::Stroke& s, ImU32 col, fl
 }
 
 // A button whose rectangle the layout file reports as controls[name].
+// Toolbar items flow: after a SameLine, an item that no longer fits the
+// window's width starts the next row instead of running off the edge.
+void wrap_for(float width) {
+  const float x = ImGui::GetCursorPosX();
+  if (x > ImGui::GetStyle().WindowPadding.x + 1 && x + width > ImGui::GetWindowContentRegionMax().x) ImGui::NewLine();
+}
+
+// A "|" between groups, left out where the row wraps.
+void separator() {
+  ImGui::SameLine();
+  const float x = ImGui::GetCursorPosX();
+  if (x + ImGui::CalcTextSize("|").x > ImGui::GetWindowContentRegionMax().x) return ImGui::NewLine();
+  ImGui::TextDisabled("|");
+  ImGui::SameLine();
+}
+
 bool button(App& app, const char* label, const std::string& name, bool active = false, bool enabled = true,
             ImU32 active_col = IM_COL32(70, 90, 140, 255)) {
+  wrap_for(ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x);
   if (!enabled) ImGui::BeginDisabled();
   if (active) ImGui::PushStyleColor(ImGuiCol_Button, active_col);
   const bool hit = ImGui::Button(label);
@@ -119,9 +136,7 @@ void draw_toolbar(App& app) {
     if (button(app, "Export", "export", false, ok)) app_action(app, Action::export_mesh);
     ImGui::SameLine();
     if (button(app, "Screenshot", "screenshot")) app_action(app, Action::screenshot);
-    ImGui::SameLine();
-    ImGui::TextDisabled("|");
-    ImGui::SameLine();
+    separator();
   } else if (!app.opt.export_dir.empty()) {
     if (button(app, "Save my face", "export", false, ok)) app_action(app, Action::export_mesh);
     ImGui::SameLine();
@@ -134,8 +149,7 @@ void draw_toolbar(App& app) {
     if (button(app, x.label, x.name, m == x.mode, ok, mode_colour(x.mode))) app_action(app, x.a);
     ImGui::SameLine();
   }
-  ImGui::TextDisabled("|");
-  ImGui::SameLine();
+  separator();
   if (button(app, "Undo", "undo", false, ok && app.view.can_undo)) app_action(app, Action::undo);
   ImGui::SameLine();
   if (button(app, "Redo", "redo", false, ok && app.view.can_redo)) app_action(app, Action::redo);
@@ -160,16 +174,20 @@ void draw_toolbar(App& app) {
   if (radius_tool) {
     if (button(app, "-##r", "radius_down")) app_action(app, Action::radius_down);
     ImGui::SameLine();
-    ImGui::Text("radius %.1f px", app.tools.tool == Tool::brush ? app.tools.brush_radius : app.tools.eraser_radius);
+    char radius[32];
+    std::snprintf(radius, sizeof radius, "radius %.1f px",
+                  app.tools.tool == Tool::brush ? app.tools.brush_radius : app.tools.eraser_radius);
+    wrap_for(ImGui::CalcTextSize(radius).x);
+    ImGui::TextUnformatted(radius);
     ImGui::SameLine();
     if (button(app, "+##r", "radius_up")) app_action(app, Action::radius_up);
     ImGui::SameLine();
   }
   if (m == SessionMode::refine) {
-    ImGui::TextDisabled("|");
-    ImGui::SameLine();
+    separator();
     if (button(app, "-##s", "strength_down")) app_action(app, Action::strength_down);
     ImGui::SameLine();
+    wrap_for(ImGui::CalcTextSize("strength 3").x);
     ImGui::Text("strength %d", app.tools.strength);
     ImGui::SameLine();
     if (button(app, "+##s", "strength_up")) app_action(app, Action::strength_up);
@@ -180,23 +198,27 @@ void draw_toolbar(App& app) {
     if (button(app, "Depress (D)", "depress", false, ok && marked)) app_action(app, Action::depress);
     ImGui::SameLine();
   }
-  ImGui::TextDisabled("|");
-  ImGui::SameLine();
+  separator();
   if (button(app, "Front (F)", "front", app.view.state.yaw == 0, ok)) app_action(app, Action::front_view);
   ImGui::SameLine();
   if (button(app, "Side (S)", "side", app.view.state.yaw == 90, ok)) app_action(app, Action::side_view);
   ImGui::SameLine();
   if (button(app, "Reset view (R)", "reset_view")) app_action(app, Action::reset_view);
   ImGui::SameLine();
+  wrap_for(ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize("Wireframe").x);
   ImGui::Checkbox("Wireframe", &app.draw.wireframe);
   ImGui::SameLine();
+  wrap_for(ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize("Colour map").x);
   if (ImGui::Checkbox("Colour map", &app.draw.colour_map)) app.draw_dirty = true;
   ImGui::SameLine();
+  wrap_for(ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize("Handles").x);
   ImGui::Checkbox("Handles", &app.draw.handles);
   ImGui::SameLine();
   if (button(app, app.panes == Panes::both ? "Layout: both (Tab)" : app.panes == Panes::canvas ? "Layout: canvas (Tab)" : "Layout: 3D (Tab)",
              "panes"))
     app_action(app, Action::panes_cycle);
+  // The rows' height, for the next frame's layout (a narrow window wraps them).
+  app.toolbar_h = ImGui::GetCursorPosY() - ImGui::GetStyle().ItemSpacing.y + ImGui::GetStyle().WindowPadding.y;
   ImGui::End();
 }
 

@@ -8,6 +8,7 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>
 
+#include <algorithm>
 #include <cmath>
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -137,6 +138,7 @@ class GlRenderer final : public FaceRenderer {
     glFinish();
     // Forget the dummy: the first real face sets the orbit centre and uploads its triangles.
     has_target_ = has_face_target_ = false;
+    depth_shift_ = 0;
     tris_ = -1;
     last_ = Key{};
     canvas_.key = CanvasKey{};
@@ -166,6 +168,7 @@ class GlRenderer final : public FaceRenderer {
       // The orbit centre until the curve handles come: the middle of the bounding box.
       const Eigen::RowVector3d c = (V.colwise().minCoeff() + V.colwise().maxCoeff()) / 2;
       target_ = glm::vec3(float(c.x()), float(c.y()), float(c.z()));
+      head_mid_z_ = float(c.z());
       has_target_ = true;
     }
     upload_vertices();
@@ -196,7 +199,14 @@ class GlRenderer final : public FaceRenderer {
             const glm::vec3 q(data_[size_t(v) * 7], data_[size_t(v) * 7 + 1], data_[size_t(v) * 7 + 2]);
             lo = glm::min(lo, q), hi = glm::max(hi, q);
           }
-      if (lo.x <= hi.x) target_ = (lo + hi) * 0.5f, has_face_target_ = true;
+      // Orbit about the head's middle depth, the camera as far again in front:
+      // the front view is framed on the face as before, and a side view holds
+      // the whole head from nose to back instead of swinging round the face.
+      if (lo.x <= hi.x) {
+        target_ = (lo + hi) * 0.5f, has_face_target_ = true;
+        depth_shift_ = std::max(0.f, target_.z - head_mid_z_);
+        target_.z -= depth_shift_;
+      }
     }
     for (const auto& p : polylines)
       for (size_t k = 1; k < p.size(); ++k) idx.push_back(unsigned(p[k - 1])), idx.push_back(unsigned(p[k]));
@@ -237,7 +247,7 @@ class GlRenderer final : public FaceRenderer {
       glDisable(GL_CULL_FACE);
       glDisable(GL_BLEND);
       glDisable(GL_SCISSOR_TEST);
-      glm::mat4 view = glm::translate(glm::mat4(1.f), glm::vec3(-c.pan_x, -c.pan_y, -c.distance));
+      glm::mat4 view = glm::translate(glm::mat4(1.f), glm::vec3(-c.pan_x, -c.pan_y, -(c.distance + depth_shift_)));
       view = glm::rotate(view, glm::radians(c.pitch), glm::vec3(1, 0, 0));
       view = glm::rotate(view, glm::radians(c.yaw), glm::vec3(0, 1, 0));
       view = glm::translate(view, -target_);
@@ -383,6 +393,7 @@ class GlRenderer final : public FaceRenderer {
   int n_ = 0, tris_ = 0, n_lines_ = 0, n_points_ = 0;
   std::vector<float> data_;  // #V by 7: position, normal, scalar
   glm::vec3 target_{0, 0, 0};
+  float head_mid_z_ = 0, depth_shift_ = 0;  // the orbit centre's depth behind the face's (cm)
   long revision_ = 0;  // bumps with every change of what is drawn
   Key last_{};
   bool has_target_ = false, has_face_target_ = false;

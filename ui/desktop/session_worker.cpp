@@ -223,8 +223,26 @@ bool run_ui_command(Session& s, const UiCommand& c, const std::string& autosave_
     case UiCommand::brush: ok = engine::session_brush(s, c.stroke, c.radius, c.erase_selection, error); break;
     case UiCommand::lasso: ok = engine::session_lasso(s, c.stroke, error); break;
     case UiCommand::bulge: ok = engine::session_bulge(s, c.strength, error); break;
-    case UiCommand::set_mode: ok = engine::session_set_mode(s, c.mode, error); break;
-    case UiCommand::set_view: ok = engine::session_set_view(s, c.yaw, error); break;
+    case UiCommand::set_mode:
+      ok = engine::session_set_mode(s, c.mode, error);
+      if (ok)
+        message = c.mode == SessionMode::initial     ? "initial sketching: each stroke makes a new face"
+                  : c.mode == SessionMode::follow_up ? "follow-up sketching: erase part of a curve, then redraw it"
+                                                     : "refinement: draw a gesture (F1 lists them), or mark handles "
+                                                       "with the brush (B) and bulge (U) or depress (D) them";
+      break;
+    case UiCommand::set_view:
+      ok = engine::session_set_view(s, c.yaw, error);
+      if (ok) {
+        char b[120];
+        const char* view = c.yaw == 0 ? "front view" : c.yaw == 90 ? "side view" : "turned view";
+        if (s.state.mode == SessionMode::refine)
+          std::snprintf(b, sizeof b, "%s: a line gesture with no handles marked pulls the silhouette seen here", view);
+        else
+          std::snprintf(b, sizeof b, "%s (refinement edits the face in it; sketching stays in the front view)", view);
+        message = b;
+      }
+      break;
     case UiCommand::undo: ok = engine::session_undo(s, error); break;
     case UiCommand::redo: ok = engine::session_redo(s, error); break;
     case UiCommand::clear: {

@@ -31,7 +31,9 @@ struct Layout {
   Rect toolbar, status, canvas_area, canvas, view3d;  // canvas: the drawable square
   double scale = 1;  // window pixels per canvas pixel
 };
-Layout layout_compute(int width, int height, Panes panes, bool kiosk);
+// toolbar_h: the height the toolbar's rows took last frame (they wrap in a
+// narrow window); 0 or less keeps the default two rows.
+Layout layout_compute(int width, int height, Panes panes, bool kiosk, float toolbar_h = 0);
 // Window point <-> canvas point.
 Eigen::RowVector2d layout_to_canvas(const Layout& l, double wx, double wy);
 Eigen::RowVector2d layout_to_window(const Layout& l, double cx, double cy);

@@ -140,6 +140,30 @@ TEST_CASE("a missing model folder gives a message in the window, and the canvas 
   CHECK(app_layout_json(app).find("\"load_error\": \"") != std::string::npos);
 }
 
+TEST_CASE("a narrow window wraps the toolbar: every control stays inside it, the panes move down") {
+  Headless imgui;
+  MockRenderer r;
+  SessionWorker w;
+  App app;
+  app.worker = &w, app.renderer = &r;
+  app.width = 640, app.height = 600;
+  app_init(app);
+  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
+  EventQueue q;
+  settle(app, q);
+  REQUIRE(app.view.load_error.empty());
+  frames(app, q, 2);
+  for (const char* name : {"new", "help_button", "template", "panes", "tool_pen", "reset_view"}) {
+    INFO(name);
+    REQUIRE(app.controls.count(name) == 1);
+    const Rect& c = app.controls[name];
+    CHECK(c.x + c.w <= 640);
+    CHECK(c.y + c.h <= app.layout.toolbar.h);
+  }
+  CHECK(app.layout.toolbar.h > 64);
+  CHECK(app.layout.canvas_area.y == app.layout.toolbar.h);
+}
+
 TEST_CASE("events drive the session through the worker: the renderer gets each new face once") {
   Headless imgui;
   MockRenderer r;

@@ -24,6 +24,12 @@ TEST_CASE("the canvas maps window points to canvas points exactly at half pixels
   CHECK(k.toolbar.h > l.toolbar.h);  // kiosk: larger controls
   CHECK(layout_compute(1600, 900, Panes::canvas, false).view3d.w == 0);
   CHECK(layout_compute(1600, 900, Panes::view3d, false).canvas.w == 0);
+  // Wrapped toolbar rows push the panes down; never more than half the window.
+  const Layout w = layout_compute(800, 600, Panes::both, false, 105.5f);
+  CHECK(w.toolbar.h == 106);
+  CHECK(w.canvas_area.y == 106);
+  CHECK(layout_compute(800, 600, Panes::both, false, 10).toolbar.h == 64);
+  CHECK(layout_compute(800, 600, Panes::both, false, 5000).toolbar.h == 300);
 }
 
 TEST_CASE("tools follow the mode: a stroke becomes one command on release") {
