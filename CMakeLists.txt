@@ -41,7 +41,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)  # strict JSON reading (geom, engine)
+find_package(nlohmann_json 3 REQUIRED)  # every JSON read and write (base/json_strict.h)
 
 # Where the checkout lives is compiled into base/source_dirs.cpp only.
 

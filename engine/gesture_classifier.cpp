@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/file.h"
+#include "base/json_strict.h"
 #include "engine/gesture_reading.h"
 #include "geom/sketch/gesture_image.h"
 #include "nn/weights.h"
@@ -117,13 +118,12 @@ bool json_points(const nlohmann::json& a, std::vector<Eigen::Vector2d>& pts, std
 bool gesture_read_stroke_json(const std::string& path, Eigen::MatrixX2d& stroke, std::string& error) {
   std::string s;
   if (!read_whole_file(path, s, error)) return false;
-  // Strict JSON (nlohmann-json): no trailing garbage, commas, comments or hex.
-  const nlohmann::json j = nlohmann::json::parse(s, nullptr, /*allow_exceptions=*/false);
+  // Strict JSON: no trailing garbage, commas, comments, hex or repeated keys.
+  nlohmann::json j;
   std::vector<Eigen::Vector2d> pts;
   std::string err;
   bool ok = false;
-  if (j.is_discarded()) {
-    err = "not valid JSON";
+  if (!json_parse_strict(s, j, err)) {
   } else if (!j.is_object()) {
     err = "expected a JSON object {\"points\": [[x, y], ...]}";
   } else if (j.contains("points")) {

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "base/file.h"
+#include "base/json_strict.h"
 #include "engine/session_file.h"
 
 namespace s2f::engine {
@@ -200,11 +201,8 @@ bool session_file_parse(const std::string& text, std::vector<SessionOp>& ops_out
     return false;
   }
   try {
-    const json j = json::parse(text, nullptr, false);
-    if (j.is_discarded()) {
-      error = "not valid JSON";
-      return false;
-    }
+    json j;
+    if (!json_parse_strict(text, j, error)) return false;
     if (!j.is_object()) {
       error = "the top level must be an object";
       return false;

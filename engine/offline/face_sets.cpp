@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/file.h"
+#include "base/json_strict.h"
 #include "base/source_dirs.h"
 #include "base/thread_pool.h"
 #include "engine/face_model.h"
@@ -216,8 +217,9 @@ bool face_set_write(const std::string& path, const FaceSet& set, std::string& er
 bool face_set_read(const std::string& path, FaceSet& out, std::string& error) {
   std::string text;
   if (!read_whole_file(path, text, error)) return false;
-  const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
+  json j;
+  if (!json_parse_strict(text, j, error)) return error = path + ": " + error, false;
+  if (!j.is_object()) {
     error = path + ": not a JSON object";
     return false;
   }

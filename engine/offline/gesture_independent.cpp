@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/file.h"
+#include "base/json_strict.h"
 #include "engine/gesture_classes.h"
 #include "base/source_dirs.h"
 
@@ -22,8 +23,9 @@ std::string gesture_recorded_default_path() { return s2f::source_dir() + "/tests
 bool gesture_stroke_set_read(const std::string& path, GestureStrokeSet& out, std::string& error) {
   std::string text;
   if (!read_whole_file(path, text, error)) return false;
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("strokes") || !j["strokes"].is_array()) {
+  nlohmann::json j;
+  if (!json_parse_strict(text, j, error)) return error = path + ": " + error, false;
+  if (!j.is_object() || !j.contains("strokes") || !j["strokes"].is_array()) {
     error = path + ": not a JSON object with a \"strokes\" array";
     return false;
   }

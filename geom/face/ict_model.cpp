@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/file.h"
+#include "base/json_strict.h"
 #include "geom/mesh/read_obj.h"
 #include "base/source_dirs.h"
 
@@ -42,8 +43,9 @@ bool load_indices(const std::string& dir, IctModel& m, std::vector<std::string>&
   const std::string path = dir + "/vertex_indices.json";
   std::string text;
   if (!read_whole_file(path, text, error)) return false;
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object()) {
+  nlohmann::json j;
+  if (!json_parse_strict(text, j, error)) return error = path + ": " + error, false;
+  if (!j.is_object()) {
     error = path + ": not a valid JSON object";
     return false;
   }

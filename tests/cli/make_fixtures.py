@@ -96,6 +96,9 @@ open(f"{out}/stroke_huge.json", "w").write('{"points": [[-1.7e308, 128], [1.7e30
 open(f"{out}/stroke_overflow.json", "w").write('{"points": [[1e999, 128], [196, 128]]}\n')
 open(f"{out}/stroke_not_object.json", "w").write('[[60, 128], [196, 128]]\n')
 open(f"{out}/stroke_deep.json", "w").write('{"points": ' + "[" * 20000 + "]" * 20000 + "}\n")
+# A key twice: nlohmann-json alone keeps the last "ops"; the readers refuse it.
+open(f"{out}/session_twice.json", "w").write('{"format":"sketch2face-session","version":1,"canvas":256,"ops":[],'
+                                             '"ops":[{"op":"undo"}],"mesh_hash":"0000000000000000"}\n')
 # Training logs (engine/offline/plot_curves): values the log axis cannot span.
 head = "stage,step,epoch,loss,val_rms_mm,lr,seconds\n"
 for name, val in (("huge", "1e200"), ("tiny", "1e-200"), ("inf", "inf"), ("nan", "nan")):

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
+
+#include "engine/text_file.h"
 
 namespace s2f::desktop {
 
@@ -143,8 +143,8 @@ std::string recording_dump(const Recording& r) {
 }
 
 bool recording_parse(const std::string& text, Recording& r, std::string& error) {
-  json o = json::parse(text, nullptr, false);
-  if (o.is_discarded()) return error = "not valid JSON", false;
+  json o;
+  if (!engine::parse_json(text, o, error)) return false;
   if (!o.is_object() || o.value("format", json()) != "sketch2face-events")
     return error = "not a sketch2face event recording (\"format\": \"sketch2face-events\")", false;
   if (o.value("version", json()) != 1) return error = "unsupported \"version\" (this build reads 1)", false;
@@ -171,24 +171,14 @@ bool recording_parse(const std::string& text, Recording& r, std::string& error) 
 }
 
 bool recording_read(const std::string& path, Recording& r, std::string& error) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return error = path + ": cannot open", false;
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  if (!recording_parse(ss.str(), r, error)) return error = path + ": " + error, false;
+  std::string text;
+  if (!engine::read_text_file(path, text, error)) return false;
+  if (!recording_parse(text, r, error)) return error = path + ": " + error, false;
   return true;
 }
 
 bool recording_write(const std::string& path, const Recording& r, std::string& error) {
-  // Through a temporary and a rename, so a cut run never leaves half a file.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << recording_dump(r);
-    if (!f.flush()) return error = tmp + ": cannot write", false;
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) return error = path + ": cannot rename the temporary into place", false;
-  return true;
+  return engine::write_text_file(path, recording_dump(r), error);
 }
 
 }  // namespace s2f::desktop

@@ -76,6 +76,10 @@ TEST_CASE("face_set_read refuses malformed sets with the reason", "[face_sets]")
   std::string error;
   CHECK_FALSE(face_set_read(dir + "/missing.json", s, error));
   CHECK_FALSE(face_set_read(write("a.json", "{\"format\": "), s, error));
+  CHECK(error.find("not valid JSON") != std::string::npos);
+  CHECK_FALSE(face_set_read(write("a2.json", R"({"format": "sketch2face face set", "format": "x"})"), s, error));
+  CHECK(error.find("appears twice") != std::string::npos);
+  CHECK_FALSE(face_set_read(write("a3.json", "[1, 2]"), s, error));
   CHECK(error.find("not a JSON object") != std::string::npos);
   CHECK_FALSE(face_set_read(write("b.json", R"({"format": "sketch2face face set", "version": 9})"), s, error));
   CHECK(error.find("version") != std::string::npos);

@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "engine/model_folder.h"
+
 using namespace s2f::desktop;
 
 namespace {
@@ -77,6 +79,10 @@ TEST_CASE("malformed recordings are refused with the reason") {
   CHECK(error.find("not a sketch2face event recording") != std::string::npos);
   CHECK_FALSE(recording_parse(head + R"([{"type": "teleport", "frame": 0, "t": 0}]})", r, error));
   CHECK(error.find("unknown type \"teleport\"") != std::string::npos);
+  CHECK_FALSE(recording_parse(head + R"([{"type": "move", "frame": 0, "t": 0, "x": 1, "y": 2, "x": 3}]})", r, error));
+  CHECK(error.find("the key \"x\" appears twice") != std::string::npos);
+  CHECK_FALSE(recording_read(s2f::engine::model_folder("") + "/..", r, error));  // a folder
+  CHECK(error.find("is a folder") != std::string::npos);
   CHECK_FALSE(recording_parse(head + R"([{"type": "move", "frame": 0, "t": 0, "x": 1}]})", r, error));
   CHECK(error.find("\"y\"") != std::string::npos);
   CHECK_FALSE(recording_parse(head + R"([{"type": "key", "frame": 0, "t": 0, "key": 65, "action": 7, "mods": 0}]})", r, error));
