@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 
 // The only translation unit with stb's implementations.
@@ -56,7 +57,8 @@ namespace {
 // gigabytes, which stb_image would allocate before finding the data missing.
 // That holds for a last chunk whose header is cut short too, so a PNG must
 // reach its IEND chunk (stb_image refuses one that does not, only later).
-// Image data chunks must not be empty.
+// Image data chunks must not be empty, and every chunk's CRC must hold
+// (stb_image does not check them: a damaged file would read as other pixels).
 // Empty when they fit (or the bytes are not a PNG), else the reason.
 std::string png_chunk_problem(const std::string& bytes) {
   static const char kSignature[8] = {'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
@@ -70,6 +72,10 @@ std::string png_chunk_problem(const std::string& bytes) {
     // stb_image copies an empty first IDAT into a null buffer (undefined, if
     // harmless); no encoder needs one.
     if (length == 0 && std::memcmp(b + 4, "IDAT", 4) == 0) return "an empty IDAT chunk";
+    const unsigned char* c = b + 8 + length;
+    const uint32_t stored = (uint32_t(c[0]) << 24) | (uint32_t(c[1]) << 16) | (uint32_t(c[2]) << 8) | c[3];
+    if (png_crc(b + 4, 4 + size_t(length)) != stored)
+      return "the " + std::string(reinterpret_cast<const char*>(b + 4), 4) + " chunk's CRC does not match: the file is damaged";
     if (std::memcmp(b + 4, "IEND", 4) == 0) return "";
     at += 12 + size_t(length);
   }
@@ -77,6 +83,22 @@ std::string png_chunk_problem(const std::string& bytes) {
 }
 
 }  // namespace
+
+// ISO 3309's CRC-32 (polynomial 0xedb88320, reflected), as PNG specifies it.
+uint32_t png_crc(const unsigned char* p, size_t n) {
+  static const auto table = [] {
+    std::array<uint32_t, 256> t{};
+    for (uint32_t i = 0; i < 256; ++i) {
+      uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  uint32_t c = 0xffffffffu;
+  for (size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xff] ^ (c >> 8);
+  return c ^ 0xffffffffu;
+}
 
 bool read_png(const std::string& path, int channels, Image& image, std::string& error) {
   if (channels != 1 && channels != 3) {

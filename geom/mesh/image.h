@@ -31,6 +31,9 @@ bool write_png(const std::string& path, const Image& image, std::string& error);
 // Images of more pixels are refused from their header, before decoding.
 constexpr long kMaxImagePixels = 64L * 1000 * 1000;
 bool read_png(const std::string& path, int channels, Image& image, std::string& error);
+// PNG's CRC-32 of a chunk's type and data (n bytes from `type`): read_png
+// refuses a chunk whose stored CRC differs (stb_image never checks).
+uint32_t png_crc(const unsigned char* type, size_t n);
 
 // Copies `src` (grey or RGB) into `dst` (RGB) with its top-left corner at (x0, y0);
 // parts outside `dst` are clipped. For galleries.

@@ -65,6 +65,10 @@ png(f"{out}/smile_inverted.png", S, S, 1, [[255 - v for v in r] for r in smile])
 # RGBA (0, 0, 0, 0) where nothing is drawn, which reads as all black without alpha.
 png(f"{out}/smile_transparent.png", S, S, 4, [sum(([0, 0, 0, 255 - v] for v in r), []) for r in smile])
 png(f"{out}/small.png", 64, 64, 1, [[255] * 64 for _ in range(64)])
+# small.png with one byte of its image data changed and the CRC left as it was.
+bad = bytearray(open(f"{out}/small.png", "rb").read())
+bad[bad.index(b"IDAT") + 8] ^= 0x01
+open(f"{out}/bad_crc.png", "wb").write(bytes(bad))
 # Only the signature and IHDR: no image data.
 open(f"{out}/ihdr_only.png", "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", S, S, 8, 0, 0, 0, 0)))
 # A header claiming 64 x 16,121,920 pixels over a few bytes of data (fuzz_png

@@ -123,3 +123,10 @@ TEST_CASE("a PNG without its IEND chunk is refused, a whole one read", "[image]"
   CHECK(has(fixture_refusal("no_iend.png"), "the file ends before its IEND chunk"));
   CHECK(fixture_refusal("small.png").empty());
 }
+
+TEST_CASE("a PNG whose chunk CRC does not match is refused: stb_image would decode the damage", "[image]") {
+  CHECK(has(fixture_refusal("bad_crc.png"), "the IDAT chunk's CRC does not match: the file is damaged"));
+  // The CRC of PNG's own example: IEND's is ae 42 60 82.
+  const unsigned char iend[] = {'I', 'E', 'N', 'D'};
+  CHECK(png_crc(iend, 4) == 0xae426082u);
+}
