@@ -19,7 +19,7 @@ const char kHelp[] =
     "usage: sketch2face ui [--model DIR] [--open SESSION.json] [--kiosk [--idle-reset S] [--export-dir DIR]]\n"
     "                      [--record EVENTS.json | --replay EVENTS.json [--hold]] [--screenshot OUT.png] [--layout OUT.json]\n"
     "                      [--save-session OUT.json] [--export FACE.obj|ply|glb|gltf] [--frame-stats]\n"
-    "                      [--autosave FILE | --no-autosave] [--no-live] [--size WxH] [--timeout S]\n"
+    "                      [--autosave FILE | --no-autosave] [--no-live] [--size WxH] [--ui-scale F] [--timeout S]\n"
     "  Opens the sketching window: the canvas and the 3D face side by side (Tab: one of them full size),\n"
     "  the three modes and their tools; F1 lists every shortcut. Needs a display (xvfb-run works).\n"
     "  --kiosk           full screen, large controls, no file menu, cannot be quit; back to a blank\n"
@@ -40,6 +40,8 @@ const char kHelp[] =
     "  --autosave FILE   rewritten after every operation (default $XDG_STATE_HOME or\n"
     "                    ~/.local/state/sketch2face/autosave.json; none in replays unless given); a file\n"
     "                    left by a session that was not closed is offered for recovery at the next start\n"
+    "  --ui-scale F      controls and text F times their size (0.5 to 4; default: the monitor's content\n"
+    "                    scale, 2 on a 4K screen set to 200%)\n"
     "  Exit 0; 1: no display, or (replay) the engine did not load; 2: bad command line; 3: a recording\n"
     "  that does not parse.\n";
 
@@ -50,7 +52,7 @@ int cmd_ui(int argc, char** argv) {
   std::string error;
   if (!parse_args(argc, argv, 1,
                   {"--model", "--open", "--idle-reset", "--export-dir", "--record", "--replay", "--screenshot", "--layout",
-                   "--save-session", "--export", "--autosave", "--size", "--timeout"},
+                   "--save-session", "--export", "--autosave", "--size", "--timeout", "--ui-scale"},
                   {"--kiosk", "--frame-stats", "--hold", "--no-autosave", "--no-live", "--help"}, a, error, 0))
     return fail("ui", error, kExitUsage);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
@@ -90,12 +92,21 @@ int cmd_ui(int argc, char** argv) {
   o.hold = a.has("--hold");
   if (o.hold && o.replay_path.empty()) return fail("ui", "--hold keeps the window open after a --replay (add one)", kExitUsage);
   if (a.values.count("--size")) {
+    // Two integers each checked in range (sscanf's %d would overflow on a long one).
     const std::string s = a.get("--size");
-    int w = 0, h = 0;
-    char tail = 0;
-    if (std::sscanf(s.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 640 || h < 480 || w > 8192 || h > 8192)
-      return fail("ui", "--size must be WxH, at least 640x480", kExitUsage);
-    o.width = w, o.height = h;
+    const size_t x = s.find('x');
+    long w = 0, h = 0;
+    std::string why;
+    if (x == std::string::npos || !parse_int("--size", s.substr(0, x), w, why, 640, 8192) ||
+        !parse_int("--size", s.substr(x + 1), h, why, 480, 8192))
+      return fail("ui", "--size must be WxH, 640x480 to 8192x8192, got '" + s + "'", kExitUsage);
+    o.width = int(w), o.height = int(h);
+  }
+  if (a.values.count("--ui-scale")) {
+    double f = 0;
+    if (!parse_float("--ui-scale", a.get("--ui-scale"), f, error)) return fail("ui", error, kExitUsage);
+    if (f < 0.5 || f > 4) return fail("ui", "--ui-scale must be 0.5 to 4", kExitUsage);
+    o.app.ui_scale = float(f);
   }
   if (a.values.count("--timeout")) {
     long t = 0;

@@ -363,9 +363,12 @@ void app_init(App& app) {
   ImGui::StyleColorsDark();
   ImGuiStyle& style = ImGui::GetStyle();
   style.WindowRounding = 0, style.FrameRounding = 3;
-  if (app.opt.kiosk) {
-    style.ScaleAllSizes(1.6f);
-    io.FontGlobalScale = 1.6f;
+  // A HiDPI screen (content scale 2) or --ui-scale, times the kiosk's larger controls.
+  if (!(app.opt.ui_scale > 0)) app.opt.ui_scale = 1;
+  const float scale = app.opt.ui_scale * (app.opt.kiosk ? 1.6f : 1.f);
+  if (scale != 1) {
+    style.ScaleAllSizes(scale);
+    io.FontGlobalScale = scale;
   }
   app.imgui_ready = true;
 }
@@ -383,7 +386,7 @@ void app_frame(App& app, const std::vector<Event>& events, double now, double dt
       if (!queued) app.mode = app.view.state.mode, tools_mode_changed(app.tools, app.mode);
     }
   }
-  app.layout = layout_compute(app.width, app.height, app.panes, app.opt.kiosk, app.toolbar_h);
+  app.layout = layout_compute(app.width, app.height, app.panes, app.opt.kiosk, app.toolbar_h, app.opt.ui_scale);
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(float(app.width), float(app.height));
   io.DeltaTime = float(std::max(dt, 1e-4));

@@ -32,6 +32,7 @@ struct AppOptions {
   // opens with the recovery offer (Enter recovers it, N starts blank).
   std::string recover_path;
   bool live = true;               // live faces while a stroke is drawn
+  float ui_scale = 0;             // controls and text; 0: the window's content scale (1 without one)
 };
 
 enum class Dialog { none, open, save, export_mesh, screenshot, confirm_close, confirm_new, recover };

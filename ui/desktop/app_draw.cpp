@@ -312,7 +312,7 @@ void draw_canvas(App& app) {
   }
   dl->PopClipRect();
   // The mode, large, above the canvas; the gesture just recognised, briefly.
-  dl->AddText(nullptr, ImGui::GetFontSize() * 1.3f, ImVec2(c.x, std::max(a.y + 2, c.y - 22 * (app.opt.kiosk ? 1.6f : 1.f))),
+  dl->AddText(nullptr, ImGui::GetFontSize() * 1.3f, ImVec2(c.x, std::max(a.y + 2, c.y - ImGui::GetFontSize() * 1.3f - 5)),
               mode_colour(st.mode), mode_title(st.mode));
   if (app.now < app.gesture_until && !app.view.gesture.empty()) {
     const std::string g = gesture_title(app.view.gesture);
@@ -379,7 +379,8 @@ void draw_status(App& app) {
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const Rect& s = app.layout.status;
   // The mode chip: a block of the mode's colour the window tests look for.
-  const float chip_w = app.opt.kiosk ? 300.f : 190.f;
+  const float chip_w = std::max((app.opt.kiosk ? 300.f : 190.f) * app.opt.ui_scale,
+                                ImGui::CalcTextSize(mode_title(app.view.state.mode)).x + 16);
   const Rect chip{s.x + 4, s.y + 3, chip_w, s.h - 6};
   dl->AddRectFilled(ImVec2(chip.x, chip.y), ImVec2(chip.x + chip.w, chip.y + chip.h), mode_colour(app.view.state.mode), 3);
   dl->AddText(ImVec2(chip.x + 8, chip.y + (chip.h - ImGui::GetFontSize()) / 2), IM_COL32(255, 255, 255, 255),

@@ -21,11 +21,13 @@ const char* panes_name(Panes p) {
   return "?";
 }
 
-Layout layout_compute(int width, int height, Panes panes, bool kiosk, float toolbar_h) {
+Layout layout_compute(int width, int height, Panes panes, bool kiosk, float toolbar_h, float ui_scale) {
   Layout l;
   l.width = width, l.height = height;
-  const float status = kiosk ? 40.f : 26.f;
-  const float bar = std::min(std::max(kiosk ? 110.f : 64.f, std::ceil(toolbar_h)), std::max(64.f, height / 2.f));
+  const float u = std::clamp(ui_scale, 0.5f, 4.f);
+  const float status = std::round((kiosk ? 40.f : 26.f) * u);
+  const float bar = std::min(std::max(std::round((kiosk ? 110.f : 64.f) * u), std::ceil(toolbar_h)),
+                             std::max(64.f, height / 2.f));
   l.toolbar = {0, 0, float(width), bar};
   l.status = {0, float(height) - status, float(width), status};
   const float top = bar, h = std::max(1.f, float(height) - bar - status);

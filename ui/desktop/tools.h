@@ -33,7 +33,8 @@ struct Layout {
 };
 // toolbar_h: the height the toolbar's rows took last frame (they wrap in a
 // narrow window); 0 or less keeps the default two rows.
-Layout layout_compute(int width, int height, Panes panes, bool kiosk, float toolbar_h = 0);
+// ui_scale: the controls' scale (the status line grows with it).
+Layout layout_compute(int width, int height, Panes panes, bool kiosk, float toolbar_h = 0, float ui_scale = 1);
 // Window point <-> canvas point.
 Eigen::RowVector2d layout_to_canvas(const Layout& l, double wx, double wy);
 Eigen::RowVector2d layout_to_window(const Layout& l, double cx, double cy);

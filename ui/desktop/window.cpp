@@ -247,6 +247,11 @@ int ui_run(const UiOptions& o) {
   ImGui::CreateContext();
   App app;
   app.opt = o.app;
+  if (!(app.opt.ui_scale > 0)) {
+    float sx = 1, sy = 1;
+    glfwGetWindowContentScale(win, &sx, &sy);
+    app.opt.ui_scale = std::clamp(std::max(sx, sy), 1.f, 4.f);
+  }
   app.opt.replay = replaying;
   glfwGetWindowSize(win, &app.width, &app.height);
   app_init(app);

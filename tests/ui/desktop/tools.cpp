@@ -30,6 +30,10 @@ TEST_CASE("the canvas maps window points to canvas points exactly at half pixels
   CHECK(w.canvas_area.y == 106);
   CHECK(layout_compute(800, 600, Panes::both, false, 10).toolbar.h == 64);
   CHECK(layout_compute(800, 600, Panes::both, false, 5000).toolbar.h == 300);
+  // A content scale of 2 (a 4K screen at 200%): the bars twice as tall.
+  const Layout hi = layout_compute(3200, 1800, Panes::both, false, 0, 2);
+  CHECK(hi.toolbar.h == 128);
+  CHECK(hi.status.h == 52);
 }
 
 TEST_CASE("tools follow the mode: a stroke becomes one command on release") {
