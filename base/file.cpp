@@ -94,7 +94,16 @@ bool write_file_atomically(const std::string& path, const std::function<bool(FIL
     const std::filesystem::path real = std::filesystem::canonical(path, ec);
     if (!ec) target = real.string();
   }
-  const std::string tmp = target + ".tmp";
+  // The temporary beside the target; a name near the file system's limit
+  // gets a shorter temporary (its head and a hash of the whole).
+  std::string tmp = target + ".tmp";
+  const size_t slash = target.find_last_of('/');
+  const size_t name = target.size() - (slash == std::string::npos ? 0 : slash + 1);
+  if (name + 4 > 255) {
+    char tag[24];
+    std::snprintf(tag, sizeof tag, ".%016llx.tmp", static_cast<unsigned long long>(std::hash<std::string>()(target)));
+    tmp = target.substr(0, target.size() - name + 200) + tag;
+  }
   FILE* f = std::fopen(tmp.c_str(), binary ? "wb" : "w");
   if (!f) {
     error = path + ": cannot open for writing (" + std::strerror(errno) + ")";

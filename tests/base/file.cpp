@@ -26,6 +26,20 @@ TEST_CASE("write_file_atomically replaces the file and leaves no temporary", "[f
   std::remove(p.c_str());
 }
 
+TEST_CASE("write_file_atomically takes a name at the file system's limit (its temporary is shorter)", "[file]") {
+  namespace fs = std::filesystem;
+  const std::string dir = temp_path("long_names");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string p = dir + "/" + std::string(251, 'n') + ".obj";  // 255 bytes
+  std::string error, back;
+  REQUIRE(write_file_atomically(p, std::string("x"), error));
+  REQUIRE(read_whole_file(p, back, error));
+  CHECK(back == "x");
+  CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 1);  // no temporary left
+  fs::remove_all(dir);
+}
+
 TEST_CASE("write_file_atomically writes through a link and keeps the file's permissions", "[file]") {
   namespace fs = std::filesystem;
   const std::string real = temp_path("linked.txt"), link = temp_path("link.txt");

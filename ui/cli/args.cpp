@@ -177,6 +177,14 @@ bool output_writable(const std::string& path, std::string& error) {
     error = path + ": folder " + dir + " is not writable";
     return false;
   }
+  // Known before the work: the file system takes names of at most NAME_MAX bytes.
+  const long name_max = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  const size_t name = path.size() - (slash == std::string::npos ? 0 : slash + 1);
+  if (name_max > 0 && name > size_t(name_max)) {
+    error = path.substr(slash == std::string::npos ? 0 : slash + 1, 40) + "...: a file name of " +
+            std::to_string(name) + " bytes, longer than the " + std::to_string(name_max) + " this folder takes";
+    return false;
+  }
   return true;
 }
 
