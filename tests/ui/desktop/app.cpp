@@ -108,6 +108,19 @@ std::string fresh_dir(const std::string& name) {
   return dir;
 }
 
+// Posts a command to the worker, waits until it is done, takes its view.
+void run_command(SessionWorker& w, const UiCommand& c, SessionView& v) {
+  worker_post(w, c);
+  worker_wait_idle(w);
+  worker_take_view(w, v);
+}
+
+UiCommand command(UiCommand::Kind k) {
+  UiCommand c;
+  c.kind = k;
+  return c;
+}
+
 // One closed oval stroke round the canvas centre, as a draw command.
 UiCommand oval_draw() {
   UiCommand draw;
@@ -319,35 +332,20 @@ TEST_CASE("the worker autosaves after each operation, a bad session file leaves 
   CHECK(v.state.strokes.size() == 1);
   CHECK(v.dirty);  // a failed open saved nothing: closing must still ask
   // Clear is one operation: one undo brings every stroke back.
-  worker_post(w, oval_draw());
-  worker_wait_idle(w);
-  UiCommand c;
-  c.kind = UiCommand::clear;
-  worker_post(w, c);
-  worker_wait_idle(w);
-  worker_take_view(w, v);
+  run_command(w, oval_draw(), v);
+  run_command(w, command(UiCommand::clear), v);
   CHECK(v.state.strokes.empty());
-  c.kind = UiCommand::undo;
-  worker_post(w, c);
-  worker_wait_idle(w);
-  worker_take_view(w, v);
+  run_command(w, command(UiCommand::undo), v);
   CHECK(v.state.strokes.size() == 2);
   // New discards the work, and its autosave with it: a crash now offers nothing back.
-  c.kind = UiCommand::new_session;
-  worker_post(w, c);
-  worker_wait_idle(w);
-  worker_take_view(w, v);
+  run_command(w, command(UiCommand::new_session), v);
   CHECK(v.state.strokes.empty());
   CHECK_FALSE(v.dirty);
   f = std::fopen(autosave.c_str(), "rb");
   CHECK(f == nullptr);
   if (f) std::fclose(f);
-  worker_post(w, oval_draw());
-  worker_wait_idle(w);
-  UiCommand discard;
-  discard.kind = UiCommand::discard_autosave;
-  worker_post(w, discard);
-  worker_wait_idle(w);
+  run_command(w, oval_draw(), v);
+  run_command(w, command(UiCommand::discard_autosave), v);
   f = std::fopen(autosave.c_str(), "rb");
   CHECK(f == nullptr);
   if (f) std::fclose(f);
@@ -402,14 +400,8 @@ TEST_CASE("follow-up: the gaps' ends are published, a redraw between them is nam
   worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
   worker_wait_idle(w);
   SessionView v;
-  auto post = [&](const UiCommand& c) {
-    worker_post(w, c);
-    worker_wait_idle(w);
-    worker_take_view(w, v);
-  };
-  UiCommand c;
-  c.kind = UiCommand::from_template;
-  post(c);
+  const auto post = [&](const UiCommand& c) { run_command(w, c, v); };
+  post(command(UiCommand::from_template));
   REQUIRE(v.load_error.empty());
   REQUIRE(v.state.mode == s2f::engine::SessionMode::follow_up);
   CHECK(v.gaps.empty());
@@ -435,8 +427,7 @@ TEST_CASE("follow-up: the gaps' ends are published, a redraw between them is nam
   CHECK(v.message.find("drew a wrinkle line: its ends were not within") != std::string::npos);
   CHECK(v.state.wrinkles.size() == 1);
   CHECK(v.gaps.size() == 1);
-  c.kind = UiCommand::undo;
-  post(c);
+  post(command(UiCommand::undo));
   // From one end to the other: the silhouette is redrawn and the gap closes.
   draw.stroke.points.resize(5, 2);
   for (int k = 0; k < 5; ++k) draw.stroke.points.row(k) = (g.a + (g.b - g.a) * (k / 4.0)).transpose();
