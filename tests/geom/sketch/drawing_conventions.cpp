@@ -163,13 +163,24 @@ TEST_CASE("drawing_conventions: the jaw as the outline, closed by a hairline; si
 
 namespace {
 
-// The convention `name` drawn alone, and the same with its probability 0.
-std::pair<ConventionParams, ConventionParams> alone_and_off(const std::string& name, double ConventionParams::*p) {
+// `plain` drawn by `draw(params, rng, lines)` with the convention `name`
+// alone, and the same with its probability 0, both from `seed`; the two
+// random streams as the draws left them.
+struct OnOff {
+  SketchLines with, without;
+  Rng rng_on, rng_off;
+};
+template <class Draw>
+OnOff alone_and_off(const SketchLines& plain, const std::string& name, double ConventionParams::*p, uint64_t seed,
+                    Draw draw) {
   ConventionParams on;
   REQUIRE(convention_params_only(name, on));
   ConventionParams off = on;
   off.*p = 0;
-  return {on, off};
+  OnOff r{plain, plain, Rng(seed), Rng(seed)};
+  draw(on, r.rng_on, r.with);
+  draw(off, r.rng_off, r.without);
+  return r;
 }
 
 }  // namespace
@@ -178,11 +189,10 @@ TEST_CASE("drawing_conventions: rule ears replace the ears' labels by arcs from 
           "[conventions]") {
   const SketchRenderData& data = sketch_test::fixture().render;
   const SketchLines plain = template_lines(data);
-  const auto [on, off] = alone_and_off("rule_ears", &ConventionParams::rule_ears);
-  SketchLines with = plain, without = plain;
-  Rng ra(5), rb(5);
-  drawing_conventions(on, data.handles, Eigen::MatrixX2d(), ra, with);
-  drawing_conventions(off, data.handles, Eigen::MatrixX2d(), rb, without);
+  const auto draw = [&](const ConventionParams& c, Rng& r, SketchLines& l) {
+    drawing_conventions(c, data.handles, Eigen::MatrixX2d(), r, l);
+  };
+  const auto [with, without, ra, rb] = alone_and_off(plain, "rule_ears", &ConventionParams::rule_ears, 5, draw);
   REQUIRE(without.size() == plain.size());  // off: nothing changes
   CHECK_FALSE(named(data, with, "ear_left"));
   CHECK_FALSE(named(data, with, "ear_right"));
@@ -214,11 +224,8 @@ TEST_CASE("drawing_strokes: extra lines (pupils, double brows, folds) for the pi
           "[conventions]") {
   const SketchRenderData& data = sketch_test::fixture().render;
   const SketchLines plain = template_lines(data);
-  const auto [on, off] = alone_and_off("extra_lines", &ConventionParams::extra_lines);
-  SketchLines with = plain, without = plain;
-  Rng ra(9), rb(9);
-  drawing_strokes(on, data.handles, ra, with);
-  drawing_strokes(off, data.handles, rb, without);
+  const auto draw = [&](const ConventionParams& c, Rng& r, SketchLines& l) { drawing_strokes(c, data.handles, r, l); };
+  auto [with, without, ra, rb] = alone_and_off(plain, "extra_lines", &ConventionParams::extra_lines, 9, draw);
   // Every other draw is as it was: the lines without come first, unchanged.
   REQUIRE(with.size() >= without.size() + 6);  // two pupils, two brows, two folds at least
   for (size_t i = 0; i < without.size(); ++i) CHECK(with[i].points == without[i].points);
