@@ -660,7 +660,6 @@ bool in_canvas(const Eigen::MatrixX2d& P, std::string& error) {
   return true;
 }
 
-// Applies a stroke to a copy of the state (what draw and preview share).
 bool within_stroke_cap(const Session& s, size_t strokes, std::string& error) {
   if (strokes <= s.max_strokes) return true;
   error = "session_draw: the sketch holds at most " + std::to_string(s.max_strokes) +
@@ -668,6 +667,7 @@ bool within_stroke_cap(const Session& s, size_t strokes, std::string& error) {
   return false;
 }
 
+// Applies a stroke to a copy of the state (what draw and preview share).
 bool draw_on(const Session& s, const Stroke& stroke, SessionState& next, SessionTimings& tm, std::string& error) {
   if (!within_stroke_cap(s, next.strokes.size() + next.wrinkles.size() + 1, error)) return false;
   if (next.mode == SessionMode::initial) {

@@ -145,7 +145,7 @@ void lower_thread_priority() {
 
 namespace {
 
-// A curve's name as the user reads it: "eye_left_upper" -> "upper left eye line".
+// A curve's name as the user reads it: "eye_left_upper" -> "eye left upper".
 std::string curve_title(int curve) {
   std::string n = engine::session_label_name(curve);
   for (char& ch : n)
@@ -153,50 +153,53 @@ std::string curve_title(int curve) {
   return n;
 }
 
+using Erased = std::vector<std::vector<uint8_t>>;  // per curve, 1 where a vertex is in a gap
+
+Erased erased_of(const engine::SessionState& st) {
+  Erased e;
+  for (const engine::FollowUpCurve& c : st.curves) e.push_back(c.erased);
+  return e;
+}
+
+// The first curve whose gaps changed (-1: none).
+int changed_curve(const Erased& before, const Erased& after) {
+  for (size_t c = 0; c < before.size() && c < after.size(); ++c)
+    if (before[c] != after[c]) return int(c);
+  return -1;
+}
+
 // Follow-up strokes either fill a gap or become wrinkle lines; say which, and
 // when a redraw missed the gaps say why, so it is not taken for a lost stroke.
 bool follow_up_draw(Session& s, const engine::Stroke& stroke, std::string& message, std::string& error) {
-  const std::vector<engine::SessionGap> before = engine::session_gaps(s);
-  const size_t wrinkles = s.state.wrinkles.size();
+  const Erased before = erased_of(s.state);
   if (!engine::session_draw(s, stroke, error)) return false;
-  if (s.state.wrinkles.size() > wrinkles) {
+  const int c = changed_curve(before, erased_of(s.state));
+  if (c >= 0) {
+    message = "redrew the " + curve_title(c);
+  } else if (std::none_of(before.begin(), before.end(), [](const std::vector<uint8_t>& e) {
+               return std::find(e.begin(), e.end(), 1) != e.end();
+             })) {
+    message = "drew a wrinkle line";
+  } else {
     char b[200];
-    if (before.empty())
-      std::snprintf(b, sizeof b, "drew a wrinkle line");
-    else
-      std::snprintf(b, sizeof b,
-                    "drew a wrinkle line: its ends were not within %.0f px of a gap's ends (the circles); "
-                    "Ctrl+Z, then draw from one circle to the other to redraw the curve",
-                    s.snap_gap_px);
+    std::snprintf(b, sizeof b,
+                  "drew a wrinkle line: its ends were not within %.0f px of a gap's ends (the circles); "
+                  "Ctrl+Z, then draw from one circle to the other to redraw the curve",
+                  s.snap_gap_px);
     message = b;
-    return true;
   }
-  const std::vector<engine::SessionGap> after = engine::session_gaps(s);
-  for (const engine::SessionGap& g : before) {
-    const auto same = [&](const engine::SessionGap& h) {
-      return h.curve == g.curve && h.has_a == g.has_a && h.has_b == g.has_b && h.a == g.a && h.b == g.b;
-    };
-    if (std::none_of(after.begin(), after.end(), same)) {
-      message = "redrew the " + curve_title(g.curve);
-      return true;
-    }
-  }
-  message = "redrew a curve";
   return true;
 }
 
 // What a follow-up erase took, and how to draw it back.
-std::string follow_up_erased(const engine::SessionState& before, const engine::SessionState& after) {
-  if (after.wrinkles.size() < before.wrinkles.size()) return "erased a wrinkle line";
-  for (size_t c = 0; c < after.curves.size() && c < before.curves.size(); ++c) {
-    const std::vector<uint8_t>& was = before.curves[c].erased;
-    const std::vector<uint8_t>& now = after.curves[c].erased;
-    if (was == now) continue;
-    if (std::all_of(now.begin(), now.end(), [](uint8_t e) { return e != 0; }))
-      return "erased the " + curve_title(int(c)) + ": draw it again along its grey line";
-    return "erased part of the " + curve_title(int(c)) + ": draw from one circle to the other to redraw it";
-  }
-  return "erased";
+std::string follow_up_erased(const Erased& before, size_t wrinkles_before, const engine::SessionState& after) {
+  if (after.wrinkles.size() < wrinkles_before) return "erased a wrinkle line";
+  const int c = changed_curve(before, erased_of(after));
+  if (c < 0) return "erased";
+  const std::vector<uint8_t>& now = after.curves[size_t(c)].erased;
+  if (std::all_of(now.begin(), now.end(), [](uint8_t e) { return e != 0; }))
+    return "erased the " + curve_title(c) + ": draw it again along its grey line";
+  return "erased part of the " + curve_title(c) + ": draw from one circle to the other to redraw it";
 }
 
 }  // namespace
@@ -215,9 +218,10 @@ bool run_ui_command(Session& s, const UiCommand& c, const std::string& autosave_
       ok = engine::session_draw(s, c.stroke, error);
       break;
     case UiCommand::erase: {
-      const engine::SessionState before = s.state;
+      const Erased before = erased_of(s.state);
+      const size_t wrinkles = s.state.wrinkles.size();
       ok = engine::session_erase(s, c.stroke.points, c.radius, error);
-      if (ok && s.state.mode == SessionMode::follow_up) message = follow_up_erased(before, s.state);
+      if (ok && s.state.mode == SessionMode::follow_up) message = follow_up_erased(before, wrinkles, s.state);
       break;
     }
     case UiCommand::brush: ok = engine::session_brush(s, c.stroke, c.radius, c.erase_selection, error); break;
