@@ -76,7 +76,6 @@ void ink(ImDrawList* dl, const Layout& l, const engine::Stroke& s, ImU32 col, fl
   }
 }
 
-// A button whose rectangle the layout file reports as controls[name].
 // Toolbar items flow: after a SameLine, an item that no longer fits the
 // window's width starts the next row instead of running off the edge.
 void wrap_for(float width) {
@@ -93,6 +92,7 @@ void separator() {
   ImGui::SameLine();
 }
 
+// A button whose rectangle the layout file reports as controls[name].
 bool button(App& app, const char* label, const std::string& name, bool active = false, bool enabled = true,
             ImU32 active_col = IM_COL32(70, 90, 140, 255)) {
   wrap_for(ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x);
@@ -104,6 +104,12 @@ bool button(App& app, const char* label, const std::string& name, bool active = 
   const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
   app.controls[name] = Rect{a.x, a.y, b.x - a.x, b.y - a.y};
   return hit && enabled;
+}
+
+// A checkbox that flows like the buttons.
+bool checkbox(const char* label, bool* value) {
+  wrap_for(ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label).x);
+  return ImGui::Checkbox(label, value);
 }
 
 void begin_fixed(const char* name, const Rect& r, ImGuiWindowFlags extra = 0) {
@@ -205,14 +211,11 @@ void draw_toolbar(App& app) {
   ImGui::SameLine();
   if (button(app, "Reset view (R)", "reset_view")) app_action(app, Action::reset_view);
   ImGui::SameLine();
-  wrap_for(ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize("Wireframe").x);
-  ImGui::Checkbox("Wireframe", &app.draw.wireframe);
+  checkbox("Wireframe", &app.draw.wireframe);
   ImGui::SameLine();
-  wrap_for(ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize("Colour map").x);
-  if (ImGui::Checkbox("Colour map", &app.draw.colour_map)) app.draw_dirty = true;
+  if (checkbox("Colour map", &app.draw.colour_map)) app.draw_dirty = true;
   ImGui::SameLine();
-  wrap_for(ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize("Handles").x);
-  ImGui::Checkbox("Handles", &app.draw.handles);
+  checkbox("Handles", &app.draw.handles);
   ImGui::SameLine();
   if (button(app, app.panes == Panes::both ? "Layout: both (Tab)" : app.panes == Panes::canvas ? "Layout: canvas (Tab)" : "Layout: 3D (Tab)",
              "panes"))
@@ -552,7 +555,8 @@ void draw_help(App& app) {
   }
   const Rect& r = app.layout.view3d.w > 0 ? app.layout.view3d : app.layout.canvas_area;
   ImGui::SetNextWindowPos(ImVec2(r.x + 20, r.y + 20), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(std::min(r.w - 40, 640.f), r.h - 60), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(std::min(r.w - 40, 640.f * ImGui::GetIO().FontGlobalScale), r.h - 60),
+                           ImGuiCond_Always);
   ImGui::Begin("Keyboard shortcuts (F1, ? or Escape to close)", &app.help,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
                    ImGuiWindowFlags_NoCollapse);
