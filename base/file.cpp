@@ -99,7 +99,7 @@ bool write_file_atomically(const std::string& path, const std::function<bool(FIL
   std::string tmp = target + ".tmp";
   const size_t slash = target.find_last_of('/');
   const size_t name = target.size() - (slash == std::string::npos ? 0 : slash + 1);
-  if (name + 4 > 255) {
+  if (name + 4 > 255) {  // NAME_MAX of Linux's file systems
     char tag[24];
     std::snprintf(tag, sizeof tag, ".%016llx.tmp", static_cast<unsigned long long>(std::hash<std::string>()(target)));
     tmp = target.substr(0, target.size() - name + 200) + tag;

@@ -75,7 +75,8 @@ std::string png_chunk_problem(const std::string& bytes) {
     const unsigned char* c = b + 8 + length;
     const uint32_t stored = (uint32_t(c[0]) << 24) | (uint32_t(c[1]) << 16) | (uint32_t(c[2]) << 8) | c[3];
     if (png_crc(b + 4, 4 + size_t(length)) != stored)
-      return "the " + std::string(reinterpret_cast<const char*>(b + 4), 4) + " chunk's CRC does not match: the file is damaged";
+      return "the " + std::string(reinterpret_cast<const char*>(b + 4), 4) +
+             " chunk's CRC does not match: the file is damaged";
     if (std::memcmp(b + 4, "IEND", 4) == 0) return "";
     at += 12 + size_t(length);
   }

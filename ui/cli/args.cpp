@@ -241,10 +241,6 @@ int fail(const std::string& cmd, const std::string& message, int code) {
   return code;
 }
 
-}  // namespace s2f::cli
-
-namespace s2f::cli {
-
 int exit_for(const std::string& error, std::initializer_list<std::string> inputs) {
   for (const std::string& in : inputs)
     if (!in.empty() && error.size() > in.size() && error.compare(0, in.size(), in) == 0 &&
