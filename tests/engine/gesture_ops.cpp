@@ -108,7 +108,7 @@ TEST_CASE("up and down rolls bulge and depress the handles by their strength", "
   }
 }
 
-TEST_CASE("line with handles moves them in the view plane; arrows undo and redo", "[gesture]") {
+TEST_CASE("line with handles moves them in the view plane, arrows undo and redo", "[gesture]") {
   RefineState s = nose_state();
   std::string error;
   CHECK_FALSE(gesture_apply(Gesture::left_arrow, Eigen::MatrixXd::Zero(2, 2), s, error));  // nothing to undo

@@ -311,7 +311,7 @@ TEST_CASE("session: the history keeps at most its depth", "[session]") {
   CHECK_FALSE(session_undo(s, error));
 }
 
-TEST_CASE("session: a sketch holds at most its stroke cap; erasing and cutting below it work", "[session]") {
+TEST_CASE("session: a sketch holds at most its stroke cap, erasing and cutting below it work", "[session]") {
   Session s = fresh();
   s.max_strokes = 3;
   std::string error;

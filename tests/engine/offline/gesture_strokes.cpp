@@ -93,7 +93,7 @@ TEST_CASE("gesture classes have their defining shapes in every style", "[gesture
   }
 }
 
-TEST_CASE("rolls run along their baseline; the face-sketch non-gestures have no gesture's shape", "[gesture]") {
+TEST_CASE("rolls run along their baseline, the face-sketch non-gestures have no gesture's shape", "[gesture]") {
   Rng rng(5);
   for (const GestureStyle& st : gesture_training_styles())
     for (int rep = 0; rep < 10; ++rep)

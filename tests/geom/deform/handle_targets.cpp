@@ -11,7 +11,7 @@
 using namespace s2f;
 using namespace s2f::geom;
 
-TEST_CASE("follow-up targets: sketch x, y with the current depth; unchanged sketch, unchanged mesh",
+TEST_CASE("follow-up targets: sketch x, y with the current depth, unchanged sketch, unchanged mesh",
           "[targets]") {
   const IctModel& m = test_ict_model();
   const Eigen::MatrixXd V =

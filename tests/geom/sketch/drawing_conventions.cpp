@@ -106,7 +106,7 @@ TEST_CASE("render with conventions: the augmentation's own draws are unchanged",
   for (size_t i = 0; i < with.size(); ++i) CHECK(with[i].points == without[i].points);
 }
 
-TEST_CASE("drawing_conventions: the jaw as the outline, closed by a hairline; silhouette and ears leave the labels",
+TEST_CASE("drawing_conventions: the jaw as the outline, closed by a hairline, silhouette and ears leave the labels",
           "[conventions]") {
   SketchRenderData data = sketch_test::fixture().render;
   const std::vector<int>& lm = test_ict_model().landmarks68;

@@ -96,7 +96,7 @@ TEST_CASE("malformed recordings are refused with the reason") {
   CHECK(r.events.empty());  // nothing half-read
 }
 
-TEST_CASE("pen pressure on pointer events is recorded and replayed; recordings without it replay as before") {
+TEST_CASE("pen pressure on pointer events is recorded and replayed, recordings without it replay as before") {
   Recording r;
   Event m = move(10, 20);
   m.pressure = 0.625;

@@ -88,7 +88,7 @@ TEST_CASE("an event's valuator values are packed: the Nth value belongs to the N
   CHECK(v == 7);
 }
 
-TEST_CASE("a pointer event gets the pressure of the device that sent it; a mouse gives none") {
+TEST_CASE("a pointer event gets the pressure of the device that sent it, a mouse gives none") {
   PenPressure p;
   pen_pressure_set_devices(p, {{6, kMouse}, {9, kPen}});
   CHECK(p.axes.size() == 1);

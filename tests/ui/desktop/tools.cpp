@@ -74,7 +74,7 @@ TEST_CASE("tools follow the mode: a stroke becomes one command on release") {
   CHECK(ts.strength == 3);
 }
 
-TEST_CASE("a stroke that leaves the canvas ends at the border; it draws nothing along it") {
+TEST_CASE("a stroke that leaves the canvas ends at the border, it draws nothing along it") {
   ToolState ts;
   tools_press(ts, {60, 200}, 0, false);
   tools_move(ts, {200, 180}, 0.01);
@@ -104,7 +104,7 @@ TEST_CASE("a stroke that leaves the canvas ends at the border; it draws nothing 
   CHECK(c.stroke.points(1, 0) == 256);
 }
 
-TEST_CASE("a pen stroke carries its points' pressure; a point without any leaves the stroke without") {
+TEST_CASE("a pen stroke carries its points' pressure, a point without any leaves the stroke without") {
   ToolState ts;
   tools_press(ts, {10, 10}, 0, false, 0.2);
   tools_move(ts, {20, 10}, 0.01, 0.4);
