@@ -5,8 +5,12 @@
 
 #include "engine/offline/gesture_strokes.h"
 #include "geom/sketch/gesture_image.h"
+#include "geom/sketch/random_xy.h"
 
 namespace s2f::engine {
+
+using geom::normal_xy;
+using geom::uniform_xy;
 
 void GestureSet::image(int i, float* out) const {
   const uint64_t* w = bits.data() + size_t(i) * kGestureWords;
@@ -126,8 +130,8 @@ Eigen::MatrixX2d gesture_wander_scribble(Rng& r) {
   // a patch by turning back at its edge.
   const int n = 40 + r.uniform_int(160);
   const double step = r.uniform(3, 12), turn = r.uniform(0.2, 2.5), reach = r.uniform(30, 110);
-  const Eigen::Vector2d c(128 + r.uniform(-20, 20), 128 + r.uniform(-20, 20));
-  Eigen::Vector2d q = c + reach * 0.5 * Eigen::Vector2d(r.uniform(-1, 1), r.uniform(-1, 1));
+  const Eigen::Vector2d c = Eigen::Vector2d(128, 128) + uniform_xy(r, -20, 20);
+  Eigen::Vector2d q = c + reach * 0.5 * uniform_xy(r, -1, 1);
   double a = r.uniform(0, 6.283185307179586);
   Eigen::MatrixX2d p(n, 2);
   for (int i = 0; i < n; ++i) {

@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geom/sketch/random_xy.h"
 #include "geom/sketch/rasterize_sketch.h"
 
 namespace s2f::engine {
+
+using geom::normal_xy;
+using geom::uniform_xy;
 
 const std::vector<GestureStyle>& gesture_training_styles() {
   static const std::vector<GestureStyle> styles = {
@@ -116,7 +120,8 @@ std::vector<Eigen::Vector2d> unit_shape(Gesture g, Rng& r) {
       }
       if (fam == 2) {
         // A hook: the pen flicks at the end.
-        const double hl = r.uniform(0.04, 0.1), ha = r.uniform(20, 60) * kPi / 180 * (r.uniform() < 0.5 ? -1 : 1);
+        const double hl = r.uniform(0.04, 0.1), ha_deg = r.uniform(20, 60);
+        const double ha = ha_deg * kPi / 180 * (r.uniform() < 0.5 ? -1 : 1);
         const Eigen::Vector2d ctl = p.back() + Eigen::Vector2d(0.5 * hl, 0);
         bezier_to(p, ctl, ctl + 0.5 * hl * Eigen::Vector2d(std::cos(ha), std::sin(ha)), 20);
       }
@@ -295,7 +300,7 @@ static Eigen::MatrixX2d gesture_stroke_once(Gesture g, const GestureStyle& st, R
   const double w = st.wobble, f1 = rng.uniform(0.5, 1.5), f2 = rng.uniform(0.5, 1.5);
   const double p1 = rng.uniform(0, 2 * kPi), p2 = rng.uniform(0, 2 * kPi);
   const double c = std::cos(turn), s = std::sin(turn);
-  const Eigen::Vector2d centre(128 + rng.uniform(-30, 30), 128 + rng.uniform(-30, 30));
+  const Eigen::Vector2d centre = Eigen::Vector2d(128, 128) + uniform_xy(rng, -30, 30);
   for (auto& q : p) {
     Eigen::Vector2d u(q.x() + slant * q.y(), q.y() * aspect);
     u += w * Eigen::Vector2d(std::sin(kPi * f1 * u.y() + p1), std::sin(kPi * f2 * u.x() + p2));
@@ -324,7 +329,7 @@ static Eigen::MatrixX2d gesture_stroke_once(Gesture g, const GestureStyle& st, R
   p = rng.uniform() < 0.5 ? resample(p, spacing) : resample_uneven(p, spacing, rng.uniform(0.2, 0.6), rng);
   // Pen noise grows with the hand's movement, not beyond 1.2% of the size.
   const double jitter = std::min(st.jitter, 0.012 * size);
-  for (auto& q : p) q += jitter * Eigen::Vector2d(rng.normal(), rng.normal());
+  for (auto& q : p) q += jitter * normal_xy(rng);
   return to_matrix(p);
 }
 
@@ -347,7 +352,7 @@ Eigen::MatrixX2d gesture_stroke(Gesture g, const GestureStyle& st, Rng& rng) {
 
 Eigen::MatrixX2d non_gesture_stroke(NonGesture kind, Rng& rng) {
   std::vector<Eigen::Vector2d> p;
-  const Eigen::Vector2d centre(128 + rng.uniform(-20, 20), 128 + rng.uniform(-20, 20));
+  const Eigen::Vector2d centre = Eigen::Vector2d(128, 128) + uniform_xy(rng, -20, 20);
   switch (kind) {
     case NonGesture::scribble: {
       // Dense random back-and-forth hatching over a patch.
@@ -356,14 +361,14 @@ Eigen::MatrixX2d non_gesture_stroke(NonGesture kind, Rng& rng) {
       const int n = 20 + rng.uniform_int(30);
       for (int i = 0; i < n; ++i) {
         p.push_back(q);
-        q = centre + reach * Eigen::Vector2d(rng.uniform(-1, 1), rng.uniform(-1, 1));
+        q = centre + reach * uniform_xy(rng, -1, 1);
       }
       p = resample(p, 3);
       break;
     }
     case NonGesture::dot: {
       const int n = 1 + rng.uniform_int(5);
-      for (int i = 0; i < n; ++i) p.push_back(centre + 1.5 * Eigen::Vector2d(rng.normal(), rng.normal()));
+      for (int i = 0; i < n; ++i) p.push_back(centre + 1.5 * normal_xy(rng));
       break;
     }
     case NonGesture::huge_loop: {
@@ -389,10 +394,10 @@ Eigen::MatrixX2d non_gesture_stroke(NonGesture kind, Rng& rng) {
       // zigzags); two would be a chevron, an arrow.
       const int m = 4 + rng.uniform_int(5);
       const double reach = rng.uniform(25, 90);
-      p.push_back(centre + reach * Eigen::Vector2d(rng.uniform(-1, 1), rng.uniform(-1, 1)));
+      p.push_back(centre + reach * uniform_xy(rng, -1, 1));
       for (int k = 1; k < m; ++k) {
         std::vector<Eigen::Vector2d> seg = {p.back()};
-        segment_to(seg, centre + reach * Eigen::Vector2d(rng.uniform(-1, 1), rng.uniform(-1, 1)), 30);
+        segment_to(seg, centre + reach * uniform_xy(rng, -1, 1), 30);
         p.insert(p.end(), seg.begin() + 1, seg.end());
       }
       break;
@@ -457,7 +462,7 @@ Eigen::MatrixX2d non_gesture_stroke(NonGesture kind, Rng& rng) {
       break;
     }
   }
-  for (auto& q : p) q += 0.5 * Eigen::Vector2d(rng.normal(), rng.normal());
+  for (auto& q : p) q += 0.5 * normal_xy(rng);
   return to_matrix(p);
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geom/sketch/random_xy.h"
 #include "geom/sketch/rasterize_sketch.h"
 
 namespace s2f::geom {
@@ -48,7 +49,7 @@ void deform_curve(Rng& rng, double sigma, double spacing, SketchCurve& c) {
   if (c.closed) total += (c.points.row(0) - c.points.row(n - 1)).norm();
   const int k = std::max(2, int(std::ceil(total / std::max(1.0, spacing))) + 1);
   std::vector<Eigen::Vector2d> ctrl(static_cast<size_t>(k));
-  for (auto& q : ctrl) q = Eigen::Vector2d(sigma * rng.normal(), sigma * rng.normal());
+  for (auto& q : ctrl) q = sigma * normal_xy(rng);
   if (c.closed) ctrl.back() = ctrl.front();  // no seam
   for (long i = 0; i < n; ++i) {
     const double t = total > 0 ? s[size_t(i)] / total * (k - 1) : 0.0;

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "geom/sketch/random_xy.h"
+
 namespace s2f::geom {
 
 namespace {
@@ -361,8 +363,8 @@ void drawing_strokes(const ConventionParams& p, const CurveHandles& handles, Rng
   SketchLines out;
   for (SketchCurve& c : lines) {
     const double u_break = rng.uniform(), u_over = rng.uniform();
-    const Eigen::RowVector2d shift(p.misplaced_px * rng.normal(), p.misplaced_px * rng.normal());
-    const Eigen::RowVector2d over(rng.normal(), rng.normal());
+    const Eigen::RowVector2d shift = p.misplaced_px * normal_xy(rng).transpose();
+    const Eigen::RowVector2d over = normal_xy(rng).transpose();
     const int cuts = 1 + rng.uniform_int(2);
     const double gap = rng.uniform(2.0, 6.0);
     c.points.rowwise() += shift;
