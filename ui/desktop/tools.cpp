@@ -45,11 +45,14 @@ Layout layout_compute(int width, int height, Panes panes, bool kiosk, float tool
   if (l.canvas_area.w > 0) {
     // Quarter-pixel scales: a canvas point with few binary digits survives
     // the trip to window pixels and back exactly.
-    const double side = std::max(16.0, std::min<double>(l.canvas_area.w, l.canvas_area.h) - 16);
+    // Larger controls get a band for the mode's caption above the canvas (at
+    // scale 1 the margin holds it, and the canvas stays where recordings put it).
+    const float cap = u > 1 ? std::round(22.f * u) : 0.f, h_free = l.canvas_area.h - cap;
+    const double side = std::max(16.0, std::min<double>(l.canvas_area.w, h_free) - 16);
     l.scale = std::max(0.25, std::floor(side / kCanvasPx * 4) / 4);
     const float s = float(l.scale * kCanvasPx);
-    l.canvas = {std::floor(l.canvas_area.x + (l.canvas_area.w - s) / 2), std::floor(l.canvas_area.y + (l.canvas_area.h - s) / 2),
-                s, s};
+    l.canvas = {std::floor(l.canvas_area.x + (l.canvas_area.w - s) / 2),
+                std::floor(l.canvas_area.y + cap + (h_free - s) / 2), s, s};
   }
   return l;
 }

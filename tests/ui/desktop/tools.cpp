@@ -34,6 +34,7 @@ TEST_CASE("the canvas maps window points to canvas points exactly at half pixels
   const Layout hi = layout_compute(3200, 1800, Panes::both, false, 0, 2);
   CHECK(hi.toolbar.h == 128);
   CHECK(hi.status.h == 52);
+  CHECK(hi.canvas.y >= hi.canvas_area.y + 44);  // room for the caption above the canvas
 }
 
 TEST_CASE("tools follow the mode: a stroke becomes one command on release") {
