@@ -414,7 +414,16 @@ void draw_status(App& app) {
   const std::string& msg = local ? app.local_message : app.view.message;
   const bool err = local ? app.local_is_error : app.view.message_is_error;
   if (!msg.empty() && (local || app.now < app.message_until)) {
-    ImGui::TextColored(err ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.9f, 0.75f, 1), "  %s", user_message(msg).c_str());
+    // Cut to the line's room with "...", the whole of it under the mouse.
+    const std::string full = "  " + user_message(msg);
+    std::string shown = full;
+    const float room = s.x + s.w - ImGui::GetCursorScreenPos().x - 8;
+    if (ImGui::CalcTextSize(full.c_str()).x > room) {
+      while (shown.size() > 3 && ImGui::CalcTextSize((shown + "...").c_str()).x > room) shown.pop_back();
+      shown += "...";
+    }
+    ImGui::TextColored(err ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.9f, 0.75f, 1), "%s", shown.c_str());
+    if (shown != full && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", full.c_str() + 2);
     ImGui::SameLine();
   }
   if (app.frame_readout && !app.frame_ms.empty()) {
