@@ -17,16 +17,27 @@ bool write_image(const std::string& path, const Image& image, std::string& error
   return geom::write_png(path, image, error);
 }
 
-bool write_face_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
-                     std::string& error) {
-  auto ends = [&](const char* e) {
-    const size_t n = std::strlen(e);
-    return path.size() > n && path.compare(path.size() - n, n, e) == 0;
-  };
-  if (ends(".glb") || ends(".gltf")) return write_face_glb(path, V, F, error);
-  if (ends(".obj") || ends(".ply")) return geom::write_mesh(path, V, F, error);
+namespace {
+
+bool ends_with(const std::string& path, const char* e) {
+  const size_t n = std::strlen(e);
+  return path.size() > n && path.compare(path.size() - n, n, e) == 0;
+}
+
+}  // namespace
+
+bool face_mesh_format_known(const std::string& path, std::string& error) {
+  for (const char* e : {".obj", ".ply", ".glb", ".gltf"})
+    if (ends_with(path, e)) return true;
   error = path + ": unknown mesh format (use .obj, .ply, .glb or .gltf)";
   return false;
+}
+
+bool write_face_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                     std::string& error) {
+  if (!face_mesh_format_known(path, error)) return false;
+  if (ends_with(path, ".glb") || ends_with(path, ".gltf")) return write_face_glb(path, V, F, error);
+  return geom::write_mesh(path, V, F, error);
 }
 
 Image shaded_view(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int width, int height,

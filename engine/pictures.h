@@ -22,6 +22,8 @@ bool write_image(const std::string& path, const Image& image, std::string& error
 // atomically. Any other extension is refused with the four named.
 bool write_face_mesh(const std::string& path, const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
                      std::string& error);
+// True when write_face_mesh takes `path`'s extension; else false, `error` naming the four.
+bool face_mesh_format_known(const std::string& path, std::string& error);
 
 // A shaded view of a mesh, width x height RGB.
 Image shaded_view(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, int width, int height,

@@ -660,6 +660,12 @@ bool in_canvas(const Eigen::MatrixX2d& P, std::string& error) {
   return true;
 }
 
+// The strokes a mode draws and erases whole: the sketch's in initial mode,
+// the wrinkle lines in follow-up; none in refinement.
+std::vector<Stroke>* own_strokes(SessionState& st) {
+  return st.mode == SessionMode::initial ? &st.strokes : st.mode == SessionMode::follow_up ? &st.wrinkles : nullptr;
+}
+
 bool within_stroke_cap(const Session& s, size_t strokes, std::string& error) {
   if (strokes <= s.max_strokes) return true;
   error = "session_draw: the sketch holds at most " + std::to_string(s.max_strokes) +
@@ -838,9 +844,7 @@ bool session_erase(Session& s, const Eigen::MatrixX2d& path, double radius, std:
 bool session_erase_stroke(Session& s, int index, std::string& error) {
   if (!need_engine(s, error)) return false;
   SessionState next = s.state;
-  std::vector<Stroke>* list = next.mode == SessionMode::initial   ? &next.strokes
-                              : next.mode == SessionMode::follow_up ? &next.wrinkles
-                                                                    : nullptr;
+  std::vector<Stroke>* list = own_strokes(next);
   if (!list || index < 0 || index >= int(list->size())) {
     error = "session_erase_stroke: no stroke " + std::to_string(index) + " to erase in " +
             session_mode_name(next.mode) + " mode";
@@ -863,9 +867,7 @@ bool session_erase_stroke(Session& s, int index, std::string& error) {
 bool session_clear(Session& s, std::string& error) {
   if (!need_engine(s, error)) return false;
   SessionState next = s.state;
-  std::vector<Stroke>* list = next.mode == SessionMode::initial   ? &next.strokes
-                              : next.mode == SessionMode::follow_up ? &next.wrinkles
-                                                                    : nullptr;
+  std::vector<Stroke>* list = own_strokes(next);
   if (!list) {
     error = "session_clear: nothing to clear in refine mode (undo, or start from the template)";
     return false;

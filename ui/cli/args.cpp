@@ -9,9 +9,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <sstream>
+
+#include "engine/pictures.h"
 
 namespace s2f::cli {
 
@@ -188,14 +189,14 @@ bool output_writable(const std::string& path, std::string& error) {
   return true;
 }
 
+bool output_option(const Args& a, std::string& out, std::string& error) {
+  out = a.get("-o", a.get("--out"));
+  if (a.values.count("-o") && a.values.count("--out")) return error = "give -o or --out, not both", false;
+  return true;
+}
+
 bool mesh_output_writable(const std::string& path, std::string& error) {
-  if (!output_writable(path, error)) return false;
-  for (const char* e : {".obj", ".ply", ".glb", ".gltf"}) {
-    const size_t n = std::strlen(e);
-    if (path.size() > n && path.compare(path.size() - n, n, e) == 0) return true;
-  }
-  error = path + ": unknown mesh format (use .obj, .ply, .glb or .gltf)";
-  return false;
+  return output_writable(path, error) && engine::face_mesh_format_known(path, error);
 }
 
 bool same_file(const std::string& a, const std::string& b) {

@@ -59,6 +59,9 @@ bool parse_float_list(const std::string& name, const std::string& text, std::vec
 // True when `path` can be written: its folder exists and is writable and, if
 // the file exists, it is a writable regular file. Checked before long work.
 bool output_writable(const std::string& path, std::string& error);
+// The output named by -o or its long form --out ("" when neither); false,
+// with `error`, when both are given.
+bool output_option(const Args& a, std::string& out, std::string& error);
 // output_writable, and an extension engine::write_face_mesh takes (.obj,
 // .ply, .glb, .gltf): a bad name is refused before the work, not after.
 bool mesh_output_writable(const std::string& path, std::string& error);

@@ -68,9 +68,10 @@ int cmd_infer(int argc, char** argv) {
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (a.positional.size() != 1) return fail("infer", "give one sketch PNG (see --help)", 2);
   if (is_session_file(a.positional[0])) return infer_session(argc, argv);
-  const std::string out = a.get("-o", a.get("--out"));
+  std::string out;
+  const bool one_output = output_option(a, out, error);
   if (out.empty()) return fail("infer", "give the output mesh with -o FACE.obj", 2);
-  if (a.values.count("-o") && a.values.count("--out")) return fail("infer", "give -o or --out, not both", 2);
+  if (!one_output) return fail("infer", error, 2);
   const std::string pic = a.get("--picture");
   if (!mesh_output_writable(out, error) || (!pic.empty() && !output_writable(pic, error))) return fail("infer", error);
   if (!pic.empty() && same_file(pic, out)) return fail("infer", "--picture and -o name the same file", 2);

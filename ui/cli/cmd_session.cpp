@@ -72,9 +72,10 @@ int cmd_session(int argc, char** argv) {
     return fail("session", "give replay FILE or check FILE (see --help)", 2);
   const bool replay = a.positional[0] == "replay";
   const std::string cmd = "session " + a.positional[0];
-  const std::string out = a.get("-o", a.get("--out"));
+  std::string out;
+  const bool one_output = output_option(a, out, error);
   if (!replay && !out.empty()) return fail(cmd, "check writes nothing; use replay -o", 2);
-  if (a.values.count("-o") && a.values.count("--out")) return fail(cmd, "give -o or --out, not both", 2);
+  if (!one_output) return fail(cmd, error, 2);
   if (!out.empty() && same_file(out, a.positional[1]))
     return fail(cmd, out + " is the input session: choose another output name", 2);
   if (!out.empty() && !mesh_output_writable(out, error)) return fail(cmd, error);

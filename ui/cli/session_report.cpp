@@ -64,9 +64,10 @@ int infer_session(int argc, char** argv) {
   std::string error;
   if (!parse_args(argc, argv, 1, {"-o", "--out", "--model"}, {"--json", "--help"}, a, error))
     return fail("infer", error, 2);
-  const std::string out = a.get("-o", a.get("--out"));
+  std::string out;
+  const bool one_output = output_option(a, out, error);
   if (out.empty()) return fail("infer", "give the output mesh with -o FACE.obj|.ply|.glb|.gltf", 2);
-  if (a.values.count("-o") && a.values.count("--out")) return fail("infer", "give -o or --out, not both", 2);
+  if (!one_output) return fail("infer", error, 2);
   if (same_file(out, a.positional[0])) return fail("infer", out + " is the input session: choose another output name", 2);
   if (!mesh_output_writable(out, error)) return fail("infer", error);
   engine::SessionEngine e;
