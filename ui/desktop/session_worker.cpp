@@ -172,13 +172,12 @@ int changed_curve(const Erased& before, const Erased& after) {
 // when a redraw missed the gaps say why, so it is not taken for a lost stroke.
 bool follow_up_draw(Session& s, const engine::Stroke& stroke, std::string& message, std::string& error) {
   const Erased before = erased_of(s.state);
+  const bool had_gaps = !engine::session_gaps(s).empty();
   if (!engine::session_draw(s, stroke, error)) return false;
   const int c = changed_curve(before, erased_of(s.state));
   if (c >= 0) {
     message = "redrew the " + curve_title(c);
-  } else if (std::none_of(before.begin(), before.end(), [](const std::vector<uint8_t>& e) {
-               return std::find(e.begin(), e.end(), 1) != e.end();
-             })) {
+  } else if (!had_gaps) {
     message = "drew a wrinkle line";
   } else {
     char b[200];
