@@ -64,6 +64,7 @@ struct App {
   std::string dialog_path;
   Action confirm_action = Action::none;  // confirm_new: what the unsaved work would be discarded for
   bool help = false, frame_readout = false;
+  float help_overflow = 0;  // how far the help's content ran past its window last frame (px; 0: all of it seen)
   // What the window does after the frame.
   bool should_close = false;
   std::string screenshot_path;        // non-empty: the window saves the frame there, then clears it

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <vector>
 
 #include "ui/desktop/app.h"
 
@@ -557,39 +558,68 @@ void draw_dialogs(App& app) {
 
 // ---- help and the engine's load error
 
+// The help covers both panes; with room for two pairs of columns the
+// shortcuts run in two halves side by side, so a 900 px tall window holds it
+// all without scrolling.
 void draw_help(App& app) {
   if (!app.help) {
     app.controls.erase("help");
+    app.help_overflow = 0;
     return;
   }
-  const Rect& r = app.layout.view3d.w > 0 ? app.layout.view3d : app.layout.canvas_area;
-  ImGui::SetNextWindowPos(ImVec2(r.x + 20, r.y + 20), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(std::min(r.w - 40, 640.f * ImGui::GetIO().FontGlobalScale), r.h - 60),
-                           ImGuiCond_Always);
+  const Layout& l = app.layout;
+  const Rect& first = l.canvas_area.w > 0 ? l.canvas_area : l.view3d;
+  const float x0 = first.x, x1 = l.view3d.w > 0 ? l.view3d.x + l.view3d.w : first.x + first.w;
+  const float fs = ImGui::GetIO().FontGlobalScale;
+  const float w = std::min(x1 - x0 - 40, 1180.f * fs);
+  ImGui::SetNextWindowPos(ImVec2(x0 + 20, first.y + 20), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(w, 0), ImGuiCond_Always);  // height 0: fit the content...
+  ImGui::SetNextWindowSizeConstraints(ImVec2(w, 0), ImVec2(w, std::max(first.h - 40, 100.f)));  // ...up to the panes
   ImGui::Begin("Keyboard shortcuts (F1, ? or Escape to close)", &app.help,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
                    ImGuiWindowFlags_NoCollapse);
   const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
   app.controls["help"] = Rect{p.x, p.y, s.x, s.y};
-  // The keys as wide as the widest, the descriptions the rest, wrapped.
+  std::vector<const Shortcut*> keys;
+  for (const Shortcut& k : shortcuts())
+    if (!app.opt.kiosk || k.kiosk) keys.push_back(&k);
+  static const char* const gestures[][2] = {
+      {"line", "moves the marked handles from its start to its end; with none marked, pulls the silhouette to it"},
+      {"closed loop", "the region of interest: outside it nothing moves"},
+      {"<", "undo"},
+      {">", "redo"},
+      {"1-3 loops above", "bulges the marked handles (more loops, stronger)"},
+      {"1-3 loops below", "depresses the marked handles (more loops, stronger)"},
+  };
   float keys_w = 0;
-  for (const Shortcut& k : shortcuts()) keys_w = std::max(keys_w, ImGui::CalcTextSize(k.keys).x);
-  const auto two_columns = [&](const char* id) {
-    if (!ImGui::BeginTable(id, 2, ImGuiTableFlags_RowBg)) return false;
-    ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthFixed, keys_w + 8);
-    ImGui::TableSetupColumn("what", ImGuiTableColumnFlags_WidthStretch);
+  for (const Shortcut* k : keys) keys_w = std::max(keys_w, ImGui::CalcTextSize(k->keys).x);
+  for (const auto& g : gestures) keys_w = std::max(keys_w, ImGui::CalcTextSize(g[0]).x);
+  const int pairs = w >= 700.f * fs ? 2 : 1;
+  // A table of `pairs` (keys, what) column pairs: the keys as wide as the widest, the descriptions wrapped.
+  const auto begin_table = [&](const char* id) {
+    if (!ImGui::BeginTable(id, 2 * pairs, ImGuiTableFlags_RowBg)) return false;
+    for (int c = 0; c < pairs; ++c) {
+      ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthFixed, keys_w + 8);
+      ImGui::TableSetupColumn("what", ImGuiTableColumnFlags_WidthStretch);
+    }
     return true;
   };
-  const auto row = [](const char* a, const char* b) {
-    ImGui::TableNextRow();
+  const auto cell = [](const char* a, const char* b) {
     ImGui::TableNextColumn();
     ImGui::TextUnformatted(a);
     ImGui::TableNextColumn();
     ImGui::TextWrapped("%s", b);
   };
-  if (two_columns("keys")) {
-    for (const Shortcut& k : shortcuts())
-      if (!app.opt.kiosk || k.kiosk) row(k.keys, k.what);
+  if (begin_table("keys")) {
+    const size_t rows = (keys.size() + pairs - 1) / pairs;
+    for (size_t r = 0; r < rows; ++r) {
+      ImGui::TableNextRow();
+      for (int c = 0; c < pairs; ++c) {
+        const size_t i = r + c * rows;
+        if (i < keys.size()) cell(keys[i]->keys, keys[i]->what);
+        else cell("", "");
+      }
+    }
     ImGui::EndTable();
   }
   ImGui::Separator();
@@ -598,15 +628,19 @@ void draw_help(App& app) {
                      "Refine mode: the gestures below (G), the handle brush and the lasso.");
   ImGui::Separator();
   ImGui::TextUnformatted("Refinement gestures (one stroke each, in the current view)");
-  if (two_columns("gestures")) {
-    row("line", "moves the marked handles from its start to its end; with none marked, pulls the silhouette to it");
-    row("closed loop", "the region of interest: outside it nothing moves");
-    row("<", "undo");
-    row(">", "redo");
-    row("1-3 loops above", "bulges the marked handles (more loops, stronger)");
-    row("1-3 loops below", "depresses the marked handles (more loops, stronger)");
+  if (begin_table("gestures")) {
+    const size_t n = sizeof gestures / sizeof gestures[0], rows = (n + pairs - 1) / pairs;
+    for (size_t r = 0; r < rows; ++r) {
+      ImGui::TableNextRow();
+      for (int c = 0; c < pairs; ++c) {
+        const size_t i = r + c * rows;
+        if (i < n) cell(gestures[i][0], gestures[i][1]);
+        else cell("", "");
+      }
+    }
     ImGui::EndTable();
   }
+  app.help_overflow = ImGui::GetScrollMaxY();
   ImGui::End();
 }
 

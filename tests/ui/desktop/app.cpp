@@ -177,6 +177,33 @@ TEST_CASE("a narrow window wraps the toolbar: every control stays inside it, the
   CHECK(app.layout.canvas_area.y == app.layout.toolbar.h);
 }
 
+TEST_CASE("the help shows every shortcut without scrolling in a 1280 x 720 window and stays inside an 800 x 600 one") {
+  Headless imgui;
+  MockRenderer r;
+  SessionWorker w;
+  App app;
+  app.worker = &w, app.renderer = &r;
+  app.width = 1280, app.height = 720;
+  app_init(app);
+  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
+  EventQueue q;
+  settle(app, q);
+  REQUIRE(app.view.load_error.empty());
+  key(q, 290);  // F1
+  frames(app, q, 4);
+  REQUIRE(app.help);
+  CHECK(app.help_overflow == 0);
+  const Rect big = app.controls["help"];
+  CHECK(big.x >= app.layout.canvas_area.x);
+  CHECK(big.x + big.w <= 1280);
+  CHECK(big.w > app.layout.canvas_area.w);  // over both panes
+  app.width = 800, app.height = 600;
+  frames(app, q, 4);
+  const Rect& small = app.controls["help"];
+  CHECK(small.x + small.w <= 800);
+  CHECK(small.y + small.h <= app.layout.status.y);
+}
+
 TEST_CASE("events drive the session through the worker: the renderer gets each new face once") {
   Headless imgui;
   MockRenderer r;
