@@ -22,12 +22,6 @@ using engine::SessionMode;
 
 bool engine_ready(const App& app) { return !app.view.loading && app.view.load_error.empty(); }
 
-void say(App& app, const std::string& text, bool error = false) {
-  app.local_message = text;
-  app.local_is_error = error;
-  app.local_until = app.now + 4;
-}
-
 Eigen::MatrixXd vertex_normals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) {
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(V.rows(), 3);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
@@ -43,7 +37,7 @@ Eigen::MatrixXd vertex_normals(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
 }
 
 void set_mode(App& app, SessionMode m) {
-  if (app.view.state.mode == m && app.mode == m) return say(app, std::string("already in ") + engine::session_mode_name(m) + " mode");
+  if (app.view.state.mode == m && app.mode == m) return app_say(app, std::string("already in ") + engine::session_mode_name(m) + " mode");
   UiCommand c;
   c.kind = UiCommand::set_mode, c.mode = m;
   app_post(app, c);
@@ -61,7 +55,7 @@ void open_dialog(App& app, Dialog d, const std::string& path) {
 }
 
 void kiosk_export(App& app) {
-  if (app.opt.export_dir.empty()) return say(app, "exporting is off in this kiosk", true);
+  if (app.opt.export_dir.empty()) return app_say(app, "exporting is off in this kiosk", true);
   UiCommand c;
   c.kind = UiCommand::export_mesh;
   char name[64];
@@ -190,10 +184,25 @@ void app_action_discarding(App& app, Action a) {
       return open_dialog(app, Dialog::export_mesh, "face.obj");
     case Action::screenshot: return open_dialog(app, Dialog::screenshot, "screenshot.png");
     case Action::help: app.help = !app.help; return;
+    case Action::messages: app.messages = !app.messages; return;
     case Action::frame_time: app.frame_readout = !app.frame_readout; return;
     case Action::quit: return app_request_close(app);
     case Action::none: return;
   }
+}
+
+void app_say(App& app, const std::string& text, bool error) {
+  app.local_message = text;
+  app.local_is_error = error;
+  app.local_until = app.now + 4;
+  app_log_message(app, text, error);
+}
+
+void app_log_message(App& app, const std::string& text, bool error) {
+  if (text.empty()) return;
+  auto& log = app.message_log;
+  if (log.size() >= kMessageLogSize) log.erase(log.begin(), log.begin() + (log.size() - kMessageLogSize + 1));
+  log.push_back({app.now, user_message(text), error});
 }
 
 // ---- events
@@ -203,7 +212,9 @@ namespace {
 void pointer_press(App& app, int button, int mods, double pressure) {
   const bool over_ui = app.layout.toolbar.contains(app.mouse_x, app.mouse_y) ||
                        app.layout.status.contains(app.mouse_x, app.mouse_y) ||
-                       (app.help && app.controls.count("help") && app.controls["help"].contains(app.mouse_x, app.mouse_y));
+                       (app.help && app.controls.count("help") && app.controls["help"].contains(app.mouse_x, app.mouse_y)) ||
+                       (app.messages && app.controls.count("messages") &&
+                        app.controls["messages"].contains(app.mouse_x, app.mouse_y));
   if (app.dialog != Dialog::none || over_ui || !engine_ready(app)) return;
   if (app.panes != Panes::view3d && app.layout.canvas.contains(app.mouse_x, app.mouse_y)) {
     if (button != 0 && !(button == 1 && app.tools.tool == Tool::brush)) return;
@@ -273,8 +284,8 @@ void apply_event(App& app, const Event& e) {
         if (e.key == 256 /* Escape */) app.dialog = Dialog::none;
         break;
       }
-      if (app.help && e.key == 256 /* Escape */) {
-        app.help = false;
+      if ((app.help || app.messages) && e.key == 256 /* Escape */) {
+        app.help = app.messages = false;
         break;
       }
       // No dialog open means no text field: ImGui's WantTextInput may still be
@@ -404,7 +415,7 @@ void app_frame(App& app, const std::vector<Event>& events, double now, double dt
     app.last_input = app.now;
     app.kiosk_reset_done = true;
     ++app.kiosk_resets;
-    say(app, "reset to a blank canvas after " + std::to_string(int(app.opt.idle_reset_s)) + " s without input");
+    app_say(app, "reset to a blank canvas after " + std::to_string(int(app.opt.idle_reset_s)) + " s without input");
   }
   live_update(app);
   if (!app.tools.drawing || !app.preview_shown) app_sync_mesh(app);

@@ -74,6 +74,15 @@ struct App {
   bool local_is_error = false;
   double local_until = 0;
   uint64_t seen_message = 0, seen_gesture = 0;
+  // Every message shown, newest last (the status line shows one for a few
+  // seconds; F3 lists them all, so none is lost to a user who looked away).
+  struct LoggedMessage {
+    double at = 0;  // app.now when it came
+    std::string text;
+    bool error = false;
+  };
+  std::vector<LoggedMessage> message_log;
+  bool messages = false;  // the message list is open
   double message_until = 0, gesture_until = 0;
   // Live preview and the mesh the renderer holds.
   uint64_t uploaded_version = ~uint64_t(0);
@@ -109,6 +118,11 @@ void app_action_discarding(App& app, Action a);
 // autosave as unsaved work, or start blank and remove the autosave file.
 void app_recover(App& app, bool accept);
 void app_post(App& app, const UiCommand& c);
+// A message of the app's own on the status line (screenshots, kiosk reset), logged with the worker's.
+void app_say(App& app, const std::string& text, bool error = false);
+// Adds a message to the log (at most kMessageLogSize kept).
+void app_log_message(App& app, const std::string& text, bool error);
+constexpr size_t kMessageLogSize = 200;
 // The layout and controls as JSON (what the window tests read with a screenshot).
 std::string app_layout_json(const App& app);
 // Per-vertex displacement in [0, 1] (length of V - ref over its maximum, at least 0.3 cm).

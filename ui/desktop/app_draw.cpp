@@ -424,7 +424,8 @@ void draw_status(App& app) {
       shown += "...";
     }
     ImGui::TextColored(err ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.75f, 0.9f, 0.75f, 1), "%s", shown.c_str());
-    if (shown != full && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", full.c_str() + 2);
+    if (shown != full && ImGui::IsItemHovered()) ImGui::SetTooltip("%s\n(click or F3: all messages)", full.c_str() + 2);
+    if (ImGui::IsItemClicked()) app_action(app, Action::messages);
     ImGui::SameLine();
   }
   if (app.frame_readout && !app.frame_ms.empty()) {
@@ -644,6 +645,39 @@ void draw_help(App& app) {
   ImGui::End();
 }
 
+// The message log, newest first, over the panes like the help.
+void draw_messages(App& app) {
+  if (!app.messages) {
+    app.controls.erase("messages");
+    return;
+  }
+  const Layout& l = app.layout;
+  const Rect& first = l.canvas_area.w > 0 ? l.canvas_area : l.view3d;
+  const float x1 = l.view3d.w > 0 ? l.view3d.x + l.view3d.w : first.x + first.w;
+  const float w = std::min(x1 - first.x - 40, 900.f * ImGui::GetIO().FontGlobalScale);
+  ImGui::SetNextWindowPos(ImVec2(first.x + 20, first.y + 20), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(w, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(w, 0), ImVec2(w, std::max(first.h - 40, 100.f)));
+  ImGui::Begin("Messages (F3 or Escape to close)", &app.messages,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoCollapse);
+  const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
+  app.controls["messages"] = Rect{p.x, p.y, s.x, s.y};
+  if (app.message_log.empty()) ImGui::TextUnformatted("No messages yet.");
+  for (auto m = app.message_log.rbegin(); m != app.message_log.rend(); ++m) {
+    const int ago = int(std::max(0.0, app.now - m->at));
+    char when[32];
+    if (ago < 60) std::snprintf(when, sizeof when, "%3d s ago", ago);
+    else std::snprintf(when, sizeof when, "%3d min ago", ago / 60);
+    ImGui::TextDisabled("%s", when);
+    ImGui::SameLine(ImGui::CalcTextSize("000 min ago").x + 16);
+    if (m->error) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.45f, 0.4f, 1));
+    ImGui::TextWrapped("%s", m->text.c_str());
+    if (m->error) ImGui::PopStyleColor();
+  }
+  ImGui::End();
+}
+
 void draw_load_error(App& app) {
   if (app.view.load_error.empty()) return;
   const Rect& r = app.layout.view3d.w > 0 ? app.layout.view3d : app.layout.canvas_area;
@@ -664,13 +698,17 @@ void draw_load_error(App& app) {
 }  // namespace
 
 void app_draw_ui(App& app) {
-  if (app.view.message_serial != app.seen_message) app.seen_message = app.view.message_serial, app.message_until = app.now + 5;
+  if (app.view.message_serial != app.seen_message) {
+    app.seen_message = app.view.message_serial, app.message_until = app.now + 5;
+    app_log_message(app, app.view.message, app.view.message_is_error);
+  }
   if (app.view.gesture_serial != app.seen_gesture) app.seen_gesture = app.view.gesture_serial, app.gesture_until = app.now + 2.5;
   draw_canvas(app);
   draw_view3d(app);
   draw_toolbar(app);
   draw_status(app);
   draw_help(app);
+  draw_messages(app);
   draw_load_error(app);
   draw_dialogs(app);
 }

@@ -12,7 +12,7 @@ enum class Action {
   undo, redo, clear, from_template,
   panes_cycle, reset_view, wireframe, colour_map, handles_3d, colour_source, front_view, side_view,
   new_session, open, save, save_as, export_mesh, screenshot,
-  help, frame_time, quit,
+  help, messages, frame_time, quit,
   none,
 };
 

@@ -346,9 +346,8 @@ int ui_run(const UiOptions& o) {
     bool saved_shot = false;
     if (!app.screenshot_path.empty() && app.screenshot_wait-- <= 0) {  // after the dialog has gone
       saved_shot = true;
-      if (save_screenshot(fw, fh, app.screenshot_path, error)) app.local_message = "saved " + app.screenshot_path, app.local_is_error = false;
-      else app.local_message = error, app.local_is_error = true;
-      app.local_until = app.now + 4;
+      if (save_screenshot(fw, fh, app.screenshot_path, error)) app_say(app, "saved " + app.screenshot_path);
+      else app_say(app, error, true);
       app.screenshot_path.clear();
     }
     // A replay ends once the engine is idle and the newest view has been drawn twice.

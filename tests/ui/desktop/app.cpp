@@ -204,6 +204,41 @@ TEST_CASE("the help shows every shortcut without scrolling in a 1280 x 720 windo
   CHECK(small.y + small.h <= app.layout.status.y);
 }
 
+TEST_CASE("every message shown is kept in the log that F3 opens, newest last, at most 200") {
+  Headless imgui;
+  MockRenderer r;
+  SessionWorker w;
+  App app;
+  app.worker = &w, app.renderer = &r;
+  app_init(app);
+  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
+  EventQueue q;
+  settle(app, q);
+  REQUIRE(app.view.load_error.empty());
+  const size_t before = app.message_log.size();  // the worker's "ready" and the like
+  key(q, 49);  // 1: already in initial mode, the app's own message
+  frames(app, q, 2);
+  REQUIRE(app.message_log.size() == before + 1);
+  CHECK(app.message_log.back().text == "already in initial mode");
+  CHECK_FALSE(app.message_log.back().error);
+  key(q, 90, kModControl);  // Ctrl+Z with nothing to undo: the worker's message
+  settle(app, q);
+  REQUIRE(app.message_log.size() == before + 2);
+  CHECK_FALSE(app.message_log.back().text.empty());
+  key(q, 292);  // F3
+  frames(app, q, 3);
+  CHECK(app.messages);
+  CHECK(app.controls.count("messages") == 1);
+  key(q, 256);  // Escape closes it
+  frames(app, q, 3);
+  CHECK_FALSE(app.messages);
+  CHECK(app.controls.count("messages") == 0);
+  for (int k = 0; k < 250; ++k) app_log_message(app, "m" + std::to_string(k), k % 2);
+  CHECK(app.message_log.size() == s2f::desktop::kMessageLogSize);
+  CHECK(app.message_log.back().text == "m249");
+  CHECK(app.message_log.front().text == "m50");
+}
+
 TEST_CASE("events drive the session through the worker: the renderer gets each new face once") {
   Headless imgui;
   MockRenderer r;
