@@ -699,8 +699,9 @@ void draw_load_error(App& app) {
 
 void app_draw_ui(App& app) {
   if (app.view.message_serial != app.seen_message) {
+    for (const SessionView::Message& m : app.view.recent_messages)
+      if (m.serial > app.seen_message) app_log_message(app, m.text, m.error);
     app.seen_message = app.view.message_serial, app.message_until = app.now + 5;
-    app_log_message(app, app.view.message, app.view.message_is_error);
   }
   if (app.view.gesture_serial != app.seen_gesture) app.seen_gesture = app.view.gesture_serial, app.gesture_until = app.now + 2.5;
   draw_canvas(app);

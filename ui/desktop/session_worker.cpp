@@ -53,7 +53,11 @@ void publish(SessionWorker& w, const Eigen::MatrixXd* V_before, const std::strin
   v.snap_gap_px = s.snap_gap_px;
   v.session_path = w.session_path;
   v.last_ms = ms;
-  if (!message.empty()) v.message = message, v.message_is_error = is_error, ++v.message_serial;
+  if (!message.empty()) {
+    v.message = message, v.message_is_error = is_error, ++v.message_serial;
+    if (v.recent_messages.size() >= SessionView::kRecentMessages) v.recent_messages.erase(v.recent_messages.begin());
+    v.recent_messages.push_back({v.message_serial, message, is_error});
+  }
   if (!gesture.empty()) v.gesture = gesture, ++v.gesture_serial;
 }
 

@@ -63,6 +63,15 @@ struct SessionView {
   std::string message;             // the last command's result or refusal, for the status line
   bool message_is_error = false;
   uint64_t message_serial = 0;     // bumps with each message (the UI times its display)
+  // The last messages with their serials, oldest first: the worker may run
+  // several commands between two frames, and the UI's log keeps each one.
+  struct Message {
+    uint64_t serial = 0;
+    std::string text;
+    bool error = false;
+  };
+  std::vector<Message> recent_messages;  // at most kRecentMessages
+  static constexpr size_t kRecentMessages = 32;
   std::string gesture;             // the last recognised gesture ("" none)
   uint64_t gesture_serial = 0;
   std::vector<engine::SessionGap> gaps;  // follow-up: where a redrawn stroke snaps

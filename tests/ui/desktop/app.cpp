@@ -225,6 +225,17 @@ TEST_CASE("every message shown is kept in the log that F3 opens, newest last, at
   settle(app, q);
   REQUIRE(app.message_log.size() == before + 2);
   CHECK_FALSE(app.message_log.back().text.empty());
+  // Three commands the worker runs between two frames: each message is logged.
+  for (int k = 0; k < 3; ++k) {
+    s2f::desktop::UiCommand c;
+    c.kind = s2f::desktop::UiCommand::undo;
+    app_post(app, c);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  while (!worker_idle(w) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  settle(app, q);
+  CHECK(app.message_log.size() == before + 5);
   key(q, 292);  // F3
   frames(app, q, 3);
   CHECK(app.messages);
