@@ -8,6 +8,7 @@
 #include "ui/cli/commands.h"
 #if S2F_HAVE_GUI
 #include "engine/model_folder.h"
+#include "engine/reference_image.h"
 #include "ui/desktop/ui_main.h"
 #endif
 
@@ -16,7 +17,8 @@ namespace s2f::cli {
 namespace {
 
 const char kHelp[] =
-    "usage: sketch2face ui [--model DIR] [--open SESSION.json] [--kiosk [--idle-reset S] [--export-dir DIR]]\n"
+    "usage: sketch2face ui [--model DIR] [--open SESSION.json] [--reference PICTURE]\n"
+    "                      [--kiosk [--idle-reset S] [--export-dir DIR]]\n"
     "                      [--record EVENTS.json | --replay EVENTS.json [--hold]] [--screenshot OUT.png] [--layout OUT.json]\n"
     "                      [--save-session OUT.json] [--export FACE.obj|ply|glb|gltf] [--frame-stats]\n"
     "                      [--autosave FILE | --no-autosave] [--no-live] [--size WxH] [--ui-scale F] [--timeout S]\n"
@@ -25,6 +27,9 @@ const char kHelp[] =
     "  --kiosk           full screen, large controls, no file menu, cannot be quit; back to a blank\n"
     "                    canvas after --idle-reset seconds (90) without input; exports, when\n"
     "                    --export-dir is given, go there only\n"
+    "  --reference PICTURE  a photo or drawing (.png, .jpg) shown under the strokes to trace (Ctrl+I in\n"
+    "                    the window; Ctrl+drag moves it, Ctrl+wheel scales it, V hides it); the face is\n"
+    "                    read from the strokes only, never from the picture\n"
     "  --record FILE     writes every input event of the run (docs/system.md, \"The desktop app\")\n"
     "  --replay FILE     drives the window by a recording instead of the mouse and keyboard, waiting for\n"
     "                    the engine between events, then ends: --screenshot, --layout (the window's\n"
@@ -43,7 +48,7 @@ const char kHelp[] =
     "  --ui-scale F      controls and text F times their size (0.5 to 4; default: the monitor's content\n"
     "                    scale, 2 on a 4K screen set to 200%)\n"
     "  Exit 0; 1: no display, or (replay) the engine did not load; 2: bad command line; 3: a recording\n"
-    "  that does not parse.\n";
+    "  that does not parse, or a --reference picture that does not read.\n";
 
 }  // namespace
 
@@ -51,7 +56,7 @@ int cmd_ui(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1,
-                  {"--model", "--open", "--idle-reset", "--export-dir", "--record", "--replay", "--screenshot", "--layout",
+                  {"--model", "--open", "--reference", "--idle-reset", "--export-dir", "--record", "--replay", "--screenshot", "--layout",
                    "--save-session", "--export", "--autosave", "--size", "--timeout", "--ui-scale"},
                   {"--kiosk", "--frame-stats", "--hold", "--no-autosave", "--no-live", "--help"}, a, error, 0))
     return fail("ui", error, kExitUsage);
@@ -77,6 +82,12 @@ int cmd_ui(int argc, char** argv) {
   o.model_dir = engine::model_folder(a.get("--model"));
   o.weights_dir = engine::weights_folder();
   o.open_path = a.get("--open");
+  o.reference_path = a.get("--reference");
+  if (!o.reference_path.empty()) {
+    if (o.app.kiosk) return fail("ui", "--reference is not offered in kiosk mode", kExitUsage);
+    engine::ReferenceImage probe;  // read once here, so a bad file stops before the window opens
+    if (!engine::reference_image_read(o.reference_path, probe, error)) return fail("ui", error, kExitBadInput);
+  }
   o.record_path = a.get("--record");
   o.replay_path = a.get("--replay");
   if (!o.record_path.empty() && !o.replay_path.empty()) return fail("ui", "give --record or --replay, not both", kExitUsage);

@@ -4,6 +4,8 @@
 // Sections: helpers | actions | events | live preview and mesh sync | frame.
 #include "ui/desktop/app.h"
 
+#include "engine/reference_image.h"
+
 #include <Eigen/Geometry>
 #include <imgui.h>
 
@@ -183,12 +185,44 @@ void app_action_discarding(App& app, Action a) {
       if (app.opt.kiosk) return kiosk_export(app);
       return open_dialog(app, Dialog::export_mesh, "face.obj");
     case Action::screenshot: return open_dialog(app, Dialog::screenshot, "screenshot.png");
+    case Action::reference_open:
+      return open_dialog(app, Dialog::reference, app.reference.path.empty() ? "photo.png" : app.reference.path);
+    case Action::reference_shown:
+      if (app.reference.width == 0) return app_say(app, "no picture to trace: Ctrl+I opens one");
+      app.reference.shown = !app.reference.shown;
+      return;
     case Action::help: app.help = !app.help; return;
     case Action::messages: app.messages = !app.messages; return;
     case Action::frame_time: app.frame_readout = !app.frame_readout; return;
     case Action::quit: return app_request_close(app);
     case Action::none: return;
   }
+}
+
+bool app_load_reference(App& app, const std::string& path) {
+  engine::ReferenceImage img;
+  std::string error;
+  if (!engine::reference_image_read(path, img, error)) {
+    app_say(app, "could not open the picture to trace: " + error, true);
+    return false;
+  }
+  App::Reference& r = app.reference;
+  r.texture = app.renderer ? app.renderer->set_reference(img.rgb.data(), img.width, img.height) : 0;
+  r.path = path, r.width = img.width, r.height = img.height, r.shown = true;
+  // Fitted inside the canvas, centred: the user then moves and scales it onto the guide.
+  r.cx = r.cy = 128, r.scale = 256.0 / std::max(img.width, img.height);
+  app_say(app, "tracing " + path + " (" + std::to_string(img.width) + " x " + std::to_string(img.height) +
+                   "): Ctrl+drag moves it, Ctrl+wheel scales it, V hides it");
+  return true;
+}
+
+void app_zoom_reference(App& app, double steps, double px, double py) {
+  App::Reference& r = app.reference;
+  if (r.width == 0) return;
+  const double f = std::pow(1.1, steps);
+  const double s = std::clamp(r.scale * f, 0.02, 50.0);
+  const double k = s / r.scale;  // the point under the pointer stays put
+  r.cx = px + (r.cx - px) * k, r.cy = py + (r.cy - py) * k, r.scale = s;
 }
 
 void app_say(App& app, const std::string& text, bool error) {
@@ -217,6 +251,10 @@ void pointer_press(App& app, int button, int mods, double pressure) {
                         app.controls["messages"].contains(app.mouse_x, app.mouse_y));
   if (app.dialog != Dialog::none || over_ui || !engine_ready(app)) return;
   if (app.panes != Panes::view3d && app.layout.canvas.contains(app.mouse_x, app.mouse_y)) {
+    if (button == 0 && (mods & kModControl) && app.reference.width > 0 && app.reference.shown) {
+      app.drag = App::Drag::reference;  // Ctrl+drag moves the picture, not the pen
+      return;
+    }
     if (button != 0 && !(button == 1 && app.tools.tool == Tool::brush)) return;
     app.drag = App::Drag::canvas;
     tools_press(app.tools, layout_to_canvas(app.layout, app.mouse_x, app.mouse_y), app.now,
@@ -241,6 +279,8 @@ void pointer_move(App& app, double x, double y, double pressure) {
   if (app.drag == App::Drag::canvas) tools_move(app.tools, layout_to_canvas(app.layout, x, y), app.now, pressure);
   else if (app.drag == App::Drag::orbit) camera_orbit(app.camera, float(dx), float(dy));
   else if (app.drag == App::Drag::pan) camera_pan(app.camera, float(dx), float(dy), app.layout.view3d.h);
+  else if (app.drag == App::Drag::reference && app.layout.scale > 0)
+    app.reference.cx += dx / app.layout.scale, app.reference.cy += dy / app.layout.scale;
 }
 
 void apply_event(App& app, const Event& e) {
@@ -261,6 +301,11 @@ void apply_event(App& app, const Event& e) {
       io.MouseWheel += float(e.y), io.MouseWheelH += float(e.x);
       if (app.dialog == Dialog::none && app.panes != Panes::canvas && app.layout.view3d.contains(app.mouse_x, app.mouse_y))
         camera_zoom(app.camera, float(e.y));
+      else if (app.dialog == Dialog::none && io.KeyCtrl && app.reference.width > 0 && app.reference.shown &&
+               app.panes != Panes::view3d && app.layout.canvas.contains(app.mouse_x, app.mouse_y)) {
+        const Eigen::RowVector2d p = layout_to_canvas(app.layout, app.mouse_x, app.mouse_y);
+        app_zoom_reference(app, e.y, p.x(), p.y());
+      }
       break;
     case EventType::key: {
       if (e.key >= 0 && e.key < 512) io.KeysDown[e.key] = e.action != 0;

@@ -35,7 +35,7 @@ struct AppOptions {
   float ui_scale = 0;             // controls and text; 0: the window's content scale (1 without one)
 };
 
-enum class Dialog { none, open, save, export_mesh, screenshot, confirm_close, confirm_new, recover };
+enum class Dialog { none, open, save, export_mesh, screenshot, reference, confirm_close, confirm_new, recover };
 
 struct App {
   AppOptions opt;
@@ -54,7 +54,7 @@ struct App {
   bool cmap_from_template = false;    // colour map: from the template instead of the last operation
   // Input.
   double mouse_x = -1, mouse_y = -1;
-  enum class Drag { none, canvas, orbit, pan } drag = Drag::none;
+  enum class Drag { none, canvas, orbit, pan, reference } drag = Drag::none;
   double now = 0, last_input = 0;
   // Dialogs and panels.
   Dialog dialog = Dialog::none;
@@ -64,6 +64,17 @@ struct App {
   std::string dialog_path;
   Action confirm_action = Action::none;  // confirm_new: what the unsaved work would be discarded for
   bool help = false, frame_readout = false;
+  // A picture to trace, under the strokes (Ctrl+I). The view's, not the
+  // session's: the engine never sees it, and a saved session does not hold it.
+  struct Reference {
+    std::string path;
+    int width = 0, height = 0;  // 0: none
+    uintptr_t texture = 0;      // the renderer's (0 with the mock)
+    double cx = 128, cy = 128;  // its centre on the canvas (canvas px)
+    double scale = 1;           // canvas px per image px
+    float opacity = 0.4f;
+    bool shown = true;
+  } reference;
   float help_overflow = 0;  // how far the help's content ran past its window last frame (px; 0: all of it seen)
   // What the window does after the frame.
   bool should_close = false;
@@ -118,6 +129,11 @@ void app_action_discarding(App& app, Action a);
 // autosave as unsaved work, or start blank and remove the autosave file.
 void app_recover(App& app, bool accept);
 void app_post(App& app, const UiCommand& c);
+// Reads `path` as the picture to trace, fitted to the canvas; on failure the
+// status line says why and the picture before stays.
+bool app_load_reference(App& app, const std::string& path);
+// Scales the picture by 1.1^steps about canvas point (px, py).
+void app_zoom_reference(App& app, double steps, double px, double py);
 // A message of the app's own on the status line (screenshots, kiosk reset), logged with the worker's.
 void app_say(App& app, const std::string& text, bool error = false);
 // Adds a message to the log (at most kMessageLogSize kept).

@@ -143,6 +143,8 @@ void draw_toolbar(App& app) {
     if (button(app, "Export", "export", false, ok)) app_action(app, Action::export_mesh);
     ImGui::SameLine();
     if (button(app, "Screenshot", "screenshot")) app_action(app, Action::screenshot);
+    ImGui::SameLine();
+    if (button(app, "Trace picture", "reference_open")) app_action(app, Action::reference_open);
     separator();
   } else if (!app.opt.export_dir.empty()) {
     if (button(app, "Save my face", "export", false, ok)) app_action(app, Action::export_mesh);
@@ -221,6 +223,17 @@ void draw_toolbar(App& app) {
   if (button(app, app.panes == Panes::both ? "Layout: both (Tab)" : app.panes == Panes::canvas ? "Layout: canvas (Tab)" : "Layout: 3D (Tab)",
              "panes"))
     app_action(app, Action::panes_cycle);
+  if (app.reference.width > 0) {
+    separator();
+    checkbox("Picture (V)", &app.reference.shown);
+    ImGui::SameLine();
+    const float w = 90 * ImGui::GetIO().FontGlobalScale;
+    wrap_for(w);
+    ImGui::SetNextItemWidth(w);
+    ImGui::SliderFloat("##opacity", &app.reference.opacity, 0.1f, 1.f, "%.1f");
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    app.controls["reference_opacity"] = Rect{a.x, a.y, b.x - a.x, b.y - a.y};
+  }
   // The rows' height, for the next frame's layout (a narrow window wraps them).
   app.toolbar_h = ImGui::GetCursorPosY() - ImGui::GetStyle().ItemSpacing.y + ImGui::GetStyle().WindowPadding.y;
   ImGui::End();
@@ -255,6 +268,12 @@ void draw_canvas(App& app) {
   app.canvas_face_shown = face != 0;
   if (opaque) dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
   dl->PushClipRect(ImVec2(c.x, c.y), ImVec2(c.x + c.w, c.y + c.h), true);
+  const App::Reference& ref = app.reference;
+  if (ref.width > 0 && ref.shown && ref.texture && !(st.mode == SessionMode::refine && st.yaw != 0)) {
+    const double hw = 0.5 * ref.width * ref.scale, hh = 0.5 * ref.height * ref.scale;
+    dl->AddImage(ImTextureID(ref.texture), to_window(l, ref.cx - hw, ref.cy - hh), to_window(l, ref.cx + hw, ref.cy + hh),
+                 ImVec2(0, 0), ImVec2(1, 1), IM_COL32(255, 255, 255, int(255 * std::clamp(ref.opacity, 0.f, 1.f))));
+  }
   const float thick = float(ink_line_width(l));
   const bool segments = !st.curves.empty() && st.mode != SessionMode::initial;
   // The sketch was drawn in the front view: in refinement's other views it
@@ -462,6 +481,7 @@ void path_dialog(App& app, const char* title, const char* prompt) {
     case Dialog::save: c.kind = UiCommand::save; app_post(app, c); break;
     case Dialog::export_mesh: c.kind = UiCommand::export_mesh; app_post(app, c); break;
     case Dialog::screenshot: app.screenshot_path = c.path, app.screenshot_wait = 2; break;
+    case Dialog::reference: app_load_reference(app, c.path); break;
     default: break;
   }
   app.dialog = Dialog::none;
@@ -483,6 +503,7 @@ void draw_dialogs(App& app) {
     case Dialog::save: title = "Save session"; break;
     case Dialog::export_mesh: title = "Export face"; break;
     case Dialog::screenshot: title = "Save screenshot"; break;
+    case Dialog::reference: title = "Picture to trace"; break;
     case Dialog::confirm_close: title = "Unsaved work"; break;
     case Dialog::confirm_new: title = "Unsaved work##new"; break;
     case Dialog::recover: title = "Recover"; break;
@@ -505,6 +526,9 @@ void draw_dialogs(App& app) {
     case Dialog::save: path_dialog(app, title, "Save the session as (.json):"); break;
     case Dialog::export_mesh: path_dialog(app, title, "Export the face as (.obj, .ply, .glb or .gltf):"); break;
     case Dialog::screenshot: path_dialog(app, title, "Save a screenshot as (.png):"); break;
+    case Dialog::reference:
+      path_dialog(app, title, "A photo or drawing to trace under the strokes (.png, .jpg; the face is not read from it):");
+      break;
     case Dialog::confirm_close:
       ImGui::TextUnformatted("The session has unsaved work. Close anyway?");
       if (button(app, "Save first", "dialog_save")) {

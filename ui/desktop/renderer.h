@@ -47,6 +47,10 @@ class FaceRenderer {
   // on 256 x 256), shaded pale on the paper's colour, into a w x h image whose
   // first row is the canvas's bottom (like draw's). Returns its texture, 0 for none.
   virtual uintptr_t draw_canvas_view(int w, int h, double yaw) = 0;
+  // The picture to trace under the canvas's strokes, w x h RGB bytes, top row
+  // first (engine::ReferenceImage); replaces the one before. Returns its
+  // texture, 0 for none (w or h 0 removes it).
+  virtual uintptr_t set_reference(const uint8_t* /*rgb*/, int /*w*/, int /*h*/) { return 0; }
   // A Dear ImGui draw callback (ImDrawCallback) that turns blending off for
   // the opaque quads after it (the canvas paper, the 3D image): software GL
   // pays for every blended pixel. Null: none.

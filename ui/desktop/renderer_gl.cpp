@@ -149,6 +149,7 @@ class GlRenderer final : public FaceRenderer {
     glDeleteVertexArrays(1, &vao_);
     GLuint b[] = {vbo_, tri_, lines_, points_};
     glDeleteBuffers(4, b);
+    if (reference_) glDeleteTextures(1, &reference_);
     for (Target* t : {&view_, &canvas_.target}) {
       glDeleteFramebuffers(1, &t->fbo);
       glDeleteTextures(1, &t->tex);
@@ -222,6 +223,23 @@ class GlRenderer final : public FaceRenderer {
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(idx.size() * sizeof(unsigned)), idx.data(), GL_STATIC_DRAW);
     n_points_ = int(idx.size());
     ++revision_;
+  }
+
+  uintptr_t set_reference(const uint8_t* rgb, int w, int h) override {
+    if (reference_) glDeleteTextures(1, &reference_), reference_ = 0;
+    if (!rgb || w <= 0 || h <= 0) return 0;
+    glGenTextures(1, &reference_);
+    glBindTexture(GL_TEXTURE_2D, reference_);
+    GLint align = 4;
+    glGetIntegerv(GL_UNPACK_ALIGNMENT, &align);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);  // rows of w * 3 bytes
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, w, h, 0, GL_RGB, GL_UNSIGNED_BYTE, rgb);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, align);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);  // scaled to the canvas
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return reference_;
   }
 
   void (*opaque_callback())(const ImDrawList*, const ImDrawCmd*) override {
@@ -388,6 +406,7 @@ class GlRenderer final : public FaceRenderer {
   }
 
   GLuint program_ = 0, vao_ = 0, vbo_ = 0, tri_ = 0, lines_ = 0, points_ = 0;
+  GLuint reference_ = 0;  // the picture to trace (set_reference)
   Target view_;                                  // the 3D pane
   struct { Target target; CanvasKey key; } canvas_;  // the canvas's view in refinement
   int n_ = 0, tris_ = 0, n_lines_ = 0, n_points_ = 0;

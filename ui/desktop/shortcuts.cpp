@@ -9,7 +9,7 @@ namespace {
 // GLFW key codes (glfw3.h); spelled out so this file needs no GLFW header.
 enum : int {
   K_1 = 49, K_2 = 50, K_3 = 51, K_A = 65, K_B = 66, K_C = 67, K_D = 68, K_E = 69, K_F = 70, K_G = 71,
-  K_H = 72, K_L = 76, K_M = 77, K_N = 78, K_O = 79, K_P = 80, K_Q = 81, K_R = 82, K_S = 83, K_T = 84,
+  K_H = 72, K_I = 73, K_L = 76, K_M = 77, K_N = 78, K_O = 79, K_P = 80, K_Q = 81, K_R = 82, K_S = 83, K_T = 84,
   K_U = 85, K_W = 87, K_Y = 89, K_Z = 90, K_LBRACKET = 91, K_RBRACKET = 93, K_MINUS = 45, K_EQUAL = 61,
   K_SLASH = 47, K_TAB = 258, K_DELETE = 261, K_F1 = 290, K_F2 = 291, K_F3 = 292, K_F12 = 301, K_X = 88, K_K = 75, K_V = 86,
 };
@@ -51,6 +51,8 @@ const std::vector<Shortcut>& shortcuts() {
       {Action::save_as, K_S, kModControl | kModShift, "Ctrl+Shift+S", "save the session as", false},
       {Action::export_mesh, K_E, kModControl, "Ctrl+E", "export the face (.obj, .ply, .glb, .gltf)", true},
       {Action::screenshot, K_F12, 0, "F12", "save a screenshot (.png)", false},
+      {Action::reference_open, K_I, kModControl, "Ctrl+I", "a picture to trace under the strokes (Ctrl+drag moves it, Ctrl+wheel scales it)", false},
+      {Action::reference_shown, K_V, 0, "V", "the picture to trace shown / hidden", false},
       {Action::help, K_F1, 0, "F1", "this help", true},
       {Action::help, K_SLASH, kModShift, "?", "this help", true},
       {Action::messages, K_F3, 0, "F3", "the messages so far (or click the status line)", true},

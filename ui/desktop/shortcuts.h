@@ -11,7 +11,7 @@ enum class Action {
   radius_up, radius_down, strength_up, strength_down, bulge, depress,
   undo, redo, clear, from_template,
   panes_cycle, reset_view, wireframe, colour_map, handles_3d, colour_source, front_view, side_view,
-  new_session, open, save, save_as, export_mesh, screenshot,
+  new_session, open, save, save_as, export_mesh, screenshot, reference_open, reference_shown,
   help, messages, frame_time, quit,
   none,
 };

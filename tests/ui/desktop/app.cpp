@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "engine/model_folder.h"
+#include "geom/mesh/image.h"
 #include "base/source_dirs.h"
 
 using namespace s2f::desktop;
@@ -30,6 +31,9 @@ struct MockRenderer final : FaceRenderer {
   long canvas_views = 0;
   double canvas_yaw = -1;
   uintptr_t draw_canvas_view(int, int, double yaw) override { return ++canvas_views, canvas_yaw = yaw, 7; }
+  long references = 0;
+  int reference_w = 0;
+  uintptr_t set_reference(const uint8_t*, int w, int) override { return ++references, reference_w = w, 9; }
 };
 
 struct Headless {
@@ -248,6 +252,86 @@ TEST_CASE("every message shown is kept in the log that F3 opens, newest last, at
   CHECK(app.message_log.size() == s2f::desktop::kMessageLogSize);
   CHECK(app.message_log.back().text == "m249");
   CHECK(app.message_log.front().text == "m50");
+}
+
+TEST_CASE("a picture to trace lies under the strokes: Ctrl+drag moves it, Ctrl+wheel scales it, V hides it, a bad file keeps it") {
+  Headless imgui;
+  MockRenderer r;
+  SessionWorker w;
+  App app;
+  app.worker = &w, app.renderer = &r;
+  app.opt.live = false;
+  app_init(app);
+  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
+  EventQueue q;
+  settle(app, q);
+  REQUIRE(app.view.load_error.empty());
+  const std::string dir = fresh_dir("ui_reference");
+  s2f::geom::Image photo(200, 100, 3, 180);
+  std::string error;
+  REQUIRE(s2f::geom::write_png(dir + "/photo.png", photo, error));
+  REQUIRE(app_load_reference(app, dir + "/photo.png"));
+  CHECK(r.references == 1);
+  CHECK(r.reference_w == 200);
+  CHECK(app.reference.texture == 9);
+  CHECK(app.reference.scale == Approx(256.0 / 200));  // fitted to the canvas
+  CHECK(app.message_log.back().text.find("tracing") == 0);
+  frames(app, q, 2);
+  CHECK(app.controls.count("reference_opacity") == 1);
+
+  // Ctrl+drag: the picture moves by the pointer's canvas distance, and no stroke is drawn.
+  const Layout& l = app.layout;
+  const Eigen::RowVector2d a = layout_to_window(l, 100, 100), b = layout_to_window(l, 130, 90);
+  Event m = ev(EventType::move);
+  m.x = a.x(), m.y = a.y();
+  q.push(m);
+  Event press = ev(EventType::button);
+  press.action = 1, press.mods = kModControl;
+  q.push(press);
+  m.x = b.x(), m.y = b.y();
+  q.push(m);
+  press.action = 0;
+  q.push(press);
+  settle(app, q);
+  CHECK(app.reference.cx == Approx(158).margin(1e-6));
+  CHECK(app.reference.cy == Approx(118).margin(1e-6));
+  CHECK(app.view.state.strokes.empty());
+
+  // Ctrl+wheel scales it about the pointer (canvas 130, 90), which stays put.
+  Event ctrl = ev(EventType::key);
+  ctrl.key = 341, ctrl.action = 1, ctrl.mods = kModControl;
+  q.push(ctrl);
+  Event wheel = ev(EventType::scroll);
+  wheel.y = 1;
+  q.push(wheel);
+  ctrl.action = 0, ctrl.mods = 0;
+  q.push(ctrl);
+  frames(app, q, 2);
+  CHECK(app.reference.scale == Approx(1.1 * 256.0 / 200));
+  CHECK(app.reference.cx == Approx(130 + 28 * 1.1));
+  CHECK(app.reference.cy == Approx(90 + 28 * 1.1));
+  // Without Ctrl the wheel over the canvas leaves it alone.
+  q.push(wheel);
+  frames(app, q, 2);
+  CHECK(app.reference.scale == Approx(1.1 * 256.0 / 200));
+
+  key(q, 86);  // V
+  frames(app, q, 2);
+  CHECK_FALSE(app.reference.shown);
+  key(q, 86);
+  frames(app, q, 2);
+  CHECK(app.reference.shown);
+
+  {
+    std::FILE* f = std::fopen((dir + "/bad.png").c_str(), "wb");
+    std::fputs("\x89PNG\r\n\x1a\n not really", f);
+    std::fclose(f);
+  }
+  CHECK_FALSE(app_load_reference(app, dir + "/bad.png"));
+  CHECK(app.message_log.back().error);
+  CHECK(app.message_log.back().text.find("bad.png") != std::string::npos);
+  CHECK(app.reference.width == 200);  // the picture before stays
+  CHECK(r.references == 1);
 }
 
 TEST_CASE("events drive the session through the worker: the renderer gets each new face once") {
