@@ -64,6 +64,10 @@ struct App {
   std::string dialog_path;
   Action confirm_action = Action::none;  // confirm_new: what the unsaved work would be discarded for
   bool help = false, frame_readout = false;
+  // Initial mode: the template face's curves, faint, where and how large the
+  // canvas expects a face (a drawing off that scale reads as a face of
+  // another size).
+  bool guide = true;
   // A picture to trace, under the strokes (Ctrl+I). The view's, not the
   // session's: the engine never sees it, and a saved session does not hold it.
   struct Reference {

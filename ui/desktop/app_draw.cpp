@@ -220,6 +220,10 @@ void draw_toolbar(App& app) {
   ImGui::SameLine();
   checkbox("Handles", &app.draw.handles);
   ImGui::SameLine();
+  if (m == SessionMode::initial) {
+    checkbox("Guide", &app.guide);
+    ImGui::SameLine();
+  }
   if (button(app, app.panes == Panes::both ? "Layout: both (Tab)" : app.panes == Panes::canvas ? "Layout: canvas (Tab)" : "Layout: 3D (Tab)",
              "panes"))
     app_action(app, Action::panes_cycle);
@@ -275,6 +279,18 @@ void draw_canvas(App& app) {
                  ImVec2(0, 0), ImVec2(1, 1), IM_COL32(255, 255, 255, int(255 * std::clamp(ref.opacity, 0.f, 1.f))));
   }
   const float thick = float(ink_line_width(l));
+  app.controls.erase("guide");
+  if (app.guide && st.mode == SessionMode::initial && app.worker && ready(app)) {
+    const engine::FaceInfer& fi = app.worker->engine.infer;
+    Eigen::RowVector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+    for (const auto& h : fi.handles.curves) {
+      const Eigen::MatrixX2d P = project_to_canvas(fi.model.V_template, h.vertices, 0);
+      polyline(dl, l, P, IM_COL32(110, 140, 200, 90), 1.f, h.closed);
+      if (P.rows()) lo = lo.cwiseMin(P.colwise().minCoeff()), hi = hi.cwiseMax(P.colwise().maxCoeff());
+    }
+    const ImVec2 a = to_window(l, lo.x(), lo.y()), b = to_window(l, hi.x(), hi.y());
+    if (hi.x() >= lo.x()) app.controls["guide"] = Rect{a.x, a.y, b.x - a.x, b.y - a.y};  // where it lies (tests, layout file)
+  }
   const bool segments = !st.curves.empty() && st.mode != SessionMode::initial;
   // The sketch was drawn in the front view: in refinement's other views it
   // would lie across the face the canvas shows, so only the face and its

@@ -334,6 +334,38 @@ TEST_CASE("a picture to trace lies under the strokes: Ctrl+drag moves it, Ctrl+w
   CHECK(r.references == 1);
 }
 
+TEST_CASE("initial mode shows the template's curves as a guide on the canvas, the Guide box and other modes hide it") {
+  Headless imgui;
+  MockRenderer r;
+  SessionWorker w;
+  App app;
+  app.worker = &w, app.renderer = &r;
+  app.opt.live = false;
+  app_init(app);
+  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
+  EventQueue q;
+  settle(app, q);
+  REQUIRE(app.view.load_error.empty());
+  frames(app, q, 1);
+  REQUIRE(app.controls.count("guide") == 1);
+  const Rect g = app.controls["guide"], c = app.layout.canvas;
+  // Inside the canvas, a head-sized part of it (the canvas is 256 px, 9 px to the cm).
+  CHECK(g.x > c.x);
+  CHECK(g.x + g.w < c.x + c.w);
+  CHECK(g.y > c.y);
+  CHECK(g.y + g.h < c.y + c.h);
+  CHECK(g.w > 0.4f * c.w);
+  CHECK(g.w < 0.9f * c.w);
+  app.guide = false;
+  frames(app, q, 1);
+  CHECK(app.controls.count("guide") == 0);
+  app.guide = true;
+  key(q, 50);  // 2: follow-up mode shows the face's own curves instead
+  settle(app, q);
+  CHECK(app.view.state.mode == s2f::engine::SessionMode::follow_up);
+  CHECK(app.controls.count("guide") == 0);
+}
+
 TEST_CASE("events drive the session through the worker: the renderer gets each new face once") {
   Headless imgui;
   MockRenderer r;

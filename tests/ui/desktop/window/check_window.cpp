@@ -181,7 +181,9 @@ int main(int argc, char** argv) {
       for (int x = int(canvas.x) + 2; x < int(canvas.x + canvas.w) - 2; ++x) {
         if (x >= hint.x - 2 && x < hint.x + hint.w + 2 && y >= hint.y - 2 && y < hint.y + hint.h + 2) continue;
         if (y < canvas.y + 60) continue;  // the mode title and gesture banner sit at the top
-        inked += !near_colour(img.at(x, y), kPaper[0], kPaper[1], kPaper[2], 30);
+        // Ink is dark; the initial mode's guide (the template's curves, faint blue-grey over the paper) is not.
+        const uint8_t* q = img.at(x, y);
+        inked += !near_colour(q, kPaper[0], kPaper[1], kPaper[2], 30) && 0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2] < 185;
       }
     check(inked < 50, "canvas blank outside the hint (" + std::to_string(inked) + " ink pixels)");
   }
