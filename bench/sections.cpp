@@ -428,20 +428,30 @@ bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& erro
   engine::live_stop(live);
   const double rate = double(live.computed) / drawing_s;
 
-  // Autosave: the app rewrites the whole session file after every operation,
-  // so its cost grows with the sketch; timed at the stroke cap (the recorded
-  // strokes repeated to kSessionMaxStrokes draws), best of three.
+  // Autosave: the app rewrites the whole session file after every operation;
+  // timed at the stroke cap (the recorded strokes repeated to
+  // kSessionMaxStrokes draws), best of three. The session keeps each logged
+  // op's text (Session::log_text), so a write serialises the new op only,
+  // then joins the texts and writes the bytes; beside it, the whole log
+  // serialised afresh, as every write did before.
   std::vector<engine::SessionOp> recorded, log;
   uint64_t unused = 0;
   if (!engine::session_file_read(dir + "initial.json", recorded, unused, error)) return false;
   for (size_t k = 0; log.size() < engine::kSessionMaxStrokes; ++k)
     if (recorded[k % recorded.size()].kind == engine::SessionOpKind::stroke) log.push_back(recorded[k % recorded.size()]);
   const std::string autosave = s2f::binary_dir() + "/bench_autosave.json";
-  double autosave_ms = 1e30;
+  double autosave_ms = 1e30, whole_ms = 1e30;
+  std::vector<std::string> texts;
+  for (size_t k = 0; k + 1 < log.size(); ++k) texts.push_back(engine::session_op_text(log[k]));
   for (int r = 0; r < 3; ++r) {
     s2f::Timer t;
     if (!engine::session_file_write(autosave, log, 0, error)) return false;
-    autosave_ms = std::min(autosave_ms, t.ms());
+    whole_ms = std::min(whole_ms, t.ms());
+    s2f::Timer t2;
+    texts.push_back(engine::session_op_text(log.back()));
+    if (!s2f::write_file_atomically(autosave, engine::session_file_compose(texts, 0), error)) return false;
+    autosave_ms = std::min(autosave_ms, t2.ms());
+    texts.pop_back();
   }
   std::string written;
   if (!s2f::read_whole_file(autosave, written, error)) return false;
@@ -475,12 +485,14 @@ bool bench_engine(const BenchOptions& opt, SectionResult& out, std::string& erro
               {"targets_ms", {{"initial_median", 8}, {"initial_p99", 16}, {"follow_up_median", 10}}},
               {"live", {{"posts", live.posted}, {"faces", live.computed}, {"dropped", live.dropped},
                         {"drawing_s", fixed(drawing_s, 3)}, {"faces_per_s", fixed(rate, 1)}}},
-              {"autosave_at_cap", {{"strokes", log.size()}, {"bytes", written.size()}, {"ms", fixed(autosave_ms, 2)}}}};
+              {"autosave_at_cap", {{"strokes", log.size()}, {"bytes", written.size()}, {"ms", fixed(autosave_ms, 2)},
+                                   {"whole_log_ms", fixed(whole_ms, 2)}}}};
   tx << "  targets: initial < 8 ms median, < 16 ms p99; follow-up < 10 ms median\n";
   tx << "  live: " << live.posted << " posts at 120 Hz over " << fmt("%.2f", drawing_s) << " s -> " << live.computed
      << " faces (" << fmt("%.1f", rate) << " per second), " << live.dropped << " stale requests dropped\n";
   tx << "  autosave at the cap: " << log.size() << " strokes, " << written.size() / 1024 << " kB written in "
-     << fmt("%.2f", autosave_ms) << " ms (after every operation, flushed to disk)\n";
+     << fmt("%.2f", autosave_ms) << " ms (after every operation, flushed to disk; the whole log serialised afresh: "
+     << fmt("%.2f", whole_ms) << " ms)\n";
   out.text = tx.str();
   return true;
 }

@@ -75,14 +75,23 @@ void recompute_normals(Session& s) {
   s.N = s.state.V.rows() && s.engine ? geom::per_vertex_normals(s.state.V, s.engine->infer.model.F) : Eigen::MatrixXd();
 }
 
+// The autosave file as it will be with `op` logged (written first, so a
+// failing write refuses the command). Each logged op's text is kept, so the
+// write costs one op's serialising and the file's bytes, not the whole log's.
+bool autosave_write(Session& s, const SessionOp& op, uint64_t mesh_hash, std::string& error) {
+  if (s.autosave_path.empty()) return true;
+  if (s.log_text.size() > s.log.size()) s.log_text.clear();
+  while (s.log_text.size() < s.log.size()) s.log_text.push_back(session_op_text(s.log[s.log_text.size()]));
+  s.log_text.push_back(session_op_text(op));
+  if (write_file_atomically(s.autosave_path, session_file_compose(s.log_text, mesh_hash), error)) return true;
+  s.log_text.pop_back();
+  return false;
+}
+
 // The state moves on: the old one onto the undo stack, the op into the log,
 // the autosave file rewritten first so a failing write refuses the command.
 bool commit(Session& s, SessionState&& next, const SessionOp& op, std::string& error) {
-  if (!s.autosave_path.empty()) {
-    std::vector<SessionOp> log = s.log;
-    log.push_back(op);
-    if (!session_file_write(s.autosave_path, log, session_mesh_hash(next.V), error)) return false;
-  }
+  if (!autosave_write(s, op, session_mesh_hash(next.V), error)) return false;
   s.undo_stack.push_back(std::move(s.state));
   if (s.undo_stack.size() > s.history_depth) s.undo_stack.erase(s.undo_stack.begin());
   s.redo_stack.clear();
@@ -1032,11 +1041,7 @@ bool session_undo(Session& s, std::string& error) {
   }
   SessionOp op;
   op.kind = SessionOpKind::undo;
-  if (!s.autosave_path.empty()) {
-    std::vector<SessionOp> log = s.log;
-    log.push_back(op);
-    if (!session_file_write(s.autosave_path, log, session_mesh_hash(s.undo_stack.back().V), error)) return false;
-  }
+  if (!autosave_write(s, op, session_mesh_hash(s.undo_stack.back().V), error)) return false;
   s.redo_stack.push_back(std::move(s.state));
   s.state = std::move(s.undo_stack.back());
   s.undo_stack.pop_back();
@@ -1053,11 +1058,7 @@ bool session_redo(Session& s, std::string& error) {
   }
   SessionOp op;
   op.kind = SessionOpKind::redo;
-  if (!s.autosave_path.empty()) {
-    std::vector<SessionOp> log = s.log;
-    log.push_back(op);
-    if (!session_file_write(s.autosave_path, log, session_mesh_hash(s.redo_stack.back().V), error)) return false;
-  }
+  if (!autosave_write(s, op, session_mesh_hash(s.redo_stack.back().V), error)) return false;
   s.undo_stack.push_back(std::move(s.state));
   s.state = std::move(s.redo_stack.back());
   s.redo_stack.pop_back();

@@ -136,6 +136,10 @@ struct Session {
   size_t history_depth = kSessionHistoryDepth;
   size_t max_strokes = kSessionMaxStrokes;
   std::vector<SessionOp> log;     // every applied operation, undo/redo included
+  // log_text[i]: log[i] as the session file writes it (session_op_text), so
+  // the autosave serialises each operation once. Both only grow, and a new
+  // Session starts both empty; autosave_write fills in what is missing.
+  std::vector<std::string> log_text;
   Eigen::MatrixXd N;              // #V by 3 vertex normals of state.V
   SessionTimings timings;         // of the last command that made a face
   std::string autosave_path;      // non-empty: the session file rewritten after each operation

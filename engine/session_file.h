@@ -21,6 +21,11 @@ constexpr size_t kSessionMaxTotalPoints = 4000000;
 
 // The JSON text of `log` with the mesh checksum `mesh_hash`.
 std::string session_file_dump(const std::vector<SessionOp>& log, uint64_t mesh_hash);
+// The same text from each operation's own (session_op_text, what the
+// autosave keeps per operation so that it serialises each one once):
+// session_file_compose(texts of log, h) == session_file_dump(log, h).
+std::string session_op_text(const SessionOp& op);
+std::string session_file_compose(const std::vector<std::string>& op_texts, uint64_t mesh_hash);
 // Writes it atomically (temporary, fsync, rename).
 bool session_file_write(const std::string& path, const std::vector<SessionOp>& log, uint64_t mesh_hash,
                         std::string& error);

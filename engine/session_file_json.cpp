@@ -189,6 +189,37 @@ std::string session_file_dump(const std::vector<SessionOp>& log, uint64_t mesh_h
   return j.dump(1) + "\n";
 }
 
+std::string session_op_text(const SessionOp& op) {
+  // As dump(1) writes an element of the top object's "ops" array: two more
+  // spaces on every line (a JSON string holds no raw newline).
+  const std::string t = op_json(op).dump(1);
+  std::string out = "  ";
+  out.reserve(t.size() + t.size() / 8);
+  for (char c : t) {
+    out += c;
+    if (c == '\n') out += "  ";
+  }
+  return out;
+}
+
+std::string session_file_compose(const std::vector<std::string>& op_texts, uint64_t mesh_hash) {
+  // The file without its operations, then the array spliced in where dump(1) wrote "[]".
+  std::string frame = session_file_dump({}, mesh_hash);
+  if (op_texts.empty()) return frame;
+  const std::string empty = "\"ops\": []";
+  const size_t at = frame.find(empty);
+  size_t n = 0;
+  for (const std::string& t : op_texts) n += t.size() + 2;
+  std::string ops = "\"ops\": [\n";
+  ops.reserve(n + 16);
+  for (size_t k = 0; k < op_texts.size(); ++k) {
+    ops += op_texts[k];
+    ops += k + 1 < op_texts.size() ? ",\n" : "\n";
+  }
+  ops += " ]";
+  return frame.replace(at, empty.size(), ops);
+}
+
 bool session_file_write(const std::string& path, const std::vector<SessionOp>& log, uint64_t mesh_hash,
                         std::string& error) {
   return write_file_atomically(path, session_file_dump(log, mesh_hash), error);

@@ -278,3 +278,39 @@ TEST_CASE("session files: a killed session is recovered from its autosave, all b
   CHECK(s.log.size() <= size_t(done) + 1);
   // No temporary left half-written beside it is read: the file parsed and replayed to its checksum.
 }
+
+TEST_CASE("session files: the text made from each operation's own is the whole file's dump, byte for byte",
+          "[session][file]") {
+  std::string error;
+  CHECK(session_file_compose({}, 0x0123456789abcdefull) == session_file_dump({}, 0x0123456789abcdefull));
+  for (const std::string& name : recorded_files()) {
+    INFO(name);
+    std::vector<SessionOp> ops;
+    uint64_t hash = 0;
+    REQUIRE(session_file_read(sessions_dir() + "/" + name, ops, hash, error));
+    std::vector<std::string> texts;
+    for (const SessionOp& o : ops) texts.push_back(session_op_text(o));
+    CHECK(session_file_compose(texts, hash) == session_file_dump(ops, hash));
+  }
+}
+
+TEST_CASE("session files: the autosave after every operation, undo and redo included, is the session's whole dump",
+          "[session][file]") {
+  std::string error;
+  const std::string dir = test_temp_dir("session_autosave_text");
+  Session s = fresh();
+  s.autosave_path = dir + "/autosave.json";
+  // Strokes, a mode change and follow-up edits, undo and redo: every kind of write.
+  drive_follow_up(s);
+  REQUIRE(session_undo(s, error));
+  REQUIRE(session_undo(s, error));
+  REQUIRE(session_redo(s, error));
+  REQUIRE(s.log.size() > 5);
+  CHECK(s.log_text.size() == s.log.size());
+  std::string written;
+  REQUIRE(read_whole_file(s.autosave_path, written, error));
+  CHECK(written == session_file_dump(s.log, session_mesh_hash(s.state.V)));
+  // A session that starts afresh starts its texts afresh too.
+  session_start(test_engine(), s);
+  CHECK(s.log_text.empty());
+}
