@@ -105,6 +105,37 @@ void stroke(EventQueue& q, const Layout& l, const std::vector<Eigen::RowVector2d
   q.push(b);
 }
 
+// An app on a loaded engine, headless: where most cases start.
+struct LoadedApp {
+  Headless imgui;
+  MockRenderer r;
+  SessionWorker w;
+  App app;
+  EventQueue q;
+  explicit LoadedApp(int width = 1600, int height = 900, bool live = true) {
+    app.worker = &w, app.renderer = &r;
+    app.width = width, app.height = height;
+    app.opt.live = live;
+    app_init(app);
+    worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
+    settle(app, q);
+    REQUIRE(app.view.load_error.empty());
+  }
+};
+
+// Key `k` opens the panel whose rectangle is controls[name] and whose flag is `open`; Escape closes it.
+void check_opens_and_escape_closes(App& app, EventQueue& q, int k, const bool& open, const char* name) {
+  INFO(name);
+  key(q, k);
+  frames(app, q, 3);
+  CHECK(open);
+  CHECK(app.controls.count(name) == 1);
+  key(q, 256);  // Escape
+  frames(app, q, 3);
+  CHECK_FALSE(open);
+  CHECK(app.controls.count(name) == 0);
+}
+
 // A fresh folder for a test's files under the build folder.
 std::string fresh_dir(const std::string& name) {
   const std::string dir = s2f::binary_dir() + "/" + name;
@@ -158,17 +189,9 @@ TEST_CASE("a missing model folder gives a message in the window, and the canvas 
 }
 
 TEST_CASE("a narrow window wraps the toolbar: every control stays inside it, the panes move down") {
-  Headless imgui;
-  MockRenderer r;
-  SessionWorker w;
-  App app;
-  app.worker = &w, app.renderer = &r;
-  app.width = 640, app.height = 600;
-  app_init(app);
-  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
-  EventQueue q;
-  settle(app, q);
-  REQUIRE(app.view.load_error.empty());
+  LoadedApp t(640, 600);
+  App& app = t.app;
+  EventQueue& q = t.q;
   frames(app, q, 2);
   for (const char* name : {"new", "help_button", "template", "panes", "tool_pen", "reset_view"}) {
     INFO(name);
@@ -182,17 +205,9 @@ TEST_CASE("a narrow window wraps the toolbar: every control stays inside it, the
 }
 
 TEST_CASE("the help shows every shortcut without scrolling in a 1280 x 720 window and stays inside an 800 x 600 one") {
-  Headless imgui;
-  MockRenderer r;
-  SessionWorker w;
-  App app;
-  app.worker = &w, app.renderer = &r;
-  app.width = 1280, app.height = 720;
-  app_init(app);
-  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
-  EventQueue q;
-  settle(app, q);
-  REQUIRE(app.view.load_error.empty());
+  LoadedApp t(1280, 720);
+  App& app = t.app;
+  EventQueue& q = t.q;
   key(q, 290);  // F1
   frames(app, q, 4);
   REQUIRE(app.help);
@@ -209,16 +224,10 @@ TEST_CASE("the help shows every shortcut without scrolling in a 1280 x 720 windo
 }
 
 TEST_CASE("every message shown is kept in the log that F3 opens, newest last, at most 200") {
-  Headless imgui;
-  MockRenderer r;
-  SessionWorker w;
-  App app;
-  app.worker = &w, app.renderer = &r;
-  app_init(app);
-  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
-  EventQueue q;
-  settle(app, q);
-  REQUIRE(app.view.load_error.empty());
+  LoadedApp t;
+  App& app = t.app;
+  EventQueue& q = t.q;
+  SessionWorker& w = t.w;
   const size_t before = app.message_log.size();  // the worker's "ready" and the like
   key(q, 49);  // 1: already in initial mode, the app's own message
   frames(app, q, 2);
@@ -240,14 +249,7 @@ TEST_CASE("every message shown is kept in the log that F3 opens, newest last, at
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   settle(app, q);
   CHECK(app.message_log.size() == before + 5);
-  key(q, 292);  // F3
-  frames(app, q, 3);
-  CHECK(app.messages);
-  CHECK(app.controls.count("messages") == 1);
-  key(q, 256);  // Escape closes it
-  frames(app, q, 3);
-  CHECK_FALSE(app.messages);
-  CHECK(app.controls.count("messages") == 0);
+  check_opens_and_escape_closes(app, q, 292, app.messages, "messages");  // F3
   for (int k = 0; k < 250; ++k) app_log_message(app, "m" + std::to_string(k), k % 2);
   CHECK(app.message_log.size() == s2f::desktop::kMessageLogSize);
   CHECK(app.message_log.back().text == "m249");
@@ -255,17 +257,10 @@ TEST_CASE("every message shown is kept in the log that F3 opens, newest last, at
 }
 
 TEST_CASE("a picture to trace lies under the strokes: Ctrl+drag moves it, Ctrl+wheel scales it, V hides it, a bad file keeps it") {
-  Headless imgui;
-  MockRenderer r;
-  SessionWorker w;
-  App app;
-  app.worker = &w, app.renderer = &r;
-  app.opt.live = false;
-  app_init(app);
-  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
-  EventQueue q;
-  settle(app, q);
-  REQUIRE(app.view.load_error.empty());
+  LoadedApp t(1600, 900, false);
+  App& app = t.app;
+  EventQueue& q = t.q;
+  MockRenderer& r = t.r;
   const std::string dir = fresh_dir("ui_reference");
   s2f::geom::Image photo(200, 100, 3, 180);
   std::string error;
@@ -335,17 +330,9 @@ TEST_CASE("a picture to trace lies under the strokes: Ctrl+drag moves it, Ctrl+w
 }
 
 TEST_CASE("initial mode shows the template's curves as a guide on the canvas, the Guide box and other modes hide it") {
-  Headless imgui;
-  MockRenderer r;
-  SessionWorker w;
-  App app;
-  app.worker = &w, app.renderer = &r;
-  app.opt.live = false;
-  app_init(app);
-  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
-  EventQueue q;
-  settle(app, q);
-  REQUIRE(app.view.load_error.empty());
+  LoadedApp t(1600, 900, false);
+  App& app = t.app;
+  EventQueue& q = t.q;
   frames(app, q, 1);
   REQUIRE(app.controls.count("guide") == 1);
   const Rect g = app.controls["guide"], c = app.layout.canvas;
@@ -367,17 +354,10 @@ TEST_CASE("initial mode shows the template's curves as a guide on the canvas, th
 }
 
 TEST_CASE("events drive the session through the worker: the renderer gets each new face once") {
-  Headless imgui;
-  MockRenderer r;
-  SessionWorker w;
-  App app;
-  app.worker = &w, app.renderer = &r;
-  app.opt.live = false;
-  app_init(app);
-  worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
-  EventQueue q;
-  settle(app, q);
-  REQUIRE(app.view.load_error.empty());
+  LoadedApp t(1600, 900, false);
+  App& app = t.app;
+  EventQueue& q = t.q;
+  MockRenderer& r = t.r;
   CHECK(r.meshes == 1);  // the template
   CHECK(r.vertices == 11248);
   const long draws = r.draws;
@@ -410,14 +390,7 @@ TEST_CASE("events drive the session through the worker: the renderer gets each n
   settle(app, q);
   CHECK(app.view.state.mode == s2f::engine::SessionMode::initial);
   CHECK(app.view.can_redo);
-  key(q, 290);  // F1
-  frames(app, q, 3);
-  CHECK(app.help);
-  CHECK(app.controls.count("help") == 1);
-  key(q, 256);  // Escape closes it
-  frames(app, q, 3);
-  CHECK_FALSE(app.help);
-  CHECK(app.controls.count("help") == 0);
+  check_opens_and_escape_closes(app, q, 290, app.help, "help");  // F1
   key(q, 290);
   frames(app, q, 3);
   REQUIRE(app.help);
