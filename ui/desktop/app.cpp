@@ -4,8 +4,6 @@
 // Sections: helpers | actions | events | live preview and mesh sync | frame.
 #include "ui/desktop/app.h"
 
-#include "engine/reference_image.h"
-
 #include <Eigen/Geometry>
 #include <imgui.h>
 
@@ -13,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+
+#include "engine/reference_image.h"
 
 namespace s2f::desktop {
 

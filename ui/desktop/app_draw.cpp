@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iterator>
+#include <utility>
 #include <vector>
 
 #include "ui/desktop/app.h"
@@ -599,6 +601,24 @@ void draw_dialogs(App& app) {
 
 // ---- help and the engine's load error
 
+// A panel over both panes (help, messages), `max_w` wide at most, as tall as
+// its content up to the panes' height; controls[name] is its rectangle.
+// Returns its width. Call ImGui::End after.
+float begin_panel(App& app, const char* title, bool* open, const char* name, float max_w) {
+  const Layout& l = app.layout;
+  const Rect& first = l.canvas_area.w > 0 ? l.canvas_area : l.view3d;
+  const float x1 = l.view3d.w > 0 ? l.view3d.x + l.view3d.w : first.x + first.w;
+  const float w = std::min(x1 - first.x - 40, max_w);
+  ImGui::SetNextWindowPos(ImVec2(first.x + 20, first.y + 20), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(w, 0), ImGuiCond_Always);  // height 0: fit the content...
+  ImGui::SetNextWindowSizeConstraints(ImVec2(w, 0), ImVec2(w, std::max(first.h - 40, 100.f)));  // ...up to the panes
+  ImGui::Begin(title, open, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
+                                ImGuiWindowFlags_NoCollapse);
+  const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
+  app.controls[name] = Rect{p.x, p.y, s.x, s.y};
+  return w;
+}
+
 // The help covers both panes; with room for two pairs of columns the
 // shortcuts run in two halves side by side, so a 900 px tall window holds it
 // all without scrolling.
@@ -608,19 +628,8 @@ void draw_help(App& app) {
     app.help_overflow = 0;
     return;
   }
-  const Layout& l = app.layout;
-  const Rect& first = l.canvas_area.w > 0 ? l.canvas_area : l.view3d;
-  const float x0 = first.x, x1 = l.view3d.w > 0 ? l.view3d.x + l.view3d.w : first.x + first.w;
   const float fs = ImGui::GetIO().FontGlobalScale;
-  const float w = std::min(x1 - x0 - 40, 1180.f * fs);
-  ImGui::SetNextWindowPos(ImVec2(x0 + 20, first.y + 20), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(w, 0), ImGuiCond_Always);  // height 0: fit the content...
-  ImGui::SetNextWindowSizeConstraints(ImVec2(w, 0), ImVec2(w, std::max(first.h - 40, 100.f)));  // ...up to the panes
-  ImGui::Begin("Keyboard shortcuts (F1, ? or Escape to close)", &app.help,
-               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
-                   ImGuiWindowFlags_NoCollapse);
-  const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
-  app.controls["help"] = Rect{p.x, p.y, s.x, s.y};
+  const float w = begin_panel(app, "Keyboard shortcuts (F1, ? or Escape to close)", &app.help, "help", 1180.f * fs);
   std::vector<const Shortcut*> keys;
   for (const Shortcut& k : shortcuts())
     if (!app.opt.kiosk || k.kiosk) keys.push_back(&k);
@@ -651,36 +660,28 @@ void draw_help(App& app) {
     ImGui::TableNextColumn();
     ImGui::TextWrapped("%s", b);
   };
-  if (begin_table("keys")) {
-    const size_t rows = (keys.size() + pairs - 1) / pairs;
+  // n entries, entry(i) giving (keys, what): the first half down the left pair, the rest down the right.
+  const auto table = [&](const char* id, size_t n, const auto& entry) {
+    if (!begin_table(id)) return;
+    const size_t rows = (n + pairs - 1) / pairs;
     for (size_t r = 0; r < rows; ++r) {
       ImGui::TableNextRow();
       for (int c = 0; c < pairs; ++c) {
         const size_t i = r + c * rows;
-        if (i < keys.size()) cell(keys[i]->keys, keys[i]->what);
-        else cell("", "");
+        const auto [a, b] = i < n ? entry(i) : std::pair<const char*, const char*>("", "");
+        cell(a, b);
       }
     }
     ImGui::EndTable();
-  }
+  };
+  table("keys", keys.size(), [&](size_t i) { return std::make_pair(keys[i]->keys, keys[i]->what); });
   ImGui::Separator();
   ImGui::TextWrapped("Canvas: draw with the left button. Initial mode: each stroke makes a new face. Follow-up mode: "
                      "erase a curve and redraw it from one circle to the other; the face deforms to the drawing. "
                      "Refine mode: the gestures below (G), the handle brush and the lasso.");
   ImGui::Separator();
   ImGui::TextUnformatted("Refinement gestures (one stroke each, in the current view)");
-  if (begin_table("gestures")) {
-    const size_t n = sizeof gestures / sizeof gestures[0], rows = (n + pairs - 1) / pairs;
-    for (size_t r = 0; r < rows; ++r) {
-      ImGui::TableNextRow();
-      for (int c = 0; c < pairs; ++c) {
-        const size_t i = r + c * rows;
-        if (i < n) cell(gestures[i][0], gestures[i][1]);
-        else cell("", "");
-      }
-    }
-    ImGui::EndTable();
-  }
+  table("gestures", std::size(gestures), [&](size_t i) { return std::make_pair(gestures[i][0], gestures[i][1]); });
   app.help_overflow = ImGui::GetScrollMaxY();
   ImGui::End();
 }
@@ -691,18 +692,7 @@ void draw_messages(App& app) {
     app.controls.erase("messages");
     return;
   }
-  const Layout& l = app.layout;
-  const Rect& first = l.canvas_area.w > 0 ? l.canvas_area : l.view3d;
-  const float x1 = l.view3d.w > 0 ? l.view3d.x + l.view3d.w : first.x + first.w;
-  const float w = std::min(x1 - first.x - 40, 900.f * ImGui::GetIO().FontGlobalScale);
-  ImGui::SetNextWindowPos(ImVec2(first.x + 20, first.y + 20), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(w, 0), ImGuiCond_Always);
-  ImGui::SetNextWindowSizeConstraints(ImVec2(w, 0), ImVec2(w, std::max(first.h - 40, 100.f)));
-  ImGui::Begin("Messages (F3 or Escape to close)", &app.messages,
-               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
-                   ImGuiWindowFlags_NoCollapse);
-  const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
-  app.controls["messages"] = Rect{p.x, p.y, s.x, s.y};
+  begin_panel(app, "Messages (F3 or Escape to close)", &app.messages, "messages", 900.f * ImGui::GetIO().FontGlobalScale);
   if (app.message_log.empty()) ImGui::TextUnformatted("No messages yet.");
   for (auto m = app.message_log.rbegin(); m != app.message_log.rend(); ++m) {
     const int ago = int(std::max(0.0, app.now - m->at));
