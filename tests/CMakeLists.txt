@@ -44,7 +44,8 @@ if(S2F_GUI)
   # their saved session must also carry the committed tests/data/sessions/app_*.json's checksum.
   # pen_pressure: pointer events with a pen's pressure (Xvfb has no tablet): the saved strokes hold it,
   # the ink is thicker where it is high, and the app's XInput 2 reader started and found no pressure device.
-  foreach(name initial follow_up refine undo_export kiosk pen_pressure app_initial app_follow_up app_refine app_mixed)
+  # reference: a picture to trace (--reference) shows through the paper where it was moved, and draws no stroke.
+  foreach(name initial follow_up refine undo_export kiosk pen_pressure reference app_initial app_follow_up app_refine app_mixed)
     add_test(NAME ui/window_${name}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ui/desktop/window/run_window_test.sh ${name} $<TARGET_FILE:sketch2face>
               $<TARGET_FILE:check_window> ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/ui_window/${name})

@@ -310,7 +310,26 @@ def recover():
     d.write("recover_decline", {"mode": "initial", "strokes": 0, "blank": True, "face": True})
 
 
+def reference():
+    """A picture to trace (`ui --reference`, window/reference.png: 64 x 32 px,
+    its top half red on the left and blue on the right, its bottom half
+    green), fitted to the canvas (4 canvas px to its pixel, rows 64-192),
+    then moved 32 px down by a Ctrl+drag, which draws no stroke.
+    canvas_colour: where each colour must show through the paper at the
+    picture's opacity of 0.4, and where the paper stays bare."""
+    r = Rec()
+    r.wait(0.3)
+    r.stroke([[128.0, 100.0], [128.0, 108.0], [128.0, 116.0], [128.0, 124.0], [128.0, 132.0]], mods=CTRL)
+    r.wait(0.3)
+    mix = lambda c: [round(0.6 * p + 0.4 * q) for p, q in zip((252, 252, 248), c)]
+    colours = [{"at": [10.0, 110.0], "rgb": mix((255, 0, 0))}, {"at": [246.0, 110.0], "rgb": mix((0, 0, 255))},
+               {"at": [10.0, 200.0], "rgb": mix((0, 200, 0))}, {"at": [10.0, 40.0], "rgb": [252, 252, 248]},
+               {"at": [10.0, 240.0], "rgb": [252, 252, 248]}]
+    r.write("reference", {"mode": "initial", "strokes": 0, "face": True,
+                          "reference": "tests/ui/desktop/window/reference.png", "canvas_colour": colours})
+
+
 if __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
-    for make in (initial, follow_up, refine, undo_export, kiosk, pen_pressure, recover):
+    for make in (initial, follow_up, refine, undo_export, kiosk, pen_pressure, recover, reference):
         make()

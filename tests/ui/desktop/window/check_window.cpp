@@ -173,6 +173,21 @@ int main(int argc, char** argv) {
       if (want[k] > want[k - 1] + 1)
         check(got[k] > got[k - 1] + 0.5 * (want[k] - want[k - 1]), "ink thicker where the pen pressed harder");
   }
+  if (ex.contains("canvas_colour")) {
+    // A picture to trace: its colour through the paper at canvas points (one window pixel each, and its 4 neighbours).
+    for (const auto& c : ex["canvas_colour"]) {
+      const double px = c["at"][0], py = c["at"][1];
+      const int wx = int(std::lround(canvas.x + scale * px)), wy = int(std::lround(canvas.y + scale * py));
+      const int r = c["rgb"][0], g = c["rgb"][1], b = c["rgb"][2];
+      static const int off[5][2] = {{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+      int near = 0;
+      for (const auto& o : off) near += near_colour(img.at(wx + o[0], wy + o[1]), r, g, b, 14);
+      const uint8_t* q = img.at(wx, wy);
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "canvas (%.0f, %.0f) shows %d %d %d (want %d %d %d)", px, py, q[0], q[1], q[2], r, g, b);
+      check(near == 5, msg);
+    }
+  }
   if (ex.value("blank", false)) {
     const json& c = lay["controls"];
     const Box hint = c.contains("hint") ? box(c["hint"]) : Box{0, 0, 0, 0};

@@ -15,6 +15,8 @@ rm -rf "$out" && mkdir -p "$out" && cd "$out"
 cp "$src/tests/data/session_malformed.json" bad_session.json
 extra=()
 if grep -q '"kiosk": true' "$expect"; then extra=(--kiosk --idle-reset 5 --export-dir "$out/exports"); fi
+picture=$(sed -n 's/^ *"reference": "\([^"]*\)".*/\1/p' "$expect")
+if [ -n "$picture" ]; then extra+=(--reference "$src/$picture"); fi
 export LIBGL_ALWAYS_SOFTWARE=1
 xvfb-run -a -s "-screen 0 1600x900x24" "$bin" ui --replay "$rec" --screenshot "$name.png" --layout "$name.layout.json" \
   --save-session "$name.session.json" --export "$name.obj" --frame-stats --timeout 600 "${extra[@]}" | tee stdout.txt
