@@ -367,11 +367,11 @@ void draw_canvas(App& app) {
     app.controls.erase("gesture_banner");
   }
   if (app.opt.kiosk && st.strokes.empty() && st.mode == SessionMode::initial) {
-    const char* hint = "Draw a face here with the mouse or pen:\nthe outline first, then brows, eyes, nose and mouth.\n"
+    const char* hint = "Draw a face over the faint guide, mouse or pen:\nthe outline first, then brows, eyes, nose and mouth.\n"
                        "2: redraw a part   3: gestures to bulge and shape";
     const float fs = ImGui::GetFontSize() * 1.1f;
     const ImVec2 sz = ImGui::GetFont()->CalcTextSizeA(fs, 1e9f, 0, hint);
-    const ImVec2 p(c.x + (c.w - sz.x) / 2, c.y + c.h * 0.42f);
+    const ImVec2 p(c.x + (c.w - sz.x) / 2, c.y + c.h - sz.y - 10);  // below the guide's chin
     dl->AddText(nullptr, fs, p, IM_COL32(120, 120, 130, 255), hint);
     app.controls["hint"] = Rect{p.x, p.y, sz.x, sz.y};
   } else {
