@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/reference_image.h"
+#include "engine/text_file.h"
 
 namespace s2f::desktop {
 
@@ -98,19 +99,19 @@ void app_post(App& app, const UiCommand& c) {
 void app_request_close(App& app) {
   if (app.opt.kiosk) return;  // a visitor cannot quit
   if (app.view.dirty && !app.opt.replay) return open_dialog(app, Dialog::confirm_close, "");
-  UiCommand c;
-  c.kind = UiCommand::discard_autosave;  // a clean close leaves nothing to recover
-  app_post(app, c);
+  app_discard_autosave(app);  // a clean close leaves nothing to recover
   app.should_close = true;
 }
 
 void app_recover(App& app, bool accept) {
   if (app.dialog != Dialog::recover) return;
+  app.dialog = Dialog::none;
+  if (!accept) return app_discard_autosave(app);
   UiCommand c;
-  c.kind = accept ? UiCommand::recover : UiCommand::discard_autosave;
+  c.kind = UiCommand::recover;
   c.path = app.opt.recover_path;
   app_post(app, c);
-  app.dialog = Dialog::none;
+  app_restore_reference(app);
 }
 
 namespace {
@@ -190,7 +191,7 @@ void app_action_discarding(App& app, Action a) {
     case Action::reference_shown:
       if (app.reference.width == 0) return app_say(app, "no picture to trace: Ctrl+I opens one");
       app.reference.shown = !app.reference.shown;
-      return;
+      return app_reference_changed(app);
     case Action::help: app.help = !app.help; return;
     case Action::messages: app.messages = !app.messages; return;
     case Action::frame_time: app.frame_readout = !app.frame_readout; return;
@@ -213,7 +214,54 @@ bool app_load_reference(App& app, const std::string& path) {
   r.cx = r.cy = 128, r.scale = 256.0 / std::max(img.width, img.height);
   app_say(app, "tracing " + path + " (" + std::to_string(img.width) + " x " + std::to_string(img.height) +
                    "): Ctrl+drag moves it, Ctrl+wheel scales it, V hides it");
+  app_reference_changed(app);
   return true;
+}
+
+std::string picture_state_path(const std::string& autosave_path) {
+  return autosave_path.empty() ? "" : autosave_path + ".picture.json";
+}
+
+std::string app_picture_state_path(const App& app) { return app.worker ? picture_state_path(app.worker->config.autosave_path) : ""; }
+
+void app_reference_changed(App& app) {
+  const std::string state = app_picture_state_path(app);
+  if (state.empty()) return;
+  const App::Reference& r = app.reference;
+  if (r.width == 0) {
+    std::remove(state.c_str());
+    return;
+  }
+  const nlohmann::json j = {{"format", "sketch2face-picture"}, {"version", 1}, {"path", r.path}, {"cx", r.cx},
+                            {"cy", r.cy}, {"scale", r.scale}, {"opacity", r.opacity}, {"shown", r.shown}};
+  std::string error;
+  if (!engine::write_text_file(state, j.dump(1) + "\n", error)) app_say(app, "the picture's place is not kept: " + error, true);
+}
+
+void app_restore_reference(App& app) {
+  const std::string state = app_picture_state_path(app);
+  std::string text, error;
+  nlohmann::json j;
+  if (state.empty() || !engine::read_text_file(state, text, error)) return;  // none was shown
+  const auto number = [&](const char* k, double lo, double hi) {
+    const auto it = j.find(k);
+    return it != j.end() && it->is_number() && it->get<double>() >= lo && it->get<double>() <= hi;
+  };
+  if (!engine::parse_json(text, j, error) || !j.is_object() || j.value("format", "") != "sketch2face-picture" ||
+      !j.contains("path") || !j["path"].is_string() || !number("cx", -1e4, 1e4) || !number("cy", -1e4, 1e4) ||
+      !number("scale", 0.02, 50) || !number("opacity", 0, 1) || !j.contains("shown") || !j["shown"].is_boolean())
+    return app_say(app, state + ": not a picture's state; the picture to trace was not restored", true);
+  if (!app_load_reference(app, j["path"].get<std::string>())) return app_reference_changed(app);  // none shown now
+  App::Reference& r = app.reference;
+  r.cx = j["cx"], r.cy = j["cy"], r.scale = j["scale"], r.opacity = j["opacity"], r.shown = j["shown"];
+  app_reference_changed(app);
+}
+
+void app_discard_autosave(App& app) {
+  UiCommand c;
+  c.kind = UiCommand::discard_autosave;
+  app_post(app, c);
+  if (const std::string state = app_picture_state_path(app); !state.empty()) std::remove(state.c_str());
 }
 
 void app_zoom_reference(App& app, double steps, double px, double py) {
@@ -223,6 +271,7 @@ void app_zoom_reference(App& app, double steps, double px, double py) {
   const double s = std::clamp(r.scale * f, 0.02, 50.0);
   const double k = s / r.scale;  // the point under the pointer stays put
   r.cx = px + (r.cx - px) * k, r.cy = py + (r.cy - py) * k, r.scale = s;
+  app_reference_changed(app);
 }
 
 void app_say(App& app, const std::string& text, bool error) {
@@ -270,6 +319,7 @@ void pointer_release(App& app) {
     UiCommand c;
     if (tools_release(app.tools, app.mode, c)) app_post(app, c);
   }
+  if (app.drag == App::Drag::reference) app_reference_changed(app);
   app.drag = App::Drag::none;
 }
 

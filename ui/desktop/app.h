@@ -138,6 +138,16 @@ void app_post(App& app, const UiCommand& c);
 bool app_load_reference(App& app, const std::string& path);
 // Scales the picture by 1.1^steps about canvas point (px, py).
 void app_zoom_reference(App& app, double steps, double px, double py);
+// The picture and its placement beside the autosave (AUTOSAVE.picture.json,
+// "" without an autosave): rewritten whenever they change, so a recovered
+// session gets its picture back; removed with the autosave.
+std::string app_picture_state_path(const App& app);
+std::string picture_state_path(const std::string& autosave_path);
+void app_reference_changed(App& app);
+// After the recovery offer was accepted: the picture the crashed run showed, where it lay.
+void app_restore_reference(App& app);
+// A clean close or a declined recovery: the autosave and the picture's state go.
+void app_discard_autosave(App& app);
 // A message of the app's own on the status line (screenshots, kiosk reset), logged with the worker's.
 void app_say(App& app, const std::string& text, bool error = false);
 // Adds a message to the log (at most kMessageLogSize kept).

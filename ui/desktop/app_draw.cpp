@@ -231,12 +231,13 @@ void draw_toolbar(App& app) {
     app_action(app, Action::panes_cycle);
   if (app.reference.width > 0) {
     separator();
-    checkbox("Picture (V)", &app.reference.shown);
+    if (checkbox("Picture (V)", &app.reference.shown)) app_reference_changed(app);
     ImGui::SameLine();
     const float w = 90 * ImGui::GetIO().FontGlobalScale;
     wrap_for(w);
     ImGui::SetNextItemWidth(w);
     ImGui::SliderFloat("##opacity", &app.reference.opacity, 0.1f, 1.f, "%.1f");
+    if (ImGui::IsItemDeactivatedAfterEdit()) app_reference_changed(app);
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
     app.controls["reference_opacity"] = Rect{a.x, a.y, b.x - a.x, b.y - a.y};
   }
@@ -555,9 +556,7 @@ void draw_dialogs(App& app) {
       }
       ImGui::SameLine();
       if (button(app, "Close without saving", "dialog_discard")) {
-        UiCommand c;
-        c.kind = UiCommand::discard_autosave;
-        app_post(app, c);
+        app_discard_autosave(app);
         app.should_close = true, app.dialog = Dialog::none;
       }
       ImGui::SameLine();

@@ -262,6 +262,7 @@ int ui_run(const UiOptions& o) {
   // An autosave file at start is a session that was not closed (a clean close
   // removes it): offered for recovery. Replays have none unless --autosave is given.
   if (file_exists(o.autosave_path)) app.opt.recover_path = o.autosave_path, app.dialog = Dialog::recover;
+  else if (!o.autosave_path.empty()) std::remove(picture_state_path(o.autosave_path).c_str());  // no work to go with
   // GL set-up while the window is hidden: Dear ImGui's program and font
   // texture, the renderer's passes drawn once (renderer_gl.cpp, warm_up).
   ImGui_ImplOpenGL3_Init("#version 330 core");

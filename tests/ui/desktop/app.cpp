@@ -14,6 +14,7 @@
 
 #include "engine/model_folder.h"
 #include "geom/mesh/image.h"
+#include "base/file.h"
 #include "base/source_dirs.h"
 
 using namespace s2f::desktop;
@@ -112,12 +113,12 @@ struct LoadedApp {
   SessionWorker w;
   App app;
   EventQueue q;
-  explicit LoadedApp(int width = 1600, int height = 900, bool live = true) {
+  explicit LoadedApp(int width = 1600, int height = 900, bool live = true, const std::string& autosave = "") {
     app.worker = &w, app.renderer = &r;
     app.width = width, app.height = height;
     app.opt.live = live;
     app_init(app);
-    worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", ""});
+    worker_start(w, {s2f::engine::model_folder(""), s2f::source_dir() + "/weights", autosave});
     settle(app, q);
     REQUIRE(app.view.load_error.empty());
   }
@@ -327,6 +328,65 @@ TEST_CASE("a picture to trace lies under the strokes: Ctrl+drag moves it, Ctrl+w
   CHECK(app.message_log.back().text.find("bad.png") != std::string::npos);
   CHECK(app.reference.width == 200);  // the picture before stays
   CHECK(r.references == 1);
+}
+
+TEST_CASE("the picture to trace and its place are kept beside the autosave, back with a recovery, gone when it is declined") {
+  const std::string dir = fresh_dir("ui_picture_state");
+  const std::string autosave = dir + "/autosave.json", state = autosave + ".picture.json";
+  s2f::geom::Image photo(120, 60, 3, 90);
+  std::string error;
+  REQUIRE(s2f::geom::write_png(dir + "/photo.png", photo, error));
+  double cx = 0;
+  {
+    LoadedApp t(1600, 900, false, autosave);
+    App& app = t.app;
+    CHECK(app_picture_state_path(app) == state);
+    REQUIRE(app_load_reference(app, dir + "/photo.png"));
+    REQUIRE(s2f::file_exists(state));
+    app_zoom_reference(app, 2, 100, 100);
+    cx = app.reference.cx;
+    run_command(t.w, oval_draw(), app.view);  // work for the autosave to hold
+    REQUIRE(s2f::file_exists(autosave));
+  }  // the run ends without a clean close: both files stay
+  {
+    LoadedApp t(1600, 900, false, autosave);
+    App& app = t.app;
+    app.opt.recover_path = autosave, app.dialog = Dialog::recover;
+    app_recover(app, true);
+    settle(app, t.q);
+    CHECK(app.view.ops == 1);
+    CHECK(app.reference.width == 120);
+    CHECK(app.reference.cx == Approx(cx));
+    CHECK(app.reference.scale == Approx(1.21 * 256.0 / 120));
+  }
+  {
+    LoadedApp t(1600, 900, false, autosave);
+    App& app = t.app;
+    app.opt.recover_path = autosave, app.dialog = Dialog::recover;
+    app_recover(app, false);
+    settle(app, t.q);
+    CHECK(app.reference.width == 0);
+    CHECK_FALSE(s2f::file_exists(state));
+    CHECK_FALSE(s2f::file_exists(autosave));
+  }
+  // A damaged state file, or one whose picture has gone: the session is recovered, the picture not, and the status line says why.
+  for (const std::string& text : {std::string("{\"format\": \"sketch2face-picture\", \"cx\": 1e999}"),
+                                  std::string("{\"format\": \"sketch2face-picture\", \"version\": 1, \"path\": \"") +
+                                      dir + "/gone.png\", \"cx\": 1, \"cy\": 2, \"scale\": 1, \"opacity\": 0.5, \"shown\": true}"}) {
+    INFO(text);
+    LoadedApp t(1600, 900, false, autosave);
+    App& app = t.app;
+    run_command(t.w, oval_draw(), app.view);
+    REQUIRE(s2f::write_file_atomically(state, text, error));
+    app.opt.recover_path = autosave, app.dialog = Dialog::recover;
+    app_recover(app, true);
+    settle(app, t.q);
+    CHECK(app.view.ops == 1);
+    CHECK(app.reference.width == 0);
+    bool said = false;
+    for (const auto& m : app.message_log) said = said || (m.error && m.text.find("picture") != std::string::npos);
+    CHECK(said);
+  }
 }
 
 TEST_CASE("initial mode shows the template's curves as a guide on the canvas, the Guide box and other modes hide it") {
