@@ -336,6 +336,12 @@ TEST_CASE("the picture to trace and its place are kept beside the autosave, back
   s2f::geom::Image photo(120, 60, 3, 90);
   std::string error;
   REQUIRE(s2f::geom::write_png(dir + "/photo.png", photo, error));
+  // The next start's recovery offer, answered.
+  const auto answer_recovery = [&](LoadedApp& t, bool accept) {
+    t.app.opt.recover_path = autosave, t.app.dialog = Dialog::recover;
+    app_recover(t.app, accept);
+    settle(t.app, t.q);
+  };
   double cx = 0;
   {
     LoadedApp t(1600, 900, false, autosave);
@@ -351,9 +357,7 @@ TEST_CASE("the picture to trace and its place are kept beside the autosave, back
   {
     LoadedApp t(1600, 900, false, autosave);
     App& app = t.app;
-    app.opt.recover_path = autosave, app.dialog = Dialog::recover;
-    app_recover(app, true);
-    settle(app, t.q);
+    answer_recovery(t, true);
     CHECK(app.view.ops == 1);
     CHECK(app.reference.width == 120);
     CHECK(app.reference.cx == Approx(cx));
@@ -362,9 +366,7 @@ TEST_CASE("the picture to trace and its place are kept beside the autosave, back
   {
     LoadedApp t(1600, 900, false, autosave);
     App& app = t.app;
-    app.opt.recover_path = autosave, app.dialog = Dialog::recover;
-    app_recover(app, false);
-    settle(app, t.q);
+    answer_recovery(t, false);
     CHECK(app.reference.width == 0);
     CHECK_FALSE(s2f::file_exists(state));
     CHECK_FALSE(s2f::file_exists(autosave));
@@ -378,9 +380,7 @@ TEST_CASE("the picture to trace and its place are kept beside the autosave, back
     App& app = t.app;
     run_command(t.w, oval_draw(), app.view);
     REQUIRE(s2f::write_file_atomically(state, text, error));
-    app.opt.recover_path = autosave, app.dialog = Dialog::recover;
-    app_recover(app, true);
-    settle(app, t.q);
+    answer_recovery(t, true);
     CHECK(app.view.ops == 1);
     CHECK(app.reference.width == 0);
     bool said = false;
