@@ -224,7 +224,10 @@ std::string picture_state_path(const std::string& autosave_path) {
 
 std::string app_picture_state_path(const App& app) { return app.worker ? picture_state_path(app.worker->config.autosave_path) : ""; }
 
-void app_reference_changed(App& app) {
+void app_reference_changed(App& app) { app.reference.changed_at = app.now; }
+
+void app_write_reference_state(App& app) {
+  app.reference.changed_at = -1;
   const std::string state = app_picture_state_path(app);
   if (state.empty()) return;
   const App::Reference& r = app.reference;
@@ -251,16 +254,17 @@ void app_restore_reference(App& app) {
       !j.contains("path") || !j["path"].is_string() || !number("cx", -1e4, 1e4) || !number("cy", -1e4, 1e4) ||
       !number("scale", 0.02, 50) || !number("opacity", 0, 1) || !j.contains("shown") || !j["shown"].is_boolean())
     return app_say(app, state + ": not a picture's state; the picture to trace was not restored", true);
-  if (!app_load_reference(app, j["path"].get<std::string>())) return app_reference_changed(app);  // none shown now
+  if (!app_load_reference(app, j["path"].get<std::string>())) return app_write_reference_state(app);  // none shown now
   App::Reference& r = app.reference;
   r.cx = j["cx"], r.cy = j["cy"], r.scale = j["scale"], r.opacity = j["opacity"], r.shown = j["shown"];
-  app_reference_changed(app);
+  app_write_reference_state(app);
 }
 
 void app_discard_autosave(App& app) {
   UiCommand c;
   c.kind = UiCommand::discard_autosave;
   app_post(app, c);
+  app.reference.changed_at = -1;  // nothing left to write beside an autosave that is gone
   if (const std::string state = app_picture_state_path(app); !state.empty()) std::remove(state.c_str());
 }
 
@@ -319,7 +323,6 @@ void pointer_release(App& app) {
     UiCommand c;
     if (tools_release(app.tools, app.mode, c)) app_post(app, c);
   }
-  if (app.drag == App::Drag::reference) app_reference_changed(app);
   app.drag = App::Drag::none;
 }
 
@@ -329,8 +332,10 @@ void pointer_move(App& app, double x, double y, double pressure) {
   if (app.drag == App::Drag::canvas) tools_move(app.tools, layout_to_canvas(app.layout, x, y), app.now, pressure);
   else if (app.drag == App::Drag::orbit) camera_orbit(app.camera, float(dx), float(dy));
   else if (app.drag == App::Drag::pan) camera_pan(app.camera, float(dx), float(dy), app.layout.view3d.h);
-  else if (app.drag == App::Drag::reference && app.layout.scale > 0)
+  else if (app.drag == App::Drag::reference && app.layout.scale > 0) {
     app.reference.cx += dx / app.layout.scale, app.reference.cy += dy / app.layout.scale;
+    app_reference_changed(app);
+  }
 }
 
 void apply_event(App& app, const Event& e) {
@@ -512,6 +517,9 @@ void app_frame(App& app, const std::vector<Event>& events, double now, double dt
     ++app.kiosk_resets;
     app_say(app, "reset to a blank canvas after " + std::to_string(int(app.opt.idle_reset_s)) + " s without input");
   }
+  const App::Reference& ref = app.reference;
+  if (ref.changed_at >= 0 && app.drag != App::Drag::reference && app.now - ref.changed_at >= kPictureStateDelay)
+    app_write_reference_state(app);
   live_update(app);
   if (!app.tools.drawing || !app.preview_shown) app_sync_mesh(app);
   ImGui::NewFrame();

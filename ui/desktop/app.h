@@ -78,6 +78,7 @@ struct App {
     double scale = 1;           // canvas px per image px
     float opacity = 0.4f;
     bool shown = true;
+    double changed_at = -1;  // app.now of a change not yet written beside the autosave (-1: none)
   } reference;
   float help_overflow = 0;  // how far the help's content ran past its window last frame (px; 0: all of it seen)
   // What the window does after the frame.
@@ -139,11 +140,15 @@ bool app_load_reference(App& app, const std::string& path);
 // Scales the picture by 1.1^steps about canvas point (px, py).
 void app_zoom_reference(App& app, double steps, double px, double py);
 // The picture and its placement beside the autosave (AUTOSAVE.picture.json,
-// "" without an autosave): rewritten whenever they change, so a recovered
-// session gets its picture back; removed with the autosave.
+// "" without an autosave), so a recovered session gets its picture back;
+// removed with the autosave. A change is written once the picture has kept
+// still for kPictureStateDelay s (a drag or a turn of the wheel is one write,
+// not one a frame); app_write_reference_state writes it now.
 std::string app_picture_state_path(const App& app);
 std::string picture_state_path(const std::string& autosave_path);
+constexpr double kPictureStateDelay = 0.3;
 void app_reference_changed(App& app);
+void app_write_reference_state(App& app);
 // After the recovery offer was accepted: the picture the crashed run showed, where it lay.
 void app_restore_reference(App& app);
 // A clean close or a declined recovery: the autosave and the picture's state go.

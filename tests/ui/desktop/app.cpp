@@ -348,8 +348,11 @@ TEST_CASE("the picture to trace and its place are kept beside the autosave, back
     App& app = t.app;
     CHECK(app_picture_state_path(app) == state);
     REQUIRE(app_load_reference(app, dir + "/photo.png"));
+    app_zoom_reference(app, 1, 100, 100);
+    app_zoom_reference(app, 1, 100, 100);
+    CHECK_FALSE(s2f::file_exists(state));  // written once the picture keeps still
+    frames(app, t.q, int(60 * s2f::desktop::kPictureStateDelay) + 2);
     REQUIRE(s2f::file_exists(state));
-    app_zoom_reference(app, 2, 100, 100);
     cx = app.reference.cx;
     run_command(t.w, oval_draw(), app.view);  // work for the autosave to hold
     REQUIRE(s2f::file_exists(autosave));
