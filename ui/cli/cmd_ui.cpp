@@ -85,8 +85,8 @@ int cmd_ui(int argc, char** argv) {
   o.reference_path = a.get("--reference");
   if (!o.reference_path.empty()) {
     if (o.app.kiosk) return fail("ui", "--reference is not offered in kiosk mode", kExitUsage);
-    engine::ReferenceImage probe;  // read once here, so a bad file stops before the window opens
-    if (!engine::reference_image_read(o.reference_path, probe, error)) return fail("ui", error, kExitBadInput);
+    // Read here, so a bad file stops before the window opens.
+    if (!engine::reference_image_read(o.reference_path, o.reference, error)) return fail("ui", error, kExitBadInput);
   }
   o.record_path = a.get("--record");
   o.replay_path = a.get("--replay");

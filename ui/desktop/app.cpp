@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "engine/reference_image.h"
 #include "engine/text_file.h"
 
 namespace s2f::desktop {
@@ -207,6 +206,11 @@ bool app_load_reference(App& app, const std::string& path) {
     app_say(app, "could not open the picture to trace: " + error, true);
     return false;
   }
+  app_show_reference(app, path, img);
+  return true;
+}
+
+void app_show_reference(App& app, const std::string& path, const engine::ReferenceImage& img) {
   App::Reference& r = app.reference;
   r.texture = app.renderer ? app.renderer->set_reference(img.rgb.data(), img.width, img.height) : 0;
   r.path = path, r.width = img.width, r.height = img.height, r.shown = true;
@@ -215,7 +219,6 @@ bool app_load_reference(App& app, const std::string& path) {
   app_say(app, "tracing " + path + " (" + std::to_string(img.width) + " x " + std::to_string(img.height) +
                    "): Ctrl+drag moves it, Ctrl+wheel scales it, V hides it");
   app_reference_changed(app);
-  return true;
 }
 
 std::string picture_state_path(const std::string& autosave_path) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/reference_image.h"
 #include "engine/session_live.h"
 #include "ui/desktop/events.h"
 #include "ui/desktop/renderer.h"
@@ -137,6 +138,8 @@ void app_post(App& app, const UiCommand& c);
 // Reads `path` as the picture to trace, fitted to the canvas; on failure the
 // status line says why and the picture before stays.
 bool app_load_reference(App& app, const std::string& path);
+// The same with the picture already read (the command line reads it before the window opens).
+void app_show_reference(App& app, const std::string& path, const engine::ReferenceImage& img);
 // Scales the picture by 1.1^steps about canvas point (px, py).
 void app_zoom_reference(App& app, double steps, double px, double py);
 // The picture and its placement beside the autosave (AUTOSAVE.picture.json,

@@ -12,7 +12,8 @@ struct UiOptions {
   std::string model_dir, weights_dir;
   std::string autosave_path;       // empty: none
   std::string open_path;           // a session file to open at start
-  std::string reference_path;      // a picture to trace at start
+  std::string reference_path;      // a picture to trace at start, already read:
+  engine::ReferenceImage reference;
   std::string record_path, replay_path;
   std::string screenshot_path, layout_path, save_session_path, export_path;
   bool frame_stats = false;

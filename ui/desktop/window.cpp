@@ -270,7 +270,7 @@ int ui_run(const UiOptions& o) {
   std::unique_ptr<FaceRenderer> renderer = make_gl_renderer(error);
   if (!renderer) std::fprintf(stderr, "sketch2face ui: no 3D view: %s\n", error.c_str());
   app.renderer = renderer.get();
-  if (!o.reference_path.empty()) app_load_reference(app, o.reference_path);
+  if (!o.reference_path.empty()) app_show_reference(app, o.reference_path, o.reference);
   if (!o.open_path.empty()) {
     UiCommand c;
     c.kind = UiCommand::open, c.path = o.open_path;
