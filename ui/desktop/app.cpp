@@ -178,7 +178,7 @@ void app_action_discarding(App& app, Action a) {
     case Action::open: return open_dialog(app, Dialog::open, app.view.session_path.empty() ? "session.json" : app.view.session_path);
     case Action::save:
       if (app.view.session_path.empty()) return open_dialog(app, Dialog::save, "session.json");
-      c.kind = UiCommand::save, c.path = app.view.session_path;
+      c.kind = UiCommand::save, c.path = app.view.session_path, c.picture_state = app_reference_state(app);
       return app_post(app, c);
     case Action::save_as: return open_dialog(app, Dialog::save, app.view.session_path.empty() ? "session.json" : app.view.session_path);
     case Action::export_mesh:
@@ -221,46 +221,53 @@ void app_show_reference(App& app, const std::string& path, const engine::Referen
   app_reference_changed(app);
 }
 
-std::string picture_state_path(const std::string& autosave_path) {
-  return autosave_path.empty() ? "" : autosave_path + ".picture.json";
-}
-
 std::string app_picture_state_path(const App& app) { return app.worker ? picture_state_path(app.worker->config.autosave_path) : ""; }
 
 void app_reference_changed(App& app) { app.reference.changed_at = app.now; }
 
-void app_write_reference_state(App& app) {
-  app.reference.changed_at = -1;
-  const std::string state = app_picture_state_path(app);
-  if (state.empty()) return;
+std::string app_reference_state(const App& app) {
   const App::Reference& r = app.reference;
-  if (r.width == 0) {
-    std::remove(state.c_str());
-    return;
-  }
+  if (r.width == 0) return "";
   const nlohmann::json j = {{"format", "sketch2face-picture"}, {"version", 1}, {"path", r.path}, {"cx", r.cx},
                             {"cy", r.cy}, {"scale", r.scale}, {"opacity", r.opacity}, {"shown", r.shown}};
-  std::string error;
-  if (!engine::write_text_file(state, j.dump(1) + "\n", error)) app_say(app, "the picture's place is not kept: " + error, true);
+  return j.dump(1) + "\n";
 }
 
-void app_restore_reference(App& app) {
-  const std::string state = app_picture_state_path(app);
-  std::string text, error;
+void app_write_reference_state(App& app) {
+  app.reference.changed_at = -1;
+  const std::string path = app_picture_state_path(app), state = app_reference_state(app);
+  if (path.empty()) return;
+  std::string error;
+  if (state.empty()) std::remove(path.c_str());
+  else if (!engine::write_text_file(path, state, error)) app_say(app, "the picture's place is not kept: " + error, true);
+}
+
+bool app_apply_reference_state(App& app, const std::string& text, const std::string& source) {
+  std::string error;
   nlohmann::json j;
-  if (state.empty() || !engine::read_text_file(state, text, error)) return;  // none was shown
   const auto number = [&](const char* k, double lo, double hi) {
     const auto it = j.find(k);
     return it != j.end() && it->is_number() && it->get<double>() >= lo && it->get<double>() <= hi;
   };
   if (!engine::parse_json(text, j, error) || !j.is_object() || j.value("format", "") != "sketch2face-picture" ||
       !j.contains("path") || !j["path"].is_string() || !number("cx", -1e4, 1e4) || !number("cy", -1e4, 1e4) ||
-      !number("scale", 0.02, 50) || !number("opacity", 0, 1) || !j.contains("shown") || !j["shown"].is_boolean())
-    return app_say(app, state + ": not a picture's state; the picture to trace was not restored", true);
-  if (!app_load_reference(app, j["path"].get<std::string>())) return app_write_reference_state(app);  // none shown now
+      !number("scale", 0.02, 50) || !number("opacity", 0, 1) || !j.contains("shown") || !j["shown"].is_boolean()) {
+    app_say(app, source + ": not a picture's state; the picture to trace was not restored", true);
+    return false;
+  }
+  if (!app_load_reference(app, j["path"].get<std::string>())) return false;
   App::Reference& r = app.reference;
   r.cx = j["cx"], r.cy = j["cy"], r.scale = j["scale"], r.opacity = j["opacity"], r.shown = j["shown"];
-  app_write_reference_state(app);
+  app_reference_changed(app);
+  return true;
+}
+
+void app_restore_reference(App& app) {
+  const std::string path = app_picture_state_path(app);
+  std::string text, error;
+  if (path.empty() || !engine::read_text_file(path, text, error)) return;  // none was shown
+  app_apply_reference_state(app, text, path);
+  app_write_reference_state(app);  // what is shown now, none if it did not come back
 }
 
 void app_discard_autosave(App& app) {
@@ -490,6 +497,12 @@ void app_init(App& app) {
 void app_frame(App& app, const std::vector<Event>& events, double now, double dt) {
   app.now = now;
   if (app.worker && worker_take_view(*app.worker, app.view)) {
+    // An opened session brings back the picture it was saved with (a session saved without one keeps the current).
+    if (app.view.opened_serial != app.seen_opened) {
+      app.seen_opened = app.view.opened_serial;
+      if (!app.view.opened_picture_state.empty())
+        app_apply_reference_state(app, app.view.opened_picture_state, picture_state_path(app.view.session_path));
+    }
     // Undo, open or a new session may change the mode under the tools.
     if (app.view.state.mode != app.mode && !app.view.loading) {
       bool queued = false;

@@ -90,7 +90,7 @@ struct App {
   std::string local_message;
   bool local_is_error = false;
   double local_until = 0;
-  uint64_t seen_message = 0, seen_gesture = 0;
+  uint64_t seen_message = 0, seen_gesture = 0, seen_opened = 0;
   // Every message shown, newest last (the status line shows one for a few
   // seconds; F3 lists them all, so none is lost to a user who looked away).
   struct LoggedMessage {
@@ -148,7 +148,11 @@ void app_zoom_reference(App& app, double steps, double px, double py);
 // still for kPictureStateDelay s (a drag or a turn of the wheel is one write,
 // not one a frame); app_write_reference_state writes it now.
 std::string app_picture_state_path(const App& app);
-std::string picture_state_path(const std::string& autosave_path);
+// The picture's state as JSON text ("" with no picture), and shown from such
+// text (false, said on the status line, when it is not one or its picture
+// does not read; `source` names where the text came from).
+std::string app_reference_state(const App& app);
+bool app_apply_reference_state(App& app, const std::string& text, const std::string& source);
 constexpr double kPictureStateDelay = 0.3;
 void app_reference_changed(App& app);
 void app_write_reference_state(App& app);

@@ -497,7 +497,7 @@ void path_dialog(App& app, const char* title, const char* prompt) {
   c.path = app.dialog_path;
   switch (app.dialog) {
     case Dialog::open: c.kind = UiCommand::open; app_post(app, c); break;
-    case Dialog::save: c.kind = UiCommand::save; app_post(app, c); break;
+    case Dialog::save: c.kind = UiCommand::save, c.picture_state = app_reference_state(app); app_post(app, c); break;
     case Dialog::export_mesh: c.kind = UiCommand::export_mesh; app_post(app, c); break;
     case Dialog::screenshot: app.screenshot_path = c.path, app.screenshot_wait = 2; break;
     case Dialog::reference: app_load_reference(app, c.path); break;

@@ -12,6 +12,7 @@
 
 #include "engine/pictures.h"
 #include "engine/session_file.h"
+#include "engine/text_file.h"
 
 namespace s2f::desktop {
 
@@ -32,6 +33,19 @@ std::string applied_gesture(const Session& s, size_t ops_before) {
   if (op.kind == engine::SessionOpKind::undo) return "left arrow: undo";
   if (op.kind == engine::SessionOpKind::redo) return "right arrow: redo";
   return "";
+}
+
+// Beside a saved session: the picture's state, or none (a stale one removed).
+// A failed write is said after the save's own message; the session is saved.
+void keep_picture_state(const std::string& session, const std::string& state, std::string& message, bool& is_error) {
+  const std::string path = picture_state_path(session);
+  if (state.empty()) {
+    std::remove(path.c_str());
+    return;
+  }
+  std::string error;
+  if (!engine::write_text_file(path, state, error))
+    message += "; the picture to trace is not kept beside it: " + error, is_error = true;
 }
 
 void publish(SessionWorker& w, const Eigen::MatrixXd* V_before, const std::string& message, bool is_error,
@@ -100,6 +114,13 @@ void run(SessionWorker* w) {
           ((c.kind == UiCommand::open || c.kind == UiCommand::save) && !is_error))
         w->saved_ops = w->session.log.size();
       if ((c.kind == UiCommand::open || c.kind == UiCommand::save) && !is_error) w->session_path = c.path;
+      if (c.kind == UiCommand::save && !is_error) keep_picture_state(c.path, c.picture_state, message, is_error);
+      if (c.kind == UiCommand::open && !is_error) {
+        std::string text, unused;
+        if (!engine::read_text_file(picture_state_path(c.path), text, unused)) text.clear();  // none beside it
+        std::lock_guard<std::mutex> lock(w->mutex);
+        w->view.opened_picture_state = text, ++w->view.opened_serial;
+      }
       if (c.kind == UiCommand::new_session || c.kind == UiCommand::from_template) w->session_path.clear();
       // Recovered work was never saved: no file name (Save asks for one, and
       // never writes over the autosave), and closing asks first.
@@ -130,6 +151,10 @@ std::string gesture_title(const std::string& g) {
     }
   }
   return g;  // "left arrow: undo", "right arrow: redo" are already words
+}
+
+std::string picture_state_path(const std::string& session_path) {
+  return session_path.empty() ? "" : session_path + ".picture.json";
 }
 
 std::string user_message(const std::string& m) {

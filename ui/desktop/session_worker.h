@@ -39,8 +39,13 @@ struct UiCommand {
   engine::SessionMode mode = engine::SessionMode::initial;
   double yaw = 0;
   std::string path;               // open, save, export_mesh, recover
+  // save: the picture to trace and its place (the app's JSON text), written
+  // beside the saved file (PATH.picture.json) once it is saved; "" removes one.
+  std::string picture_state;
 };
 const char* ui_command_name(UiCommand::Kind k);
+// Where the picture to trace is kept beside a session or autosave file: PATH.picture.json ("" for "").
+std::string picture_state_path(const std::string& session_path);
 // What a user reads for an applied gesture (SessionView::gesture holds the
 // class name, e.g. "up_roll_2" -> "bulge x2 (up roll, 2 loops)").
 std::string gesture_title(const std::string& gesture);
@@ -74,6 +79,10 @@ struct SessionView {
   static constexpr size_t kRecentMessages = 32;
   std::string gesture;             // the last recognised gesture ("" none)
   uint64_t gesture_serial = 0;
+  // open: the picture state found beside the file opened ("" none), for the
+  // app to show; the serial bumps with each successful open.
+  std::string opened_picture_state;
+  uint64_t opened_serial = 0;
   std::vector<engine::SessionGap> gaps;  // follow-up: where a redrawn stroke snaps
   double snap_gap_px = 0;          // how near a gap's end a stroke must start or end
   uint64_t mesh_hash = 0;          // session_mesh_hash(state.V)

@@ -392,6 +392,51 @@ TEST_CASE("the picture to trace and its place are kept beside the autosave, back
   }
 }
 
+TEST_CASE("a saved session keeps its picture to trace beside it, and opening it brings the picture back where it lay") {
+  const std::string dir = fresh_dir("ui_picture_saved");
+  const std::string session = dir + "/traced.json", state = session + ".picture.json";
+  s2f::geom::Image photo(80, 100, 3, 60);
+  std::string error;
+  REQUIRE(s2f::geom::write_png(dir + "/photo.png", photo, error));
+  double cy = 0;
+  {
+    LoadedApp t(1600, 900, false);
+    App& app = t.app;
+    run_command(t.w, oval_draw(), app.view);
+    REQUIRE(app_load_reference(app, dir + "/photo.png"));
+    app_zoom_reference(app, -1, 60, 60);
+    cy = app.reference.cy;
+    UiCommand c = command(UiCommand::save);  // as the Save dialog posts it
+    c.path = session, c.picture_state = app_reference_state(app);
+    app_post(app, c);
+    settle(app, t.q);
+    REQUIRE(app.view.session_path == session);
+    REQUIRE(s2f::file_exists(state));
+    // Saved again with no picture: the one beside it goes.
+    c.picture_state.clear();
+    app_post(app, c);
+    settle(app, t.q);
+    CHECK_FALSE(s2f::file_exists(state));
+    c.picture_state = app_reference_state(app);
+    app_post(app, c);
+    settle(app, t.q);
+    REQUIRE(s2f::file_exists(state));
+  }
+  {
+    LoadedApp t(1600, 900, false);
+    App& app = t.app;
+    CHECK(app.reference.width == 0);
+    UiCommand c = command(UiCommand::open);
+    c.path = session;
+    app_post(app, c);
+    settle(app, t.q);
+    CHECK(app.view.ops == 1);
+    CHECK(app.reference.width == 80);
+    CHECK(app.reference.cy == Approx(cy));
+    CHECK(app.reference.scale == Approx(256.0 / 100 / 1.1));
+  }
+}
+
 TEST_CASE("initial mode shows the template's curves as a guide on the canvas, the Guide box and other modes hide it") {
   LoadedApp t(1600, 900, false);
   App& app = t.app;
