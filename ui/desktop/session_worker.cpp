@@ -118,7 +118,7 @@ void run(SessionWorker* w) {
       if (c.kind == UiCommand::open && !is_error) {
         std::string text, unused;
         if (!engine::read_text_file(picture_state_path(c.path), text, unused)) text.clear();  // none beside it
-        std::lock_guard<std::mutex> lock(w->mutex);
+        std::lock_guard<std::mutex> guard(w->mutex);
         w->view.opened_picture_state = text, ++w->view.opened_serial;
       }
       if (c.kind == UiCommand::new_session || c.kind == UiCommand::from_template) w->session_path.clear();
