@@ -602,20 +602,28 @@ void draw_dialogs(App& app) {
 
 // A panel over both panes (help, messages), `max_w` wide at most, as tall as
 // its content up to the panes' height; controls[name] is its rectangle.
-// Returns its width. Call ImGui::End after.
+// Returns its width. Call end_panel after.
 float begin_panel(App& app, const char* title, bool* open, const char* name, float max_w) {
   const Layout& l = app.layout;
   const Rect& first = l.canvas_area.w > 0 ? l.canvas_area : l.view3d;
   const float x1 = l.view3d.w > 0 ? l.view3d.x + l.view3d.w : first.x + first.w;
   const float w = std::min(x1 - first.x - 40, max_w);
   ImGui::SetNextWindowPos(ImVec2(first.x + 20, first.y + 20), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(w, 0), ImGuiCond_Always);  // height 0: fit the content...
-  ImGui::SetNextWindowSizeConstraints(ImVec2(w, 0), ImVec2(w, std::max(first.h - 40, 100.f)));  // ...up to the panes
+  // As tall as the content was last frame, rounded up (ImGui's own fit rounds
+  // down, and a fraction of a pixel short brings a scrollbar), up to the panes.
+  const float max_h = std::max(first.h - 40, 100.f), h = app.panel_h.count(name) ? app.panel_h[name] : max_h;
+  ImGui::SetNextWindowSize(ImVec2(w, std::min(max_h, h)), ImGuiCond_Always);
   ImGui::Begin(title, open, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoSavedSettings |
                                 ImGuiWindowFlags_NoCollapse);
   const ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
   app.controls[name] = Rect{p.x, p.y, s.x, s.y};
   return w;
+}
+
+void end_panel(App& app, const char* name) {
+  const ImGuiStyle& st = ImGui::GetStyle();
+  app.panel_h[name] = std::ceil(ImGui::GetCursorPosY() - st.ItemSpacing.y + st.WindowPadding.y) + 1;
+  ImGui::End();
 }
 
 // The help covers both panes; with room for two pairs of columns the
@@ -629,6 +637,8 @@ void draw_help(App& app) {
   }
   const float fs = ImGui::GetIO().FontGlobalScale;
   const float w = begin_panel(app, "Keyboard shortcuts (F1, ? or Escape to close)", &app.help, "help", 1180.f * fs);
+  // Rows a little tighter than ImGui's default, so the kiosk's larger text fits too.
+  ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(ImGui::GetStyle().CellPadding.x, 1.f));
   std::vector<const Shortcut*> keys;
   for (const Shortcut& k : shortcuts())
     if (!app.opt.kiosk || k.kiosk) keys.push_back(&k);
@@ -681,8 +691,9 @@ void draw_help(App& app) {
   ImGui::Separator();
   ImGui::TextUnformatted("Refinement gestures (one stroke each, in the current view)");
   table("gestures", std::size(gestures), [&](size_t i) { return std::make_pair(gestures[i][0], gestures[i][1]); });
+  ImGui::PopStyleVar();
   app.help_overflow = ImGui::GetScrollMaxY();
-  ImGui::End();
+  end_panel(app, "help");
 }
 
 // The message log, newest first, over the panes like the help.
@@ -704,7 +715,7 @@ void draw_messages(App& app) {
     ImGui::TextWrapped("%s", m->text.c_str());
     if (m->error) ImGui::PopStyleColor();
   }
-  ImGui::End();
+  end_panel(app, "messages");
 }
 
 void draw_load_error(App& app) {
