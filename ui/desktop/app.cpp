@@ -306,12 +306,16 @@ void app_log_message(App& app, const std::string& text, bool error) {
 
 namespace {
 
+// The pointer is over an open panel (help, messages): its clicks are the panel's.
+bool over_panel(App& app, bool open, const char* name) {
+  const auto it = app.controls.find(name);
+  return open && it != app.controls.end() && it->second.contains(app.mouse_x, app.mouse_y);
+}
+
 void pointer_press(App& app, int button, int mods, double pressure) {
   const bool over_ui = app.layout.toolbar.contains(app.mouse_x, app.mouse_y) ||
                        app.layout.status.contains(app.mouse_x, app.mouse_y) ||
-                       (app.help && app.controls.count("help") && app.controls["help"].contains(app.mouse_x, app.mouse_y)) ||
-                       (app.messages && app.controls.count("messages") &&
-                        app.controls["messages"].contains(app.mouse_x, app.mouse_y));
+                       over_panel(app, app.help, "help") || over_panel(app, app.messages, "messages");
   if (app.dialog != Dialog::none || over_ui || !engine_ready(app)) return;
   if (app.panes != Panes::view3d && app.layout.canvas.contains(app.mouse_x, app.mouse_y)) {
     if (button == 0 && (mods & kModControl) && app.reference.width > 0 && app.reference.shown) {

@@ -144,6 +144,13 @@ std::string fresh_dir(const std::string& name) {
   return dir;
 }
 
+// A plain grey w x h picture to trace, written as DIR/photo.png; its path.
+std::string write_photo(const std::string& dir, int w, int h, uint8_t grey) {
+  std::string error;
+  REQUIRE(s2f::geom::write_png(dir + "/photo.png", s2f::geom::Image(w, h, 3, grey), error));
+  return dir + "/photo.png";
+}
+
 // Posts a command to the worker, waits until it is done, takes its view.
 void run_command(SessionWorker& w, const UiCommand& c, SessionView& v) {
   worker_post(w, c);
@@ -263,9 +270,8 @@ TEST_CASE("a picture to trace lies under the strokes: Ctrl+drag moves it, Ctrl+w
   EventQueue& q = t.q;
   MockRenderer& r = t.r;
   const std::string dir = fresh_dir("ui_reference");
-  s2f::geom::Image photo(200, 100, 3, 180);
+  write_photo(dir, 200, 100, 180);
   std::string error;
-  REQUIRE(s2f::geom::write_png(dir + "/photo.png", photo, error));
   REQUIRE(app_load_reference(app, dir + "/photo.png"));
   CHECK(r.references == 1);
   CHECK(r.reference_w == 200);
@@ -333,9 +339,8 @@ TEST_CASE("a picture to trace lies under the strokes: Ctrl+drag moves it, Ctrl+w
 TEST_CASE("the picture to trace and its place are kept beside the autosave, back with a recovery, gone when it is declined") {
   const std::string dir = fresh_dir("ui_picture_state");
   const std::string autosave = dir + "/autosave.json", state = autosave + ".picture.json";
-  s2f::geom::Image photo(120, 60, 3, 90);
+  write_photo(dir, 120, 60, 90);
   std::string error;
-  REQUIRE(s2f::geom::write_png(dir + "/photo.png", photo, error));
   // The next start's recovery offer, answered.
   const auto answer_recovery = [&](LoadedApp& t, bool accept) {
     t.app.opt.recover_path = autosave, t.app.dialog = Dialog::recover;
@@ -395,9 +400,8 @@ TEST_CASE("the picture to trace and its place are kept beside the autosave, back
 TEST_CASE("a saved session keeps its picture to trace beside it, and opening it brings the picture back where it lay") {
   const std::string dir = fresh_dir("ui_picture_saved");
   const std::string session = dir + "/traced.json", state = session + ".picture.json";
-  s2f::geom::Image photo(80, 100, 3, 60);
+  write_photo(dir, 80, 100, 60);
   std::string error;
-  REQUIRE(s2f::geom::write_png(dir + "/photo.png", photo, error));
   double cy = 0;
   {
     LoadedApp t(1600, 900, false);
