@@ -199,6 +199,131 @@ void fill_untrusted(const FaceFitParams& p, CurveFit& c) {
   }
 }
 
+// y of the polyline Q at column x (its first segment spanning x); false
+// when no segment spans it.
+bool polyline_y_at(const Eigen::MatrixX2d& Q, double x, double& y) {
+  for (Eigen::Index i = 0; i + 1 < Q.rows(); ++i) {
+    const double x0 = Q(i, 0), x1 = Q(i + 1, 0);
+    if ((x - x0) * (x - x1) > 0 || x0 == x1) continue;
+    y = Q(i, 1) + (x - x0) / (x1 - x0) * (Q(i + 1, 1) - Q(i, 1));
+    return true;
+  }
+  return false;
+}
+
+// The runs of ink in column x, rows y0..y1 (clipped to the canvas), and the
+// middle row of the first.
+int column_runs(const geom::InkMask& m, int x, int y0, int y1, double& middle) {
+  if (x < 0 || x >= m.width) return 0;
+  y0 = std::max(0, y0), y1 = std::min(m.height - 1, y1);
+  int runs = 0;
+  for (int y = y0; y <= y1;) {
+    if (!m.ink(x, y)) {
+      ++y;
+      continue;
+    }
+    const int top = y;
+    while (y <= y1 && m.ink(x, y)) ++y;
+    if (!runs++) middle = 0.5 * (top + y - 1);
+  }
+  return runs;
+}
+
+// Whether the ink connected to `seeds` (8-neighbours, within 20 px of them
+// across and 30 along the rows) lies in one layer: at least `share` of its
+// columns hold one run of it. A mouth drawn open is a loop, or two lines
+// meeting at the corners, and holds two along most of its width.
+bool one_layer(const geom::InkMask& m, const std::vector<Eigen::Vector2i>& seeds, double share) {
+  if (seeds.empty()) return false;
+  int x0 = m.width, x1 = -1, y0 = m.height, y1 = -1;
+  for (const Eigen::Vector2i& s : seeds)
+    x0 = std::min(x0, s.x()), x1 = std::max(x1, s.x()), y0 = std::min(y0, s.y()), y1 = std::max(y1, s.y());
+  x0 = std::max(0, x0 - 20), x1 = std::min(m.width - 1, x1 + 20);
+  y0 = std::max(0, y0 - 30), y1 = std::min(m.height - 1, y1 + 30);
+  const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+  if (w <= 0 || h <= 0) return false;
+  std::vector<uint8_t> in(size_t(w) * size_t(h), 0);
+  std::vector<Eigen::Vector2i> todo;
+  auto visit = [&](int x, int y) {
+    if (x < x0 || x > x1 || y < y0 || y > y1 || !m.ink(x, y)) return;
+    uint8_t& v = in[size_t(y - y0) * size_t(w) + size_t(x - x0)];
+    if (!v) v = 1, todo.emplace_back(x, y);
+  };
+  for (const Eigen::Vector2i& s : seeds) visit(s.x(), s.y());
+  while (!todo.empty()) {
+    const Eigen::Vector2i q = todo.back();
+    todo.pop_back();
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) visit(q.x() + dx, q.y() + dy);
+  }
+  int columns = 0, single = 0;
+  for (int x = 0; x < w; ++x) {
+    int runs = 0;
+    for (int y = 0; y < h; ++y)
+      if (in[size_t(y) * size_t(w) + size_t(x)] && (y == 0 || !in[size_t(y - 1) * size_t(w) + size_t(x)])) ++runs;
+    columns += runs > 0, single += runs == 1;
+  }
+  return columns > 0 && single >= share * columns;
+}
+
+// A mouth drawn as one line is a closed mouth (the drawing convention
+// training teaches, geom/sketch/drawing_conventions.h). When the face's
+// inner lips lie apart, that line sits near one lip and the other finds no
+// ink within the snap radius, so the snapping alone would keep the face's
+// open mouth. Where the columns across both inner lips (and one_line_margin_px
+// beyond) hold that one line, both lips' points take it as their target.
+// A mouth drawn open (two lines across most columns) is left to the snapping.
+void close_one_line_mouth(const FaceFitParams& p, const geom::CurveHandles& handles, const geom::InkMask& ink,
+                          std::vector<CurveFit>& curves) {
+  if (!p.one_line_mouth) return;
+  const int hu = handles.find("mouth_upper"), hl = handles.find("mouth_lower");
+  CurveFit *upper = nullptr, *lower = nullptr;
+  for (CurveFit& c : curves) {
+    if (c.handle == hu) upper = &c;
+    if (c.handle == hl) lower = &c;
+  }
+  if (!upper || !lower) return;
+  struct Column { CurveFit* c; Eigen::Index k; double middle; };
+  std::vector<Column> one;
+  int looked = 0, inked = 0;
+  double widest = 0;
+  for (CurveFit* c : {upper, lower}) {
+    const CurveFit* other = c == upper ? lower : upper;
+    for (Eigen::Index k = 1; k + 1 < c->Q.rows(); ++k) {  // the corners are both lips'
+      const double x = c->Q(k, 0), y = c->Q(k, 1);
+      double yo = 0, middle = 0;
+      // A non-finite snap is the caller's "no target here".
+      if (!c->P.row(k).allFinite() || !std::isfinite(x) || !polyline_y_at(other->Q, x, yo)) continue;
+      ++looked;
+      widest = std::max(widest, std::abs(y - yo));
+      const int y0 = int(std::floor(std::min(y, yo) - p.one_line_margin_px));
+      const int y1 = int(std::ceil(std::max(y, yo) + p.one_line_margin_px));
+      const int col = int(std::lround(x));
+      int runs = column_runs(ink, col, y0, y1, middle);
+      inked += runs > 0;
+      // The other line of a mouth drawn open may lie beyond the face's
+      // lips: any more ink within the face's opening of this line's middle
+      // counts as that.
+      const double reach = std::max(std::abs(y - yo), p.one_line_margin_px);
+      double first = 0;
+      if (runs == 1) runs = column_runs(ink, col, int(std::floor(middle - reach)), int(std::ceil(middle + reach)), first);
+      if (runs == 1) one.push_back({c, k, middle});
+    }
+  }
+  // Open, drawn as one line along at least half its width, and nearly
+  // nowhere as two.
+  if (widest < p.apart_px || 2 * inked < looked || double(one.size()) < p.one_line_share * inked) return;
+  std::vector<Eigen::Vector2i> seeds;
+  for (const Column& col : one) seeds.emplace_back(int(std::lround(col.c->Q(col.k, 0))), int(std::floor(col.middle)));
+  if (!one_layer(ink, seeds, p.one_line_share)) return;
+  for (const Column& col : one) {
+    CurveFit& c = *col.c;
+    c.P(col.k, 1) = col.middle, c.P(col.k, 0) = c.Q(col.k, 0);
+    c.d.row(col.k) = c.P.row(col.k) - c.Q.row(col.k);
+    c.trust[size_t(col.k)] = 1;
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -388,6 +513,7 @@ bool targets_from(const FaceFit& fit, const FaceFitParams& p, const geom::CurveH
     for (size_t i = 0; i < pts.size(); ++i)
       if (bad[i]) curves[size_t(pts[i].curve)].trust[size_t(pts[i].k)] = 0;
   }
+  close_one_line_mouth(p, handles, ink, curves);
   for (CurveFit& c : curves) reject_short_runs(p, c);
   remove_pose(p.pose, curves);
   for (CurveFit& c : curves) {

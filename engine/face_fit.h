@@ -44,6 +44,18 @@ struct FaceFitParams {
   // shortened by dead_px (what is left of a face already on its lines).
   int smooth_window = 3;
   double dead_px = 0.5;
+  // A mouth drawn as one line closes the face's open mouth onto it
+  // (close_one_line_mouth in face_fit.cpp): where at least one_line_share of
+  // the inked columns across both inner lips (one_line_margin_px beyond
+  // them) hold a single line, both lips take it as their target. The app
+  // turns it on (what is drawn is what the user gets: draw both lips for an
+  // open mouth); infer leaves it off unless asked, since other hands draw
+  // open mouths as one line too (ICT mm, all 60 faces: first outside set
+  // cartoon 4.683 -> 4.709, the held-out minimal style 4.057 -> 4.141; own
+  // new-face split, first 300, unchanged clean, 4.610 -> 4.608 augmented).
+  bool one_line_mouth = false;
+  double one_line_margin_px = 6;
+  double one_line_share = 0.85;
   int fade_points = 10;      // untrusted points take neighbours' displacement, fading to 0 over this many points
   // The deformation's region: vertices within this distance (cm) of a handle
   // vertex, the rest held where the network put them; 0: the whole mesh, as

@@ -712,6 +712,9 @@ bool session_engine_load(const std::string& model_dir, const std::string& weight
   // curve vertices (gaps are held where the network puts them), the region
   // the whole mesh (region_cm 0).
   e.fit.params.region_cm = 0;
+  // A user sees the face after each stroke: a mouth drawn as one line is
+  // closed, both lips drawn open it (face_fit.h).
+  e.fit.params.one_line_mouth = true;
   if (!face_fit_precompute(e.infer, e.fit, error)) return false;
   const std::string gpath = weights_dir + "/gesture_cnn.s2fw";
   e.has_gestures = file_exists(gpath) && gesture_classifier_load(gpath, e.gestures, error);

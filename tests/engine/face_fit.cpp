@@ -9,6 +9,7 @@
 #include "base/rng.h"
 #include "engine/face_fixture.h"
 #include "engine/model_folder.h"
+#include "engine/mouth_gap.h"
 #include "geom/sketch/ink_distance.h"
 #include "geom/sketch/rasterize_sketch.h"
 #include "geom/sketch/render_sketch.h"
@@ -17,6 +18,7 @@
 using namespace s2f;
 using namespace s2f::geom;
 using s2f::face_test::committed;
+using s2f::face_test::mouth_gap_px;
 
 namespace {
 
@@ -587,5 +589,58 @@ TEST_CASE("face_fit_drawing judges a reading's outline as placed on the drawing:
     CHECK(rep.outline_px < f.fit.params.jaw_margin_px);
     CHECK(rep.jaw_outline_px == -1);  // not run
     CHECK_FALSE(rep.jaw_outline);
+  }
+}
+
+namespace {
+
+// The linear weights of a random face (as random_linear_face) with its jaw
+// opened by `jaw`.
+Eigen::VectorXd jaw_weights(const Fixture& f, uint64_t seed, double jaw) {
+  Rng rng(seed);
+  const geom::LinearFaceModel& m = f.fi.model.linear;
+  REQUIRE(m.k() == m.n_identity + 53);  // ICT's 53 expression shapes follow the identity modes
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(m.k());
+  for (int j = 0; j < m.n_identity; ++j) w(j) = rng.normal();
+  w(m.n_identity + 26) = jaw;  // jawOpen
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("face_fit_model closes an open mouth onto a mouth drawn as one line, and leaves one drawn open", "[face_fit]") {
+  Fixture& f = fixture();
+  engine::FaceFit on = f.fit, off = f.fit;
+  on.params.one_line_mouth = true;
+  off.params.one_line_mouth = false;
+  std::string error;
+  for (uint64_t seed : {31, 32}) {
+    // Drawn closed: the truth's inner lips are one line. The start (and the
+    // prior's centre, as infer's network face is) has the mouth wide open.
+    const Eigen::VectorXd w_open = jaw_weights(f, seed, 0.8);
+    const Eigen::MatrixXd closed = linear_face_vertices(f.fi.model.linear, jaw_weights(f, seed, 0));
+    const Eigen::MatrixXd open = linear_face_vertices(f.fi.model.linear, w_open);
+    REQUIRE(mouth_gap_px(f.fi.handles, closed) < 1.5);
+    REQUIRE(mouth_gap_px(f.fi.handles, open) > 8);
+    const Image one_line = curves_sketch(f, closed);
+    Eigen::MatrixXd U_on, U_off;
+    engine::FaceFitReport rep_on, rep_off;
+    REQUIRE(engine::face_fit_model(f.fi, on, one_line, open, w_open, U_on, rep_on, error));
+    REQUIRE(engine::face_fit_model(f.fi, off, one_line, open, w_open, U_off, rep_off, error));
+    double e_on, e_off, z;
+    front_error(U_on, closed, e_on, z);
+    front_error(U_off, closed, e_off, z);
+    INFO("seed " << seed << ", drawn closed: mouth " << mouth_gap_px(f.fi.handles, U_off) << " -> " << mouth_gap_px(f.fi.handles, U_on)
+                 << " px open, " << 10 * e_off << " -> " << 10 * e_on << " mm");
+    CHECK(mouth_gap_px(f.fi.handles, U_on) < 3);
+    CHECK(mouth_gap_px(f.fi.handles, U_off) > 6);
+    CHECK(e_on < 0.8 * e_off);
+
+    // Drawn open (two lines), the face opened wider still: the rule stays out.
+    const Image two_lines = curves_sketch(f, linear_face_vertices(f.fi.model.linear, jaw_weights(f, seed, 0.5)));
+    Eigen::MatrixXd W_on, W_off;
+    REQUIRE(engine::face_fit_model(f.fi, on, two_lines, open, w_open, W_on, rep_on, error));
+    REQUIRE(engine::face_fit_model(f.fi, off, two_lines, open, w_open, W_off, rep_off, error));
+    CHECK((W_on - W_off).cwiseAbs().maxCoeff() == 0.0);
   }
 }

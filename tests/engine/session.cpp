@@ -5,12 +5,15 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "base/timer.h"
 #include "engine/session_driver.h"
 #include "engine/session_file.h"
 #include "engine/session_live.h"
+#include "engine/mouth_gap.h"
 #include "test_util.h"
 
 using namespace s2f;
@@ -91,6 +94,57 @@ TEST_CASE("session: the initial face is fitted to the drawing, nearer its lines 
   CHECK(px[1] < 0.85 * px[0]);
   CHECK(fit_ms[0] == 0);
   CHECK(fit_ms[1] > 0);
+}
+
+namespace {
+
+// The strokes of a hand-typed sketch (docs/freehand/NAME.txt: one stroke per
+// line of "x,y" canvas points, '#' comments).
+std::vector<Stroke> typed_strokes(const std::string& name) {
+  std::ifstream in(s2f::source_dir() + "/docs/freehand/" + name + ".txt");
+  REQUIRE(in);
+  std::vector<Stroke> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::vector<Eigen::Vector2d> pts;
+    std::string w;
+    char comma = 0;
+    while (words >> w) {
+      std::istringstream xy(w);
+      double x = 0, y = 0;
+      REQUIRE((xy >> x >> comma >> y));
+      pts.emplace_back(x, y);
+    }
+    Stroke st;
+    st.points.resize(Eigen::Index(pts.size()), 2);
+    for (size_t k = 0; k < pts.size(); ++k) st.points.row(Eigen::Index(k)) = pts[k].transpose();
+    out.push_back(st);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("session: a mouth drawn as one line gives a closed mouth, one drawn open an open one", "[session]") {
+  // long_open: a long face, brows up, the mouth an open oval (stroke 7). The
+  // networks open the mouth of a face that long even when one line is drawn.
+  std::vector<Stroke> open = typed_strokes("long_open"), closed = open;
+  REQUIRE(open.size() == 9);
+  closed[6].points.resize(5, 2);
+  closed[6].points << 110, 172, 119, 173, 128, 174, 137, 173, 146, 172;
+  double gap[2];
+  for (int drawn_open = 0; drawn_open < 2; ++drawn_open) {
+    Session s = fresh();
+    std::string error;
+    for (const Stroke& st : drawn_open ? open : closed) REQUIRE(session_draw(s, st, error));
+    REQUIRE(s.state.has_face);
+    gap[drawn_open] = face_test::mouth_gap_px(test_engine().infer.handles, s.state.V);
+  }
+  INFO("the face's inner lips apart: drawn as one line " << gap[0] << " px, drawn open " << gap[1] << " px");
+  CHECK(gap[0] < 3);
+  CHECK(gap[1] > 10);
 }
 
 TEST_CASE("session: the eraser cuts a stroke in two, and erasing everything gives the template back", "[session]") {

@@ -15,7 +15,7 @@ namespace {
 
 const char kHelp[] =
     "usage: sketch2face eval --drawings [DIR] [--styles A,B,...] [--model DIR] [--ict DIR]\n"
-    "                        [--pixel A.s2fw] [--full B.s2fw] [--threads T] [--json]\n"
+    "                        [--pixel A.s2fw] [--full B.s2fw] [--one-line-mouth] [--threads T] [--json]\n"
     "  DIR (default tests/data/faces_independent) holds faces.json (sketch2face faces\n"
     "  sample) and a folder per drawing style with <face id>.png for every face.\n"
     "  Each drawing goes through infer's path (PixelCNN, snapped shape code,\n"
@@ -29,7 +29,8 @@ const char kHelp[] =
     "  model's floor (u, v fitted to the true mesh). lines px: infer's face's curves\n"
     "  to the drawing (symmetric); truth px: how far the drawing's ink lies from the\n"
     "  true face's curves (mean over the true curves' pixels; what the drawing gets\n"
-    "  wrong before any reader).\n";
+    "  wrong before any reader). --one-line-mouth: the fit closes an open mouth onto a\n"
+    "  mouth drawn as one line, as the app's does (engine/face_fit.h).\n";
 
 void print_row(const char* name, int n, const engine::MeshError& all, const engine::MeshError& ord,
                const engine::MeshError& strong, double px, double truth_px) {
@@ -83,7 +84,7 @@ int cmd_eval_drawings(int argc, char** argv) {
   std::string error;
   if (!parse_args(int(av.size()), av.data(), 1,
                   {"--drawings", "--styles", "--model", "--ict", "--pixel", "--full", "--threads"},
-                  {"--json", "--help"}, a, error, 0))
+                  {"--json", "--one-line-mouth", "--help"}, a, error, 0))
     return fail("eval", error, kExitUsage);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   engine::DrawingsEvalOptions o;
@@ -93,6 +94,7 @@ int cmd_eval_drawings(int argc, char** argv) {
   o.dir = a.get("--drawings"), o.model_dir = a.get("--model"), o.ict_dir = a.get("--ict");
   o.pixel_path = a.get("--pixel"), o.full_path = a.get("--full"), o.threads = int(threads);
   o.styles = split_list(a.get("--styles"));
+  o.fit.one_line_mouth = a.has("--one-line-mouth");
   engine::DrawingsEval ev;
   if (!engine::drawings_evaluate(o, ev, error))  // the set's own faults are bad input; the model's, a failure
     return fail("eval", error, exit_for(error, {o.dir}));

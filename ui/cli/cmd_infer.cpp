@@ -18,7 +18,7 @@ namespace {
 const char kHelp[] =
     "usage: sketch2face infer SKETCH.png -o FACE.obj [--picture FACE.png] [--model DIR]\n"
     "                         [--pixel FILE] [--shape FILE] [--snap-rounds N] [--pixel-only]\n"
-    "                         [--no-fit] [--scan] [--json]\n"
+    "                         [--no-fit] [--one-line-mouth] [--scan] [--json]\n"
     "  SKETCH.png: 256 x 256, dark lines on white, in the canvas convention of\n"
     "  docs/system.md. Freehand lines carry no labels, so the shape code comes from a\n"
     "  first pass: PixelCNN (--pixel, default weights/pixel_cnn.s2fw) gives a face,\n"
@@ -51,6 +51,9 @@ const char kHelp[] =
     "  It is the default (it brought the faces nearer in every independent\n"
     "  drawing style); --no-fit keeps the networks' face, --fit says the default\n"
     "  explicitly; with --pixel-only the PixelCNN's face is fitted the same way.\n"
+    "  --one-line-mouth: a mouth drawn as one line is read as closed, and the fit\n"
+    "  closes an open mouth onto it, as the app does (off here: other hands draw\n"
+    "  open mouths as one line too).\n"
     "  --json adds u, v, the curves found on the drawing and the stage times (ms),\n"
     "  and the fit's report: its points, the outline's reading, and the placement\n"
     "  read (shift in canvas px, scale, roll, yaw and pitch in degrees).\n";
@@ -63,7 +66,7 @@ int cmd_infer(int argc, char** argv) {
   Args a;
   std::string error;
   if (!parse_args(argc, argv, 1, {"-o", "--out", "--picture", "--model", "--pixel", "--shape", "--snap-rounds"},
-                  {"--pixel-only", "--fit", "--no-fit", "--scan", "--json", "--help"}, a, error, 1))
+                  {"--pixel-only", "--fit", "--no-fit", "--one-line-mouth", "--scan", "--json", "--help"}, a, error, 1))
     return fail("infer", error, kExitUsage);
   if (a.has("--help")) return std::printf("%s", kHelp), 0;
   if (a.positional.size() != 1) return fail("infer", "give one sketch PNG (see --help)", 2);
@@ -91,6 +94,7 @@ int cmd_infer(int argc, char** argv) {
   const bool two_pass = !a.has("--pixel-only");
   if (a.has("--fit") && a.has("--no-fit")) return fail("infer", "give --fit or --no-fit, not both", 2);
   const bool fit_face = !a.has("--no-fit");
+  if (a.has("--one-line-mouth") && !fit_face) return fail("infer", "--one-line-mouth is the fit's: not with --no-fit", 2);
   engine::FaceInfer fi;
   const std::string rounds = a.get("--snap-rounds", std::to_string(fi.snap_rounds));
   char* end = nullptr;
@@ -102,6 +106,7 @@ int cmd_infer(int argc, char** argv) {
                                two_pass ? a.get("--shape", weights_path("pixel_shape_cnn.s2fw")) : "", fi, error))
     return fail("infer", error);
   engine::FaceFit fit;
+  fit.params.one_line_mouth = a.has("--one-line-mouth");
   if (fit_face && !engine::face_fit_precompute(fi, fit, error)) return fail("infer", error);
   Json scan_json;
   if (a.has("--scan")) {

@@ -685,7 +685,8 @@ void draw_help(App& app) {
   };
   table("keys", keys.size(), [&](size_t i) { return std::make_pair(keys[i]->keys, keys[i]->what); });
   ImGui::Separator();
-  ImGui::TextWrapped("Canvas: draw with the left button. Initial mode: each stroke makes a new face. Follow-up mode: "
+  ImGui::TextWrapped("Canvas: draw with the left button. Initial mode: each stroke makes a new face (a mouth drawn as "
+                     "one line is closed; draw both lips for an open one). Follow-up mode: "
                      "erase a curve and redraw it from one circle to the other; the face deforms to the drawing. "
                      "Refine mode: the gestures below (G), the handle brush and the lasso.");
   ImGui::Separator();
