@@ -406,7 +406,7 @@ def session_mixed(app):
     app.key("3", op=True)
     app.key("s", op=True)                                      # side view
     app.key("g")
-    app.stroke(line((140, 120), (170, 180), bow=0.5), speed=200)
+    app.stroke(line((222, 112), (246, 160), bow=0.5), speed=200)   # along the profile, brow to nose
     app.key("f", op=True)                                      # front view
     app.key("b")
     tip = (f["cx"] - 20, f["eye_y"] + 30)                      # a cheek

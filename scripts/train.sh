@@ -37,7 +37,7 @@ for n in $nets; do
   case "$n" in
     pixel_shape_cnn)
       if [ ! -f weights/pixel_cnn.s2fw ]; then echo "train: pixel_shape_cnn needs weights/pixel_cnn.s2fw first" >&2; exit 1; fi
-      train "$n" 3,5,24 0.01,0.01,0.001 --sketches 8 --head-epochs 120 --head-lr 0.01 $faces \
+      train "$n" 3,5,48 0.01,0.01,0.001 --sketches 8 --head-epochs 120 --head-lr 0.01 $faces \
         --jaw-outline 0.25 --snapped-from weights/pixel_cnn.s2fw
       # Shipped with its FC weights in bf16: half their bytes, the part of a
       # pass that waits on memory, for at most 0.005 mm (nn/README.md).

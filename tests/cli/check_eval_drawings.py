@@ -24,13 +24,13 @@ DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")
 # Per set: its folder (None: eval's default), its styles, and the ICT mm
 # (vertices 0-9408, all 60 faces) of infer (fitted in ICT's linear face
 # space, its default) with the shipped weights (PixelShapeCNN of data version
-# 2, trained on the shape inputs infer makes); a retrained network or a
+# 2, trained on the shape inputs infer makes, 48 all-layer epochs); a retrained network or a
 # better fit may beat them, not lose 5% on one.
 SETS = {
     "independent": (None, ["cartoon", "clean", "detailed", "render", "sketchy"],
-                    {"cartoon": 4.683, "clean": 4.065, "detailed": 6.634, "render": 3.146, "sketchy": 4.447}),
+                    {"cartoon": 4.672, "clean": 4.061, "detailed": 6.636, "render": 3.094, "sketchy": 4.412}),
     "heldout": (os.path.join(DATA, "faces_heldout"), ["minimal", "offguide", "pencil", "portrait", "render"],
-                {"minimal": 4.057, "offguide": 5.746, "pencil": 4.139, "portrait": 4.707, "render": 3.130}),
+                {"minimal": 4.081, "offguide": 5.629, "pencil": 4.119, "portrait": 4.796, "render": 3.077}),
 }
 
 
