@@ -211,9 +211,9 @@ bool polyline_y_at(const Eigen::MatrixX2d& Q, double x, double& y) {
   return false;
 }
 
-// The runs of ink in column x, rows y0..y1 (clipped to the canvas), and the
-// middle row of the first.
-int column_runs(const geom::InkMask& m, int x, int y0, int y1, double& middle) {
+// The runs of ink in column x, rows y0..y1 (clipped to the canvas), and
+// (when asked) the middle row of the first.
+int column_runs(const geom::InkMask& m, int x, int y0, int y1, double* middle = nullptr) {
   if (x < 0 || x >= m.width) return 0;
   y0 = std::max(0, y0), y1 = std::min(m.height - 1, y1);
   int runs = 0;
@@ -224,7 +224,7 @@ int column_runs(const geom::InkMask& m, int x, int y0, int y1, double& middle) {
     }
     const int top = y;
     while (y <= y1 && m.ink(x, y)) ++y;
-    if (!runs++) middle = 0.5 * (top + y - 1);
+    if (!runs++ && middle) *middle = 0.5 * (top + y - 1);
   }
   return runs;
 }
@@ -299,14 +299,13 @@ void close_one_line_mouth(const FaceFitParams& p, const geom::CurveHandles& hand
       const int y0 = int(std::floor(std::min(y, yo) - p.one_line_margin_px));
       const int y1 = int(std::ceil(std::max(y, yo) + p.one_line_margin_px));
       const int col = int(std::lround(x));
-      int runs = column_runs(ink, col, y0, y1, middle);
+      int runs = column_runs(ink, col, y0, y1, &middle);
       inked += runs > 0;
       // The other line of a mouth drawn open may lie beyond the face's
       // lips: any more ink within the face's opening of this line's middle
       // counts as that.
       const double reach = std::max(std::abs(y - yo), p.one_line_margin_px);
-      double first = 0;
-      if (runs == 1) runs = column_runs(ink, col, int(std::floor(middle - reach)), int(std::ceil(middle + reach)), first);
+      if (runs == 1) runs = column_runs(ink, col, int(std::floor(middle - reach)), int(std::ceil(middle + reach)));
       if (runs == 1) one.push_back({c, k, middle});
     }
   }
