@@ -81,8 +81,8 @@ struct App {
     bool shown = true;
     double changed_at = -1;  // app.now of a change not yet written beside the autosave (-1: none)
   } reference;
-  float help_overflow = 0;
-  std::map<std::string, float> panel_h;  // a panel's content height last frame (help, messages)  // how far the help's content ran past its window last frame (px; 0: all of it seen)
+  float help_overflow = 0;  // how far the help's content ran past its window last frame (px; 0: all of it seen)
+  std::map<std::string, float> panel_h;  // a panel's content height last frame (help, messages)
   // What the window does after the frame.
   bool should_close = false;
   std::string screenshot_path;        // non-empty: the window saves the frame there, then clears it
