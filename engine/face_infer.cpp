@@ -5,6 +5,7 @@
 
 #include "base/timer.h"
 #include "geom/mesh/render_shaded.h"
+#include "geom/sketch/ink_components.h"
 #include "geom/sketch/ink_distance.h"
 #include "geom/sketch/rasterize_sketch.h"
 #include "geom/sketch/render_sketch.h"
@@ -70,30 +71,8 @@ namespace {
 
 // Share of ink pixels in 8-connected pieces of at least `min_size` pixels.
 double connected_share(const geom::Image& s, int min_size) {
-  const int w = s.width, h = s.height;
-  std::vector<int> seen(size_t(w) * h, 0), stack;
   long ink = 0, kept = 0;
-  for (int start = 0; start < w * h; ++start) {
-    if (s.pixels[size_t(start)] >= 128 || seen[size_t(start)]) continue;
-    long size = 0;
-    stack.assign(1, start);
-    seen[size_t(start)] = 1;
-    while (!stack.empty()) {
-      const int p = stack.back();
-      stack.pop_back();
-      ++size;
-      const int x = p % w, y = p / w;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = x + dx, ny = y + dy;
-          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-          const int q = ny * w + nx;
-          if (s.pixels[size_t(q)] < 128 && !seen[size_t(q)]) seen[size_t(q)] = 1, stack.push_back(q);
-        }
-    }
-    ink += size;
-    if (size >= min_size) kept += size;
-  }
+  for (int size : geom::ink_component_sizes(s)) ink += size, kept += size >= min_size ? size : 0;
   return ink ? double(kept) / double(ink) : 0;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "geom/sketch/ink_components.h"
 #include "geom/sketch/rasterize_sketch.h"
 
 namespace s2f::geom {
@@ -61,32 +62,8 @@ bool gesture_image_normalize(const Image& in, Image& out, std::string& error) {
 }
 
 int gesture_ink_components(const Image& im, int min_pixels) {
-  const int w = im.width, h = im.height;
-  std::vector<int> label(size_t(w) * h, 0);
-  std::vector<int> stack;
-  int count = 0, next = 0;
-  for (int s = 0; s < w * h; ++s) {
-    if (label[size_t(s)] || im.pixels[size_t(s) * im.channels] >= 128) continue;
-    label[size_t(s)] = ++next;
-    stack.assign(1, s);
-    int size = 0;
-    while (!stack.empty()) {
-      const int p = stack.back();
-      stack.pop_back();
-      ++size;
-      const int px = p % w, py = p / w;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int qx = px + dx, qy = py + dy;
-          if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-          const int q = qy * w + qx;
-          if (label[size_t(q)] || im.pixels[size_t(q) * im.channels] >= 128) continue;
-          label[size_t(q)] = next;
-          stack.push_back(q);
-        }
-    }
-    if (size >= min_pixels) ++count;
-  }
+  int count = 0;
+  for (int size : ink_component_sizes(im)) count += size >= min_pixels;
   return count;
 }
 
